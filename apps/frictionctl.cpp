@@ -1,0 +1,119 @@
+// frictionctl: command-line front end to the friction models, plants and closed loops.
+//
+// Exit codes: 0 success; 2 bad input (unknown name, bad value, unwritable output);
+// 1 a failure while computing (e.g. the solver gave up). Errors are one line on stderr.
+
+#include <cstdio>
+#include <iostream>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+
+#include "frictionctl/friction/stribeck.hpp"
+#include "frictionctl/io/build_info.hpp"
+#include "frictionctl/io/output.hpp"
+#include "frictionctl/io/params_io.hpp"
+
+namespace fc = frictionctl;
+
+namespace {
+
+/// Bad input from the user: reported in one line, exit code 2.
+struct InputError : std::invalid_argument {
+  using std::invalid_argument::invalid_argument;
+};
+
+struct CurveOptions {
+  std::string model;
+  double v_min = -0.01;
+  double v_max = 0.01;
+  int points = 201;
+  std::vector<std::string> sets;
+  std::string out;
+};
+
+template <typename Model>
+typename Model::Params params_from_sets(const std::vector<std::string>& sets) {
+  typename Model::Params p{};
+  for (const auto& kv : sets) {
+    const auto eq = kv.find('=');
+    if (eq == std::string::npos || eq == 0) throw InputError("--set expects key=value, got '" + kv + "'");
+    try {
+      fc::io::set_field_text(p, kv.substr(0, eq), kv.substr(eq + 1));
+    } catch (const std::invalid_argument& e) {
+      throw InputError(e.what());
+    }
+  }
+  try {
+    fc::io::throw_if_invalid(p);
+  } catch (const std::invalid_argument& e) {
+    throw InputError(e.what());
+  }
+  return p;
+}
+
+template <typename Model>
+void write_curve(const CurveOptions& o) {
+  const Model model(params_from_sets<Model>(o.sets));
+  std::vector<double> v(static_cast<std::size_t>(o.points)), f(v.size());
+  for (std::size_t i = 0; i < v.size(); ++i) {
+    const double s = o.points == 1 ? 0.0 : static_cast<double>(i) / (o.points - 1);
+    v[i] = o.v_min + s * (o.v_max - o.v_min);
+    f[i] = model.steady_force(v[i]);
+  }
+  if (o.out.empty()) {
+    std::cout << "v,F\n";
+    for (std::size_t i = 0; i < v.size(); ++i)
+      std::cout << fc::io::format_double(v[i]) << ',' << fc::io::format_double(f[i]) << '\n';
+  } else {
+    try {
+      fc::io::write_csv(o.out, {"v", "F"}, {v, f});
+    } catch (const std::runtime_error& e) {
+      throw InputError(e.what());
+    }
+    std::cerr << "wrote " << o.out << " (" << v.size() << " rows)\n";
+  }
+}
+
+void run_curve(const CurveOptions& o) {
+  if (!(o.v_max > o.v_min)) throw InputError("--v-max must be greater than --v-min");
+  if (o.points < 1 || o.points > 10000000) throw InputError("--points must be in [1, 10000000]");
+  if (o.model == fc::Stribeck<>::name) return write_curve<fc::Stribeck<double>>(o);
+  throw InputError("unknown friction model '" + o.model + "'; known: stribeck");
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"frictionctl: friction models, plants and integral high-order sliding-mode control"};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", fc::io::version() + " (SUNDIALS " + fc::io::sundials_version() + ")");
+
+  CurveOptions curve;
+  auto* c = app.add_subcommand("curve", "Steady-state friction force against velocity, as CSV (v,F)");
+  c->add_option("model", curve.model, "Friction model: stribeck")->required();
+  c->add_option("--v-min", curve.v_min, "Lowest velocity [m/s]")->capture_default_str();
+  c->add_option("--v-max", curve.v_max, "Highest velocity [m/s]")->capture_default_str();
+  c->add_option("--points", curve.points, "Number of velocities")->capture_default_str();
+  c->add_option("--set", curve.sets, "Parameter override key=value (repeatable)");
+  c->add_option("--out,-o", curve.out, "Output CSV file (default: standard output)");
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  }
+
+  try {
+    if (app.got_subcommand(c)) run_curve(curve);
+  } catch (const InputError& e) {
+    std::cerr << "frictionctl: error: " << e.what() << '\n';
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "frictionctl: failed: " << e.what() << '\n';
+    return 1;
+  }
+  return 0;
+}

@@ -1,0 +1,172 @@
+// Parameter structs as text and JSON: overrides by name, descriptions, error messages.
+// Not part of the embedded core: uses std::string, exceptions and nlohmann/json.
+#pragma once
+
+#include <stdexcept>
+#include <string>
+#include <type_traits>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "frictionctl/core/params.hpp"
+
+namespace frictionctl::io {
+
+/// One-line message for a failed validate(): "<prefix>vs = -0.001: must be > 0".
+std::string format_error(const ParamError& e, const std::string& prefix = "");
+
+/// The candidate closest to `key` by edit distance, or "" when none is reasonably close.
+std::string closest_match(const std::string& key, const std::vector<std::string>& candidates);
+
+/// Parses a whole string as a finite or non-finite double; throws std::invalid_argument naming `what`.
+double parse_number(const std::string& text, const std::string& what);
+
+/// Parses "true/false/1/0/on/off/yes/no"; throws std::invalid_argument naming `what`.
+bool parse_bool(const std::string& text, const std::string& what);
+
+/// "(0, inf)", "[0, inf)", "[1, 2]"...: the allowed range of a field, as text.
+std::string range_text(const Field& f);
+
+/// Thrown for an unknown parameter name; carries the known names.
+class UnknownKey : public std::invalid_argument {
+ public:
+  UnknownKey(const std::string& msg, std::vector<std::string> known)
+      : std::invalid_argument(msg), known_(std::move(known)) {}
+  const std::vector<std::string>& known() const noexcept { return known_; }
+
+ private:
+  std::vector<std::string> known_;
+};
+
+template <typename P>
+std::vector<std::string> field_names() {
+  std::vector<std::string> names;
+  P p{};
+  P::fields(p, [&names](const Field& f, const auto&) { names.emplace_back(f.name); });
+  return names;
+}
+
+/// Throws std::invalid_argument with the formatted message when p.validate() fails.
+template <typename P>
+void throw_if_invalid(const P& p, const std::string& prefix = "") {
+  const ParamError e = p.validate();
+  if (!e.ok()) throw std::invalid_argument(format_error(e, prefix));
+}
+
+[[noreturn]] void throw_unknown_key(const std::string& key, const std::string& prefix,
+                                    const std::vector<std::string>& known);
+
+namespace detail {
+template <typename T>
+void assign_json(T& member, const nlohmann::json& v, const std::string& what) {
+  if constexpr (std::is_same_v<T, bool>) {
+    if (!v.is_boolean()) throw std::invalid_argument(what + ": expected true or false, got " + v.dump());
+    member = v.get<bool>();
+  } else if constexpr (std::is_arithmetic_v<T>) {
+    if (!v.is_number()) throw std::invalid_argument(what + ": expected a number, got " + v.dump());
+    if constexpr (std::is_integral_v<T>) {
+      if (!v.is_number_integer()) throw std::invalid_argument(what + ": expected an integer, got " + v.dump());
+    }
+    member = static_cast<T>(v.get<double>());
+  } else {  // Eigen fixed-size vector: a JSON array of the same length
+    const auto n = static_cast<std::size_t>(member.size());
+    if (!v.is_array() || v.size() != n)
+      throw std::invalid_argument(what + ": expected an array of " + std::to_string(n) + " numbers, got " + v.dump());
+    for (std::size_t i = 0; i < n; ++i) {
+      if (!v[i].is_number()) throw std::invalid_argument(what + ": expected numbers, got " + v.dump());
+      member(static_cast<Eigen::Index>(i)) = static_cast<typename T::Scalar>(v[i].get<double>());
+    }
+  }
+}
+
+template <typename T>
+nlohmann::json to_json_value(const T& member) {
+  if constexpr (std::is_arithmetic_v<T>) {
+    return member;
+  } else {
+    nlohmann::json a = nlohmann::json::array();
+    for (Eigen::Index i = 0; i < member.size(); ++i) a.push_back(static_cast<double>(member(i)));
+    return a;
+  }
+}
+
+/// Text form of an override: numbers, booleans, or comma-separated lists "25,10" / "[25,10]".
+template <typename T>
+nlohmann::json text_to_json(const std::string& text, const std::string& what) {
+  if constexpr (std::is_same_v<T, bool>) {
+    return parse_bool(text, what);
+  } else if constexpr (std::is_arithmetic_v<T>) {
+    return parse_number(text, what);
+  } else {
+    std::string body = text;
+    if (!body.empty() && body.front() == '[' && body.back() == ']') body = body.substr(1, body.size() - 2);
+    nlohmann::json a = nlohmann::json::array();
+    std::size_t start = 0;
+    while (start <= body.size()) {
+      const std::size_t comma = body.find(',', start);
+      const std::string item = body.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
+      a.push_back(parse_number(item, what));
+      if (comma == std::string::npos) break;
+      start = comma + 1;
+    }
+    return a;
+  }
+}
+}  // namespace detail
+
+/// Sets field `key` of p from a JSON value; throws UnknownKey or std::invalid_argument.
+template <typename P>
+void set_field(P& p, const std::string& key, const nlohmann::json& value, const std::string& prefix = "") {
+  bool found = false;
+  P::fields(p, [&](const Field& f, auto& member) {
+    if (found || key != f.name) return;
+    found = true;
+    detail::assign_json(member, value, prefix + key);
+  });
+  if (!found) throw_unknown_key(key, prefix, field_names<P>());
+}
+
+/// Sets field `key` of p from command-line text ("0.3", "true", "25,10").
+template <typename P>
+void set_field_text(P& p, const std::string& key, const std::string& text, const std::string& prefix = "") {
+  bool found = false;
+  nlohmann::json value;
+  P::fields(p, [&](const Field& f, auto& member) {
+    if (found || key != f.name) return;
+    found = true;
+    value = detail::text_to_json<std::decay_t<decltype(member)>>(text, prefix + key);
+  });
+  if (!found) throw_unknown_key(key, prefix, field_names<P>());
+  set_field(p, key, value, prefix);
+}
+
+/// Applies every member of a JSON object as an override; unknown keys are errors.
+template <typename P>
+void update_from_json(P& p, const nlohmann::json& obj, const std::string& prefix = "") {
+  if (!obj.is_object()) throw std::invalid_argument((prefix.empty() ? std::string("parameters") : prefix) +
+                                                    ": expected a JSON object, got " + obj.dump());
+  for (auto it = obj.begin(); it != obj.end(); ++it) set_field(p, it.key(), it.value(), prefix);
+}
+
+/// {"Fc": 1.0, ...}: the values of every field.
+template <typename P>
+nlohmann::json to_json(const P& p) {
+  nlohmann::json j = nlohmann::json::object();
+  P::fields(p, [&j](const Field& f, const auto& member) { j[f.name] = detail::to_json_value(member); });
+  return j;
+}
+
+/// [{"name", "value", "unit", "doc", "range"}...]: what `describe` prints for a struct.
+template <typename P>
+nlohmann::json describe(const P& p) {
+  nlohmann::json a = nlohmann::json::array();
+  P::fields(p, [&a](const Field& f, const auto& member) {
+    a.push_back({{"name", f.name}, {"value", detail::to_json_value(member)}, {"unit", f.unit},
+                 {"doc", f.doc}, {"range", std::is_same_v<std::decay_t<decltype(member)>, bool>
+                                               ? std::string("true|false") : range_text(f)}});
+  });
+  return a;
+}
+
+}  // namespace frictionctl::io

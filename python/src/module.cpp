@@ -1,0 +1,15 @@
+// frictionctl._core: the compiled core behind the frictionctl Python package.
+#include <pybind11/pybind11.h>
+
+#include "frictionctl/io/build_info.hpp"
+
+namespace py = pybind11;
+
+void bind_friction(py::module_& m);
+
+PYBIND11_MODULE(_core, m) {
+  m.doc() = "Compiled core of frictionctl (friction models, plants, controllers, integrators).";
+  m.attr("__version__") = frictionctl::io::version();
+  m.attr("sundials_version") = frictionctl::io::sundials_version();
+  bind_friction(m);
+}

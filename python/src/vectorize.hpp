@@ -1,0 +1,32 @@
+// Elementwise evaluation of a scalar C++ function over numpy input, in one C++ loop.
+#pragma once
+
+#include <utility>
+
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+
+namespace frictionctl::py_bind {
+
+namespace py = pybind11;
+
+/// Applies fn(double) -> double to a Python float (returns a float) or to any array-like
+/// (returns a float64 array of the same shape). The GIL is released during the loop.
+template <typename Fn>
+py::object map_scalar(const py::object& x, Fn&& fn) {
+  if (py::isinstance<py::float_>(x) || py::isinstance<py::int_>(x)) return py::float_(fn(x.cast<double>()));
+  auto in = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(x);
+  if (!in) throw py::type_error("expected a number or an array of numbers");
+  if (in.ndim() == 0) return py::float_(fn(*in.data()));
+  py::array_t<double> out(std::vector<py::ssize_t>(in.shape(), in.shape() + in.ndim()));
+  const double* src = in.data();
+  double* dst = out.mutable_data();
+  const py::ssize_t n = in.size();
+  {
+    py::gil_scoped_release release;
+    for (py::ssize_t i = 0; i < n; ++i) dst[i] = fn(src[i]);
+  }
+  return std::move(out);
+}
+
+}  // namespace frictionctl::py_bind

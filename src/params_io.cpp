@@ -1,0 +1,98 @@
+#include "frictionctl/io/params_io.hpp"
+
+#include <algorithm>
+#include <cerrno>
+#include <cmath>
+#include <cctype>
+#include <cstdlib>
+#include <sstream>
+
+namespace frictionctl::io {
+
+namespace {
+std::string num(double x) {
+  if (std::isinf(x)) return x > 0 ? "inf" : "-inf";
+  if (std::isnan(x)) return "nan";
+  std::ostringstream os;
+  os.precision(12);
+  os << x;
+  return os.str();
+}
+
+std::size_t edit_distance(const std::string& a, const std::string& b) {
+  std::vector<std::size_t> prev(b.size() + 1), cur(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) prev[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    cur[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const std::size_t sub = prev[j - 1] + (std::tolower(a[i - 1]) == std::tolower(b[j - 1]) ? 0 : 1);
+      cur[j] = std::min({prev[j] + 1, cur[j - 1] + 1, sub});
+    }
+    std::swap(prev, cur);
+  }
+  return prev[b.size()];
+}
+}  // namespace
+
+std::string format_error(const ParamError& e, const std::string& prefix) {
+  if (e.ok()) return {};
+  std::string s = prefix + e.field;
+  if (e.index >= 0) s += "[" + std::to_string(e.index) + "]";
+  s += " = " + num(e.value) + ": " + e.rule;
+  if (!std::isnan(e.bound)) s += " " + num(e.bound);
+  return s;
+}
+
+std::string closest_match(const std::string& key, const std::vector<std::string>& candidates) {
+  std::string best;
+  std::size_t best_d = std::string::npos;
+  for (const auto& c : candidates) {
+    const std::size_t d = edit_distance(key, c);
+    if (d < best_d) {
+      best_d = d;
+      best = c;
+    }
+  }
+  // Accept a suggestion only when it is closer than rewriting most of the word.
+  const std::size_t limit = std::max<std::size_t>(2, key.size() / 2);
+  return best_d <= limit ? best : std::string();
+}
+
+double parse_number(const std::string& text, const std::string& what) {
+  const char* begin = text.c_str();
+  while (*begin == ' ') ++begin;
+  char* end = nullptr;
+  errno = 0;
+  const double v = std::strtod(begin, &end);
+  while (end && *end == ' ') ++end;
+  if (end == begin || *end != '\0' || errno == ERANGE)
+    throw std::invalid_argument(what + ": expected a number, got '" + text + "'");
+  return v;
+}
+
+bool parse_bool(const std::string& text, const std::string& what) {
+  std::string t = text;
+  std::transform(t.begin(), t.end(), t.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  if (t == "true" || t == "1" || t == "on" || t == "yes") return true;
+  if (t == "false" || t == "0" || t == "off" || t == "no") return false;
+  throw std::invalid_argument(what + ": expected true or false, got '" + text + "'");
+}
+
+std::string range_text(const Field& f) {
+  return std::string(f.lo_open || std::isinf(f.lo) ? "(" : "[") + num(f.lo) + ", " + num(f.hi) +
+         (f.hi_open || std::isinf(f.hi) ? ")" : "]");
+}
+
+void throw_unknown_key(const std::string& key, const std::string& prefix, const std::vector<std::string>& known) {
+  std::string msg = "unknown parameter '" + prefix + key + "'";
+  const std::string guess = closest_match(key, known);
+  if (!guess.empty()) {
+    msg += " (did you mean '" + prefix + guess + "'?)";
+  } else {
+    msg += "; known:";
+    for (const auto& k : known) msg += " " + prefix + k;
+  }
+  throw UnknownKey(msg, known);
+}
+
+}  // namespace frictionctl::io

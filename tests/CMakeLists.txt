@@ -1,0 +1,27 @@
+find_package(doctest 2.4 REQUIRED)
+include(doctest)
+
+# All C++ unit tests in one doctest binary; every TEST_CASE becomes a ctest test.
+file(GLOB FRICTIONCTL_TEST_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/cpp/*.cpp")
+add_executable(frictionctl_tests ${FRICTIONCTL_TEST_SOURCES})
+target_link_libraries(frictionctl_tests PRIVATE frictionctl::sim doctest::doctest)
+target_compile_options(frictionctl_tests PRIVATE ${FRICTIONCTL_WARNINGS})
+doctest_discover_tests(frictionctl_tests)
+
+# The embedded build: every core header in one translation unit, compiled for float with
+# exceptions and RTTI off. Building it is the first half of the test; running it the second.
+add_executable(frictionctl_embedded embedded/embedded_float.cpp)
+target_link_libraries(frictionctl_embedded PRIVATE frictionctl::frictionctl)
+target_compile_options(frictionctl_embedded PRIVATE -fno-exceptions -fno-rtti ${FRICTIONCTL_WARNINGS})
+add_test(NAME embedded.float_no_exceptions_no_rtti COMMAND frictionctl_embedded)
+
+# The installed CMake package: install the dev component to a scratch prefix, then configure,
+# build and run examples/consumer against it with find_package(frictionctl).
+add_test(NAME package.find_package_consumer
+         COMMAND ${CMAKE_COMMAND}
+           -DBUILD_DIR=${PROJECT_BINARY_DIR}
+           -DSOURCE_DIR=${PROJECT_SOURCE_DIR}/examples/consumer
+           -DWORK_DIR=${PROJECT_BINARY_DIR}/consumer-check
+           -DGENERATOR=${CMAKE_GENERATOR}
+           -DCXX=${CMAKE_CXX_COMPILER}
+           -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/consumer.cmake)

@@ -1,0 +1,20 @@
+# Run with cmake -P: installs frictionctl's dev component into WORK_DIR/prefix, then builds and
+# runs the consumer project in SOURCE_DIR against it. Fails (non-zero) at the first error.
+file(REMOVE_RECURSE "${WORK_DIR}")
+foreach(step IN ITEMS install configure build run)
+  if(step STREQUAL "install")
+    set(cmd "${CMAKE_COMMAND}" --install "${BUILD_DIR}" --component dev --prefix "${WORK_DIR}/prefix")
+  elseif(step STREQUAL "configure")
+    set(cmd "${CMAKE_COMMAND}" -S "${SOURCE_DIR}" -B "${WORK_DIR}/build" -G "${GENERATOR}"
+            "-DCMAKE_CXX_COMPILER=${CXX}" "-DCMAKE_PREFIX_PATH=${WORK_DIR}/prefix" -DCMAKE_BUILD_TYPE=Release)
+  elseif(step STREQUAL "build")
+    set(cmd "${CMAKE_COMMAND}" --build "${WORK_DIR}/build")
+  else()
+    set(cmd "${WORK_DIR}/build/consumer")
+  endif()
+  execute_process(COMMAND ${cmd} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+  message("${out}")
+  if(NOT rc EQUAL 0)
+    message(FATAL_ERROR "consumer ${step} failed (${rc}):\n${err}")
+  endif()
+endforeach()

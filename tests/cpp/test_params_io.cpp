@@ -1,0 +1,64 @@
+#include <doctest/doctest.h>
+
+#include "frictionctl/core/math.hpp"
+#include "frictionctl/friction/stribeck.hpp"
+#include "frictionctl/io/output.hpp"
+#include "frictionctl/io/params_io.hpp"
+
+namespace io = frictionctl::io;
+using P = frictionctl::StribeckParams<double>;
+
+TEST_CASE("params_io: overrides by name from text and JSON") {
+  P p;
+  io::set_field_text(p, "Fc", "0.25");
+  CHECK(p.Fc == 0.25);
+  io::set_field(p, "vs", nlohmann::json(0.002));
+  CHECK(p.vs == 0.002);
+  io::update_from_json(p, nlohmann::json{{"Fs", 2.0}, {"Fv", 0.0}});
+  CHECK(p.Fs == 2.0);
+  CHECK(p.Fv == 0.0);
+  CHECK(io::to_json(p)["Fs"].get<double>() == 2.0);
+}
+
+TEST_CASE("params_io: unknown keys suggest the closest, bad values name the field") {
+  P p;
+  try {
+    io::set_field_text(p, "Fcc", "1");
+    FAIL("no exception");
+  } catch (const io::UnknownKey& e) {
+    CHECK(std::string(e.what()) == "unknown parameter 'Fcc' (did you mean 'Fc'?)");
+  }
+  CHECK_THROWS_WITH_AS(io::set_field_text(p, "Fc", "abc"), "Fc: expected a number, got 'abc'", std::invalid_argument);
+  CHECK_THROWS_WITH_AS(io::set_field(p, "Fc", nlohmann::json("x")), "Fc: expected a number, got \"x\"",
+                       std::invalid_argument);
+  CHECK_THROWS_WITH_AS(io::update_from_json(p, nlohmann::json::array()), doctest::Contains("expected a JSON object"),
+                       std::invalid_argument);
+}
+
+TEST_CASE("params_io: describe lists every field with unit and range") {
+  const auto d = io::describe(P{});
+  REQUIRE(d.size() == 5);
+  CHECK(d[2]["name"] == "vs");
+  CHECK(d[2]["unit"] == "m/s");
+  CHECK(d[2]["range"] == "(0, inf)");
+  CHECK(d[0]["range"] == "[0, inf)");
+}
+
+TEST_CASE("math helpers: sign, sig, sat") {
+  using frictionctl::sat;
+  using frictionctl::sig;
+  using frictionctl::sign;
+  CHECK(sign(0.0) == 0.0);
+  CHECK(sign(-3.0) == -1.0);
+  CHECK(sig(-4.0, 0.5) == doctest::Approx(-2.0));
+  CHECK(sig(0.0, 0.5) == 0.0);
+  CHECK(sat(12.0, 10.0) == 10.0);
+  CHECK(sat(-12.0, 10.0) == -10.0);
+}
+
+TEST_CASE("output: format_double round-trips") {
+  for (double x : {0.1, 1.0 / 3.0, -2.5e-300, 1e22, 123456789.123456789}) {
+    CHECK(std::strtod(io::format_double(x).c_str(), nullptr) == x);
+  }
+  CHECK(io::format_double(0.5) == "0.5");
+}

@@ -1,0 +1,23 @@
+import os
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+
+@pytest.fixture(scope="session")
+def cli():
+    """Runs the installed frictionctl program; returns (exit code, stdout, stderr)."""
+    exe = shutil.which("frictionctl", path=str(Path(sys.executable).parent) + os.pathsep + os.environ.get("PATH", ""))
+    if exe is None:
+        pytest.fail("the frictionctl program is not on PATH; `pip install .` puts it next to python")
+
+    def run(*args, check=False):
+        p = subprocess.run([exe, *map(str, args)], capture_output=True, text=True, timeout=600)
+        if check and p.returncode != 0:
+            raise AssertionError(f"frictionctl {' '.join(map(str, args))} exited {p.returncode}: {p.stderr}")
+        return p.returncode, p.stdout, p.stderr
+
+    return run
