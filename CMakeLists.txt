@@ -76,6 +76,18 @@ if(FRICTIONCTL_BUILD_PYTHON)
   pybind11_add_module(_core MODULE ${FRICTIONCTL_BINDING_SOURCES})
   target_link_libraries(_core PRIVATE frictionctl::sim)
   target_compile_options(_core PRIVATE -Wall -Wextra)
+  if(NOT SKBUILD)
+    # Developer builds without pip: build/python is an importable copy of the package
+    # (PYTHONPATH=build/python); the .py files are links to the sources.
+    set(_pkg "${PROJECT_BINARY_DIR}/python/frictionctl")
+    set_target_properties(_core PROPERTIES LIBRARY_OUTPUT_DIRECTORY "${_pkg}")
+    file(GLOB _py_sources CONFIGURE_DEPENDS "${PROJECT_SOURCE_DIR}/python/frictionctl/*.py")
+    file(MAKE_DIRECTORY "${_pkg}")
+    foreach(_f IN LISTS _py_sources)
+      get_filename_component(_n "${_f}" NAME)
+      file(CREATE_LINK "${_f}" "${_pkg}/${_n}" SYMBOLIC)
+    endforeach()
+  endif()
 endif()
 
 # ---- tests and benchmarks ------------------------------------------------------------------

@@ -10,10 +10,15 @@ doctest_discover_tests(frictionctl_tests)
 
 # The embedded build: every core header in one translation unit, compiled for float with
 # exceptions and RTTI off. Building it is the first half of the test; running it the second.
-add_executable(frictionctl_embedded embedded/embedded_float.cpp)
-target_link_libraries(frictionctl_embedded PRIVATE frictionctl::frictionctl)
-target_compile_options(frictionctl_embedded PRIVATE -fno-exceptions -fno-rtti ${FRICTIONCTL_WARNINGS})
-add_test(NAME embedded.float_no_exceptions_no_rtti COMMAND frictionctl_embedded)
+# One program per file in embedded/ (embedded_<layer>.cpp).
+file(GLOB FRICTIONCTL_EMBEDDED_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/embedded/*.cpp")
+foreach(_src IN LISTS FRICTIONCTL_EMBEDDED_SOURCES)
+  get_filename_component(_name "${_src}" NAME_WE)
+  add_executable(${_name} "${_src}")
+  target_link_libraries(${_name} PRIVATE frictionctl::frictionctl)
+  target_compile_options(${_name} PRIVATE -fno-exceptions -fno-rtti ${FRICTIONCTL_WARNINGS})
+  add_test(NAME embedded.${_name} COMMAND ${_name})
+endforeach()
 
 # The installed CMake package: install the dev component to a scratch prefix, then configure,
 # build and run examples/consumer against it with find_package(frictionctl).

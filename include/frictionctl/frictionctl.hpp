@@ -1,8 +1,9 @@
-// Umbrella header: the whole header-only core.
+// Umbrella header: the whole header-only (embedded) core. Each layer has its own umbrella.
 #pragma once
 
 #include "frictionctl/version.hpp"
 #include "frictionctl/core/math.hpp"
 #include "frictionctl/core/params.hpp"
 #include "frictionctl/core/types.hpp"
-#include "frictionctl/friction/stribeck.hpp"
+#include "frictionctl/friction.hpp"
+#include "frictionctl/integrate.hpp"

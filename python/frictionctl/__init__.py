@@ -3,6 +3,13 @@
 The numerical core is C++ (``frictionctl._core``); this package gives it a numpy interface.
 """
 
-from ._core import Stribeck, __version__, sundials_version
+from . import _core
+from ._core import __version__, sundials_version
 
-__all__ = ["Stribeck", "__version__", "sundials_version"]
+# Every public name of the compiled module (friction models, plants, controllers, ...).
+__all__ = ["__version__", "sundials_version"]
+for _name in dir(_core):
+    if not _name.startswith("_") and _name not in __all__:
+        globals()[_name] = getattr(_core, _name)
+        __all__.append(_name)
+del _name

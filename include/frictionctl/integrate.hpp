@@ -1,0 +1,4 @@
+// Header-only integrators (CVODE's wrapper is in integrate/cvode.hpp and needs frictionctl::sim).
+#pragma once
+
+#include "frictionctl/integrate/rk4.hpp"

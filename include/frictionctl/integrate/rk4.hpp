@@ -1,0 +1,28 @@
+// Classical fixed-step Runge-Kutta of order 4: header-only, allocation-free, exception-free.
+#pragma once
+
+namespace frictionctl {
+
+/// One RK4 step of size h from (t, x) in place. `f(t, x, dx)` writes dx = x'(t); State is a
+/// fixed-size Eigen vector (or anything with +, scalar * and assignment that does not allocate).
+template <typename Scalar, typename State, typename F>
+void rk4_step(F&& f, Scalar t, State& x, Scalar h) noexcept {
+  State k1, k2, k3, k4, tmp;
+  f(t, x, k1);
+  tmp = x + (h / Scalar(2)) * k1;
+  f(t + h / Scalar(2), tmp, k2);
+  tmp = x + (h / Scalar(2)) * k2;
+  f(t + h / Scalar(2), tmp, k3);
+  tmp = x + h * k3;
+  f(t + h, tmp, k4);
+  x += (h / Scalar(6)) * (k1 + Scalar(2) * k2 + Scalar(2) * k3 + k4);
+}
+
+/// Integrates from t0 to t1 with n equal RK4 steps; x holds x(t1) on return.
+template <typename Scalar, typename State, typename F>
+void rk4_integrate(F&& f, Scalar t0, Scalar t1, State& x, int n) noexcept {
+  const Scalar h = (t1 - t0) / static_cast<Scalar>(n);
+  for (int i = 0; i < n; ++i) rk4_step(f, t0 + static_cast<Scalar>(i) * h, x, h);
+}
+
+}  // namespace frictionctl

@@ -1,0 +1,6 @@
+// Python bindings for the control layer.
+#include <pybind11/pybind11.h>
+
+namespace py = pybind11;
+
+void bind_control(py::module_& /*m*/) {}
