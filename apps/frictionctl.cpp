@@ -15,15 +15,13 @@
 #include "frictionctl/io/build_info.hpp"
 #include "frictionctl/io/output.hpp"
 #include "frictionctl/io/params_io.hpp"
+#include "scenario_commands.hpp"
 
 namespace fc = frictionctl;
 
 namespace {
 
-/// Bad input from the user: reported in one line, exit code 2.
-struct InputError : std::invalid_argument {
-  using std::invalid_argument::invalid_argument;
-};
+using frictionctl::cli::InputError;
 
 struct CurveOptions {
   std::string model;
@@ -100,6 +98,9 @@ int main(int argc, char** argv) {
   c->add_option("--set", curve.sets, "Parameter override key=value (repeatable)");
   c->add_option("--out,-o", curve.out, "Output CSV file (default: standard output)");
 
+  fc::cli::ScenarioCommands scenario_cmd;
+  fc::cli::add_scenario_commands(app, scenario_cmd);
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -108,9 +109,13 @@ int main(int argc, char** argv) {
 
   try {
     if (app.got_subcommand(c)) run_curve(curve);
+    else return fc::cli::run_scenario_command(scenario_cmd);
   } catch (const InputError& e) {
     std::cerr << "frictionctl: error: " << e.what() << '\n';
     return 2;
+  } catch (const fc::SolverFailure& e) {
+    std::cerr << "frictionctl: solver failed: " << e.what() << '\n';
+    return 1;
   } catch (const std::exception& e) {
     std::cerr << "frictionctl: failed: " << e.what() << '\n';
     return 1;

@@ -1,4 +1,5 @@
 #include "frictionctl/io/params_io.hpp"
+#include "frictionctl/io/tree.hpp"
 
 #include <algorithm>
 #include <cerrno>
@@ -9,8 +10,7 @@
 
 namespace frictionctl::io {
 
-namespace {
-std::string num(double x) {
+std::string format_number(double x) {
   if (std::isinf(x)) return x > 0 ? "inf" : "-inf";
   if (std::isnan(x)) return "nan";
   std::ostringstream os;
@@ -18,6 +18,9 @@ std::string num(double x) {
   os << x;
   return os.str();
 }
+
+namespace {
+std::string num(double x) { return format_number(x); }
 
 std::size_t edit_distance(const std::string& a, const std::string& b) {
   std::vector<std::size_t> prev(b.size() + 1), cur(b.size() + 1);
@@ -94,5 +97,20 @@ void throw_unknown_key(const std::string& key, const std::string& prefix, const 
   }
   throw UnknownKey(msg, known);
 }
+
+namespace detail {
+void throw_unknown_section(const std::string& key, const std::vector<std::string>& sections,
+                           const std::vector<std::string>& dotted) {
+  std::string msg = "unknown parameter '" + key + "'";
+  const std::string guess = closest_match(key, dotted);
+  if (!guess.empty()) {
+    msg += " (did you mean '" + guess + "'?)";
+  } else {
+    msg += "; sections:";
+    for (const auto& s : sections) msg += " " + s;
+  }
+  throw UnknownKey(msg, dotted);
+}
+}  // namespace detail
 
 }  // namespace frictionctl::io

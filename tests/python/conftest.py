@@ -10,7 +10,8 @@ import pytest
 @pytest.fixture(scope="session")
 def cli():
     """Runs the installed frictionctl program; returns (exit code, stdout, stderr)."""
-    exe = shutil.which("frictionctl", path=str(Path(sys.executable).parent) + os.pathsep + os.environ.get("PATH", ""))
+    # PATH first (a developer build may be put there), then next to the interpreter (pip's scripts dir).
+    exe = shutil.which("frictionctl", path=os.environ.get("PATH", "") + os.pathsep + str(Path(sys.executable).parent))
     if exe is None:
         pytest.fail("the frictionctl program is not on PATH; `pip install .` puts it next to python")
 

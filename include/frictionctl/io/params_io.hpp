@@ -13,6 +13,9 @@
 
 namespace frictionctl::io {
 
+/// A number as error messages show it: "0.001", "-1", "inf", "nan" (12 significant digits).
+std::string format_number(double x);
+
 /// One-line message for a failed validate(): "<prefix>vs = -0.001: must be > 0".
 std::string format_error(const ParamError& e, const std::string& prefix = "");
 

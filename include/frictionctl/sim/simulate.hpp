@@ -1,0 +1,375 @@
+// Drives a ClosedLoop in time and records a decimated trace with metrics.
+// Not embedded: allocates the trace, uses CVODE (frictionctl::sim) and throws on failure.
+//
+// - continuous mode (sample_time = 0): controller states join the plant ODE;
+// - sampled-data mode (sample_time = Ts > 0): the controller's sampled form runs every Ts and its
+//   output is held (zero-order hold) while the plant alone is integrated to the next sample.
+// Known event times (controller hand-over, disturbance amplitude change, samples) stop the
+// integrator exactly; CVODE is restarted there, so no discontinuity is smeared. The trace holds
+// one row per dt_out, so memory grows with t_end / dt_out, not with the internal steps.
+#pragma once
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <optional>
+#include <string>
+#include <type_traits>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "frictionctl/control/cascade.hpp"
+#include "frictionctl/control/switcher.hpp"
+#include "frictionctl/integrate/cvode.hpp"
+#include "frictionctl/integrate/rk4.hpp"
+#include "frictionctl/io/trace.hpp"
+#include "frictionctl/sim/closed_loop.hpp"
+#include "frictionctl/sim/metrics.hpp"
+#include "frictionctl/sim/scenario.hpp"
+
+namespace frictionctl {
+
+namespace sim_detail {
+
+template <typename C, typename = void>
+struct has_switch_time : std::false_type {};
+template <typename C>
+struct has_switch_time<C, std::void_t<decltype(std::declval<const C&>().switch_time())>> : std::true_type {};
+
+template <typename O, typename = void>
+struct has_loops : std::false_type {};
+template <typename O>
+struct has_loops<O, std::void_t<decltype(std::declval<const O&>().ref), decltype(std::declval<const O&>().eta)>>
+    : std::true_type {};
+
+template <typename O, typename = void>
+struct is_switch_output : std::false_type {};
+template <typename O>
+struct is_switch_output<O, std::void_t<decltype(std::declval<const O&>().second)>> : std::true_type {};
+
+/// Number of cascade loops whose inner references and estimates go into the trace.
+template <typename O>
+constexpr int loops_of() {
+  if constexpr (is_switch_output<O>::value) {
+    return std::max(loops_of<decltype(O::a)>(), loops_of<decltype(O::b)>());
+  } else if constexpr (has_loops<O>::value) {
+    return static_cast<int>(decltype(O::ref)::RowsAtCompileTime);
+  } else {
+    return 0;
+  }
+}
+
+/// refs[i] = r_{i+2} (inner references), etas[i] = eta_{i+1}; zeros where a loop does not exist.
+template <typename O>
+void loop_columns(const O& out, double* refs, double* etas, int n) {
+  if constexpr (is_switch_output<O>::value) {
+    if (out.second)
+      loop_columns(out.b, refs, etas, n);
+    else
+      loop_columns(out.a, refs, etas, n);
+  } else if constexpr (has_loops<O>::value) {
+    const int m = static_cast<int>(out.ref.size());
+    for (int i = 0; i < n; ++i) {
+      refs[i] = i + 1 < m ? static_cast<double>(out.ref(i + 1)) : 0.0;
+      etas[i] = i < m ? static_cast<double>(out.eta(i)) : 0.0;
+    }
+  } else {
+    for (int i = 0; i < n; ++i) refs[i] = etas[i] = 0.0;
+  }
+}
+
+template <typename O>
+double active_of(const O& out) {
+  if constexpr (is_switch_output<O>::value)
+    return out.second ? 1.0 + active_of(out.b) : active_of(out.a);
+  else
+    return 0.0;
+}
+
+/// The continuous closed loop as CVODE's right-hand side.
+template <typename Loop>
+struct LoopRhs {
+  using State = typename Loop::State;
+  const Loop* loop;
+  void operator()(double t, const State& x, State& dx) const { loop->deriv(t, x, dx); }
+};
+
+/// The plant alone with its input held at *u (sampled-data mode).
+template <typename Loop>
+struct HeldRhs {
+  using State = typename Loop::PlantState;
+  const Loop* loop;
+  const double* u;
+  void operator()(double t, const State& x, State& dx) const { loop->held_deriv(t, x, *u, dx); }
+};
+
+inline nlohmann::json stats_json(const CvodeStats& s) {
+  return {{"steps", s.steps},
+          {"rhs_evals", s.rhs_evals},
+          {"lin_rhs_evals", s.lin_rhs_evals},
+          {"jac_evals", s.jac_evals},
+          {"lin_setups", s.lin_setups},
+          {"err_test_fails", s.err_test_fails},
+          {"nonlin_iters", s.nonlin_iters},
+          {"nonlin_conv_fails", s.nonlin_conv_fails},
+          {"reinits", s.reinits},
+          {"last_step", s.last_step},
+          {"last_order", s.last_order}};
+}
+
+}  // namespace sim_detail
+
+/// What to measure and where: state column names and the metrics window.
+struct SimSpec {
+  std::vector<std::string> state_names;  ///< one per plant state (friction states included)
+  double metrics_from = 0.0;             ///< metrics over [metrics_from, t_end]
+  std::vector<double> events;            ///< further known discontinuity times
+};
+
+template <typename Loop>
+RunResult simulate(const Loop& loop, const typename Loop::PlantState& x0, const RunOptions& opt, const SimSpec& spec) {
+  using S = typename Loop::Scalar;
+  static_assert(std::is_same_v<S, double>, "the simulator runs in double");
+  using X = typename Loop::State;
+  using Output = typename Loop::Output;
+  constexpr int nx = Loop::nx;
+  constexpr int nc = Loop::nc;
+  constexpr int nl = sim_detail::loops_of<Output>();
+  const auto wall0 = std::chrono::steady_clock::now();
+
+  // ---- columns ----
+  std::vector<std::string> names{"t"};
+  for (int i = 0; i < nx; ++i)
+    names.push_back(i < static_cast<int>(spec.state_names.size()) ? spec.state_names[i] : "x" + std::to_string(i + 1));
+  for (const char* c : {"r", "e", "u", "u_unsat", "F", "d", "active"}) names.emplace_back(c);
+  for (int i = 1; i < nl; ++i) names.push_back("r" + std::to_string(i + 1));
+  for (int i = 0; i < nl; ++i) names.push_back("eta" + std::to_string(i + 1));
+  RunResult res;
+  res.trace = io::Trace(names);
+  const auto n_out = static_cast<std::size_t>(std::llround(opt.t_end / opt.dt_out));
+  res.trace.reserve(n_out + 2);
+  std::vector<double> row(names.size());
+  MetricsAccumulator<double> acc(spec.metrics_from, opt.t_end);
+
+  auto record = [&](double t, const typename Loop::PlantState& x, const typename Loop::Probe& p) {
+    std::size_t j = 0;
+    row[j++] = t;
+    for (int i = 0; i < nx; ++i) row[j++] = x(i);
+    const double e = x(0) - p.r;
+    row[j++] = p.r;
+    row[j++] = e;
+    row[j++] = p.out.u;
+    row[j++] = p.out.u_unsat;
+    row[j++] = p.friction;
+    row[j++] = p.d;
+    row[j++] = sim_detail::active_of(p.out);
+    if constexpr (nl > 0) {
+      double refs[nl], etas[nl];
+      sim_detail::loop_columns(p.out, refs, etas, nl);
+      for (int i = 0; i + 1 < nl; ++i) row[j++] = refs[i];
+      for (int i = 0; i < nl; ++i) row[j++] = etas[i];
+    }
+    res.trace.add_row(row.data());
+    if (!std::isfinite(e) || !std::isfinite(p.out.u))
+      throw SolverFailure("state became non-finite at t = " + std::to_string(t));
+    acc.add(t, e, p.out.u, p.out.u != p.out.u_unsat);
+  };
+
+  // ---- breakpoints: output grid, events, samples ----
+  std::vector<double> events = spec.events;
+  if constexpr (sim_detail::has_switch_time<typename Loop::Controller>::value)
+    events.push_back(static_cast<double>(loop.controller().switch_time()));
+  const auto& dp = loop.disturbance().params();
+  if (dp.step_fraction != 0.0) events.push_back(dp.t_step);
+  std::sort(events.begin(), events.end());
+  events.erase(std::remove_if(events.begin(), events.end(), [&](double te) { return !(te > 0.0 && te < opt.t_end); }),
+               events.end());
+  const double Ts = opt.sample_time;
+  auto out_time = [&](std::size_t k) { return k >= n_out ? opt.t_end : static_cast<double>(k) * opt.dt_out; };
+
+  nlohmann::json solver = {{"integrator", opt.integrator}, {"mode", Ts > 0.0 ? "sampled" : "continuous"}};
+
+  if (Ts <= 0.0) {
+    // ================= continuous closed loop =================
+    X X0 = loop.initial_state(x0);
+    auto handle_event = [&](double te, X& Xs) {
+      if constexpr (sim_detail::has_switch_time<typename Loop::Controller>::value) {
+        if (te == static_cast<double>(loop.controller().switch_time())) {
+          typename Loop::CState xc = Xs.template tail<nc>();
+          double r, dr;
+          loop.reference().eval(te, r, dr);
+          const bool bumpless = loop.controller().on_switch(te, xc, Loop::measure(Xs.template head<nx>()), r, dr);
+          Xs.template tail<nc>() = xc;
+          solver["switch_time"] = te;
+          solver["switch_bumpless"] = bumpless;
+        }
+      }
+    };
+    record(0.0, X0.template head<nx>(), loop.probe(0.0, X0));
+    std::size_t ev = 0;
+    if (opt.integrator == "rk4") {
+      X Xs = X0;
+      long steps = 0;
+      auto f = [&loop](double t, const X& x, X& dx) { loop.deriv(t, x, dx); };
+      double t = 0.0;
+      for (std::size_t k = 1; k <= n_out; ++k) {
+        const double tk = out_time(k);
+        while (t < tk) {
+          const double tb = (ev < events.size() && events[ev] <= tk) ? events[ev] : tk;
+          const auto n = static_cast<int>(std::max(1.0, std::ceil((tb - t) / opt.dt - 1e-9)));
+          rk4_integrate(f, t, tb, Xs, n);
+          steps += n;
+          t = tb;
+          if (ev < events.size() && t == events[ev]) handle_event(events[ev++], Xs);
+        }
+        if (!Xs.allFinite())
+          throw SolverFailure("rk4: state became non-finite before t = " + std::to_string(tk) +
+                              " (step dt = " + std::to_string(opt.dt) + " too large for this stiffness?)");
+        record(tk, Xs.template head<nx>(), loop.probe(tk, Xs));
+      }
+      solver["steps"] = steps;
+      solver["rhs_evals"] = 4 * steps;
+      solver["dt"] = opt.dt;
+    } else {
+      CvodeOptions co;
+      co.rtol = opt.rtol;
+      co.atol = opt.atol;
+      co.max_step = opt.max_step;
+      co.max_steps = opt.max_steps;
+      CvodeOde<sim_detail::LoopRhs<Loop>> ode(sim_detail::LoopRhs<Loop>{&loop}, 0.0, X0, co);
+      auto& cv = ode.solver();
+      for (std::size_t k = 1; k <= n_out; ++k) {
+        const double tk = out_time(k);
+        while (cv.t() < tk) {
+          const bool at_event = ev < events.size() && events[ev] <= tk;
+          const double tb = at_event ? events[ev] : tk;
+          cv.set_stop_time(tb);
+          try {
+            ode.advance(tb);
+          } catch (const CvodeError& e) {
+            throw SolverFailure(std::string("cvode: ") + e.what());
+          }
+          if (at_event && cv.t() >= tb) {
+            X Xs = ode.state();
+            handle_event(events[ev++], Xs);
+            ode.reinit(tb, Xs);
+          }
+        }
+        const X Xs = ode.state();
+        record(tk, Xs.template head<nx>(), loop.probe(tk, Xs));
+      }
+      const CvodeStats st = ode.stats();
+      solver["stats"] = sim_detail::stats_json(st);
+      solver["steps"] = st.steps;
+      solver["rhs_evals"] = st.total_rhs_evals();
+      solver["rtol"] = opt.rtol;
+      solver["atol"] = opt.atol;
+    }
+  } else {
+    // ================= sampled-data loop =================
+    using PX = typename Loop::PlantState;
+    typename Loop::Controller ctrl = loop.controller();
+    PX x = x0;
+    double r0, dr0;
+    loop.reference().eval(0.0, r0, dr0);
+    ctrl.reset(Loop::measure(x), r0);
+    double u = 0.0;
+    typename Loop::Probe probe;
+    auto sample = [&](double t) {
+      double r, dr;
+      loop.reference().eval(t, r, dr);
+      u = ctrl.step(Loop::measure(x), r, dr, Ts);
+      probe.out = ctrl.last_output();
+    };
+    auto make_probe = [&](double t) {
+      typename Loop::Probe p = probe;
+      loop.reference().eval(t, p.r, p.dr);
+      p.d = loop.disturbance().value(t);
+      p.friction = loop.plant().friction_force(x, u, p.d);
+      return p;
+    };
+    // Breakpoints: samples j*Ts, events; outputs are read between them.
+    std::size_t ev = 0, j = 1;
+    auto next_sample = [&]() { return static_cast<double>(j) * Ts; };
+    sample(0.0);
+    record(0.0, x, make_probe(0.0));
+    std::optional<CvodeOde<sim_detail::HeldRhs<Loop>>> ode;
+    long rk_steps = 0;
+    if (opt.integrator == "cvode") {
+      CvodeOptions co;
+      co.rtol = opt.rtol;
+      co.atol = opt.atol;
+      co.max_step = opt.max_step;
+      co.max_steps = opt.max_steps;
+      ode.emplace(sim_detail::HeldRhs<Loop>{&loop, &u}, 0.0, x, co);
+    }
+    double t = 0.0;
+    auto advance_to = [&](double tb) {
+      if (ode) {
+        ode->solver().set_stop_time(tb);
+        try {
+          while (ode->t() < tb) ode->advance(tb);
+        } catch (const CvodeError& e) {
+          throw SolverFailure(std::string("cvode: ") + e.what());
+        }
+        x = ode->state();
+      } else {
+        auto f = [&](double tt, const PX& xs, PX& dx) { loop.held_deriv(tt, xs, u, dx); };
+        const auto n = static_cast<int>(std::max(1.0, std::ceil((tb - t) / opt.dt - 1e-9)));
+        rk4_integrate(f, t, tb, x, n);
+        rk_steps += n;
+      }
+      t = tb;
+    };
+    for (std::size_t k = 1; k <= n_out; ++k) {
+      const double tk = out_time(k);
+      while (t < tk) {
+        double tb = tk;
+        if (next_sample() < tb) tb = next_sample();
+        if (ev < events.size() && events[ev] < tb) tb = events[ev];
+        advance_to(tb);
+        bool restart = false;
+        if (ev < events.size() && t >= events[ev]) {
+          ++ev;
+          restart = true;
+        }
+        if (std::abs(t - next_sample()) <= 1e-12 * std::max(1.0, t)) {
+          sample(t);
+          ++j;
+          restart = true;
+        }
+        if (restart && ode) ode->reinit(t, x);
+      }
+      if (!x.allFinite()) throw SolverFailure("state became non-finite before t = " + std::to_string(tk));
+      record(tk, x, make_probe(tk));
+    }
+    if (ode) {
+      const CvodeStats st = ode->stats();
+      solver["stats"] = sim_detail::stats_json(st);
+      solver["steps"] = st.steps;
+      solver["rhs_evals"] = st.total_rhs_evals();
+    } else {
+      solver["steps"] = rk_steps;
+      solver["rhs_evals"] = 4 * rk_steps;
+    }
+    solver["sample_time"] = Ts;
+  }
+
+  const Metrics<double> m = acc.result();
+  res.metrics = {{"window", {m.t_begin, m.t_end}},
+                 {"iae", m.iae},
+                 {"ise", m.ise},
+                 {"itae", m.itae},
+                 {"rms_error", m.rms},
+                 {"max_abs_error", m.max_abs_error},
+                 {"chattering", m.chattering},
+                 {"control_energy", m.control_energy},
+                 {"saturated_fraction", m.saturated_fraction}};
+  res.solver = solver;
+  res.options = options_to_json(opt);
+  res.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  return res;
+}
+
+}  // namespace frictionctl

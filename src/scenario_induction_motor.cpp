@@ -1,0 +1,82 @@
+// Section 4.3: field-oriented induction motor with LuGre friction, eq. (21)-(23), under a constant
+// 0.8 N m load; the three-loop IHOSMC cascade (angle -> speed -> current -> voltage) tracks
+// eq. (24), 5.6 sin(0.4 pi t) sin(0.02 pi t). The stiff bristle dynamics (sigma0 = 1e5) are
+// CVODE's job.
+#include "frictionctl/control/cascade.hpp"
+#include "frictionctl/friction/lugre.hpp"
+#include "frictionctl/plants/induction_motor.hpp"
+#include "frictionctl/sim/simulate.hpp"
+#include "scenario_base.hpp"
+#include "scenario_signals.hpp"
+
+namespace frictionctl::scenarios {
+
+namespace {
+
+struct InductionMotorScenario {
+  static constexpr const char* name = "induction-motor";
+  static constexpr const char* summary =
+      "Sec. 4.3: field-oriented induction motor with LuGre friction, eq. (21)-(23), 0.8 N m load; "
+      "3-loop IHOSMC tracks 5.6 sin(0.4 pi t) sin(0.02 pi t), eq. (24)";
+
+  InductionMotorParams<double> plant{};
+  LuGreParams<double> friction{};
+  CascadeParams<double, 3> controller = [] {
+    CascadeParams<double, 3> c;
+    const InductionMotorParams<double> m{};
+    // Outer loop: the chapter's 25 / 2.3. Each inner loop must be faster than the loop it serves
+    // (speed 4x, current 5x faster again); with the chapter's 10 / 1 for the speed loop the
+    // angle error stays near 0.8 rad (docs/scenarios.md).
+    c.delta1 << 25.0, 100.0, 500.0;
+    c.delta2 << 2.3, 10.0, 50.0;
+    c.lambda << 5.0, 20.0, 50.0;
+    c.g << 1.0, m.K_T / m.J, m.b;  // nominal gains of the chain x1' = x2, x2' = (K_T/J) x3 + ..., x3' = b u + ...
+    c.u_min = -100.0;
+    c.u_max = 100.0;
+    return c;
+  }();
+  SignalP reference = [] {
+    SignalP r = sines(5.6, 0.4 * kPi);
+    r.envelope_omega = 0.02 * kPi;
+    return r;
+  }();
+  SignalP disturbance = constant(0.8);
+
+  template <typename Self, typename F>
+  static void sections(Self& s, F&& f) {
+    f("plant", s.plant);
+    f("friction", s.friction);
+    f("controller", s.controller);
+    f("reference", s.reference);
+    f("disturbance", s.disturbance);
+  }
+
+  RunOptions run_defaults() const {
+    RunOptions o;
+    o.t_end = 100.0;
+    o.integrator = "cvode";
+    o.rtol = 1e-6;
+    o.atol = 1e-9;
+    o.dt = 1e-5;
+    o.dt_out = 0.01;
+    o.sample_time = 0.0;
+    o.max_step = 0.0;
+    o.max_steps = 100000;
+    return o;
+  }
+  void check() const {}
+
+  RunResult simulate(const RunOptions& o) const {
+    using Plant = InductionMotor<double, LuGre<double>>;
+    using Ctrl = Cascade<double, 3>;
+    const Plant p(plant, LuGre<double>(friction));
+    const ClosedLoop<Plant, Ctrl> loop(p, Ctrl(controller), Signal<double, 2>(reference), Signal<double, 2>(disturbance));
+    return frictionctl::simulate(loop, p.initial_state(), o, SimSpec{{"x1", "x2", "x3", "z"}, 0.0, {}});
+  }
+};
+
+}  // namespace
+
+std::unique_ptr<Scenario> make_induction_motor() { return std::make_unique<TreeScenario<InductionMotorScenario>>(); }
+
+}  // namespace frictionctl::scenarios

@@ -1,0 +1,153 @@
+"""The chapter's section 4 claims, turned into thresholds, through the frictionctl program."""
+
+import json
+
+import numpy as np
+import pytest
+
+
+def run(cli, tmp_path, name, *args):
+    out = tmp_path / f"{name}.csv"
+    code, stdout, stderr = cli("run", name, "--out", out, *args)
+    assert code == 0, stderr
+    data = np.genfromtxt(out, delimiter=",", names=True)
+    side = json.loads((tmp_path / f"{name}.json").read_text())
+    return data, side, stdout
+
+
+def window(d, t0, t1):
+    m = (d["t"] >= t0) & (d["t"] <= t1)
+    e, u = d["e"][m], d["u"][m]
+    return {
+        "rms": float(np.sqrt(np.mean(e**2))),
+        "max": float(np.abs(e).max()),
+        # total variation of u per unit time, the chattering index of the metrics
+        "chattering": float(np.abs(np.diff(u)).sum() / (t1 - t0)),
+    }
+
+
+def test_list_names_the_four_scenarios(cli):
+    code, out, _ = cli("list")
+    assert code == 0
+    assert [line.split()[0] for line in out.strip().splitlines()] == [
+        "coulomb-mass", "pendulum", "induction-motor", "maglev"]
+
+
+def test_coulomb_mass_claims(cli, tmp_path):
+    d, side, _ = run(cli, tmp_path, "coulomb-mass")
+    before = d["t"] < 50
+    # Uncontrolled, the forced stick-slip oscillation is far larger than the reference (0.3).
+    assert np.ptp(d["x1"][before & (d["t"] > 20)]) > 1.0
+    assert np.all(d["u"][before] == 0.0)
+    # After switch-on the position tracks 0.3 sin(0.5 t) ...
+    assert window(d, 55, 75)["max"] < 0.01
+    # ... and keeps tracking after the 20 % disturbance increase at t = 75.
+    assert window(d, 80, 100)["max"] < 0.01
+    assert np.all(np.abs(d["u"]) <= 10.0 + 1e-12)
+    assert side["solver"]["switch_time"] == 50.0
+
+
+def test_pendulum_ihosmc_smoother_than_twisting(cli, tmp_path):
+    d, side, _ = run(cli, tmp_path, "pendulum")
+    twist, ihosmc = window(d, 5, 15), window(d, 20, 30)  # equal 10 s windows after the transients
+    # Both follow sin(t) to within 5 % of its amplitude ...
+    assert twist["max"] < 0.05 and ihosmc["max"] < 0.05
+    # ... but IHOSMC does it with a control input that varies a hundred times less.
+    assert ihosmc["chattering"] < 0.01 * twist["chattering"]
+    assert set(np.unique(d["active"])) == {0.0, 1.0}
+
+
+def test_induction_motor_tracks_eq24_under_load(cli, tmp_path):
+    d, side, _ = run(cli, tmp_path, "induction-motor")
+    assert side["solver"]["integrator"] == "cvode"
+    assert side["parameters"]["friction"]["sigma0"] == 1e5
+    assert side["parameters"]["disturbance"]["offset"] == 0.8
+    r = 5.6 * np.sin(0.4 * np.pi * d["t"]) * np.sin(0.02 * np.pi * d["t"])
+    np.testing.assert_allclose(d["r"], r, atol=1e-12)
+    w = window(d, 5, 100)
+    assert w["max"] < 0.02 * 5.6  # within 2 % of the reference amplitude
+    assert side["metrics"]["max_abs_error"] < 0.05 * 5.6
+
+
+def test_maglev_regulated_after_switch_on(cli, tmp_path):
+    d, side, _ = run(cli, tmp_path, "maglev")
+    before = (d["t"] > 50) & (d["t"] < 100)
+    assert np.ptp(d["x1"][before]) > 0.2  # uncontrolled: the excitation keeps it moving
+    after = d["t"] > 150
+    assert np.abs(d["x1"][after]).max() < 0.05 * np.ptp(d["x1"][before])
+    early = (d["t"] >= 100) & (d["t"] <= 120)
+    lim = side["parameters"]["controller"]["u_max"]
+    assert np.any(np.abs(d["u"][early]) >= lim - 1e-12)  # saturates early
+    assert np.all(np.abs(d["u"]) <= lim + 1e-12)
+
+
+def test_csv_round_trip_and_sidecar(cli, tmp_path):
+    d, side, _ = run(cli, tmp_path, "coulomb-mass", "--t-end", "5")
+    assert list(d.dtype.names) == side["columns"]
+    assert len(d) == side["rows"] == 501
+    # Re-running from the sidecar reproduces the run bit for bit.
+    out2 = tmp_path / "again.csv"
+    code, _, err = cli("run", "coulomb-mass", "--config", tmp_path / "coulomb-mass.json", "--out", out2)
+    assert code == 0, err
+    assert (tmp_path / "coulomb-mass.csv").read_text() == out2.read_text()
+
+
+def test_describe_json_lists_every_parameter(cli):
+    code, out, _ = cli("describe", "induction-motor", "--json")
+    assert code == 0
+    d = json.loads(out)
+    names = {p["name"] for p in d["parameters"]["friction"]}
+    assert {"sigma0", "sigma1", "sigma2", "Fc", "Fs", "vs"} <= names
+    delta1 = next(p for p in d["parameters"]["controller"] if p["name"] == "delta1")
+    assert delta1["value"][0] == 25.0 and delta1["range"] == "(0, inf)"
+
+
+@pytest.mark.parametrize(
+    "args, message",
+    [
+        (["run", "nosuch"], "unknown scenario 'nosuch'; known: coulomb-mass, pendulum, induction-motor, maglev"),
+        (["run", "pendulum", "--set", "controller.delta11=1"], "did you mean 'controller.delta1'"),
+        (["run", "pendulum", "--set", "plantt.m=1"], "did you mean 'plant.m'"),
+        (["run", "pendulum", "--set", "plant.m=heavy"], "plant.m: expected a number, got 'heavy'"),
+        (["run", "pendulum", "--set", "plant.m=-1"], "plant.m = -1: must be > 0"),
+        (["run", "pendulum", "--set", "plant.m=nan"], "plant.m = nan: must be finite"),
+        (["run", "pendulum", "--set", "controller.delta1=1,7"], "controller.delta1[0] = 1: must be > delta2"),
+        (["run", "pendulum", "--integrator", "euler"], "integrator = 'euler': must be one of cvode, rk4"),
+        (["run", "pendulum", "--rtol", "-1"], "rtol = -1: must be in [1e-14, 1)"),
+        (["run", "pendulum", "--t-end", "-3"], "--t-end must be > 0"),
+    ],
+)
+def test_bad_input_is_one_line_with_exit_2(cli, tmp_path, args, message):
+    out = tmp_path / "trace.csv"
+    code, _, err = cli(*args, "--out", out)
+    assert code == 2, err
+    assert message in err
+    assert len(err.strip().splitlines()) == 1
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_malformed_and_unreadable_config(cli, tmp_path):
+    bad = tmp_path / "bad.json"
+    bad.write_text("{ not json")
+    code, _, err = cli("run", "pendulum", "--config", bad)
+    assert code == 2 and "is not valid JSON" in err
+    code, _, err = cli("run", "pendulum", "--config", tmp_path / "missing.json")
+    assert code == 2 and "cannot read" in err
+    wrong = tmp_path / "wrong.json"
+    wrong.write_text(json.dumps({"plant": {"m": "x"}}))
+    code, _, err = cli("run", "pendulum", "--config", wrong)
+    assert code == 2 and "plant.m: expected a number" in err
+
+
+def test_unwritable_output_fails_before_running(cli, tmp_path):
+    code, _, err = cli("run", "pendulum", "--out", tmp_path / "no" / "dir" / "x.csv")
+    assert code == 2 and "cannot write" in err
+
+
+def test_solver_failure_reports_time_and_reason_and_writes_nothing(cli, tmp_path):
+    out = tmp_path / "motor.csv"
+    code, _, err = cli("run", "induction-motor", "--max-steps", "5", "--out", out)
+    assert code == 1
+    assert "solver failed" in err and "t=" in err.replace(" = ", "=")
+    assert len(err.strip().splitlines()) == 1
+    assert list(tmp_path.iterdir()) == []
