@@ -1,0 +1,106 @@
+// Coulomb friction, eq. (1), with a viscous term, stiction and a Karnopp zero-velocity band.
+//
+//   sliding (|v| > dv):  F = Fc sign(v) + Fv v
+//   at rest (|v| <= dv): F = clamp(f_applied, -Fs, Fs)
+//
+// Eq. (1) says nothing about v = 0, where Coulomb friction is set-valued. The stiction reading
+// (friction balances the applied force up to the breakaway level Fs) is the one the chapter
+// describes in words in section 2.1; the band of Karnopp (1985) makes it usable with a fixed step,
+// where v is never exactly zero. With dv = 0 only v == 0 counts as rest.
+#pragma once
+
+#include <cmath>
+
+#include "frictionctl/core/math.hpp"
+#include "frictionctl/core/params.hpp"
+#include "frictionctl/core/types.hpp"
+
+namespace frictionctl {
+
+template <typename Scalar = double>
+struct CoulombParams {
+  Scalar Fc = Scalar(1.0);  ///< kinetic (Coulomb) level [N]
+  Scalar Fs = Scalar(1.5);  ///< breakaway (static) level [N], Fs >= Fc
+  Scalar Fv = Scalar(0.0);  ///< viscous coefficient [N s/m]
+  Scalar dv = Scalar(0.0);  ///< Karnopp band half-width [m/s]; |v| <= dv counts as rest
+
+  template <typename Self, typename F>
+  static void fields(Self& s, F&& f) {
+    f(field::nonneg("Fc", "N", "kinetic (Coulomb) friction level"), s.Fc);
+    f(field::nonneg("Fs", "N", "breakaway (static) friction level, >= Fc"), s.Fs);
+    f(field::nonneg("Fv", "N s/m", "viscous friction coefficient"), s.Fv);
+    f(field::nonneg("dv", "m/s", "Karnopp zero-velocity band: |v| <= dv counts as rest (0: only v = 0)"), s.dv);
+  }
+
+  ParamError validate() const noexcept {
+    ParamError e = check_fields(*this);
+    if (!e.ok()) return e;
+    return require(Fs >= Fc, "Fs", "must be >= Fc", static_cast<double>(Fs));
+  }
+};
+
+/// Static Coulomb/stiction model (no internal state). Needs the applied force at rest.
+template <typename Scalar = double>
+class Coulomb {
+ public:
+  using scalar_type = Scalar;
+  using Params = CoulombParams<Scalar>;
+  static constexpr int nz = 0;
+  using State = Vec<Scalar, nz>;
+  static constexpr const char* name = "coulomb";
+
+  struct Partials {
+    Mat<Scalar, nz> ddz_dz;
+    Vec<Scalar, nz> ddz_dv;
+    Eigen::Matrix<Scalar, 1, nz> dF_dz;
+    Scalar dF_dv;
+  };
+
+  Coulomb() = default;
+  explicit Coulomb(const Params& p) noexcept : p_(p) {}
+
+  const Params& params() const noexcept { return p_; }
+  ParamError validate() const noexcept { return p_.validate(); }
+
+  /// Whether v lies in the rest band (v == 0 exactly when dv = 0).
+  bool at_rest(Scalar v) const noexcept {
+    using std::abs;
+    return abs(v) <= p_.dv;
+  }
+
+  /// Whether a body at velocity v under the non-friction force f_applied stays stuck.
+  bool sticks(Scalar v, Scalar f_applied) const noexcept {
+    using std::abs;
+    return at_rest(v) && abs(f_applied) <= p_.Fs;
+  }
+
+  /// Friction force opposing motion; at rest it cancels f_applied up to Fs, so a stuck body
+  /// feels no net force. q does not enter this model.
+  Scalar force(const State& /*z*/, Scalar v, Scalar /*q*/ = Scalar(0), Scalar f_applied = Scalar(0)) const noexcept {
+    return force(v, f_applied);
+  }
+  Scalar force(Scalar v, Scalar f_applied = Scalar(0)) const noexcept {
+    if (at_rest(v)) return clamp(f_applied, -p_.Fs, p_.Fs);
+    return sliding_force(v);
+  }
+
+  /// Friction in steady sliding at constant v, v != 0 (the band is a numerical device and is
+  /// ignored here); 0 at v = 0.
+  Scalar steady_force(Scalar v) const noexcept { return sliding_force(v); }
+
+  State dz(const State& /*z*/, Scalar /*v*/) const noexcept { return State(); }
+
+  /// dF/dv: Fv while sliding, 0 in the rest band (there F follows f_applied, not v).
+  Partials partials(const State& /*z*/, Scalar v) const noexcept {
+    Partials P;
+    P.dF_dv = at_rest(v) ? Scalar(0) : p_.Fv;
+    return P;
+  }
+
+ private:
+  Scalar sliding_force(Scalar v) const noexcept { return p_.Fc * sign(v) + p_.Fv * v; }
+
+  Params p_{};
+};
+
+}  // namespace frictionctl
