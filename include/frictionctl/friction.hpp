@@ -2,5 +2,7 @@
 #pragma once
 
 #include "frictionctl/friction/coulomb.hpp"
+#include "frictionctl/friction/dahl.hpp"
 #include "frictionctl/friction/lugre.hpp"
+#include "frictionctl/friction/stick_slip.hpp"
 #include "frictionctl/friction/stribeck.hpp"

@@ -74,6 +74,27 @@ class Stribeck {
   /// Friction in steady sliding at constant v (equals force(v) for a static model).
   Scalar steady_force(Scalar v) const noexcept { return force(v); }
 
+  struct Partials {
+    Mat<Scalar, nz> ddz_dz;
+    Vec<Scalar, nz> ddz_dv;
+    Eigen::Matrix<Scalar, 1, nz> dF_dz;
+    Scalar dF_dv;
+  };
+
+  /// dF/dv for v != 0; at v = 0 only the viscous slope Fv (the sign jump contributes 0).
+  Partials partials(const State& /*z*/, Scalar v) const noexcept {
+    using std::abs;
+    using std::exp;
+    using std::pow;
+    Partials P;
+    P.dF_dv = p_.Fv;
+    if (v != Scalar(0)) {
+      const Scalar r = abs(v) / p_.vs;
+      P.dF_dv -= (p_.Fs - p_.Fc) * exp(-pow(r, p_.ds)) * p_.ds * pow(r, p_.ds - Scalar(1)) / p_.vs;
+    }
+    return P;
+  }
+
  private:
   Params p_{};
 };
