@@ -7,11 +7,12 @@
 #include <iostream>
 #include <stdexcept>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include <CLI/CLI.hpp>
 
-#include "frictionctl/friction/stribeck.hpp"
+#include "frictionctl/friction.hpp"
 #include "frictionctl/io/build_info.hpp"
 #include "frictionctl/io/output.hpp"
 #include "frictionctl/io/params_io.hpp"
@@ -77,11 +78,30 @@ void write_curve(const CurveOptions& o) {
   }
 }
 
+/// Every friction model the CLI knows, in the order `--help` lists them.
+template <typename... Models>
+struct ModelList {
+  static std::string names() {
+    std::string out;
+    ((out += (out.empty() ? "" : ", ") + std::string(Models::name)), ...);
+    return out;
+  }
+  /// Calls fn.template operator()<Model>() for the model called `name`; false if none is.
+  template <typename Fn>
+  static bool dispatch(const std::string& name, Fn&& fn) {
+    return ((name == Models::name ? (fn(static_cast<Models*>(nullptr)), true) : false) || ...);
+  }
+};
+using FrictionModels = ModelList<fc::Coulomb<double>, fc::Dahl<double>, fc::LuGre<double>, fc::StickSlip<double>,
+                                 fc::Stribeck<double>>;
+
 void run_curve(const CurveOptions& o) {
   if (!(o.v_max > o.v_min)) throw InputError("--v-max must be greater than --v-min");
   if (o.points < 1 || o.points > 10000000) throw InputError("--points must be in [1, 10000000]");
-  if (o.model == fc::Stribeck<>::name) return write_curve<fc::Stribeck<double>>(o);
-  throw InputError("unknown friction model '" + o.model + "'; known: stribeck");
+  const bool found = FrictionModels::dispatch(o.model, [&o](auto* tag) {
+    write_curve<std::remove_pointer_t<decltype(tag)>>(o);
+  });
+  if (!found) throw InputError("unknown friction model '" + o.model + "'; known: " + FrictionModels::names());
 }
 
 }  // namespace
@@ -92,8 +112,10 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", fc::io::version() + " (SUNDIALS " + fc::io::sundials_version() + ")");
 
   CurveOptions curve;
-  auto* c = app.add_subcommand("curve", "Steady-state friction force against velocity, as CSV (v,F)");
-  c->add_option("model", curve.model, "Friction model: stribeck")->required();
+  auto* c = app.add_subcommand("curve",
+                                "Steady-state friction force against velocity (steady sliding at each v), as CSV (v,F)");
+  const std::string model_help = "Friction model: " + FrictionModels::names();
+  c->add_option("model", curve.model, model_help)->required();
   c->add_option("--v-min", curve.v_min, "Lowest velocity [m/s]")->capture_default_str();
   c->add_option("--v-max", curve.v_max, "Highest velocity [m/s]")->capture_default_str();
   c->add_option("--points", curve.points, "Number of velocities")->capture_default_str();

@@ -10,7 +10,8 @@ import pytest
 @pytest.fixture(scope="session")
 def cli():
     """Runs the installed frictionctl program; returns (exit code, stdout, stderr)."""
-    exe = shutil.which("frictionctl", path=str(Path(sys.executable).parent) + os.pathsep + os.environ.get("PATH", ""))
+    # PATH first, so a developer build (PATH=build-dev:$PATH) wins over an older installed copy.
+    exe = shutil.which("frictionctl", path=os.environ.get("PATH", "") + os.pathsep + str(Path(sys.executable).parent))
     if exe is None:
         pytest.fail("the frictionctl program is not on PATH; `pip install .` puts it next to python")
 
