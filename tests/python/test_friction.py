@@ -181,22 +181,22 @@ def test_response_matches_scipy_radau(cls, kw, v_amp, zs):
     m = cls(**kw)
     w = 2 * np.pi * 1.5
     vel = lambda t: v_amp * np.sin(w * t) + 0.3 * v_amp * np.cos(3.1 * w * t)
-    t = np.linspace(0.0, 2.0, 4001)
-    z, F = m.response(t, vel(t), z0=0.2 * zs)
+    t = np.linspace(0.0, 1.0, 2001)
+    z, F = m.response(t, vel(t), z0=0.2 * zs, substeps=4)
     # scipy integrates the exposed derivative, with the exposed partial as Jacobian
-    sol = solve_ivp(lambda tt, y: [m.dz(y[0], vel(tt))], (0.0, 2.0), [0.2 * zs], method="Radau",
+    sol = solve_ivp(lambda tt, y: [m.dz(y[0], vel(tt))], (0.0, 1.0), [0.2 * zs], method="Radau",
                     t_eval=t, rtol=1e-10, atol=1e-12 * zs,
                     jac=lambda tt, y: [[m.partials(y[0], vel(tt))["ddz_dz"]]])
     assert sol.success
     scale = np.abs(sol.y[0]).max()
-    np.testing.assert_allclose(z, sol.y[0], rtol=0, atol=2e-3 * scale)
+    np.testing.assert_allclose(z, sol.y[0], rtol=0, atol=1e-3 * scale)
     np.testing.assert_allclose(F, m.force(sol.y[0], vel(t)), rtol=0, atol=5e-3 * np.abs(F).max())
-    # halving the sample spacing divides the error by about four (second order)
+    # halving the step divides the error by about four (second order)
     err = []
-    for n in (1001, 2001):
-        tt = np.linspace(0.0, 2.0, n)
+    for n in (501, 1001):
+        tt = np.linspace(0.0, 1.0, n)
         zz, _ = m.response(tt, vel(tt), z0=0.2 * zs)
-        err.append(np.abs(zz - sol.y[0][:: (4000 // (n - 1))]).max())
+        err.append(np.abs(zz - sol.y[0][:: (2000 // (n - 1))]).max())
     assert 3.0 < err[0] / err[1] < 6.0
 
 
