@@ -33,7 +33,7 @@ BlockRun run_block(const Coulomb<double>& c, double mass, double f_applied, doub
   s << 0.0, v0;
   auto rhs = [&](double, const Vec<double, 2>& y, Vec<double, 2>& dy) {
     dy(0) = y(1);
-    dy(1) = (f_applied - c.force(y(1), f_applied)) / mass;
+    dy(1) = (f_applied - c.force(y(1), 0.0, f_applied)) / mass;
   };
   double v_max = 0.0;
   const int n = static_cast<int>(std::lround(t_end / h));
@@ -90,11 +90,11 @@ TEST_CASE("coulomb: force levels, sign and stiction balance") {
   CoulombParams<double> p;
   p.Fv = 0.2;
   const Coulomb<double> c(p);
-  CHECK(c.force(2.0, 100.0) == doctest::Approx(1.0 + 0.4));  // sliding ignores f_applied
-  CHECK(c.force(-2.0) == doctest::Approx(-1.4));
-  CHECK(c.force(0.0, 0.9) == 0.9);    // balances the applied force...
-  CHECK(c.force(0.0, -7.0) == -1.5);  // ...up to Fs
-  CHECK(c.force(0.0) == 0.0);
+  CHECK(c.force(2.0, 0.0, 100.0) == doctest::Approx(1.0 + 0.4));  // sliding ignores f_applied
+  CHECK(c.force(-2.0, 0.0, 0.0) == doctest::Approx(-1.4));
+  CHECK(c.force(0.0, 0.0, 0.9) == 0.9);    // balances the applied force...
+  CHECK(c.force(0.0, 0.0, -7.0) == -1.5);  // ...up to Fs
+  CHECK(c.force(0.0, 0.0, 0.0) == 0.0);
   CHECK(c.steady_force(0.0) == 0.0);
   Vec<double, 0> z;
   CHECK(c.force(z, 0.0, 3.0, 1.2) == 1.2);
@@ -113,8 +113,8 @@ TEST_CASE("coulomb: float and double agree to float precision") {
   const Coulomb<double> cd(pd);
   for (int i = -50; i <= 50; ++i) {
     const double v = 0.037 * i, f = 0.05 * i;
-    CHECK(static_cast<double>(cf.force(static_cast<float>(v), static_cast<float>(f))) ==
-          doctest::Approx(cd.force(v, f)).epsilon(1e-6));
+    CHECK(static_cast<double>(cf.force(static_cast<float>(v), 0.0f, static_cast<float>(f))) ==
+          doctest::Approx(cd.force(v, 0.0, f)).epsilon(1e-6));
   }
 }
 

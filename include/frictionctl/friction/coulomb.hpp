@@ -77,12 +77,12 @@ class Coulomb {
   /// Friction force opposing motion; at rest it cancels f_applied up to Fs, so a stuck body
   /// feels no net force. q does not enter this model.
   Scalar force(const State& /*z*/, Scalar v, Scalar /*q*/ = Scalar(0), Scalar f_applied = Scalar(0)) const noexcept {
-    return force(v, f_applied);
-  }
-  Scalar force(Scalar v, Scalar f_applied = Scalar(0)) const noexcept {
     if (at_rest(v)) return clamp(f_applied, -p_.Fs, p_.Fs);
     return sliding_force(v);
   }
+  /// Stateless shorthand, same argument order as StickSlip's; no defaults, so that f_applied is
+  /// never passed where q is expected.
+  Scalar force(Scalar v, Scalar q, Scalar f_applied) const noexcept { return force(State(), v, q, f_applied); }
 
   /// Friction in steady sliding at constant v, v != 0 (the band is a numerical device and is
   /// ignored here); 0 at v = 0.
