@@ -10,7 +10,7 @@ import pytest
 @pytest.fixture(scope="session")
 def cli():
     """Runs the installed frictionctl program; returns (exit code, stdout, stderr)."""
-    # PATH first (a developer build may be put there), then next to the interpreter (pip's scripts dir).
+    # PATH first, so a developer build (PATH=build-dev:$PATH) wins over an older installed copy.
     exe = shutil.which("frictionctl", path=os.environ.get("PATH", "") + os.pathsep + str(Path(sys.executable).parent))
     if exe is None:
         pytest.fail("the frictionctl program is not on PATH; `pip install .` puts it next to python")
