@@ -5,5 +5,6 @@
 #include "frictionctl/core/math.hpp"
 #include "frictionctl/core/params.hpp"
 #include "frictionctl/core/types.hpp"
+#include "frictionctl/control.hpp"
 #include "frictionctl/friction.hpp"
 #include "frictionctl/integrate.hpp"

@@ -1,0 +1,74 @@
+// Compiled with -fno-exceptions -fno-rtti: every control header instantiated for float, each
+// controller closing the loop on a small chained plant. Returns non-zero when one fails to track.
+#include <cmath>
+
+#include "frictionctl/control.hpp"
+#include "frictionctl/integrate/rk4.hpp"
+
+namespace fc = frictionctl;
+
+namespace {
+
+// Mass with Coulomb friction in chained form: x0' = x1, x1' = -0.5 sign(x1) + u (order 2); order 3
+// adds a first-order actuator x2' = -x2 + u driving x1.
+template <int N>
+struct Plant {
+  using State = fc::Vec<float, N>;
+  float u = 0.0f;
+  void operator()(float, const State& x, State& dx) const noexcept {
+    dx(0) = x(1);
+    if constexpr (N == 2) {
+      dx(1) = -0.5f * fc::sign(x(1)) + u;
+    } else {
+      dx(1) = -0.5f * fc::sign(x(1)) + x(2);
+      dx(2) = -x(2) + u;
+    }
+  }
+};
+
+// Runs a sampled controller for t_end on a sine reference; returns the max |e| over the last 20 %.
+template <typename C>
+float run(C& c, float t_end) {
+  constexpr int N = C::ny;
+  Plant<N> plant;
+  typename Plant<N>::State x = Plant<N>::State::Zero();
+  x(0) = 0.2f;
+  const float dt = 1e-3f;
+  const int n = static_cast<int>(t_end / dt);
+  c.reset(x, 0.0f);
+  float worst = 0.0f;
+  for (int k = 0; k < n; ++k) {
+    const float t = static_cast<float>(k) * dt;
+    const float r = 0.3f * std::sin(0.5f * t), dr = 0.15f * std::cos(0.5f * t);
+    plant.u = c.step(x, r, dr, dt);
+    fc::rk4_step(plant, t, x, dt);
+    if (!std::isfinite(x(0))) return 1e9f;
+    if (k > n * 4 / 5) worst = std::fmax(worst, std::fabs(x(0) - r));
+  }
+  return worst;
+}
+
+}  // namespace
+
+int main() {
+  fc::Cascade2<float> c2;
+  fc::Cascade3<float> c3;
+  fc::Ihosmc<float> c1;
+  if (!c1.validate().ok() || !c2.validate().ok() || !c3.validate().ok()) return 1;
+  if (run(c2, 20.0f) > 0.01f) return 2;
+  if (run(c3, 20.0f) > 0.01f) return 3;
+  fc::TwistingParams<float> tp;
+  tp.r1 = 4.0f;
+  tp.r2 = 2.0f;
+  fc::Twisting<float> tw(tp);
+  if (run(tw, 20.0f) > 0.01f) return 4;
+  fc::SuperTwisting<float> st;
+  if (run(st, 20.0f) > 0.02f) return 5;
+  fc::Pid<float> pid;
+  if (run(pid, 20.0f) > 0.1f) return 6;
+  fc::SwitcherParams<float> sp;
+  sp.t_switch = 5.0f;
+  fc::Switcher<fc::NullController<float, 2>, fc::Cascade2<float>> sw({}, c2, sp);
+  if (run(sw, 25.0f) > 0.01f || !sw.switched()) return 7;
+  return 0;
+}
