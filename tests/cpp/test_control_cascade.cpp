@@ -140,3 +140,26 @@ TEST_CASE("control: float and double cascades agree in the sampled form") {
   }
   CHECK(worst < 1e-3);
 }
+
+TEST_CASE("control: evaluate implements eq. (17) with the inverse of g and eq. (16) at a hand-computed point") {
+  fc::CascadeParams<double, 2> p;
+  p.g << 2.0, 4.0;
+  p.lambda << 3.0, 7.0;
+  p.ff << 1.0, 0.0;
+  const fc::Cascade2<double> c(p);
+  const fc::Vec<double, 2> y(0.5, -0.2);
+  fc::Cascade2<double>::CState xc, dxc;
+  xc << 0.1, -0.3, 0.2, 0.4;  // sigma_0, sigma_1, w_0, w_1
+  const double r = 0.25, dr = 0.6;
+  const auto out = c.evaluate(0.0, xc, y, r, dr, dxc);
+  const double e0 = 0.25, eta0 = 3.0 * (0.2 + 0.5);
+  const double r1 = -(1.0 / 2.0) * (eta0 - dr + 25.0 * e0 + 2.3 * 0.1);
+  const double e1 = -0.2 - r1, eta1 = 7.0 * (0.4 - 0.2);
+  const double u = -(1.0 / 4.0) * (eta1 + 10.0 * e1 + 1.0 * -0.3);
+  CHECK(out.ref(1) == doctest::Approx(r1).epsilon(1e-14));
+  CHECK(out.u == doctest::Approx(u).epsilon(1e-14));
+  CHECK(dxc(0) == doctest::Approx(std::sqrt(e0)).epsilon(1e-14));
+  CHECK(dxc(1) == doctest::Approx(std::copysign(std::sqrt(std::abs(e1)), e1)).epsilon(1e-14));
+  CHECK(dxc(2) == doctest::Approx(-2.0 * y(1) - eta0).epsilon(1e-14));  // virtual loop: applied input is y_1
+  CHECK(dxc(3) == doctest::Approx(-4.0 * u - eta1).epsilon(1e-14));     // last loop: the actuator input
+}

@@ -124,8 +124,11 @@ class Cascade : public SampledForm<Cascade<Scalar, N>, Scalar, N, 2 * N, Cascade
       out.err(i) = e;
       out.eta(i) = eta;
       if (i + 1 < N) {
-        const Scalar ydot_hat = eta + p_.g(i) * y(i + 1);
-        dri = -L.inv_g * (L.delta1 * (ydot_hat - dri) + L.delta2 * rate(i));
+        // Only formed when used: it would chain each loop's sqrt/pow onto the next one's.
+        if (loop_[i + 1].ff != Scalar(0)) {
+          const Scalar ydot_hat = eta + p_.g(i) * y(i + 1);
+          dri = -L.inv_g * (L.delta1 * (ydot_hat - dri) + L.delta2 * rate(i));
+        }
         ri = v;
       } else {
         out.u_unsat = v;
@@ -134,8 +137,9 @@ class Cascade : public SampledForm<Cascade<Scalar, N>, Scalar, N, 2 * N, Cascade
     out.u = saturate(out.u_unsat, p_.u_min, p_.u_max);
     out.saturated = out.u != out.u_unsat;
 
+    const bool guard = p_.anti_windup && out.saturated;
     for (int i = 0; i < N; ++i) {
-      const bool freeze = p_.anti_windup && winds_up(out.u_unsat, p_.u_min, p_.u_max, du_dsigma_(i) * rate(i));
+      const bool freeze = guard && winds_up(out.u_unsat, p_.u_min, p_.u_max, du_dsigma_(i) * rate(i));
       dxc(i) = freeze ? Scalar(0) : rate(i);
       const Scalar u_applied = i + 1 < N ? y(i + 1) : out.u;
       dxc(N + i) = p_.observer ? obs_[i].dw(xc(N + i), y(i), u_applied) : Scalar(0);
@@ -163,8 +167,10 @@ class Cascade : public SampledForm<Cascade<Scalar, N>, Scalar, N, 2 * N, Cascade
       const Scalar target = i + 1 < N ? y(i + 1) : u_target;
       xc(i) = L.sigma_for(target, eta, e, dri);
       if (i + 1 < N) {
-        const Scalar ydot_hat = eta + p_.g(i) * y(i + 1);
-        dri = -L.inv_g * (L.delta1 * (ydot_hat - dri) + L.delta2 * L.sigma_rate(e));
+        if (loop_[i + 1].ff != Scalar(0)) {
+          const Scalar ydot_hat = eta + p_.g(i) * y(i + 1);
+          dri = -L.inv_g * (L.delta1 * (ydot_hat - dri) + L.delta2 * L.sigma_rate(e));
+        }
         ri = target;
       }
     }

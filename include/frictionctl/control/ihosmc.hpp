@@ -23,9 +23,10 @@ struct IhosmcLoop {
 
   /// Integrand of eq. (12). sqrt for the common p = 2 keeps a firmware step free of pow().
   Scalar sigma_rate(Scalar e) const noexcept {
-    using std::sqrt;
     using std::abs;
-    if (inv_p == Scalar(0.5)) return sign(e) * sqrt(abs(e));
+    using std::copysign;
+    using std::sqrt;
+    if (inv_p == Scalar(0.5)) return copysign(sqrt(abs(e)), e);
     return sig(e, inv_p);
   }
 
