@@ -1,10 +1,12 @@
-// No heap allocation in the sampled step path: global operator new is replaced in this test binary
-// by a counting one (the count is only read inside the guarded region below).
+// No heap allocation in the sampled step path. Global operator new is replaced in this test binary
+// by a counting one, and so is malloc (Eigen's dynamic matrices allocate through malloc, not new);
+// both forward to glibc's allocator, so free() stays consistent.
 #include <atomic>
 #include <cmath>
 #include <cstdlib>
 #include <new>
 
+#include <Eigen/Core>
 #include <doctest/doctest.h>
 
 #include "frictionctl/control.hpp"
@@ -13,14 +15,32 @@ namespace {
 std::atomic<long> g_allocations{0};
 }
 
+extern "C" {
+void* __libc_malloc(std::size_t);
+void* __libc_calloc(std::size_t, std::size_t);
+void* __libc_realloc(void*, std::size_t);
+void* malloc(std::size_t n) {
+  ++g_allocations;
+  return __libc_malloc(n);
+}
+void* calloc(std::size_t n, std::size_t m) {
+  ++g_allocations;
+  return __libc_calloc(n, m);
+}
+void* realloc(void* p, std::size_t n) {
+  ++g_allocations;
+  return __libc_realloc(p, n);
+}
+}
+
 void* operator new(std::size_t n) {
   ++g_allocations;
-  if (void* p = std::malloc(n ? n : 1)) return p;
+  if (void* p = __libc_malloc(n ? n : 1)) return p;
   throw std::bad_alloc();
 }
 void* operator new[](std::size_t n) {
   ++g_allocations;
-  if (void* p = std::malloc(n ? n : 1)) return p;
+  if (void* p = __libc_malloc(n ? n : 1)) return p;
   throw std::bad_alloc();
 }
 void operator delete(void* p) noexcept { std::free(p); }
@@ -30,14 +50,24 @@ void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
 
 namespace fc = frictionctl;
 
+namespace {
+volatile int g_size = 8;
+int volatile_size() { return g_size; }
+}  // namespace
+
 TEST_CASE("control: 10^5 sampled steps of every controller allocate nothing") {
-  // the counter works: a vector allocation is seen
+  // the counter works: a new-expression and an Eigen dynamic vector are both seen
   const long before_probe = g_allocations.load();
   {
     double* volatile probe = new double[8];  // volatile: the pair may not be elided
     delete[] probe;
   }
   REQUIRE(g_allocations.load() == before_probe + 1);
+  {
+    Eigen::VectorXd v = Eigen::VectorXd::Ones(volatile_size());
+    REQUIRE(v.sum() == doctest::Approx(8.0));
+  }
+  REQUIRE(g_allocations.load() >= before_probe + 2);
 
   fc::SwitcherParams<double> sp;
   sp.t_switch = 50.0;
