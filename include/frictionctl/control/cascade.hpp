@@ -112,13 +112,12 @@ class Cascade : public SampledForm<Cascade<Scalar, N>, Scalar, N, 2 * N, Cascade
   Output evaluate(Scalar /*t*/, const CState& xc, const Measurement& y, Scalar r, Scalar dr,
                   CState& dxc) const noexcept {
     Output out;
-    Vec<Scalar, N> rate;  // sig(e_i, 1/p_i)
     Scalar ri = r, dri = dr;
     for (int i = 0; i < N; ++i) {
       const IhosmcLoop<Scalar>& L = loop_[i];
       const Scalar e = y(i) - ri;
       const Scalar eta = p_.observer ? obs_[i].estimate(xc(N + i), y(i)) : Scalar(0);
-      rate(i) = L.sigma_rate(e);
+      dxc(i) = L.sigma_rate(e);
       const Scalar v = L.control(eta, e, xc(i), dri);
       out.ref(i) = ri;
       out.err(i) = e;
@@ -127,8 +126,10 @@ class Cascade : public SampledForm<Cascade<Scalar, N>, Scalar, N, 2 * N, Cascade
         // Only formed when used: it would chain each loop's sqrt/pow onto the next one's.
         if (loop_[i + 1].ff != Scalar(0)) {
           const Scalar ydot_hat = eta + p_.g(i) * y(i + 1);
-          dri = -L.inv_g * (L.delta1 * (ydot_hat - dri) + L.delta2 * rate(i));
+          dri = -L.inv_g * (L.delta1 * (ydot_hat - dri) + L.delta2 * dxc(i));
         }
+        // a virtual loop's applied input is the measured next state
+        dxc(N + i) = p_.observer ? obs_[i].dw(xc(N + i), y(i), y(i + 1)) : Scalar(0);
         ri = v;
       } else {
         out.u_unsat = v;
@@ -136,13 +137,10 @@ class Cascade : public SampledForm<Cascade<Scalar, N>, Scalar, N, 2 * N, Cascade
     }
     out.u = saturate(out.u_unsat, p_.u_min, p_.u_max);
     out.saturated = out.u != out.u_unsat;
-
-    const bool guard = p_.anti_windup && out.saturated;
-    for (int i = 0; i < N; ++i) {
-      const bool freeze = guard && winds_up(out.u_unsat, p_.u_min, p_.u_max, du_dsigma_(i) * rate(i));
-      dxc(i) = freeze ? Scalar(0) : rate(i);
-      const Scalar u_applied = i + 1 < N ? y(i + 1) : out.u;
-      dxc(N + i) = p_.observer ? obs_[i].dw(xc(N + i), y(i), u_applied) : Scalar(0);
+    dxc(2 * N - 1) = p_.observer ? obs_[N - 1].dw(xc(2 * N - 1), y(N - 1), out.u) : Scalar(0);
+    if (p_.anti_windup && out.saturated) {
+      for (int i = 0; i < N; ++i)
+        if (winds_up(out.u_unsat, p_.u_min, p_.u_max, du_dsigma_(i) * dxc(i))) dxc(i) = Scalar(0);
     }
     return out;
   }
