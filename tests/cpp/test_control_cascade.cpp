@@ -163,3 +163,20 @@ TEST_CASE("control: evaluate implements eq. (17) with the inverse of g and eq. (
   CHECK(dxc(2) == doctest::Approx(-2.0 * y(1) - eta0).epsilon(1e-14));  // virtual loop: applied input is y_1
   CHECK(dxc(3) == doctest::Approx(-4.0 * u - eta1).epsilon(1e-14));     // last loop: the actuator input
 }
+
+TEST_CASE("control: inner-loop feed-forward from the derivative-free estimate improves tracking") {
+  fc::CascadeParams<double, 2> p2;
+  const Run off2 = run_continuous(fc::Cascade2<double>(p2), Chain2{}, fc::Vec<double, 2>(0.2, 0.0), Reference{},
+                                  40.0, 1e-4, 15.0);
+  p2.ff(1) = 1.0;
+  const Run on2 = run_continuous(fc::Cascade2<double>(p2), Chain2{}, fc::Vec<double, 2>(0.2, 0.0), Reference{},
+                                 40.0, 1e-4, 15.0);
+  fc::CascadeParams<double, 3> p3;
+  const Run off3 = run_continuous(fc::Cascade3<double>(p3), Chain3{}, fc::Vec<double, 3>(0.2, 0.0, 0.0),
+                                  Reference{}, 40.0, 1e-4, 15.0);
+  p3.ff << 1.0, 1.0, 1.0;
+  const Run on3 = run_continuous(fc::Cascade3<double>(p3), Chain3{}, fc::Vec<double, 3>(0.2, 0.0, 0.0),
+                                 Reference{}, 40.0, 1e-4, 15.0);
+  CHECK(on2.rms_err < 0.8 * off2.rms_err);
+  CHECK(on3.rms_err < 0.85 * off3.rms_err);
+}
