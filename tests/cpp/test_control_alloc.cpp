@@ -1,0 +1,103 @@
+// No heap allocation in the sampled step path. Global operator new is replaced in this test binary
+// by a counting one, and so is malloc (Eigen's dynamic matrices allocate through malloc, not new);
+// both forward to glibc's allocator, so free() stays consistent.
+#include <atomic>
+#include <cmath>
+#include <cstdlib>
+#include <new>
+
+#include <Eigen/Core>
+#include <doctest/doctest.h>
+
+#include "frictionctl/control.hpp"
+
+namespace {
+std::atomic<long> g_allocations{0};
+}
+
+extern "C" {
+void* __libc_malloc(std::size_t);
+void* __libc_calloc(std::size_t, std::size_t);
+void* __libc_realloc(void*, std::size_t);
+void* malloc(std::size_t n) {
+  ++g_allocations;
+  return __libc_malloc(n);
+}
+void* calloc(std::size_t n, std::size_t m) {
+  ++g_allocations;
+  return __libc_calloc(n, m);
+}
+void* realloc(void* p, std::size_t n) {
+  ++g_allocations;
+  return __libc_realloc(p, n);
+}
+}
+
+void* operator new(std::size_t n) {
+  ++g_allocations;
+  if (void* p = __libc_malloc(n ? n : 1)) return p;
+  throw std::bad_alloc();
+}
+void* operator new[](std::size_t n) {
+  ++g_allocations;
+  if (void* p = __libc_malloc(n ? n : 1)) return p;
+  throw std::bad_alloc();
+}
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete[](void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+
+namespace fc = frictionctl;
+
+namespace {
+volatile int g_size = 8;
+int volatile_size() { return g_size; }
+}  // namespace
+
+TEST_CASE("control: 10^5 sampled steps of every controller allocate nothing") {
+  // the counter works: a new-expression and an Eigen dynamic vector are both seen
+  const long before_probe = g_allocations.load();
+  {
+    double* volatile probe = new double[8];  // volatile: the pair may not be elided
+    delete[] probe;
+  }
+  REQUIRE(g_allocations.load() == before_probe + 1);
+  {
+    Eigen::VectorXd v = Eigen::VectorXd::Ones(volatile_size());
+    REQUIRE(v.sum() == doctest::Approx(8.0));
+  }
+  REQUIRE(g_allocations.load() >= before_probe + 2);
+
+  fc::SwitcherParams<double> sp;
+  sp.t_switch = 50.0;
+  fc::Cascade3<double> c3;
+  fc::Cascade2<float> c2f;
+  fc::Twisting<double> tw;
+  fc::SuperTwisting<double> st;
+  fc::Pid<double> pid;
+  fc::Switcher<fc::NullController<double, 3>, fc::Cascade3<double>> sw({}, c3, sp);
+  const fc::Vec<double, 3> y0(0.1, 0.0, 0.0);
+  double sink = 0.0;
+
+  const long start = g_allocations.load();
+  c3.reset(y0, 0.0);
+  c2f.reset({0.1f, 0.0f}, 0.0f);
+  tw.reset(y0.head<2>(), 0.0);
+  st.reset(y0.head<2>(), 0.0);
+  pid.reset(y0.head<2>(), 0.0);
+  sw.reset(y0, 0.0);
+  for (int k = 0; k < 100000; ++k) {
+    const double t = 1e-3 * k;
+    const fc::Vec<double, 3> y(0.1 * std::cos(t), -0.1 * std::sin(t), 0.05 * std::sin(2.0 * t));
+    const double r = 0.3 * std::sin(0.5 * t), dr = 0.15 * std::cos(0.5 * t);
+    sink += c3.step(y, r, dr, 1e-3);
+    sink += static_cast<double>(c2f.step(y.head<2>().cast<float>(), static_cast<float>(r), static_cast<float>(dr), 1e-3f));
+    sink += tw.step(y.head<2>(), r, dr, 1e-3) + st.step(y.head<2>(), r, dr, 1e-3);
+    sink += pid.step(y.head<2>(), r, dr, 1e-3) + sw.step(y, r, dr, 1e-3);
+  }
+  const long used = g_allocations.load() - start;
+  CHECK(sw.switched());
+  CHECK(std::isfinite(sink));
+  CHECK(used == 0);
+}
