@@ -6,4 +6,5 @@
 #include "frictionctl/core/params.hpp"
 #include "frictionctl/core/types.hpp"
 #include "frictionctl/friction.hpp"
+#include "frictionctl/plants.hpp"
 #include "frictionctl/integrate.hpp"

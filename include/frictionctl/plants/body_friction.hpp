@@ -1,0 +1,45 @@
+// Friction acting on one rigid-body coordinate: the coupling every friction-template plant shares.
+//
+// A plant hands the friction model the body's velocity v, its position q and the sum f_applied of
+// every other force on the body; the model returns F, which the plant subtracts. The friction
+// model's internal states z sit at the end of the plant state.
+#pragma once
+
+#include <type_traits>
+#include <utility>
+
+#include "frictionctl/core/types.hpp"
+
+namespace frictionctl {
+namespace detail {
+
+template <typename Fr, typename Scalar, typename = void>
+struct has_sticks : std::false_type {};
+template <typename Fr, typename Scalar>
+struct has_sticks<Fr, Scalar, std::void_t<decltype(std::declval<const Fr&>().sticks(Scalar(0), Scalar(0)))>>
+    : std::true_type {};
+
+/// dF/d(f_applied): 1 while a stiction model holds the body (F cancels the applied force exactly),
+/// 0 for models whose force does not depend on the applied force.
+template <typename Friction, typename Scalar>
+Scalar applied_force_gain(const Friction& fr, Scalar v, Scalar f_applied) noexcept {
+  if constexpr (has_sticks<Friction, Scalar>::value) {
+    return fr.sticks(v, f_applied) ? Scalar(1) : Scalar(0);
+  } else {
+    (void)fr;
+    (void)v;
+    (void)f_applied;
+    return Scalar(0);
+  }
+}
+
+}  // namespace detail
+
+/// Placeholder friction type of plants whose friction is written into their own equations
+/// (the pendulum's eq. (20), the maglev's hysteresis eq. (26)): no internal states.
+struct BuiltinFriction {
+  static constexpr int nz = 0;
+  static constexpr const char* name = "builtin";
+};
+
+}  // namespace frictionctl
