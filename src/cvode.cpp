@@ -127,6 +127,7 @@ struct Cvode::Impl {
   std::vector<int> roots_found;
   std::exception_ptr pending;
   bool nan_seen = false;
+  int nan_count = 0;
   double nan_t = 0.0;
   int nan_index = -1;
   const char* nan_where = "right-hand side";
@@ -150,9 +151,9 @@ struct Cvode::Impl {
     }
     std::string msg;
     const std::string name = cvode_flag_name(flag);
-    if (nan_seen && (flag == CV_FIRST_RHSFUNC_ERR || flag == CV_REPTD_RHSFUNC_ERR || flag == CV_UNREC_RHSFUNC_ERR ||
-                     flag == CV_RHSFUNC_FAIL || flag == CV_LSETUP_FAIL || flag == CV_CONV_FAILURE ||
-                     flag == CV_ERR_FAILURE)) {
+    // A non-finite RHS is reported whatever flag CVODE ended with: cutting the step around it
+    // can also end in too much work or a convergence failure.
+    if (nan_seen) {
       msg = std::string(nan_where) + " returned NaN at t=" + num(nan_t) + " (state component " +
             std::to_string(nan_index) + "); CVODE stopped with " + name + ": " + cvode_flag_meaning(flag);
     } else {
@@ -167,7 +168,12 @@ struct Cvode::Impl {
     if (flag < 0) fail(flag, call);
   }
 
+  // Recoverable at first (a too-long trial step may leave the model's domain), but a NaN that
+  // does not go away with smaller steps stops the solver instead of letting it grind on.
+  int nan_code() noexcept { return opt.nan_recoverable && nan_count <= 25 ? 1 : -1; }
+
   void note_nan(double tt, int i, const char* where) {
+    ++nan_count;
     nan_seen = true;
     nan_t = tt;
     nan_index = i;
@@ -189,7 +195,7 @@ struct Cvode::Impl {
     for (int i = 0; i < I.n; ++i) {
       if (!std::isfinite(dx[i])) {
         I.note_nan(static_cast<double>(tt), i, "right-hand side");
-        return I.opt.nan_recoverable ? 1 : -1;
+        return I.nan_code();
       }
     }
     return 0;
@@ -210,7 +216,7 @@ struct Cvode::Impl {
     for (int i = 0; i < I.n * I.n; ++i) {
       if (!std::isfinite(J[i])) {
         I.note_nan(static_cast<double>(tt), i % I.n, "Jacobian");
-        return I.opt.nan_recoverable ? 1 : -1;
+        return I.nan_code();
       }
     }
     return 0;
@@ -242,6 +248,7 @@ struct Cvode::Impl {
     Impl& I = *this;
   if (!std::isfinite(tout)) throw std::invalid_argument("CVODE: tout = " + num(tout) + " is not finite");
   I.nan_seen = false;
+  I.nan_count = 0;
   I.pending = nullptr;
   sunrealtype tret = static_cast<sunrealtype>(I.t);
   const int flag = CVode(I.mem, static_cast<sunrealtype>(tout), I.y, &tret, task);

@@ -8,13 +8,15 @@
 // band row does not meet the outer rows. This header reads it as
 //
 //   F(x1, x2) = F0 exp(-x1) (1 - h(x2))
-//   h(x2) = -mu1                                        for x2 >= eps   (moving away)
-//         =  mu2                                        for x2 <= -eps  (approaching)
-//         = (mu2 - mu1)/2 - (mu1 + mu2) x2 / (2 eps)    in between
+//   h(x2) =  mu1                                        for x2 >= eps   (gap growing)
+//         = -mu2                                        for x2 <= -eps  (gap shrinking)
+//         = (mu1 - mu2)/2 + (mu1 + mu2) x2 / (2 eps)    in between
 //
 // i.e. the exponential force-displacement law times a velocity-direction switch that is linear
-// (hence continuous) across the band |x2| < eps. With mu1 = mu2 the band row reduces to the
-// printed -(mu1 +/- mu2) x2 / (2 eps) up to its sign typo. See docs/scenarios.md.
+// (hence continuous) across the band |x2| < eps. The signs are chosen so that for mu1, mu2 > 0 the
+// force is larger on approach than on retreat, as in measured superconductor force-gap loops: the
+// hysteresis then dissipates energy. Taken literally, the printed signs make it feed energy in and
+// the unforced magnet oscillate with growing amplitude. See docs/scenarios.md.
 #pragma once
 
 #include <cmath>
@@ -28,10 +30,10 @@ namespace frictionctl {
 template <typename Scalar = double>
 struct MaglevParams {
   Scalar delta = Scalar(0.2);  ///< mechanical damping [-]
-  Scalar gamma = Scalar(1.0);  ///< relaxation rate of the levitation force [-]
+  Scalar gamma = Scalar(10.0); ///< relaxation rate of the levitation force [-]
   Scalar F0 = Scalar(2.0);     ///< force at zero gap without hysteresis [-]
-  Scalar mu1 = Scalar(0.2);    ///< hysteresis offset while the gap grows [-]
-  Scalar mu2 = Scalar(0.2);    ///< hysteresis offset while the gap shrinks [-]
+  Scalar mu1 = Scalar(0.2);    ///< force reduction while the gap grows [-]
+  Scalar mu2 = Scalar(0.2);    ///< force increase while the gap shrinks [-]
   Scalar eps = Scalar(0.01);   ///< half-width of the linear velocity band [-]
   Scalar x10 = Scalar(0.0);    ///< initial gap [-]
   Scalar x20 = Scalar(0.0);    ///< initial velocity [-]
@@ -42,8 +44,8 @@ struct MaglevParams {
     f(field::nonneg("delta", "-", "mechanical damping coefficient"), s.delta);
     f(field::positive("gamma", "-", "relaxation rate of the levitation force"), s.gamma);
     f(field::nonneg("F0", "-", "maximum force between superconductor and magnet (zero gap)"), s.F0);
-    f(field::real("mu1", "-", "hysteresis offset for x2 >= eps (force factor 1 + mu1), > -1"), s.mu1);
-    f(field::real("mu2", "-", "hysteresis offset for x2 <= -eps (force factor 1 - mu2), < 1"), s.mu2);
+    f(field::real("mu1", "-", "hysteresis for x2 >= eps (force factor 1 - mu1), < 1"), s.mu1);
+    f(field::real("mu2", "-", "hysteresis for x2 <= -eps (force factor 1 + mu2), > -1"), s.mu2);
     f(field::positive("eps", "-", "half-width of the linear band of the velocity switch"), s.eps);
     f(field::real("x10", "-", "initial gap x1(0)"), s.x10);
     f(field::real("x20", "-", "initial velocity x2(0)"), s.x20);
@@ -54,9 +56,9 @@ struct MaglevParams {
   ParamError validate() const noexcept {
     ParamError e = check_fields(*this);
     if (!e.ok()) return e;
-    e = require(mu1 > Scalar(-1), "mu1", "must be > -1", static_cast<double>(mu1));
+    e = require(mu1 < Scalar(1), "mu1", "must be < 1", static_cast<double>(mu1));
     if (!e.ok()) return e;
-    return require(mu2 < Scalar(1), "mu2", "must be < 1", static_cast<double>(mu2));
+    return require(mu2 > Scalar(-1), "mu2", "must be > -1", static_cast<double>(mu2));
   }
 };
 
@@ -79,9 +81,9 @@ class Maglev {
 
   /// The velocity-direction switch h(x2) of eq. (26), continuous across |x2| < eps.
   Scalar hysteresis(Scalar v) const noexcept {
-    if (v >= p_.eps) return -p_.mu1;
-    if (v <= -p_.eps) return p_.mu2;
-    return (p_.mu2 - p_.mu1) / Scalar(2) - (p_.mu1 + p_.mu2) * v / (Scalar(2) * p_.eps);
+    if (v >= p_.eps) return p_.mu1;
+    if (v <= -p_.eps) return -p_.mu2;
+    return (p_.mu1 - p_.mu2) / Scalar(2) + (p_.mu1 + p_.mu2) * v / (Scalar(2) * p_.eps);
   }
 
   /// Target levitation force F(x1, x2) = F0 exp(-x1) (1 - h(x2)).
@@ -105,7 +107,7 @@ class Maglev {
   void jacobian(const State& x, Scalar /*u*/, Scalar /*d*/, Mat<Scalar, nx>& Jm) const noexcept {
     using std::abs;
     using std::exp;
-    const Scalar dh = abs(x(1)) < p_.eps ? -(p_.mu1 + p_.mu2) / (Scalar(2) * p_.eps) : Scalar(0);
+    const Scalar dh = abs(x(1)) < p_.eps ? (p_.mu1 + p_.mu2) / (Scalar(2) * p_.eps) : Scalar(0);
     Jm.setZero();
     Jm(0, 1) = Scalar(1);
     Jm(1, 0) = Scalar(-1);
