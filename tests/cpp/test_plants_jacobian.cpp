@@ -4,6 +4,7 @@
 
 #include <doctest/doctest.h>
 
+#include "frictionctl/friction.hpp"
 #include "frictionctl/plants.hpp"
 
 namespace fc = frictionctl;
@@ -68,4 +69,21 @@ TEST_CASE("plants: pendulum and maglev Jacobians, maglev inside and outside its 
   fc::Maglev<double> g;
   for (double v : {-0.5, -0.004, 0.0, 0.006, 0.3})
     CHECK(jacobian_mismatch(g, fc::Maglev<double>::State(0.8, v, 1.1), 0.2, 0.1) < 1e-6);
+}
+
+TEST_CASE("plants: the motor with Dahl, Stribeck or stick-slip friction (a one-line change), Jacobian") {
+  fc::InductionMotor<double, fc::Dahl<double>> dahl;
+  fc::InductionMotor<double, fc::Stribeck<double>> stribeck;
+  fc::InductionMotor<double, fc::StickSlip<double>> stick_slip;
+  static_assert(decltype(dahl)::nx == 4 && decltype(stribeck)::nx == 3, "friction states join the plant state");
+  for (double v : {-0.8, 0.002, 1.5}) {
+    CHECK(jacobian_mismatch(dahl, fc::Vec<double, 4>(0.2, v, 1.1, 0.3), 1.0, 0.2) < 1e-6);
+    CHECK(jacobian_mismatch(stribeck, fc::Vec<double, 3>(0.2, 5 * v, 1.1), 1.0, 0.2) < 1e-6);  // FD needs |v| >> vs
+    CHECK(jacobian_mismatch(stick_slip, fc::Vec<double, 3>(0.7, v, 1.1), 1.0, 0.2) < 1e-6);
+  }
+  fc::StickSlipParams<double> sp;
+  sp.dv = 1e-3;
+  fc::CoulombMass<double, fc::StickSlip<double>> mass({}, fc::StickSlip<double>(sp));
+  CHECK(jacobian_mismatch(mass, fc::Vec<double, 2>(0.7, 0.3), 0.5, 0.0) < 1e-6);
+  CHECK(jacobian_mismatch(mass, fc::Vec<double, 2>(0.7, 0.0), 0.01, 0.0) < 1e-6);  // stuck: |f| < Fb(q)
 }

@@ -18,16 +18,45 @@ struct has_sticks : std::false_type {};
 template <typename Fr, typename Scalar>
 struct has_sticks<Fr, Scalar, std::void_t<decltype(std::declval<const Fr&>().sticks(Scalar(0), Scalar(0)))>>
     : std::true_type {};
+template <typename Fr, typename Scalar, typename = void>
+struct has_sticks_at : std::false_type {};
+template <typename Fr, typename Scalar>
+struct has_sticks_at<Fr, Scalar,
+                     std::void_t<decltype(std::declval<const Fr&>().sticks(Scalar(0), Scalar(0), Scalar(0)))>>
+    : std::true_type {};
+template <typename Fr, typename Scalar, typename = void>
+struct has_dforce_dq : std::false_type {};
+template <typename Fr, typename Scalar>
+struct has_dforce_dq<Fr, Scalar, std::void_t<decltype(std::declval<const Fr&>().dforce_dq(Scalar(0), Scalar(0)))>>
+    : std::true_type {};
 
 /// dF/d(f_applied): 1 while a stiction model holds the body (F cancels the applied force exactly),
 /// 0 for models whose force does not depend on the applied force.
 template <typename Friction, typename Scalar>
-Scalar applied_force_gain(const Friction& fr, Scalar v, Scalar f_applied) noexcept {
-  if constexpr (has_sticks<Friction, Scalar>::value) {
+Scalar applied_force_gain(const Friction& fr, Scalar v, Scalar q, Scalar f_applied) noexcept {
+  if constexpr (has_sticks_at<Friction, Scalar>::value) {
+    return fr.sticks(v, q, f_applied) ? Scalar(1) : Scalar(0);
+  } else if constexpr (has_sticks<Friction, Scalar>::value) {
+    (void)q;
     return fr.sticks(v, f_applied) ? Scalar(1) : Scalar(0);
   } else {
     (void)fr;
     (void)v;
+    (void)q;
+    (void)f_applied;
+    return Scalar(0);
+  }
+}
+
+/// dF/dq of position-dependent friction (eq. 6) while it slides; 0 for the other models.
+template <typename Friction, typename Scalar>
+Scalar position_gain(const Friction& fr, Scalar v, Scalar q, Scalar f_applied) noexcept {
+  if constexpr (has_dforce_dq<Friction, Scalar>::value) {
+    return applied_force_gain(fr, v, q, f_applied) > Scalar(0) ? Scalar(0) : fr.dforce_dq(v, q);
+  } else {
+    (void)fr;
+    (void)v;
+    (void)q;
     (void)f_applied;
     return Scalar(0);
   }

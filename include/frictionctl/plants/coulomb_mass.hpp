@@ -78,10 +78,11 @@ class CoulombMass {
     const auto z = z_of(x);
     const Scalar fa = applied_force(x, u, d);
     const auto P = fr_.partials(z, x(1));
-    const Scalar hold = detail::applied_force_gain(fr_, x(1), fa);
+    const Scalar hold = detail::applied_force_gain(fr_, x(1), x(0), fa);
+    const Scalar dF_dq = detail::position_gain(fr_, x(1), x(0), fa);
     J.setZero();
     J(0, 1) = Scalar(1);
-    J(1, 0) = -p_.alpha * (Scalar(1) - hold) / p_.m;
+    J(1, 0) = (-p_.alpha * (Scalar(1) - hold) - dF_dq) / p_.m;
     J(1, 1) = -P.dF_dv / p_.m;
     if constexpr (nz > 0) {
       J.template block<1, nz>(1, 2) = -P.dF_dz / p_.m;

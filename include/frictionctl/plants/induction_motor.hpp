@@ -89,9 +89,11 @@ class InductionMotor {
   void jacobian(const State& x, Scalar /*u*/, Scalar d, Mat<Scalar, nx>& Jm) const noexcept {
     const auto z = z_of(x);
     const auto P = fr_.partials(z, x(1));
-    const Scalar hold = detail::applied_force_gain(fr_, x(1), applied_torque(x, d));
+    const Scalar ta = applied_torque(x, d);
+    const Scalar hold = detail::applied_force_gain(fr_, x(1), x(0), ta);
     Jm.setZero();
     Jm(0, 1) = Scalar(1);
+    Jm(1, 0) = -detail::position_gain(fr_, x(1), x(0), ta) / p_.J;
     Jm(1, 1) = -P.dF_dv / p_.J;
     Jm(1, 2) = p_.K_T * (Scalar(1) - hold) / p_.J;
     Jm(2, 1) = p_.a1;
