@@ -1,6 +1,276 @@
-// Python bindings for the integrate layer.
+// Python bindings for the integrate layer: fc.integrate(plant, x0, t, u=..., d=..., method=...).
+// The loop runs in C++ on the concrete plant type; only callable inputs call back into Python.
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include "frictionctl/integrate/cvode.hpp"
+#include "frictionctl/integrate/rk4.hpp"
+#include "plant_binding.hpp"
 
 namespace py = pybind11;
+namespace fc = frictionctl;
+using fc::py_bind::visit_plant;
 
-void bind_integrate(py::module_& /*m*/) {}
+namespace {
+
+using Grid = std::vector<double>;
+
+/// u or d: a number, an array aligned with t (linearly interpolated, held constant outside),
+/// or a callable fn(t, x) -> float.
+struct Signal {
+  enum class Kind { constant, table, callable } kind = Kind::constant;
+  double value = 0.0;
+  const Grid* t = nullptr;
+  std::vector<double> table;
+  py::object fn;
+  mutable std::size_t hint = 0;
+
+  bool depends_on_state() const { return kind == Kind::callable; }
+
+  template <typename State>
+  double operator()(double tt, const State& x) const {
+    switch (kind) {
+      case Kind::constant:
+        return value;
+      case Kind::table:
+        return interpolate(tt);
+      case Kind::callable:
+      default: {
+        py::array_t<double> xa(static_cast<py::ssize_t>(x.size()));
+        std::copy(x.data(), x.data() + x.size(), xa.mutable_data());
+        return fn(tt, xa).template cast<double>();
+      }
+    }
+  }
+
+  double interpolate(double tt) const {
+    const Grid& g = *t;
+    if (tt <= g.front()) return table.front();
+    if (tt >= g.back()) return table.back();
+    // solvers move forward with small back-steps: start from the last interval
+    if (hint + 1 >= g.size() || g[hint] > tt || g[hint + 1] < tt)
+      hint = static_cast<std::size_t>(std::upper_bound(g.begin(), g.end(), tt) - g.begin()) - 1;
+    const double a = (tt - g[hint]) / (g[hint + 1] - g[hint]);
+    return (1 - a) * table[hint] + a * table[hint + 1];
+  }
+};
+
+Signal make_signal(const py::object& obj, const Grid& t, const char* name) {
+  Signal s;
+  s.t = &t;
+  if (obj.is_none()) return s;
+  if (PyCallable_Check(obj.ptr())) {
+    s.kind = Signal::Kind::callable;
+    s.fn = obj;
+    return s;
+  }
+  if (py::isinstance<py::float_>(obj) || py::isinstance<py::int_>(obj)) {
+    s.value = obj.cast<double>();
+    if (!std::isfinite(s.value)) throw py::value_error(std::string(name) + " = " + std::to_string(s.value) + " is not finite");
+    return s;
+  }
+  auto a = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(obj);
+  if (!a) throw py::type_error(std::string(name) + " must be a number, an array aligned with t, or a callable f(t, x)");
+  if (a.ndim() == 0) {
+    s.value = *a.data();
+    return s;
+  }
+  if (a.ndim() != 1 || static_cast<std::size_t>(a.shape(0)) != t.size())
+    throw py::value_error(std::string(name) + " as an array must have the shape of t (" + std::to_string(t.size()) + ",)");
+  s.kind = Signal::Kind::table;
+  s.table.assign(a.data(), a.data() + a.shape(0));
+  for (double v : s.table)
+    if (!std::isfinite(v)) throw py::value_error(std::string(name) + " contains non-finite values");
+  return s;
+}
+
+struct Request {
+  Grid t;
+  py::object x0;
+  Signal u, d;
+  std::string method;
+  fc::CvodeOptions opt;
+  std::string jacobian;
+};
+
+struct SignalRef {  // the system keeps references: Signals hold Python objects and a table
+  const Signal* s;
+  template <typename State>
+  double operator()(double t, const State& x) const { return (*s)(t, x); }
+};
+
+template <typename Plant>
+py::tuple run(const Plant& plant, const Request& r) {
+  using State = typename Plant::State;
+  int n = Plant::nx;
+  if constexpr (Plant::nx == Eigen::Dynamic) n = plant.n;
+  State x0 = plant.initial_state();
+  if (!r.x0.is_none()) {
+    auto a = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(r.x0);
+    if (!a || a.ndim() != 1 || a.shape(0) != n)
+      throw py::value_error("x0 must be a 1-D array of " + std::to_string(n) + " states (the plant's nx)");
+    for (int i = 0; i < n; ++i) x0(i) = a.data()[i];
+  }
+  const std::size_t nt = r.t.size();
+  py::array_t<double> X({static_cast<py::ssize_t>(nt), static_cast<py::ssize_t>(n)});
+  auto put = [&](std::size_t k, const State& x) {
+    for (int i = 0; i < n; ++i) X.mutable_at(static_cast<py::ssize_t>(k), i) = x(i);
+  };
+  put(0, x0);
+  py::dict stats;
+  auto sys = fc::make_plant_system(plant, SignalRef{&r.u}, SignalRef{&r.d});
+
+  if (r.method == "cvode") {
+    const bool analytic =
+        r.jacobian == "analytic" || (r.jacobian == "auto" && !r.u.depends_on_state() && !r.d.depends_on_state());
+    if (!r.opt.atol_vec.empty() && static_cast<int>(r.opt.atol_vec.size()) != n)
+      throw py::value_error("atol has " + std::to_string(r.opt.atol_vec.size()) + " components: the plant has " +
+                            std::to_string(n) + " states");
+    fc::CvodeOde<decltype(sys)> ode(sys, r.t.front(), x0, r.opt, analytic);
+    if (nt > 1) ode.solver().set_stop_time(r.t.back());
+    for (std::size_t k = 1; k < nt; ++k) {
+      ode.advance(r.t[k]);
+      put(k, ode.state());
+    }
+    const fc::CvodeStats s = ode.stats();
+    stats["method"] = r.opt.method == fc::CvodeMethod::bdf ? "cvode-bdf" : "cvode-adams";
+    stats["jacobian"] = analytic ? "analytic" : "difference-quotient";
+    stats["steps"] = s.steps;
+    stats["rhs_evals"] = s.rhs_evals;
+    stats["lin_rhs_evals"] = s.lin_rhs_evals;
+    stats["total_rhs_evals"] = s.total_rhs_evals();
+    stats["jac_evals"] = s.jac_evals;
+    stats["lin_setups"] = s.lin_setups;
+    stats["err_test_fails"] = s.err_test_fails;
+    stats["nonlin_iters"] = s.nonlin_iters;
+    stats["nonlin_conv_fails"] = s.nonlin_conv_fails;
+    stats["last_step"] = s.last_step;
+    stats["last_order"] = s.last_order;
+  } else {  // rk4: each output interval split into equal steps no longer than max_step
+    State x = x0;
+    long steps = 0;
+    auto f = [&sys](double tt, const State& xs, State& dx) { sys(tt, xs, dx); };
+    for (std::size_t k = 1; k < nt; ++k) {
+      const double dt = r.t[k] - r.t[k - 1];
+      const long m = r.opt.max_step > 0 ? std::max(1L, static_cast<long>(std::ceil(dt / r.opt.max_step - 1e-9))) : 1L;
+      fc::rk4_integrate(f, r.t[k - 1], r.t[k], x, static_cast<int>(m));
+      steps += m;
+      if (!x.allFinite())
+        throw fc::CvodeError("RK4 state became non-finite between t=" + std::to_string(r.t[k - 1]) + " and t=" +
+                                 std::to_string(r.t[k]) + " (step " + std::to_string(dt / static_cast<double>(m)) +
+                                 " too long for this system? lower max_step or use method='cvode')",
+                             r.t[k - 1], 0, "RK4_NONFINITE");
+      put(k, x);
+    }
+    stats["method"] = "rk4";
+    stats["steps"] = steps;
+    stats["rhs_evals"] = 4 * steps;
+    stats["total_rhs_evals"] = 4 * steps;
+  }
+  return py::make_tuple(py::array_t<double>(static_cast<py::ssize_t>(nt), r.t.data()), X, stats);
+}
+
+}  // namespace
+
+void bind_integrate(py::module_& m) {
+  auto exc = py::register_exception<fc::CvodeError>(m, "IntegrationError", PyExc_RuntimeError);
+  exc.doc() = "An integration failed; the message names the time, the solver flag and what it means.";
+
+  m.def(
+      "integrate",
+      [](const py::object& plant, const py::object& x0, const py::object& t, const py::object& u, const py::object& d,
+         const std::string& method, double rtol, const py::object& atol, double max_step, long max_steps,
+         const std::string& lmm, const std::string& jacobian, double init_step) {
+        Request r;
+        auto ta = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(t);
+        if (!ta || ta.ndim() != 1 || ta.shape(0) < 1) throw py::value_error("t must be a 1-D array of output times");
+        r.t.assign(ta.data(), ta.data() + ta.shape(0));
+        for (std::size_t k = 0; k < r.t.size(); ++k) {
+          if (!std::isfinite(r.t[k])) throw py::value_error("t contains non-finite values");
+          if (k > 0 && !(r.t[k] > r.t[k - 1])) throw py::value_error("t must be strictly increasing");
+        }
+        if (method != "cvode" && method != "rk4")
+          throw py::value_error("method = '" + method + "': must be 'cvode' or 'rk4'");
+        if (lmm != "bdf" && lmm != "adams") throw py::value_error("lmm = '" + lmm + "': must be 'bdf' or 'adams'");
+        if (jacobian != "auto" && jacobian != "analytic" && jacobian != "dq")
+          throw py::value_error("jacobian = '" + jacobian + "': must be 'auto', 'analytic' or 'dq'");
+        if (!(max_step >= 0.0)) throw py::value_error("max_step must be >= 0 (0: unbounded)");
+        r.x0 = x0;
+        r.u = make_signal(u, r.t, "u");
+        r.d = make_signal(d, r.t, "d");
+        r.method = method;
+        r.jacobian = jacobian;
+        r.opt.rtol = rtol;
+        r.opt.max_step = max_step;
+        r.opt.max_steps = max_steps;
+        r.opt.init_step = init_step;
+        r.opt.method = lmm == "bdf" ? fc::CvodeMethod::bdf : fc::CvodeMethod::adams;
+        if (py::isinstance<py::float_>(atol) || py::isinstance<py::int_>(atol)) {
+          r.opt.atol = atol.cast<double>();
+        } else {
+          auto aa = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(atol);
+          if (!aa || aa.ndim() != 1) throw py::value_error("atol must be a number or a 1-D array (one per state)");
+          r.opt.atol_vec.assign(aa.data(), aa.data() + aa.shape(0));
+        }
+        return visit_plant(plant, [&r](const auto& p) -> py::object { return run(p, r); });
+      },
+      py::arg("plant"), py::arg("x0") = py::none(), py::arg("t"), py::arg("u") = 0.0, py::arg("d") = 0.0,
+      py::arg("method") = "cvode", py::arg("rtol") = 1e-6, py::arg("atol") = 1e-9, py::arg("max_step") = 0.0,
+      py::arg("max_steps") = 100000, py::arg("lmm") = "bdf", py::arg("jacobian") = "auto", py::arg("init_step") = 0.0,
+      R"doc(Integrate a plant's open-loop ODE x' = deriv(x, u, d) over the output times t.
+
+Parameters
+----------
+plant : InductionMotor, CoulombMass, Pendulum, Maglev or ChainedPlant
+    The plant.
+x0 : array_like, shape (nx,), optional
+    Initial state; None takes plant.initial_state().
+t : array_like, shape (nt,)
+    Strictly increasing output times; t[0] is the start time.
+u, d : float, array_like of shape (nt,), or callable, default 0
+    Input and disturbance: a constant, samples aligned with t (linearly interpolated), or a
+    callable f(t, x) -> float (called from the solver, so slower).
+method : {'cvode', 'rk4'}, default 'cvode'
+    CVODE (variable step, BDF or Adams with dense Newton) or classical fixed-step RK4.
+rtol : float, default 1e-6
+    CVODE relative tolerance.
+atol : float or array_like of shape (nx,), default 1e-9
+    CVODE absolute tolerance, scalar or per state.
+max_step : float, default 0
+    CVODE: largest step (0 = unbounded). RK4: each output interval is split into equal steps
+    no longer than max_step (0 = one step per interval).
+max_steps : int, default 100000
+    CVODE: internal steps allowed between two output times (>= 1).
+lmm : {'bdf', 'adams'}, default 'bdf'
+    CVODE's linear multistep method.
+jacobian : {'auto', 'analytic', 'dq'}, default 'auto'
+    The plant's analytic Jacobian, or CVODE's difference quotients. 'auto' uses the analytic one
+    unless u or d is a callable (which may depend on x).
+init_step : float, default 0
+    CVODE's first step (0 = estimated).
+
+Returns
+-------
+t : ndarray, shape (nt,)
+x : ndarray, shape (nt, nx)
+    States at the output times.
+stats : dict
+    Solver statistics: steps, rhs_evals, lin_rhs_evals (RHS calls for difference-quotient
+    Jacobians), total_rhs_evals, jac_evals, lin_setups, err_test_fails, nonlin_iters,
+    nonlin_conv_fails, last_step, last_order, method, jacobian.
+
+Raises
+------
+IntegrationError
+    The solver failed; the message names the time, the CVODE flag and its meaning.
+ValueError
+    Bad arguments (the message names the option).
+)doc");
+}
