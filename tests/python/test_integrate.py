@@ -1,0 +1,134 @@
+"""fc.integrate: methods, inputs, statistics and the documented errors."""
+import numpy as np
+import pytest
+
+import frictionctl as fc
+
+
+def decay_plant(k=0.4):
+    """x1' = x2, x2' = -k x2 + u: for u = 0 and x0 = (0, 1), x2 = exp(-k t), x1 = (1 - exp(-k t))/k."""
+    return fc.ChainedPlant(lambda x, d: [0.0, -k * x[1] + d], lambda x: [1.0, 1.0], n=2, x0=[0.0, 1.0])
+
+
+def exact_decay(t, k=0.4):
+    return np.c_[(1 - np.exp(-k * t)) / k, np.exp(-k * t)]
+
+
+def test_cvode_returns_arrays_and_stats():
+    t = np.linspace(0, 5, 51)
+    tt, x, stats = fc.integrate(decay_plant(), None, t, rtol=1e-10, atol=1e-12)
+    np.testing.assert_array_equal(tt, t)
+    assert x.shape == (51, 2)
+    np.testing.assert_allclose(x, exact_decay(t), atol=1e-8)
+    for key in ("steps", "rhs_evals", "lin_rhs_evals", "jac_evals", "err_test_fails", "nonlin_conv_fails", "last_step"):
+        assert key in stats
+    assert stats["steps"] > 0 and stats["method"] == "cvode-bdf"
+
+
+def test_rk4_converges_at_fourth_order():
+    t = np.linspace(0, 5, 6)
+    errs = []
+    for h in (0.2, 0.1, 0.05):
+        _, x, stats = fc.integrate(decay_plant(), None, t, method="rk4", max_step=h)
+        assert stats["steps"] == round(5 / h)
+        errs.append(np.abs(x - exact_decay(t)).max())
+    orders = np.log2(np.array(errs[:-1]) / np.array(errs[1:]))
+    np.testing.assert_allclose(orders, 4.0, atol=0.1)
+
+
+def test_adams_and_bdf_agree_with_exact_solution():
+    t = np.linspace(0, 5, 11)
+    for lmm in ("adams", "bdf"):
+        _, x, stats = fc.integrate(decay_plant(), None, t, lmm=lmm, rtol=1e-10, atol=1e-12)
+        np.testing.assert_allclose(x, exact_decay(t), atol=1e-8)
+        assert stats["method"] == "cvode-" + lmm
+
+
+def test_inputs_number_array_and_callable_agree():
+    m = fc.CoulombMass(alpha=0.0)
+    t = np.linspace(0, 2, 201)
+    u_values = 3.0 + 0.0 * t
+    _, xa, _ = fc.integrate(m, None, t, u=3.0, rtol=1e-10, atol=1e-12)
+    _, xb, _ = fc.integrate(m, None, t, u=u_values, rtol=1e-10, atol=1e-12)
+    _, xc, sc = fc.integrate(m, None, t, u=lambda tt, x: 3.0, rtol=1e-10, atol=1e-12)
+    np.testing.assert_allclose(xb, xa, atol=1e-12)
+    np.testing.assert_allclose(xc, xa, atol=1e-9)
+    assert sc["jacobian"] == "difference-quotient"  # a callable may depend on x
+    # (3 - Fc) t^2 / 2 with Fc = 1, m = 1
+    np.testing.assert_allclose(xa[:, 0], t**2, atol=1e-8)
+
+
+def test_array_input_is_linearly_interpolated():
+    # x'' = u(t) with u sampled from a ramp: linear interpolation is exact, x = t^3/6
+    plant = fc.ChainedPlant(lambda x, d: [0.0, 0.0], lambda x: [1.0, 1.0], n=2)
+    t = np.linspace(0, 2, 5)
+    _, x, _ = fc.integrate(plant, None, t, u=t.copy(), rtol=1e-11, atol=1e-13)
+    np.testing.assert_allclose(x[:, 0], t**3 / 6, atol=1e-8)
+
+
+def test_per_state_atol_and_x0():
+    m = fc.InductionMotor()
+    t = np.linspace(0, 0.5, 11)
+    _, x, _ = fc.integrate(m, [0.1, 0.0, 0.0, 0.0], t, u=6.0, atol=[1e-8, 1e-8, 1e-8, 1e-12])
+    assert x[0, 0] == 0.1 and x[-1, 1] > 0
+    with pytest.raises(ValueError, match="atol has 2 components: the plant has 4 states"):
+        fc.integrate(m, None, t, atol=[1e-8, 1e-8])
+    with pytest.raises(ValueError, match="x0 must be a 1-D array of 4 states"):
+        fc.integrate(m, [0.0, 0.0], t)
+
+
+def test_nan_rhs_is_reported_with_its_time():
+    t = np.linspace(0, 2, 21)
+    with pytest.raises(fc.IntegrationError, match=r"right-hand side returned NaN at t=1\.5"):
+        fc.integrate(decay_plant(), None, t, u=lambda tt, x: np.nan if tt > 1.5 else 0.0)
+
+
+def test_impossible_tolerance_is_reported():
+    with pytest.raises(fc.IntegrationError, match="CV_TOO_MUCH_ACC: tolerance too small"):
+        fc.integrate(decay_plant(), None, np.linspace(0, 1, 3), rtol=1e-30, atol=1e-300)
+
+
+def test_step_budget_errors():
+    t = np.linspace(0, 10, 3)
+    with pytest.raises(ValueError, match="max_steps = 0: must be >= 1"):
+        fc.integrate(decay_plant(), None, t, max_steps=0)
+    with pytest.raises(fc.IntegrationError, match=r"at t=.*CV_TOO_MUCH_WORK: too much work"):
+        fc.integrate(fc.InductionMotor(), None, t, u=6.0, max_steps=5)
+    assert issubclass(fc.IntegrationError, RuntimeError)
+
+
+def test_python_exception_in_an_input_propagates():
+    def u(tt, x):
+        raise ZeroDivisionError("from u")
+
+    with pytest.raises(ZeroDivisionError, match="from u"):
+        fc.integrate(decay_plant(), None, np.linspace(0, 1, 3), u=u)
+
+
+def test_rk4_blow_up_is_an_error_not_garbage():
+    # the stiff LuGre motor needs steps far below 1e-3 for explicit RK4
+    with pytest.raises(fc.IntegrationError, match="RK4 state became non-finite"):
+        fc.integrate(fc.InductionMotor(), None, np.linspace(0, 1, 11), u=6.0, method="rk4", max_step=1e-3)
+
+
+@pytest.mark.parametrize(
+    "kwargs, message",
+    [
+        (dict(method="euler"), "method = 'euler': must be 'cvode' or 'rk4'"),
+        (dict(lmm="rk"), "lmm = 'rk': must be 'bdf' or 'adams'"),
+        (dict(jacobian="yes"), "jacobian = 'yes'"),
+        (dict(rtol=-1.0), "rtol = -1: must be >= 0"),
+        (dict(t=[0.0, 1.0, 1.0]), "t must be strictly increasing"),
+        (dict(u=[1.0, 2.0]), "u as an array must have the shape of t"),
+    ],
+)
+def test_bad_options_raise_value_error(kwargs, message):
+    args = dict(t=np.linspace(0, 1, 5))
+    args.update(kwargs)
+    with pytest.raises(ValueError, match=message):
+        fc.integrate(decay_plant(), None, **args)
+
+
+def test_not_a_plant():
+    with pytest.raises(TypeError, match="expected a frictionctl plant"):
+        fc.integrate(fc.LuGre(), None, [0.0, 1.0])
