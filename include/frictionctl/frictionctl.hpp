@@ -7,4 +7,5 @@
 #include "frictionctl/core/types.hpp"
 #include "frictionctl/control.hpp"
 #include "frictionctl/friction.hpp"
+#include "frictionctl/plants.hpp"
 #include "frictionctl/integrate.hpp"
