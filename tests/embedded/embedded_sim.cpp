@@ -1,0 +1,38 @@
+// The closed loop of a firmware-in-the-loop test, built with -fno-exceptions -fno-rtti for float:
+// the motor with LuGre friction under the 3-loop cascade, integrated with RK4, must track.
+#include <cmath>
+
+#include "frictionctl/frictionctl.hpp"
+
+int main() {
+  using S = float;
+  using Plant = frictionctl::InductionMotor<S, frictionctl::LuGre<S>>;
+  using Ctrl = frictionctl::Cascade<S, 3>;
+  frictionctl::CascadeParams<S, 3> cp;
+  cp.delta1 << 25.0f, 100.0f, 500.0f;
+  cp.delta2 << 2.3f, 10.0f, 50.0f;
+  cp.lambda << 5.0f, 20.0f, 50.0f;
+  const frictionctl::InductionMotorParams<S> mp{};
+  cp.g << 1.0f, mp.K_T / mp.J, mp.b;
+  frictionctl::SignalParams<S, 2> rp;
+  rp.amplitude << 1.0f, 0.0f;
+  rp.omega << 1.0f, 0.0f;
+  frictionctl::SignalParams<S, 2> dp;
+  dp.offset = 0.8f;
+  const Plant plant(mp);
+  const frictionctl::ClosedLoop<Plant, Ctrl> loop{plant, Ctrl(cp), frictionctl::Signal<S, 2>(rp),
+                                                  frictionctl::Signal<S, 2>(dp)};
+  auto X = loop.initial_state(plant.initial_state());
+  auto f = [&loop](S t, const decltype(X)& x, decltype(X)& dx) { loop.deriv(t, x, dx); };
+  frictionctl::MetricsAccumulator<S> acc(2.0f, 4.0f);
+  const S h = 2e-6f;  // explicit RK4 needs small steps on the stiff bristles
+  S t = 0;
+  for (int k = 0; k < 2000; ++k) {  // 4 s, sampled every 2 ms
+    frictionctl::rk4_integrate(f, t, t + 0.002f, X, 1000);
+    t += 0.002f;
+    const auto p = loop.probe(t, X);
+    acc.add(t, X(0) - p.r, p.out.u, false);
+  }
+  const auto m = acc.result();
+  return (std::isfinite(m.max_abs_error) && m.max_abs_error < 0.05f) ? 0 : 1;
+}
