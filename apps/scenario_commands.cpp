@@ -157,7 +157,8 @@ int run_scenario_command(const ScenarioCommands& cmd) {
 
   // run
   RunOptions opt = cmd.opt;
-  if (opt.t_end != 0.0 && !(opt.t_end > 0.0)) throw InputError("--t-end must be > 0");
+  if (cmd.run->count("--t-end") > 0 && !(opt.t_end > 0.0))
+    throw InputError("t_end = " + io::format_number(opt.t_end) + ": must be > 0");
   // Precedence: scenario defaults < config file < --set and the command-line options.
   if (!cmd.config.empty()) apply_config(read_config(cmd.config), cmd.name, *s, opt);
   for (const auto& kv : cmd.sets) {

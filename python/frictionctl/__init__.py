@@ -13,3 +13,7 @@ for _name in dir(_core):
         globals()[_name] = getattr(_core, _name)
         __all__.append(_name)
 del _name
+
+from .scenarios import SolverError, Trace, describe, read_trace, run, scenarios  # noqa: E402
+
+__all__ += [n for n in ("SolverError", "Trace", "describe", "read_trace", "run", "scenarios") if n not in __all__]

@@ -10,6 +10,7 @@ void bind_friction(py::module_& m);
 void bind_plants(py::module_& m);
 void bind_integrate(py::module_& m);
 void bind_control(py::module_& m);
+void bind_sim(py::module_& m);
 
 PYBIND11_MODULE(_core, m) {
   m.doc() = "Compiled core of frictionctl (friction models, plants, controllers, integrators).";
@@ -19,4 +20,5 @@ PYBIND11_MODULE(_core, m) {
   bind_plants(m);
   bind_integrate(m);
   bind_control(m);
+  bind_sim(m);
 }

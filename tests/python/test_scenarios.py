@@ -114,7 +114,8 @@ def test_describe_json_lists_every_parameter(cli):
         (["run", "pendulum", "--set", "controller.delta1=1,7"], "controller.delta1[0] = 1: must be > delta2"),
         (["run", "pendulum", "--integrator", "euler"], "integrator = 'euler': must be one of cvode, rk4"),
         (["run", "pendulum", "--rtol", "-1"], "rtol = -1: must be in [1e-14, 1)"),
-        (["run", "pendulum", "--t-end", "-3"], "--t-end must be > 0"),
+        (["run", "pendulum", "--t-end", "-3"], "t_end = -3: must be > 0"),
+        (["run", "pendulum", "--t-end", "0"], "t_end = 0: must be > 0"),
     ],
 )
 def test_bad_input_is_one_line_with_exit_2(cli, tmp_path, args, message):

@@ -1,0 +1,139 @@
+// The scenarios for Python: the same registry, parameter trees and driver as the CLI.
+// The Python-facing API (fc.run, fc.Trace, ...) is in python/frictionctl/scenarios.py.
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include "frictionctl/io/output.hpp"
+#include "frictionctl/io/params_io.hpp"
+#include "frictionctl/io/trace.hpp"
+#include "frictionctl/sim/metrics.hpp"
+#include "frictionctl/sim/scenario.hpp"
+#include "params_binding.hpp"
+
+namespace py = pybind11;
+namespace fc = frictionctl;
+
+namespace {
+
+nlohmann::json parse_json(const std::string& s) { return nlohmann::json::parse(s); }
+
+/// The same column order, names and numbers as the CLI's CSV, as a dict of float64 arrays.
+py::dict trace_columns(const fc::io::Trace& tr) {
+  py::dict cols;
+  for (std::size_t j = 0; j < tr.cols(); ++j) {
+    const auto& c = tr.column(j);
+    py::array_t<double> a(static_cast<py::ssize_t>(c.size()));
+    std::copy(c.begin(), c.end(), a.mutable_data());
+    cols[py::str(tr.names()[j])] = std::move(a);
+  }
+  return cols;
+}
+
+fc::io::Trace trace_from(const std::vector<std::string>& names, const std::vector<py::array_t<double>>& cols) {
+  if (names.size() != cols.size()) throw py::value_error("names and columns differ in number");
+  fc::io::Trace tr(names);
+  const std::size_t rows = cols.empty() ? 0 : static_cast<std::size_t>(cols.front().size());
+  for (const auto& c : cols)
+    if (static_cast<std::size_t>(c.size()) != rows) throw py::value_error("columns differ in length");
+  std::vector<double> row(names.size());
+  for (std::size_t i = 0; i < rows; ++i) {
+    for (std::size_t j = 0; j < cols.size(); ++j) row[j] = cols[j].data()[i];
+    tr.add_row(row.data());
+  }
+  return tr;
+}
+
+}  // namespace
+
+void bind_sim(py::module_& m) {
+  py::register_exception<fc::SolverFailure>(m, "SolverError", PyExc_RuntimeError);
+
+  m.def("_scenario_names", &fc::scenario_names);
+  m.def("_describe", [](const std::string& name) { return fc::make_scenario(name)->describe().dump(); });
+  m.def(
+      "_run",
+      [](const std::string& name, const std::vector<std::pair<std::string, py::object>>& overrides,
+         const std::string& options_json) {
+        auto s = fc::make_scenario(name);
+        for (const auto& [key, value] : overrides) {
+          try {
+            s->update(nlohmann::json{{key, fc::py_bind::to_json(value, key)}});
+          } catch (const fc::io::UnknownKey& e) {
+            throw py::key_error(e.what());
+          }
+        }
+        const fc::RunOptions opt = fc::options_from_json(parse_json(options_json));
+        s->validate();
+        const fc::RunOptions resolved = fc::resolve_options(opt, s->defaults());
+        fc::RunResult res;
+        {
+          py::gil_scoped_release release;
+          res = s->run(resolved);
+        }
+        return py::make_tuple(trace_columns(res.trace), fc::sidecar(*s, res).dump(), res.wall_seconds);
+      },
+      py::arg("name"), py::arg("overrides"), py::arg("options_json"));
+
+  m.def(
+      "_write_trace_csv",
+      [](const std::string& path, const std::vector<std::string>& names, const std::vector<py::array_t<double>>& cols) {
+        fc::io::write_csv(path, trace_from(names, cols));
+      },
+      py::arg("path"), py::arg("names"), py::arg("columns"));
+  m.def("_read_trace_csv", [](const std::string& path) {
+    const fc::io::Trace tr = fc::io::read_csv(path);
+    return py::make_tuple(tr.names(), trace_columns(tr));
+  });
+  m.def("_write_text", &fc::io::write_text);
+
+  m.def(
+      "metrics",
+      [](py::array_t<double, py::array::c_style | py::array::forcecast> t,
+         py::array_t<double, py::array::c_style | py::array::forcecast> e,
+         py::array_t<double, py::array::c_style | py::array::forcecast> u, py::object saturated, double t0,
+         double t1) {
+        const py::ssize_t n = t.size();
+        if (e.size() != n || u.size() != n) throw py::value_error("t, e and u must have the same length");
+        py::array_t<bool> sat;
+        if (!saturated.is_none()) {
+          sat = py::array_t<bool>::ensure(saturated);
+          if (!sat || sat.size() != n) throw py::value_error("saturated must be a boolean array like t");
+        }
+        fc::MetricsAccumulator<double> acc(t0, t1);
+        for (py::ssize_t i = 0; i < n; ++i)
+          acc.add(t.data()[i], e.data()[i], u.data()[i], saturated.is_none() ? false : sat.data()[i]);
+        const auto r = acc.result();
+        py::dict d;
+        d["window"] = py::make_tuple(r.t_begin, r.t_end);
+        d["iae"] = r.iae;
+        d["ise"] = r.ise;
+        d["itae"] = r.itae;
+        d["rms_error"] = r.rms;
+        d["max_abs_error"] = r.max_abs_error;
+        d["chattering"] = r.chattering;
+        d["control_energy"] = r.control_energy;
+        d["saturated_fraction"] = r.saturated_fraction;
+        return d;
+      },
+      py::arg("t"), py::arg("e"), py::arg("u"), py::arg("saturated") = py::none(),
+      py::arg("t0") = -INFINITY, py::arg("t1") = INFINITY,
+      R"(Closed-loop metrics of an error e(t) and input u(t) over the window [t0, t1].
+
+Parameters
+----------
+t, e, u : array_like
+    Sample times, tracking error and control input, of equal length.
+saturated : array_like of bool, optional
+    Where the input was at a limit (for the saturated fraction).
+t0, t1 : float
+    Window; samples outside it are ignored.
+
+Returns
+-------
+dict
+    iae, ise, itae (trapezoidal integrals), rms_error, max_abs_error, chattering (total variation
+    of u per unit time), control_energy (integral of u^2), saturated_fraction, and the window
+    actually covered.
+)");
+}

@@ -1,0 +1,88 @@
+"""fc.run and friends: the same core as the CLI, feeling like Python."""
+
+import json
+
+import numpy as np
+import pytest
+
+import frictionctl as fc
+
+
+def test_scenarios_and_describe_match_the_cli(cli):
+    assert fc.scenarios() == ["coulomb-mass", "pendulum", "induction-motor", "maglev"]
+    for name in fc.scenarios():
+        code, out, _ = cli("describe", name, "--json")
+        assert code == 0
+        assert fc.describe(name) == json.loads(out)
+
+
+def test_python_and_cli_give_the_same_trace_bit_for_bit(cli, tmp_path):
+    tr = fc.run("pendulum", t_end=3.0, **{"controller.delta1": [12, 8]})
+    out = tmp_path / "p.csv"
+    code, _, err = cli("run", "pendulum", "--t-end", "3", "--set", "controller.delta1=12,8", "--out", out)
+    assert code == 0, err
+    data = np.genfromtxt(out, delimiter=",", names=True)
+    assert list(data.dtype.names) == tr.names
+    for n in tr.names:
+        np.testing.assert_array_equal(data[n], tr[n], err_msg=n)
+    side = json.loads((tmp_path / "p.json").read_text())
+    assert side["parameters"] == tr.params
+    assert side["metrics"] == tr.metrics
+
+
+def test_nested_and_dotted_overrides_agree():
+    a = fc.run("coulomb-mass", t_end=2.0, controller={"delta1": [20, 9]}, plant={"m": 1.2})
+    b = fc.run("coulomb-mass", t_end=2.0, **{"controller.delta1": [20, 9], "plant.m": 1.2})
+    assert a.params["controller"]["delta1"] == [20, 9] and a.params["plant"]["m"] == 1.2
+    for n in a.names:
+        np.testing.assert_array_equal(a[n], b[n])
+
+
+def test_trace_columns_metadata_and_repr():
+    tr = fc.run("induction-motor", t_end=1.0)
+    assert tr.names[:6] == ["t", "x1", "x2", "x3", "z", "r"]
+    assert len(tr) == 101 and tr.t[-1] == 1.0
+    assert tr.x1 is tr["x1"]
+    assert tr.solver["integrator"] == "cvode" and tr.solver["steps"] > 0
+    assert tr.scenario == "induction-motor"
+    assert "induction-motor" in repr(tr)
+    with pytest.raises(KeyError, match="no column 'x9'"):
+        tr["x9"]
+    m = tr.metrics_over(*tr.metrics["window"])
+    for k in ("iae", "ise", "rms_error", "max_abs_error", "chattering"):
+        assert m[k] == pytest.approx(tr.metrics[k], rel=1e-12)
+
+
+def test_round_trip_through_csv(tmp_path):
+    tr = fc.run("maglev", t_end=2.0)
+    path = tr.to_csv(tmp_path / "m.csv")
+    back = fc.read_trace(path)
+    assert back.names == tr.names
+    for n in tr.names:
+        np.testing.assert_array_equal(back[n], tr[n])
+    assert back.params == tr.params and back.metrics == tr.metrics and back.scenario == "maglev"
+
+
+def test_errors_are_python_exceptions_with_the_cli_messages():
+    with pytest.raises(KeyError, match=r"did you mean 'controller\.delta1'"):
+        fc.run("pendulum", **{"controller.delta11": 1.0})
+    with pytest.raises(KeyError, match=r"did you mean 'plant\.m'"):
+        fc.run("pendulum", plantt={"m": 1.0})
+    with pytest.raises(ValueError, match=r"plant\.m = -1: must be > 0"):
+        fc.run("pendulum", plant={"m": -1})
+    with pytest.raises(ValueError, match="unknown scenario 'nope'"):
+        fc.run("nope")
+    with pytest.raises(ValueError, match="integrator = 'euler': must be one of cvode, rk4"):
+        fc.run("pendulum", integrator="euler")
+    with pytest.raises(ValueError, match="t_end = 0: must be > 0"):
+        fc.run("pendulum", t_end=0)
+    with pytest.raises(fc.SolverError, match="t="):
+        fc.run("induction-motor", t_end=1.0, max_steps=5)
+
+
+def test_metrics_function_matches_closed_forms():
+    t = np.linspace(0, 2 * np.pi, 20001)
+    m = fc.metrics(t, np.sin(t), np.cos(t))
+    assert m["iae"] == pytest.approx(4.0, rel=1e-6)
+    assert m["ise"] == pytest.approx(np.pi, rel=1e-6)
+    assert m["chattering"] == pytest.approx(4 / (2 * np.pi), rel=1e-6)
