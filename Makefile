@@ -40,9 +40,16 @@ install: deps venv
 	@echo "building frictionctl in $(BUILD)/ and installing it into $(VENV)"
 	@$(VPY) -m pip install -q --disable-pip-version-check $(PIP_BUILD_FLAGS) .
 
+SCENARIOS := coulomb-mass pendulum induction-motor maglev
+
+# The chapter's four examples: out/<scenario>.csv (trace), .json (parameters, solver, metrics)
+# and .png (the two-panel figure).
 demo: install
 	@mkdir -p out
-	frictionctl curve stribeck --v-min -0.005 --v-max 0.005 --points 401 --out out/stribeck.csv
+	@for s in $(SCENARIOS); do \
+	  frictionctl run $$s --out out/$$s.csv || exit 1; \
+	  frictionctl plot out/$$s.csv -o out/$$s.png || exit 1; \
+	done
 
 test: install
 	ctest --test-dir $(BUILD) --output-on-failure -j2

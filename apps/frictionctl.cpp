@@ -16,6 +16,7 @@
 #include "frictionctl/io/build_info.hpp"
 #include "frictionctl/io/output.hpp"
 #include "frictionctl/io/params_io.hpp"
+#include "plot_command.hpp"
 #include "scenario_commands.hpp"
 
 namespace fc = frictionctl;
@@ -122,6 +123,7 @@ int main(int argc, char** argv) {
 
   fc::cli::ScenarioCommands scenario_cmd;
   fc::cli::add_scenario_commands(app, scenario_cmd);
+  CLI::App* plot_cmd = fc::cli::add_plot_command(app);
 
   try {
     app.parse(argc, argv);
@@ -131,6 +133,7 @@ int main(int argc, char** argv) {
 
   try {
     if (app.got_subcommand(c)) run_curve(curve);
+    else if (app.got_subcommand(plot_cmd)) return fc::cli::run_plot_command(*plot_cmd);
     else return fc::cli::run_scenario_command(scenario_cmd);
   } catch (const InputError& e) {
     std::cerr << "frictionctl: error: " << e.what() << '\n';

@@ -16,4 +16,9 @@ del _name
 
 from .scenarios import SolverError, Trace, describe, read_trace, run, scenarios  # noqa: E402
 
-__all__ += [n for n in ("SolverError", "Trace", "describe", "read_trace", "run", "scenarios") if n not in __all__]
+from .plot import plot_friction, plot_trace  # noqa: E402
+
+plot = plot_trace
+
+__all__ += [n for n in ("SolverError", "Trace", "describe", "read_trace", "run", "scenarios", "plot", "plot_trace",
+                        "plot_friction") if n not in __all__]

@@ -1,0 +1,59 @@
+"""Figures: check the axes and their contents, not pixels."""
+
+import numpy as np
+import pytest
+
+import frictionctl as fc
+
+
+@pytest.fixture(scope="module")
+def pendulum():
+    return fc.run("pendulum", t_end=20.0)
+
+
+def test_two_panel_figure_has_output_reference_switch_and_limits(pendulum, tmp_path):
+    path = tmp_path / "p.png"
+    fig = fc.plot(pendulum, path)
+    assert path.exists() and path.stat().st_size > 10_000
+    a, b = fig.axes
+    labels_a = [l.get_label() for l in a.get_lines()]
+    assert "$x_1$ (output)" in labels_a and "$x_{1,ref}$ (reference)" in labels_a
+    np.testing.assert_array_equal(a.get_lines()[0].get_ydata(), pendulum["x1"])
+    assert "rad" in a.get_ylabel() and "[s]" in b.get_xlabel() and "N m" in b.get_ylabel()
+    # the hand-over at t = 15 is marked on both panels
+    for ax in (a, b):
+        assert any(np.allclose(l.get_xdata(), 15.0) for l in ax.get_lines())
+    # the saturation limits are drawn at +-u_max
+    lim = pendulum.params["controller"]["u_max"]
+    assert any(np.allclose(l.get_ydata(), lim) for l in b.get_lines())
+    assert any(np.allclose(l.get_ydata(), -lim) for l in b.get_lines())
+
+
+def test_cli_plot_writes_png(cli, tmp_path):
+    csv = tmp_path / "m.csv"
+    cli("run", "maglev", "--t-end", "120", "--out", csv, check=True)
+    png = tmp_path / "m.png"
+    code, out, err = cli("plot", csv, "-o", png)
+    assert code == 0, err
+    assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+def test_cli_plot_bad_input(cli, tmp_path):
+    code, _, err = cli("plot", tmp_path / "none.csv", "-o", tmp_path / "x.png")
+    assert code == 2 and "cannot read" in err
+    assert not (tmp_path / "x.png").exists()
+
+
+@pytest.mark.parametrize("model", [fc.Stribeck(), fc.Coulomb(), fc.LuGre(), fc.Dahl()])
+def test_friction_figure(model, tmp_path):
+    fig = fc.plot_friction(model, path=tmp_path / "f.png")
+    assert len(fig.axes) == (2 if model.nz else 1)
+    v = fig.axes[0].get_lines()[0].get_xdata()
+    F = fig.axes[0].get_lines()[0].get_ydata()
+    assert np.all(np.sign(F[v > 0]) >= 0) and np.all(np.sign(F[v < 0]) <= 0)  # opposes motion
+    if model.nz:
+        x = fig.axes[1].get_lines()[0].get_xdata()
+        F = fig.axes[1].get_lines()[0].get_ydata()
+        # a hysteresis loop encloses area: the shoelace formula is clearly non-zero
+        area = 0.5 * abs(np.dot(x, np.roll(F, -1)) - np.dot(F, np.roll(x, -1)))
+        assert area > 0.01 * np.ptp(x) * np.ptp(F)
