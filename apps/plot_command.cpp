@@ -29,7 +29,7 @@ CLI::App* add_plot_command(CLI::App& app) {
 }
 
 int run_plot_command(const CLI::App& plot) {
-  std::vector<std::string> args{"python3", "-m", "frictionctl.plot"};
+  std::vector<std::string> args{"python3", "-m", "frictionctl.plot_cli"};
   for (const auto& a : plot.remaining()) args.push_back(a);
   std::vector<char*> argv;
   for (auto& a : args) argv.push_back(a.data());

@@ -26,8 +26,10 @@ struct MaglevScenario {
     c.delta2 << 2.3, 1.0;
     c.lambda << 0.5, 0.5;
     c.g << 1.0, 1.0;  // x1' = x2, x2' = ... + u
-    c.u_min = -2.0;
-    c.u_max = 2.0;
+    // Holding the gap at 0 takes u ~ -x3 ~ -F0 (the levitation force at zero gap), so the limits
+    // must exceed F0 = 2; at +-3 the input saturates only while the oscillation is caught.
+    c.u_min = -3.0;
+    c.u_max = 3.0;
     return c;
   }();
   SwitcherParams<double> schedule = [] {

@@ -74,10 +74,11 @@ def test_maglev_regulated_after_switch_on(cli, tmp_path):
     before = (d["t"] > 50) & (d["t"] < 100)
     assert np.ptp(d["x1"][before]) > 0.2  # uncontrolled: the excitation keeps it moving
     after = d["t"] > 150
-    assert np.abs(d["x1"][after]).max() < 0.05 * np.ptp(d["x1"][before])
-    early = (d["t"] >= 100) & (d["t"] <= 120)
+    assert np.abs(d["x1"][after]).max() < 0.01 * np.ptp(d["x1"][before])  # regulated to 0
     lim = side["parameters"]["controller"]["u_max"]
-    assert np.any(np.abs(d["u"][early]) >= lim - 1e-12)  # saturates early
+    sat = np.abs(d["u"]) >= lim - 1e-12
+    assert np.any(sat[(d["t"] >= 100) & (d["t"] <= 120)])  # saturates early ...
+    assert not np.any(sat[d["t"] > 130])                   # ... and only early
     assert np.all(np.abs(d["u"]) <= lim + 1e-12)
 
 

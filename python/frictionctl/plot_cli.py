@@ -1,0 +1,46 @@
+"""``frictionctl plot TRACE.csv -o FIG.png``: the two-panel figure of a trace file."""
+
+from __future__ import annotations
+
+import argparse
+import os
+import sys
+from typing import Optional, Sequence
+
+from .plot import plot_trace
+from .scenarios import read_trace
+
+
+def main(argv: Optional[Sequence[str]] = None) -> int:
+    """``frictionctl plot TRACE.csv -o FIG.png``: the two-panel figure of a trace file."""
+    ap = argparse.ArgumentParser(prog="frictionctl plot", description="Two-panel figure of a trace CSV.")
+    ap.add_argument("trace", help="trace CSV written by `frictionctl run --out` (its .json sidecar is read too)")
+    ap.add_argument("-o", "--out", required=True, help="output image (png, pdf, svg)")
+    ap.add_argument("--title", default=None)
+    ap.add_argument("--dpi", type=int, default=120)
+    args = ap.parse_args(argv)
+    try:
+        tr = read_trace(args.trace)
+    except (OSError, RuntimeError, ValueError) as e:
+        print(f"frictionctl: error: {e}", file=sys.stderr)
+        return 2
+    for col in ("t", "x1", "r", "u"):
+        if col not in tr:
+            print(f"frictionctl: error: '{args.trace}' has no column '{col}'", file=sys.stderr)
+            return 2
+    out = os.fspath(args.out)
+    tmp = out + ".tmp-%d" % os.getpid() + os.path.splitext(out)[1]
+    try:
+        plot_trace(tr, tmp, title=args.title, dpi=args.dpi)
+        os.replace(tmp, out)
+    except (OSError, ValueError) as e:
+        if os.path.exists(tmp):
+            os.remove(tmp)
+        print(f"frictionctl: error: cannot write '{out}': {e}", file=sys.stderr)
+        return 2
+    print(f"wrote {out}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
