@@ -4,14 +4,17 @@
 #include <memory>
 #include <string>
 
+#include <chrono>
+
 #include "frictionctl/io/tree.hpp"
 #include "frictionctl/sim/scenario.hpp"
+#include "frictionctl/sim/simulate.hpp"
 
 namespace frictionctl::scenarios {
 
 /// Tree provides sections(), `static constexpr const char* name, summary`, `RunOptions run_defaults() const`,
-/// `void check() const` (cross-section rules, throws std::invalid_argument) and
-/// `RunResult simulate(const RunOptions&) const`.
+/// `void check() const` (cross-section rules, throws std::invalid_argument), `make_loop() const` (the
+/// ClosedLoop with the tree's parameters) and `SimSpec spec() const`.
 template <typename Tree>
 class TreeScenario final : public Scenario {
  public:
@@ -33,7 +36,24 @@ class TreeScenario final : public Scenario {
   RunOptions defaults() const override { return tree_.run_defaults(); }
   RunResult run(const RunOptions& opt) const override {
     validate();
-    return tree_.simulate(resolve_options(opt, defaults()));
+    const auto loop = tree_.make_loop();
+    return simulate(loop, loop.plant().initial_state(), resolve_options(opt, defaults()), tree_.spec());
+  }
+  double rhs_seconds(long n) const override {
+    validate();
+    const auto loop = tree_.make_loop();
+    using X = typename decltype(loop)::State;
+    X x = loop.initial_state(loop.plant().initial_state()), dx = X::Zero(), acc = X::Zero();
+    const auto t0 = std::chrono::steady_clock::now();
+    for (long k = 0; k < n; ++k) {
+      loop.deriv(1e-3 * static_cast<double>(k % 1000), x, dx);
+      acc += dx;
+      x(0) += 1e-12;  // keep the compiler from hoisting the call
+    }
+    const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    volatile double sink = acc.sum();
+    (void)sink;
+    return s / static_cast<double>(n);
   }
 
  private:

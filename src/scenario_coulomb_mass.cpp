@@ -77,14 +77,14 @@ struct CoulombMassScenario {
   }
   void check() const {}
 
-  RunResult simulate(const RunOptions& o) const {
+  auto make_loop() const {
     using Plant = CoulombMass<double, Coulomb<double>>;
     using Ctrl = Switcher<NullController<double, 2>, Cascade<double, 2>>;
     const Plant p(plant, Coulomb<double>(friction));
     const Ctrl c(NullController<double, 2>{}, Cascade<double, 2>(controller), schedule);
-    const ClosedLoop<Plant, Ctrl> loop(p, c, Signal<double, 2>(reference), Signal<double, 2>(disturbance));
-    return frictionctl::simulate(loop, p.initial_state(), o, SimSpec{{"x1", "x2"}, schedule.t_switch, {}});
+    return ClosedLoop<Plant, Ctrl>(p, c, Signal<double, 2>(reference), Signal<double, 2>(disturbance));
   }
+  SimSpec spec() const { return SimSpec{{"x1", "x2"}, schedule.t_switch, {}}; }
 };
 
 }  // namespace

@@ -66,13 +66,13 @@ struct InductionMotorScenario {
   }
   void check() const {}
 
-  RunResult simulate(const RunOptions& o) const {
+  auto make_loop() const {
     using Plant = InductionMotor<double, LuGre<double>>;
     using Ctrl = Cascade<double, 3>;
     const Plant p(plant, LuGre<double>(friction));
-    const ClosedLoop<Plant, Ctrl> loop(p, Ctrl(controller), Signal<double, 2>(reference), Signal<double, 2>(disturbance));
-    return frictionctl::simulate(loop, p.initial_state(), o, SimSpec{{"x1", "x2", "x3", "z"}, 0.0, {}});
+    return ClosedLoop<Plant, Ctrl>(p, Ctrl(controller), Signal<double, 2>(reference), Signal<double, 2>(disturbance));
   }
+  SimSpec spec() const { return SimSpec{{"x1", "x2", "x3", "z"}, 0.0, {}}; }
 };
 
 }  // namespace

@@ -71,14 +71,14 @@ struct PendulumScenario {
   }
   void check() const {}
 
-  RunResult simulate(const RunOptions& o) const {
+  auto make_loop() const {
     using Plant = Pendulum<double>;
     using Ctrl = Switcher<Twisting<double, 2>, Cascade<double, 2>>;
     const Plant p(plant);
     const Ctrl c(Twisting<double, 2>(twisting), Cascade<double, 2>(controller), schedule);
-    const ClosedLoop<Plant, Ctrl> loop(p, c, Signal<double, 2>(reference), Signal<double, 2>(disturbance));
-    return frictionctl::simulate(loop, p.initial_state(), o, SimSpec{{"x1", "x2"}, 0.0, {}});
+    return ClosedLoop<Plant, Ctrl>(p, c, Signal<double, 2>(reference), Signal<double, 2>(disturbance));
   }
+  SimSpec spec() const { return SimSpec{{"x1", "x2"}, 0.0, {}}; }
 };
 
 }  // namespace

@@ -76,6 +76,14 @@ void bind_sim(py::module_& m) {
       py::arg("name"), py::arg("overrides"), py::arg("options_json"));
 
   m.def(
+      "_rhs_seconds",
+      [](const std::string& name, const std::vector<std::pair<std::string, py::object>>& overrides, long n) {
+        auto s = fc::make_scenario(name);
+        for (const auto& [key, value] : overrides) s->update(nlohmann::json{{key, fc::py_bind::to_json(value, key)}});
+        return s->rhs_seconds(n);
+      },
+      py::arg("name"), py::arg("overrides"), py::arg("n") = 1000000);
+  m.def(
       "_write_trace_csv",
       [](const std::string& path, const std::vector<std::string>& names, const std::vector<py::array_t<double>>& cols) {
         fc::io::write_csv(path, trace_from(names, cols));

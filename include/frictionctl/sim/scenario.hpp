@@ -22,7 +22,7 @@ struct RunOptions {
   double dt_out = 0.0;       ///< output grid spacing of the trace [s]
   double sample_time = -1.0; ///< controller sample time Ts [s]; 0 = continuous controller; < 0 default
   double max_step = -1.0;    ///< CVODE max step [s]; 0 = unlimited; < 0 default
-  long max_steps = 0;        ///< CVODE internal step budget for the whole run
+  long max_steps = 0;        ///< CVODE internal steps allowed per output interval
 };
 
 struct RunResult {
@@ -57,6 +57,9 @@ class Scenario {
   virtual RunOptions defaults() const = 0;
   /// Runs with `opt` (unset members take defaults()); throws SolverFailure or std::invalid_argument.
   virtual RunResult run(const RunOptions& opt) const = 0;
+  /// Wall time of one closed-loop right-hand-side evaluation [s], averaged over n calls near the
+  /// initial state: the unit by which benchmarks measure integrator overhead.
+  virtual double rhs_seconds(long n) const = 0;
 };
 
 /// Names of the built-in scenarios, in the chapter's order.

@@ -239,12 +239,15 @@ RunResult simulate(const Loop& loop, const typename Loop::PlantState& x0, const 
       co.max_steps = opt.max_steps;
       CvodeOde<sim_detail::LoopRhs<Loop>> ode(sim_detail::LoopRhs<Loop>{&loop}, 0.0, X0, co);
       auto& cv = ode.solver();
+      // Output times are interpolated (CV_NORMAL); only discontinuities stop the solver: the stop
+      // time is always the next event (or t_end), so no step ever straddles a switch.
+      auto next_stop = [&] { return ev < events.size() ? events[ev] : opt.t_end; };
+      cv.set_stop_time(next_stop());
       for (std::size_t k = 1; k <= n_out; ++k) {
         const double tk = out_time(k);
         while (cv.t() < tk) {
           const bool at_event = ev < events.size() && events[ev] <= tk;
           const double tb = at_event ? events[ev] : tk;
-          cv.set_stop_time(tb);
           try {
             ode.advance(tb);
           } catch (const CvodeError& e) {
@@ -254,6 +257,7 @@ RunResult simulate(const Loop& loop, const typename Loop::PlantState& x0, const 
             X Xs = ode.state();
             handle_event(events[ev++], Xs);
             ode.reinit(tb, Xs);
+            cv.set_stop_time(next_stop());
           }
         }
         const X Xs = ode.state();
@@ -305,9 +309,11 @@ RunResult simulate(const Loop& loop, const typename Loop::PlantState& x0, const 
       ode.emplace(sim_detail::HeldRhs<Loop>{&loop, &u}, 0.0, x, co);
     }
     double t = 0.0;
-    auto advance_to = [&](double tb) {
+    // tb: where to go now (an output, sample or event time); t_break: the next sample or event,
+    // which the solver must not step past (the held input or the plant changes there).
+    auto advance_to = [&](double tb, double t_break) {
       if (ode) {
-        ode->solver().set_stop_time(tb);
+        ode->solver().set_stop_time(t_break);
         try {
           while (ode->t() < tb) ode->advance(tb);
         } catch (const CvodeError& e) {
@@ -325,10 +331,9 @@ RunResult simulate(const Loop& loop, const typename Loop::PlantState& x0, const 
     for (std::size_t k = 1; k <= n_out; ++k) {
       const double tk = out_time(k);
       while (t < tk) {
-        double tb = tk;
-        if (next_sample() < tb) tb = next_sample();
-        if (ev < events.size() && events[ev] < tb) tb = events[ev];
-        advance_to(tb);
+        double t_break = std::min(next_sample(), opt.t_end);
+        if (ev < events.size() && events[ev] < t_break) t_break = events[ev];
+        advance_to(std::min(tk, t_break), t_break);
         bool restart = false;
         if (ev < events.size() && t >= events[ev]) {
           ++ev;
