@@ -16,9 +16,9 @@ PY_TEST_DEPS  := "pytest>=7" "scipy>=1.9" "matplotlib>=3.5"
 PIP_BUILD_FLAGS := --no-build-isolation --no-deps \
   -C build-dir=$(BUILD) \
   -C cmake.define.FRICTIONCTL_BUILD_TESTS=ON \
-  -C cmake.define.FRICTIONCTL_BUILD_BENCH=$(if $(BENCH),ON,OFF)
+  -C cmake.define.FRICTIONCTL_BUILD_BENCH=ON
 
-.PHONY: all deps venv install demo test clean distclean
+.PHONY: all deps venv install demo test bench clean distclean
 
 all: install
 
@@ -54,6 +54,11 @@ demo: install
 test: install
 	ctest --test-dir $(BUILD) --output-on-failure -j2
 	$(VPY) -m pytest -q
+
+# Benchmarks (not part of `make test`): builds bench/ too, runs every benchmark with its peers
+# in the same run and writes the table into docs/benchmarks.md.
+bench: install
+	$(VPY) bench/run_all.py
 
 clean:
 	rm -rf $(BUILD) out

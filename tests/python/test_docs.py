@@ -1,0 +1,29 @@
+"""docs/python.md runs as written: its ```python blocks, in order, in one namespace."""
+
+import os
+import re
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+
+DOC = Path(__file__).resolve().parents[2] / "docs" / "python.md"
+
+
+def test_python_tutorial_runs(tmp_path, capsys):
+    blocks = re.findall(r"```python\n(.*?)```", DOC.read_text(), flags=re.S)
+    assert len(blocks) >= 8
+    cwd = os.getcwd()
+    os.chdir(tmp_path)
+    try:
+        ns = {"__name__": "__tutorial__"}
+        for i, code in enumerate(blocks):
+            exec(compile(code, f"{DOC.name} block {i + 1}", "exec"), ns)
+    finally:
+        os.chdir(cwd)
+    out = capsys.readouterr().out
+    assert "must be > 0" in out and "did you mean 'controller.delta1'" in out
+    assert (tmp_path / "maglev.png").exists() and (tmp_path / "lugre.png").exists()
+    # the closed loop of one's own tracks
+    assert "max |e| over the last 5 s:" in out
