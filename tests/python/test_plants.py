@@ -65,8 +65,9 @@ def test_jacobian_matches_central_differences(cls):
             e = np.zeros(p.nx)
             e[k] = h
             Jfd[:, k] = (p.deriv(x + e, 0.4, 0.1) - p.deriv(x - e, 0.4, 0.1)) / (2 * h)
-        scale = 1 + np.abs(Jfd).max(axis=1, keepdims=True)
-        assert np.abs(J - Jfd).max() / scale.min() < 1e-5 or np.all(np.abs(J - Jfd) <= 1e-6 * scale)
+        # entry by entry: FD round-off grows with the row's largest (stiff) entry
+        row = np.abs(Jfd).max(axis=1, keepdims=True)
+        assert np.all(np.abs(J - Jfd) <= 1e-4 * np.abs(Jfd) + 1e-9 * row + 1e-9)
 
 
 @pytest.mark.parametrize(
