@@ -244,31 +244,32 @@ struct Cvode::Impl {
   }
 #endif
 
+  // One call to CVode in the given task mode, every outcome checked.
   CvodeStatus run(double tout, int task, const char* what) {
     Impl& I = *this;
-  if (!std::isfinite(tout)) throw std::invalid_argument("CVODE: tout = " + num(tout) + " is not finite");
-  I.nan_seen = false;
-  I.nan_count = 0;
-  I.pending = nullptr;
-  sunrealtype tret = static_cast<sunrealtype>(I.t);
-  const int flag = CVode(I.mem, static_cast<sunrealtype>(tout), I.y, &tret, task);
-  I.t = static_cast<double>(tret);
-  if (flag < 0) {
-    sunrealtype tcur = 0;
-    if (CVodeGetCurrentTime(I.mem, &tcur) == CV_SUCCESS) I.t = static_cast<double>(tcur);
-    I.fail(flag, what);
+    if (!std::isfinite(tout)) throw std::invalid_argument("CVODE: tout = " + num(tout) + " is not finite");
+    I.nan_seen = false;
+    I.nan_count = 0;
+    I.pending = nullptr;
+    sunrealtype tret = static_cast<sunrealtype>(I.t);
+    const int flag = CVode(I.mem, static_cast<sunrealtype>(tout), I.y, &tret, task);
+    I.t = static_cast<double>(tret);
+    if (flag < 0) {
+      sunrealtype tcur = 0;
+      if (CVodeGetCurrentTime(I.mem, &tcur) == CV_SUCCESS) I.t = static_cast<double>(tcur);
+      I.fail(flag, what);
+    }
+    if (I.pending) I.fail(CV_RHSFUNC_FAIL, what);
+    if (flag == CV_ROOT_RETURN) {
+      I.check(CVodeGetRootInfo(I.mem, I.roots_found.data()), "CVodeGetRootInfo");
+      return CvodeStatus::root;
+    }
+    if (flag == CV_TSTOP_RETURN) {
+      I.check(CVodeSetStopTime(I.mem, std::numeric_limits<sunrealtype>::infinity()), "CVodeSetStopTime");
+      return CvodeStatus::stop_time;
+    }
+    return CvodeStatus::reached;
   }
-  if (I.pending) I.fail(CV_RHSFUNC_FAIL, what);
-  if (flag == CV_ROOT_RETURN) {
-    I.check(CVodeGetRootInfo(I.mem, I.roots_found.data()), "CVodeGetRootInfo");
-    return CvodeStatus::root;
-  }
-  if (flag == CV_TSTOP_RETURN) {
-    I.check(CVodeSetStopTime(I.mem, std::numeric_limits<sunrealtype>::infinity()), "CVodeSetStopTime");
-    return CvodeStatus::stop_time;
-  }
-  return CvodeStatus::reached;
-}
 
   void apply_tolerances() {
     if (opt.atol_vec.empty()) {
