@@ -112,13 +112,17 @@ Machine: {platform.machine()}, Python {platform.python_version()}, numpy {np.__v
 
 CVODE (analytic Jacobian) is {lsoda[1] / cv_wall:.0f}x faster than LSODA and {bdf[1] / cv_wall:.0f}x faster than
 scipy's BDF here. Most of the gap is the cost of a Python right-hand side (scipy calls it
-{lsoda[3]} and {bdf[3]} times against CVODE's {rows[0][3]}).
+{lsoda[3]} and {bdf[3]} times against CVODE's {rows[0][3]}). The two CVODE rows differ by
+step-size selection, not by the cost of the Jacobian (4 x 4, evaluated a few hundred times either way).
 """
     if not args.no_write:
         path = Path(__file__).resolve().parent.parent / "docs" / "benchmarks.md"
-        text = path.read_text() if path.exists() else "# Benchmarks\n\n"
+        text = path.read_text() if path.exists() else ""
         pattern = re.compile(r"## Open-loop motor: CVODE vs scipy\n.*?(?=\n## |\Z)", re.S)
-        text = pattern.sub(lambda m: section.rstrip("\n"), text) if pattern.search(text) else text.rstrip("\n") + "\n\n" + section
+        if pattern.search(text):
+            text = pattern.sub(lambda m: section.rstrip("\n"), text)
+        else:
+            text = (text.rstrip("\n") + "\n\n" if text.strip() else "") + section
         path.write_text(text.rstrip("\n") + "\n")
         print(f"wrote {path}")
 

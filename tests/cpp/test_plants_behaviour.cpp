@@ -164,7 +164,7 @@ TEST_CASE("plants: the chained form reproduces the motor's mechanics and nominal
   auto chain = fc::make_chained<double, 3>(
       [&](const V3& x, double d) {
         const double ta = p.K_T * x(2) - d;
-        return V3(0.0, (-fr.force(x(1), ta) - d) / p.J, p.a1 * x(1) + p.a2 * x(2));
+        return V3(0.0, (-fr.force(x(1), x(0), ta) - d) / p.J, p.a1 * x(1) + p.a2 * x(2));
       },
       [&](const V3&) { return V3(1.0, p.K_T / p.J, p.b); });
   CHECK(chain.nominal_gains().isApprox(motor.nominal_gains()));
