@@ -38,6 +38,9 @@ int run_plot_command(const CLI::App& plot) {
   for (const char* name : {"python3", "python"}) {
     const std::string candidate = dir + "/" + name;
     if (!dir.empty() && ::access(candidate.c_str(), X_OK) == 0) {
+      // argv[0] must be the full path: Python finds its virtual environment from it.
+      args[0] = candidate;
+      argv[0] = args[0].data();
       ::execv(candidate.c_str(), argv.data());
     }
   }
