@@ -284,17 +284,18 @@ void def_param_names(Cls& cls) {
   Params proto{};
   Params::fields(proto, [&cls](const fc::Field& f, const auto&) {
     const std::string name = f.name;
-    cls.def_property_readonly(
-        f.name,
-        [name](const P& p) {
-          return std::visit(
-              [&](const auto& c) -> py::object {
-                const py::dict d = params_to_dict(c.params());
-                return d[name.c_str()];
-              },
-              p.c);
-        },
-        (std::string(f.doc) + (*f.unit && std::string(f.unit) != "-" ? " [" + std::string(f.unit) + "]" : "")).c_str());
+    auto getter = [name](const P& p) {
+      return std::visit(
+          [&](const auto& c) -> py::object {
+            const py::dict d = params_to_dict(c.params());
+            return d[name.c_str()];
+          },
+          p.c);
+    };
+    const std::string doc =
+        std::string(f.doc) + (*f.unit && std::string(f.unit) != "-" ? " [" + std::string(f.unit) + "]" : "");
+    if (name == "lambda") cls.def_property_readonly("lambda_", getter, doc.c_str());  // keyword: attribute alias
+    cls.def_property_readonly(f.name, getter, doc.c_str());
   });
 }
 

@@ -221,7 +221,7 @@ void bind_integrate(py::module_& m) {
         }
         return visit_plant(plant, [&r](const auto& p) -> py::object { return run(p, r); });
       },
-      py::arg("plant"), py::arg("x0") = py::none(), py::arg("t"), py::arg("u") = 0.0, py::arg("d") = 0.0,
+      py::arg("plant"), py::arg("x0").none(true), py::arg("t"), py::arg("u") = 0.0, py::arg("d") = 0.0,
       py::arg("method") = "cvode", py::arg("rtol") = 1e-6, py::arg("atol") = 1e-9, py::arg("max_step") = 0.0,
       py::arg("max_steps") = 100000, py::arg("lmm") = "bdf", py::arg("jacobian") = "auto", py::arg("init_step") = 0.0,
       R"doc(Integrate a plant's open-loop ODE x' = deriv(x, u, d) over the output times t.
@@ -230,7 +230,7 @@ Parameters
 ----------
 plant : InductionMotor, CoulombMass, Pendulum, Maglev or ChainedPlant
     The plant.
-x0 : array_like, shape (nx,), optional
+x0 : array_like, shape (nx,) or None
     Initial state; None takes plant.initial_state().
 t : array_like, shape (nt,)
     Strictly increasing output times; t[0] is the start time.

@@ -97,14 +97,20 @@ void def_param_properties(Cls& cls) {
   P::fields(p, [&cls](const Field& f, const auto& member) {
     using T = std::decay_t<decltype(member)>;
     const std::string name = f.name;
-    cls.def_property_readonly(f.name, [name](const Model& m) {
+    auto getter = [name](const Model& m) {
       py::object out;
       P::fields(m.params(), [&](const Field& g, const auto& value) {
         if constexpr (std::is_same_v<std::decay_t<decltype(value)>, T>)
           if (name == g.name) out = member_to_py(value);
       });
       return out;
-    }, (std::string(f.doc) + " [" + f.unit + "]").c_str());
+    };
+    const std::string doc = std::string(f.doc) + " [" + f.unit + "]";
+    // A field named like a Python keyword (the observer's `lambda`) is reachable as attribute
+    // `lambda_` too, the usual Python spelling; the original name stays for getattr and dicts.
+    const bool keyword = name == "lambda";
+    if (keyword) cls.def_property_readonly((name + "_").c_str(), getter, doc.c_str());
+    cls.def_property_readonly(f.name, getter, doc.c_str());
   });
   cls.def_property_readonly("params", [](const Model& m) { return params_to_dict(m.params()); },
                             "All parameters as a dict.");
