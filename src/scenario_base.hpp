@@ -15,6 +15,22 @@ namespace frictionctl::scenarios {
 /// Tree provides sections(), `static constexpr const char* name, summary`, `RunOptions run_defaults() const`,
 /// `void check() const` (cross-section rules, throws std::invalid_argument), `make_loop() const` (the
 /// ClosedLoop with the tree's parameters) and `SimSpec spec() const`.
+/// A scenario's default run options: the integrator, t_end, and what differs between scenarios.
+inline RunOptions run_defaults_with(const char* integrator, double t_end, double atol, double dt, double dt_out,
+                                    double max_step) {
+  RunOptions o;
+  o.integrator = integrator;
+  o.t_end = t_end;
+  o.rtol = 1e-6;
+  o.atol = atol;
+  o.dt = dt;
+  o.dt_out = dt_out;
+  o.sample_time = 0.0;  // continuous controller
+  o.max_step = max_step;
+  o.max_steps = 100000;
+  return o;
+}
+
 template <typename Tree>
 class TreeScenario final : public Scenario {
  public:

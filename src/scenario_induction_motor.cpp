@@ -52,17 +52,8 @@ struct InductionMotorScenario {
   }
 
   RunOptions run_defaults() const {
-    RunOptions o;
-    o.t_end = 100.0;
-    o.integrator = "cvode";
-    o.rtol = 1e-6;
-    o.atol = 1e-9;
-    o.dt = 1e-5;
-    o.dt_out = 0.01;
-    o.sample_time = 0.0;
-    o.max_step = 0.0;
-    o.max_steps = 100000;
-    return o;
+    // RK4 (if chosen) needs dt <= ~3e-6: the bristle dynamics have eigenvalues near sigma0 |v| / g(v).
+    return run_defaults_with("cvode", 100.0, 1e-9, 2e-6, 0.01, 0.0);
   }
   void check() const {}
 

@@ -50,17 +50,7 @@ struct MaglevScenario {
   }
 
   RunOptions run_defaults() const {
-    RunOptions o;
-    o.t_end = 200.0;
-    o.integrator = "cvode";
-    o.rtol = 1e-6;
-    o.atol = 1e-8;
-    o.dt = 1e-3;
-    o.dt_out = 0.01;
-    o.sample_time = 0.0;
-    o.max_step = 0.01;
-    o.max_steps = 100000;
-    return o;
+    return run_defaults_with("cvode", 200.0, 1e-8, 1e-3, 0.01, 0.01);
   }
   void check() const {}
 

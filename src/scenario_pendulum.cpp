@@ -57,17 +57,8 @@ struct PendulumScenario {
   }
 
   RunOptions run_defaults() const {
-    RunOptions o;
-    o.t_end = 30.0;
-    o.integrator = "rk4";  // twisting switches its sign every step: a fixed step is the honest choice
-    o.rtol = 1e-6;
-    o.atol = 1e-8;
-    o.dt = 1e-4;
-    o.dt_out = 0.001;
-    o.sample_time = 0.0;
-    o.max_step = 0.001;
-    o.max_steps = 100000;
-    return o;
+    // Twisting switches its sign every step: a fixed step is the honest integrator for it.
+    return run_defaults_with("rk4", 30.0, 1e-8, 1e-4, 0.001, 0.001);
   }
   void check() const {}
 
