@@ -41,6 +41,10 @@ struct PendulumScenario {
   SwitcherParams<double> schedule = [] {
     SwitcherParams<double> s;
     s.t_switch = 15.0;
+    // Twisting's instantaneous output jumps between +-(r1 + r2); matching the cascade's integral to
+    // whichever value it had at t = 15 injects a large transient. The cascade's observers have
+    // tracked the plant since t = 0, so it takes over cleanly from its own law.
+    s.bumpless = false;
     return s;
   }();
   SignalP reference = sines(1.0, 1.0);

@@ -54,6 +54,8 @@ def test_pendulum_ihosmc_smoother_than_twisting(cli, tmp_path):
     assert twist["max"] < 0.05 and ihosmc["max"] < 0.05
     # ... but IHOSMC does it with a control input that varies a hundred times less.
     assert ihosmc["chattering"] < 0.01 * twist["chattering"]
+    # The hand-over itself is clean: the cascade's observers have tracked the plant since t = 0.
+    assert window(d, 15, 20)["max"] < 0.05
     assert set(np.unique(d["active"])) == {0.0, 1.0}
 
 

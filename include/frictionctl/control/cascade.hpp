@@ -145,6 +145,17 @@ class Cascade : public SampledForm<Cascade<Scalar, N>, Scalar, N, 2 * N, Cascade
     return out;
   }
 
+  /// While another controller drives the plant (before a hand-over): the observers keep estimating
+  /// eta_i from the input the plant really gets (u_applied for the last loop, the measured next state
+  /// for the others), so they are warm when this controller takes over; the integrals stay put.
+  void track(const CState& xc, const Measurement& y, Scalar u_applied, CState& dxc) const noexcept {
+    for (int i = 0; i < N; ++i) {
+      dxc(i) = Scalar(0);
+      const Scalar ui = i + 1 < N ? y(i + 1) : u_applied;
+      dxc(N + i) = p_.observer ? obs_[i].dw(xc(N + i), y(i), ui) : Scalar(0);
+    }
+  }
+
   /// Integrals at zero, observers started at eta_hat = 0.
   CState initial_state(const Measurement& y0, Scalar /*r0*/) const noexcept {
     CState xc = CState::Zero();

@@ -2,20 +2,32 @@
 // controllers on at t = 50, 15 and 100).
 //
 // The controller state is [A's states, B's states]; only the active controller's states move. The
-// simulator stops its integrator at switch_time() and calls on_switch() there, which starts B from
-// its initial state and, when `bumpless` is set, lets B set its integral states so that its output
+// simulator stops its integrator at switch_time() and calls on_switch() there, which starts B (a
+// cascade's observers have been tracking the plant under A's input all along, so they are warm;
+// other controllers start from their initial state) and, when `bumpless` is set, lets B set its integral states so that its output
 // equals A's last applied output (possible for Cascade, Pid and SuperTwisting, not for the
 // memoryless Twisting or Null). The sampled form does the same at the first sample at or after
 // t_switch (to the nearest sample).
 #pragma once
 
 #include <type_traits>
+#include <utility>
 
 #include "frictionctl/control/sampled.hpp"
 #include "frictionctl/core/params.hpp"
 #include "frictionctl/core/types.hpp"
 
 namespace frictionctl {
+
+namespace detail {
+template <typename C, typename = void>
+struct has_track : std::false_type {};
+template <typename C>
+struct has_track<C, std::void_t<decltype(std::declval<const C&>().track(
+                        std::declval<const typename C::CState&>(), std::declval<const typename C::Measurement&>(),
+                        std::declval<typename C::scalar_type>(), std::declval<typename C::CState&>()))>>
+    : std::true_type {};
+}  // namespace detail
 
 template <typename Scalar>
 struct SwitcherParams {
@@ -89,7 +101,12 @@ class Switcher : public SampledForm<Switcher<A, B>, typename A::scalar_type, A::
       out.u = out.a.u;
       out.u_unsat = out.a.u_unsat;
       dxc.template head<A::nc>() = da;
-      dxc.template tail<B::nc>().setZero();
+      if constexpr (detail::has_track<B>::value) {
+        b_.track(xb, y, out.u, db);  // warm up B's observers on the input A applies
+        dxc.template tail<B::nc>() = db;
+      } else {
+        dxc.template tail<B::nc>().setZero();
+      }
     } else {
       out.second = true;
       out.b = b_.evaluate(t, xb, y, r, dr, db);
@@ -113,7 +130,9 @@ class Switcher : public SampledForm<Switcher<A, B>, typename A::scalar_type, A::
   bool on_switch(Scalar t, CState& xc, const Measurement& y, Scalar r, Scalar dr) const noexcept {
     typename A::CState xa = xc.template head<A::nc>(), da;
     const Scalar u_prev = a_.evaluate(t, xa, y, r, dr, da).u;
-    typename B::CState xb = b_.initial_state(y, r);
+    // Keep B's tracked observer states (see track()); restart from scratch only what cannot track.
+    typename B::CState xb = xc.template tail<B::nc>();
+    if constexpr (!detail::has_track<B>::value) xb = b_.initial_state(y, r);
     const bool matched = p_.bumpless && b_.match_output(xb, y, r, dr, u_prev);
     xc.template tail<B::nc>() = xb;
     return matched;
