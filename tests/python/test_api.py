@@ -86,3 +86,30 @@ def test_metrics_function_matches_closed_forms():
     assert m["iae"] == pytest.approx(4.0, rel=1e-6)
     assert m["ise"] == pytest.approx(np.pi, rel=1e-6)
     assert m["chattering"] == pytest.approx(4 / (2 * np.pi), rel=1e-6)
+
+
+def test_sampled_data_mode_holds_u_and_converges_to_continuous():
+    cont = fc.run("coulomb-mass", t_end=60.0)
+    coarse = fc.run("coulomb-mass", t_end=60.0, sample_time=0.05)
+    assert coarse.solver["mode"] == "sampled" and coarse.solver["sample_time"] == 0.05
+    # zero-order hold: within each sample period (5 output rows of 0.01) u does not change
+    k = np.floor(coarse.t / 0.05 + 1e-9).astype(int)  # a row at a sample time shows that sample's u
+    t_in = coarse.t > 50.0
+    blocks = np.unique(k[t_in])
+    assert len(blocks) > 100
+    for blk in blocks:
+        assert np.ptp(coarse.u[(k == blk) & t_in]) == 0.0
+    assert np.count_nonzero(np.diff(coarse.u[t_in])) > 50  # and it does change from sample to sample
+    # as Ts shrinks, the sampled loop approaches the continuous one (the motor: smooth, no stick-slip)
+    motor = fc.run("induction-motor", t_end=10.0)
+    errs = []
+    for ts in (0.002, 0.001, 0.0003):  # 0.0003 does not divide the output grid: samples and outputs interleave
+        tr = fc.run("induction-motor", t_end=10.0, sample_time=ts)
+        errs.append(np.abs(tr.x1 - motor.x1).max())
+    assert errs[0] > errs[1] > errs[2] and errs[2] < 1e-3 * 5.6
+
+
+def test_to_pandas_when_available():
+    pd = pytest.importorskip("pandas")
+    df = fc.run("maglev", t_end=1.0).to_pandas()
+    assert isinstance(df, pd.DataFrame) and list(df.columns)[:2] == ["t", "x1"]

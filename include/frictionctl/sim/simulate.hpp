@@ -187,6 +187,9 @@ RunResult simulate(const Loop& loop, const typename Loop::PlantState& x0, const 
                events.end());
   const double Ts = opt.sample_time;
   auto out_time = [&](std::size_t k) { return k >= n_out ? opt.t_end : static_cast<double>(k) * opt.dt_out; };
+  // Output, sample and event grids are computed separately and may differ by rounding: times this
+  // close are one instant (never ask the solver for a step of 1e-17).
+  auto before = [](double a, double b) { return b - a > 1e-10 * std::max(1.0, std::abs(b)); };
 
   nlohmann::json solver = {{"integrator", opt.integrator}, {"mode", Ts > 0.0 ? "sampled" : "continuous"}};
 
@@ -215,13 +218,16 @@ RunResult simulate(const Loop& loop, const typename Loop::PlantState& x0, const 
       double t = 0.0;
       for (std::size_t k = 1; k <= n_out; ++k) {
         const double tk = out_time(k);
-        while (t < tk) {
-          const double tb = (ev < events.size() && events[ev] <= tk) ? events[ev] : tk;
-          const auto n = static_cast<int>(std::max(1.0, std::ceil((tb - t) / opt.dt - 1e-9)));
-          rk4_integrate(f, t, tb, Xs, n);
-          steps += n;
+        while (before(t, tk)) {
+          const bool at_event = ev < events.size() && !before(tk, events[ev]);
+          const double tb = at_event ? events[ev] : tk;
+          if (before(t, tb)) {
+            const auto n = static_cast<int>(std::max(1.0, std::ceil((tb - t) / opt.dt - 1e-9)));
+            rk4_integrate(f, t, tb, Xs, n);
+            steps += n;
+          }
           t = tb;
-          if (ev < events.size() && t == events[ev]) handle_event(events[ev++], Xs);
+          if (at_event) handle_event(events[ev++], Xs);
         }
         if (!Xs.allFinite())
           throw SolverFailure("rk4: state became non-finite before t = " + std::to_string(tk) +
@@ -245,15 +251,15 @@ RunResult simulate(const Loop& loop, const typename Loop::PlantState& x0, const 
       cv.set_stop_time(next_stop());
       for (std::size_t k = 1; k <= n_out; ++k) {
         const double tk = out_time(k);
-        while (cv.t() < tk) {
-          const bool at_event = ev < events.size() && events[ev] <= tk;
+        while (before(cv.t(), tk)) {
+          const bool at_event = ev < events.size() && !before(tk, events[ev]);
           const double tb = at_event ? events[ev] : tk;
           try {
-            ode.advance(tb);
+            if (before(cv.t(), tb)) ode.advance(tb);
           } catch (const CvodeError& e) {
             throw SolverFailure(std::string("cvode: ") + e.what());
           }
-          if (at_event && cv.t() >= tb) {
+          if (at_event && !before(cv.t(), tb)) {
             X Xs = ode.state();
             handle_event(events[ev++], Xs);
             ode.reinit(tb, Xs);
@@ -315,7 +321,7 @@ RunResult simulate(const Loop& loop, const typename Loop::PlantState& x0, const 
       if (ode) {
         ode->solver().set_stop_time(t_break);
         try {
-          while (ode->t() < tb) ode->advance(tb);
+          while (before(ode->t(), tb)) ode->advance(tb);
         } catch (const CvodeError& e) {
           throw SolverFailure(std::string("cvode: ") + e.what());
         }
@@ -330,16 +336,18 @@ RunResult simulate(const Loop& loop, const typename Loop::PlantState& x0, const 
     };
     for (std::size_t k = 1; k <= n_out; ++k) {
       const double tk = out_time(k);
-      while (t < tk) {
+      while (before(t, tk)) {
         double t_break = std::min(next_sample(), opt.t_end);
         if (ev < events.size() && events[ev] < t_break) t_break = events[ev];
-        advance_to(std::min(tk, t_break), t_break);
+        const double tb = before(tk, t_break) ? tk : t_break;  // an output this close to a sample is the sample
+        if (before(t, tb)) advance_to(tb, t_break);
+        t = tb;
         bool restart = false;
-        if (ev < events.size() && t >= events[ev]) {
+        if (ev < events.size() && !before(t, events[ev])) {
           ++ev;
           restart = true;
         }
-        if (std::abs(t - next_sample()) <= 1e-12 * std::max(1.0, t)) {
+        if (!before(t, next_sample())) {
           sample(t);
           ++j;
           restart = true;
