@@ -12,6 +12,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <optional>
 #include <string>
 #include <type_traits>
@@ -87,12 +88,72 @@ double active_of(const O& out) {
     return 0.0;
 }
 
-/// The continuous closed loop as CVODE's right-hand side.
+/// Jacobian of the continuous closed loop X' = [f(x, u(X), d); fc(X)], X = [x; xc].
+///
+/// The plant block is the plant's analytic df/dx at the current input. The controller enters
+/// through u and xc' only, so it is differentiated numerically on its own: one forward difference
+/// per measured state and per controller state (ny + nc controller evaluations, plus one plant
+/// evaluation for df/du), instead of CVODE's nx + nc full right-hand sides. The chapter's law is
+/// not differentiable everywhere (sig(e, 1/2) has an infinite slope at e = 0, saturation a kink),
+/// which is why no closed form is attempted: a difference quotient gives the finite secant slope
+/// that Newton's method needs there, like CVODE's own difference quotients.
+template <typename Loop>
+void closed_loop_jacobian(const Loop& loop, double t, const typename Loop::State& X,
+                          Eigen::Matrix<double, Loop::n, Loop::n>& J) {
+  constexpr int nx = Loop::nx, nc = Loop::nc, ny = Loop::ny;
+  using PX = typename Loop::PlantState;
+  using CX = typename Loop::CState;
+  using Y = typename Loop::Measurement;
+  const auto& ctrl = loop.controller();
+  double r, dr;
+  loop.reference().eval(t, r, dr);
+  const double d = loop.disturbance().value(t);
+  const PX x = X.template head<nx>();
+  const CX xc = X.template tail<nc>();
+  const Y y = Loop::measure(x);
+  CX dxc0, dxc1;
+  const double u0 = ctrl.evaluate(t, xc, y, r, dr, dxc0).u;
+
+  Eigen::Matrix<double, nx, nx> Jp;
+  loop.plant().jacobian(x, u0, d, Jp);
+  // The sqrt of the unit roundoff balances truncation and rounding error of a forward difference.
+  const double srur = std::sqrt(std::numeric_limits<double>::epsilon());
+  auto inc = [srur](double v) { return srur * std::max(std::abs(v), 1.0); };
+  PX f0, f1;
+  const double hu = inc(u0);
+  loop.plant().deriv(x, u0, d, f0);
+  loop.plant().deriv(x, u0 + hu, d, f1);
+  const PX dfdu = (f1 - f0) / hu;
+
+  J.setZero();
+  J.template topLeftCorner<nx, nx>() = Jp;
+  for (int j = 0; j < ny; ++j) {
+    Y yj = y;
+    const double h = inc(y(j));
+    yj(j) += h;
+    const double du = (ctrl.evaluate(t, xc, yj, r, dr, dxc1).u - u0) / h;
+    J.template block<nx, 1>(0, j) += dfdu * du;
+    J.template block<nc, 1>(nx, j) = (dxc1 - dxc0) / h;
+  }
+  for (int k = 0; k < nc; ++k) {
+    CX xk = xc;
+    const double h = inc(xc(k));
+    xk(k) += h;
+    const double du = (ctrl.evaluate(t, xk, y, r, dr, dxc1).u - u0) / h;
+    J.template block<nx, 1>(0, nx + k) = dfdu * du;
+    J.template block<nc, 1>(nx, nx + k) = (dxc1 - dxc0) / h;
+  }
+}
+
+/// The continuous closed loop as CVODE's right-hand side, with its Jacobian.
 template <typename Loop>
 struct LoopRhs {
   using State = typename Loop::State;
   const Loop* loop;
   void operator()(double t, const State& x, State& dx) const { loop->deriv(t, x, dx); }
+  void jacobian(double t, const State& x, Eigen::Matrix<double, Loop::n, Loop::n>& J) const {
+    closed_loop_jacobian(*loop, t, x, J);
+  }
 };
 
 /// The plant alone with its input held at *u (sampled-data mode).

@@ -1,0 +1,85 @@
+// The closed-loop Jacobian handed to CVODE (plant analytic, controller by forward differences)
+// against central finite differences of the whole closed-loop right-hand side: a Jacobian that
+// disagrees with its own ODE is wrong. States are chosen away from the law's kinks (e_i = 0,
+// where sig(e, 1/2) has an infinite slope, and v = 0 in LuGre), where both must agree.
+#include <cmath>
+
+#include <doctest/doctest.h>
+
+#include "frictionctl/control/cascade.hpp"
+#include "frictionctl/friction/lugre.hpp"
+#include "frictionctl/plants/induction_motor.hpp"
+#include "frictionctl/sim/simulate.hpp"
+
+namespace fc = frictionctl;
+
+namespace {
+
+using Plant = fc::InductionMotor<double, fc::LuGre<double>>;
+using Ctrl = fc::Cascade<double, 3>;
+using Loop = fc::ClosedLoop<Plant, Ctrl>;
+
+Loop motor_loop(double u_max) {
+  fc::CascadeParams<double, 3> c;
+  const fc::InductionMotorParams<double> m{};
+  c.delta1 << 25.0, 100.0, 500.0;
+  c.delta2 << 2.3, 10.0, 50.0;
+  c.lambda << 5.0, 20.0, 50.0;
+  c.g << 1.0, m.K_T / m.J, m.b;
+  c.u_min = -u_max;
+  c.u_max = u_max;
+  fc::SignalParams<double, 2> r;
+  r.amplitude(0) = 5.6;
+  r.omega(0) = 0.4 * M_PI;
+  r.envelope_omega = 0.02 * M_PI;
+  fc::SignalParams<double, 2> d;
+  d.offset = 0.8;
+  return Loop(Plant(m, fc::LuGre<double>()), Ctrl(c), fc::Signal<double, 2>(r), fc::Signal<double, 2>(d));
+}
+
+// Largest entry difference, relative to the largest entry of its row (stiff and slow rows alike).
+double mismatch(const Loop& loop, double t, const Loop::State& X) {
+  constexpr int n = Loop::n;
+  Eigen::Matrix<double, n, n> J, Jfd;
+  fc::sim_detail::closed_loop_jacobian(loop, t, X, J);
+  for (int k = 0; k < n; ++k) {
+    const double h = 1e-7 * (1.0 + std::abs(X(k)));
+    Loop::State xp = X, xm = X, fp, fm;
+    xp(k) += h;
+    xm(k) -= h;
+    loop.deriv(t, xp, fp);
+    loop.deriv(t, xm, fm);
+    Jfd.col(k) = (fp - fm) / (2 * h);
+  }
+  double worst = 0;
+  for (int i = 0; i < n; ++i) {
+    const double scale = 1.0 + Jfd.row(i).cwiseAbs().maxCoeff();
+    worst = std::max(worst, (J.row(i) - Jfd.row(i)).cwiseAbs().maxCoeff() / scale);
+  }
+  return worst;
+}
+
+}  // namespace
+
+TEST_CASE("sim: closed-loop Jacobian of the motor cascade matches finite differences of the loop") {
+  const Loop loop = motor_loop(1e6);
+  Loop::State X;
+  // angle, speed, current, bristle deflection, three integrals, three observer states
+  X << 0.3, 1.2, -0.4, 8e-6, 0.05, -0.2, 0.1, -1.0, 2.0, -3.0;
+  CHECK(mismatch(loop, 1.7, X) < 1e-5);
+  X << -1.1, -0.6, 2.5, -9e-6, -0.3, 0.4, -0.02, 0.5, -40.0, 7.0;
+  CHECK(mismatch(loop, 23.4, X) < 1e-5);
+}
+
+TEST_CASE("sim: closed-loop Jacobian sees that a saturated input does not depend on the state") {
+  const Loop loop = motor_loop(1e-3);  // every state here drives u into its limit
+  Loop::State X;
+  X << 0.3, 1.2, -0.4, 8e-6, 0.05, -0.2, 0.1, -1.0, 2.0, -3.0;
+  CHECK(mismatch(loop, 1.7, X) < 1e-5);
+  Eigen::Matrix<double, Loop::n, Loop::n> J;
+  fc::sim_detail::closed_loop_jacobian(loop, 1.7, X, J);
+  // x3' = a1 x2 + a2 x3 + b u: with u stuck at its limit only the plant's own terms remain
+  CHECK(J(2, 0) == 0.0);
+  CHECK(J(2, 4) == 0.0);
+  CHECK(J(2, 2) == doctest::Approx(-100.0));
+}
