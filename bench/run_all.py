@@ -94,8 +94,15 @@ def bench_scenarios(repeat, lines):
             for k, v in opts.items():
                 if k != "integrator":
                     args += [f"--{k.replace('_', '-')}", str(v)]
-            cli_t = statistics.median(run_child(args)[0] for _ in range(repeat))
-            py_t, tr = median_wall(lambda: fc.run(name, **opts), repeat)
+            try:
+                cli_t = statistics.median(run_child(args)[0] for _ in range(repeat))
+                py_t, tr = median_wall(lambda: fc.run(name, **opts), repeat)
+            except (RuntimeError, fc.SolverError) as e:
+                reason = str(e).split("failed: ")[-1].strip().splitlines()[0]
+                lines.append(f"| {name} | {integ} | - | - | - | failed | failed | - | {rhs_cost * 1e9:.0f} | "
+                             f"{reason[:90]} |")
+                print(lines[-1], flush=True)
+                continue
             st = tr.solver
             inner = tr.meta["wall_seconds"]
             overhead = inner / (st["rhs_evals"] * rhs_cost)
