@@ -2201,7 +2201,7 @@ class Switcher:
         """
         Sampled form: time counted since reset() [s].
         """
-class SolverError(RuntimeError):
+class SolverError(IntegrationError):
     pass
 def _describe(arg0: str) -> str:
     ...

@@ -47,7 +47,8 @@ fc::io::Trace trace_from(const std::vector<std::string>& names, const std::vecto
 }  // namespace
 
 void bind_sim(py::module_& m) {
-  py::register_exception<fc::SolverFailure>(m, "SolverError", PyExc_RuntimeError);
+  // A scenario's solver failure is an integration failure too: `except fc.IntegrationError` catches both.
+  py::register_exception<fc::SolverFailure>(m, "SolverError", m.attr("IntegrationError"));
 
   m.def("_scenario_names", &fc::scenario_names);
   m.def("_describe", [](const std::string& name) { return fc::make_scenario(name)->describe().dump(); });

@@ -78,6 +78,8 @@ def test_errors_are_python_exceptions_with_the_cli_messages():
         fc.run("pendulum", t_end=0)
     with pytest.raises(fc.SolverError, match="t="):
         fc.run("induction-motor", t_end=1.0, max_steps=5)
+    # one family of solver failures for scenarios and fc.integrate
+    assert issubclass(fc.SolverError, fc.IntegrationError) and issubclass(fc.IntegrationError, RuntimeError)
 
 
 def test_metrics_function_matches_closed_forms():
