@@ -157,8 +157,16 @@ int run_scenario_command(const ScenarioCommands& cmd) {
 
   // run
   RunOptions opt = cmd.opt;
-  if (cmd.run->count("--t-end") > 0 && !(opt.t_end > 0.0))
-    throw InputError("t_end = " + io::format_number(opt.t_end) + ": must be > 0");
+  // In RunOptions 0 means "the scenario's default"; typed on the command line, 0 is a bad value.
+  const std::pair<const char*, double> must_be_positive[] = {
+      {"t_end", opt.t_end}, {"rtol", opt.rtol}, {"atol", opt.atol}, {"dt", opt.dt}, {"dt_out", opt.dt_out},
+      {"max_steps", static_cast<double>(opt.max_steps)}};
+  for (const auto& [key, value] : must_be_positive) {
+    std::string flag = std::string("--") + key;
+    for (auto& c : flag) c = c == '_' ? '-' : c;
+    if (cmd.run->count(flag) > 0 && value == 0.0)  // other bad values get the full range below
+      throw InputError(std::string(key) + " = " + io::format_number(value) + ": must be > 0");
+  }
   // Precedence: scenario defaults < config file < --set and the command-line options.
   if (!cmd.config.empty()) apply_config(read_config(cmd.config), cmd.name, *s, opt);
   for (const auto& kv : cmd.sets) {

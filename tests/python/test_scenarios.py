@@ -119,6 +119,8 @@ def test_describe_json_lists_every_parameter(cli):
         (["run", "pendulum", "--rtol", "-1"], "rtol = -1: must be in [1e-14, 1)"),
         (["run", "pendulum", "--t-end", "-3"], "t_end = -3: must be > 0"),
         (["run", "pendulum", "--t-end", "0"], "t_end = 0: must be > 0"),
+        (["run", "pendulum", "--atol", "0"], "atol = 0: must be > 0"),
+        (["run", "pendulum", "--max-steps", "0"], "max_steps = 0: must be > 0"),
     ],
 )
 def test_bad_input_is_one_line_with_exit_2(cli, tmp_path, args, message):
