@@ -39,7 +39,7 @@ def test_stub_matches_the_module():
                    and not issubclass(getattr(_core, n), BaseException)}
     mod_functions = {n for n in public(_core) if callable(getattr(_core, n)) and n not in mod_classes
                      and not inspect.isclass(getattr(_core, n))}
-    assert set(classes) >= mod_classes, "classes missing from the stub; regenerate it (docs/python.md)"
+    assert set(classes) >= mod_classes, "classes missing from the stub; regenerate it with scripts/make-stubs"
     assert {c for c in classes if not c.endswith("Error")} <= mod_classes, "the stub declares classes the module lacks"
     assert {f for f in functions if not f.startswith("_")} == mod_functions
     for name in mod_classes:
