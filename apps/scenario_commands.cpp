@@ -16,7 +16,7 @@ namespace frictionctl::cli {
 namespace {
 
 const char* const kOptionKeys[] = {"t_end", "integrator", "rtol", "atol", "dt", "dt_out",
-                                   "sample_time", "max_step", "max_steps"};
+                                   "sample_time", "max_step", "max_steps", "kernels"};
 
 bool is_option_key(const std::string& k) {
   for (const char* o : kOptionKeys)
@@ -66,6 +66,7 @@ void apply_config(const nlohmann::json& cfg, const std::string& scenario, Scenar
     if (opt.sample_time < 0.0) opt.sample_time = o.sample_time;
     if (opt.max_step < 0.0) opt.max_step = o.max_step;
     if (opt.max_steps == 0) opt.max_steps = o.max_steps;
+    if (opt.kernels.empty()) opt.kernels = o.kernels;
   } catch (const std::invalid_argument& e) {
     throw InputError(std::string("--config: ") + e.what());
   }
@@ -117,6 +118,8 @@ void add_scenario_commands(CLI::App& app, ScenarioCommands& cmd) {
   r->add_option("--sample-time", cmd.opt.sample_time, "Controller sample time Ts [s]; 0 = continuous controller");
   r->add_option("--max-step", cmd.opt.max_step, "CVODE largest step [s]; 0 = unlimited");
   r->add_option("--max-steps", cmd.opt.max_steps, "CVODE internal steps allowed per output interval");
+  r->add_option("--kernels", cmd.opt.kernels,
+                "CVODE vector and dense-LU code: eigen (default) or sundials (the linked library's own)");
   r->add_option("--out,-o", cmd.out, "Trace CSV file; the sidecar goes beside it as .json");
   r->add_flag("--quiet,-q", cmd.quiet, "Print nothing on success");
 }

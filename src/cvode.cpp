@@ -2,6 +2,8 @@
 // failure turned into a one-line CvodeError. Builds against SUNDIALS 6.x and 7.x.
 #include "frictionctl/integrate/cvode.hpp"
 
+#include "cvode_kernels.hpp"
+
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -317,6 +319,9 @@ Cvode::Cvode(int n, RhsFn rhs, void* user, double t0, const double* x0, const Cv
   if (!I.y) throw std::bad_alloc();
   double* y = N_VGetArrayPointer(I.y);
   for (int i = 0; i < n; ++i) y[i] = x0[i];
+  // Before CVodeInit: CVODE clones its work vectors from y, and clones inherit the ops.
+  const bool eigen = opt.kernels == CvodeKernels::eigen;
+  if (eigen) cvode_kernels::install_vector_ops(I.y);
 
   I.mem = CVodeCreate(opt.method == CvodeMethod::bdf ? CV_BDF : CV_ADAMS, I.ctx);
   if (!I.mem) throw std::bad_alloc();
@@ -334,7 +339,8 @@ Cvode::Cvode(int n, RhsFn rhs, void* user, double t0, const double* x0, const Cv
 
   I.A = SUNDenseMatrix(static_cast<sunindextype>(n), static_cast<sunindextype>(n), I.ctx);
   if (!I.A) throw std::bad_alloc();
-  I.LS = SUNLinSol_Dense(I.y, I.A, I.ctx);
+  if (eigen) cvode_kernels::install_matrix_ops(I.A);
+  I.LS = eigen ? cvode_kernels::make_dense_lu_solver(n, I.ctx) : SUNLinSol_Dense(I.y, I.A, I.ctx);
   if (!I.LS) throw std::bad_alloc();
   I.check(CVodeSetLinearSolver(I.mem, I.LS, I.A), "CVodeSetLinearSolver");
 }
@@ -431,6 +437,8 @@ void Cvode::dky(double t, int k, double* out) const {
   Impl& I = *impl_;
   N_Vector v = N_VMake_Serial(static_cast<sunindextype>(I.n), out, I.ctx);
   if (!v) throw std::bad_alloc();
+  // CVodeGetDky sums the history into v with v's own linear-combination op.
+  if (I.opt.kernels == CvodeKernels::eigen) cvode_kernels::install_vector_ops(v);
   const int flag = CVodeGetDky(I.mem, static_cast<sunrealtype>(t), k, v);
   N_VDestroy(v);
   if (flag < 0) {

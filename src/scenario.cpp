@@ -27,6 +27,7 @@ RunOptions resolve_options(const RunOptions& o, const RunOptions& d) {
   if (r.sample_time < 0.0) r.sample_time = d.sample_time;
   if (r.max_step < 0.0) r.max_step = d.max_step;
   if (r.max_steps == 0) r.max_steps = d.max_steps;
+  if (r.kernels.empty()) r.kernels = d.kernels.empty() ? "eigen" : d.kernels;
 
   require_range(std::isfinite(r.t_end) && r.t_end > 0.0 && r.t_end <= 1e7, "t_end", r.t_end, "in (0, 1e7]");
   if (r.integrator != "cvode" && r.integrator != "rk4")
@@ -42,13 +43,16 @@ RunOptions resolve_options(const RunOptions& o, const RunOptions& d) {
                 r.sample_time, "0 (continuous) or in (0, t_end]");
   require_range(std::isfinite(r.max_step) && r.max_step >= 0.0, "max_step", r.max_step, ">= 0 (0 = unlimited)");
   if (r.max_steps < 1) throw std::invalid_argument("max_steps = " + std::to_string(r.max_steps) + ": must be >= 1");
+  if (r.kernels != "eigen" && r.kernels != "sundials")
+    throw std::invalid_argument("kernels = '" + r.kernels + "': must be one of eigen, sundials");
   return r;
 }
 
 nlohmann::json options_to_json(const RunOptions& o) {
   return {{"t_end", o.t_end},   {"integrator", o.integrator}, {"rtol", o.rtol},
           {"atol", o.atol},     {"dt", o.dt},                 {"dt_out", o.dt_out},
-          {"sample_time", o.sample_time}, {"max_step", o.max_step}, {"max_steps", o.max_steps}};
+          {"sample_time", o.sample_time}, {"max_step", o.max_step}, {"max_steps", o.max_steps},
+          {"kernels", o.kernels}};
 }
 
 RunOptions options_from_json(const nlohmann::json& obj) {
@@ -74,6 +78,11 @@ RunOptions options_from_json(const nlohmann::json& obj) {
     if (!obj["integrator"].is_string())
       throw std::invalid_argument("integrator: expected \"cvode\" or \"rk4\", got " + obj["integrator"].dump());
     o.integrator = obj["integrator"].get<std::string>();
+  }
+  if (obj.contains("kernels")) {
+    if (!obj["kernels"].is_string())
+      throw std::invalid_argument("kernels: expected \"eigen\" or \"sundials\", got " + obj["kernels"].dump());
+    o.kernels = obj["kernels"].get<std::string>();
   }
   return o;
 }

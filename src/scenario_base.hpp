@@ -28,6 +28,7 @@ inline RunOptions run_defaults_with(const char* integrator, double t_end, double
   o.sample_time = 0.0;  // continuous controller
   o.max_step = max_step;
   o.max_steps = 100000;
+  o.kernels = "eigen";
   return o;
 }
 

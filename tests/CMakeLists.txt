@@ -5,6 +5,8 @@ include(doctest)
 file(GLOB FRICTIONCTL_TEST_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/cpp/*.cpp")
 add_executable(frictionctl_tests ${FRICTIONCTL_TEST_SOURCES})
 target_link_libraries(frictionctl_tests PRIVATE frictionctl::sim doctest::doctest)
+# src/ for the internal headers tested directly (cvode_kernels.hpp).
+target_include_directories(frictionctl_tests PRIVATE "${PROJECT_SOURCE_DIR}/src")
 target_compile_options(frictionctl_tests PRIVATE ${FRICTIONCTL_WARNINGS})
 doctest_discover_tests(frictionctl_tests)
 

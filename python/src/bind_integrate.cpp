@@ -187,7 +187,8 @@ void bind_integrate(py::module_& m) {
       "integrate",
       [](const py::object& plant, const py::object& x0, const py::object& t, const py::object& u, const py::object& d,
          const std::string& method, double rtol, const py::object& atol, double max_step, long max_steps,
-         const std::string& lmm, const std::string& jacobian, double init_step) {
+         const std::string& lmm, const std::string& jacobian, double init_step,
+         const std::string& kernels) {
         Request r;
         auto ta = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(t);
         if (!ta || ta.ndim() != 1 || ta.shape(0) < 1) throw py::value_error("t must be a 1-D array of output times");
@@ -202,6 +203,8 @@ void bind_integrate(py::module_& m) {
         if (jacobian != "auto" && jacobian != "analytic" && jacobian != "dq")
           throw py::value_error("jacobian = '" + jacobian + "': must be 'auto', 'analytic' or 'dq'");
         if (!(max_step >= 0.0)) throw py::value_error("max_step must be >= 0 (0: unbounded)");
+        if (kernels != "eigen" && kernels != "sundials")
+          throw py::value_error("kernels = '" + kernels + "': must be 'eigen' or 'sundials'");
         r.x0 = x0;
         r.u = make_signal(u, r.t, "u");
         r.d = make_signal(d, r.t, "d");
@@ -212,6 +215,7 @@ void bind_integrate(py::module_& m) {
         r.opt.max_steps = max_steps;
         r.opt.init_step = init_step;
         r.opt.method = lmm == "bdf" ? fc::CvodeMethod::bdf : fc::CvodeMethod::adams;
+        r.opt.kernels = kernels == "eigen" ? fc::CvodeKernels::eigen : fc::CvodeKernels::sundials;
         if (py::isinstance<py::float_>(atol) || py::isinstance<py::int_>(atol)) {
           r.opt.atol = atol.cast<double>();
         } else {
@@ -224,6 +228,7 @@ void bind_integrate(py::module_& m) {
       py::arg("plant"), py::arg("x0").none(true), py::arg("t"), py::arg("u") = 0.0, py::arg("d") = 0.0,
       py::arg("method") = "cvode", py::arg("rtol") = 1e-6, py::arg("atol") = 1e-9, py::arg("max_step") = 0.0,
       py::arg("max_steps") = 100000, py::arg("lmm") = "bdf", py::arg("jacobian") = "auto", py::arg("init_step") = 0.0,
+      py::arg("kernels") = "eigen",
       R"doc(Integrate a plant's open-loop ODE x' = deriv(x, u, d) over the output times t.
 
 Parameters
@@ -255,6 +260,9 @@ jacobian : {'auto', 'analytic', 'dq'}, default 'auto'
     unless u or d is a callable (which may depend on x).
 init_step : float, default 0
     CVODE's first step (0 = estimated).
+kernels : {'eigen', 'sundials'}, default 'eigen'
+    CVODE's vector arithmetic and dense LU: Eigen code compiled with frictionctl, or the linked
+    SUNDIALS library's own (same equations; differs by rounding, slower with Debian's build).
 
 Returns
 -------

@@ -34,6 +34,13 @@ class CvodeError : public std::runtime_error {
 
 enum class CvodeMethod { bdf, adams };
 
+/// Who does CVODE's vector arithmetic and dense linear algebra. `eigen` (the default): Eigen
+/// expressions and Eigen::PartialPivLU, compiled with frictionctl's flags and specialised for up to
+/// 16 states. `sundials`: SUNDIALS' own serial vector and dense solver, as linked (the Debian
+/// build is unoptimised, about 2x slower overall here). Both solve the same equations; results
+/// differ only by rounding. See docs/integrators.md.
+enum class CvodeKernels { eigen, sundials };
+
 /// Solver settings. Bad values are rejected by the Cvode constructor (std::invalid_argument
 /// naming the option), never silently replaced by CVODE's defaults.
 struct CvodeOptions {
@@ -46,6 +53,7 @@ struct CvodeOptions {
   double init_step = 0.0;                 ///< first step; 0 lets CVODE estimate it
   int max_order = 0;                      ///< 0: the method's maximum (5 for BDF, 12 for Adams)
   bool nan_recoverable = true;            ///< non-finite RHS: let CVODE retry with a smaller step
+  CvodeKernels kernels = CvodeKernels::eigen;  ///< vector / dense LU implementation
 };
 
 /// Counters since construction (reinit() does not reset them; CVODE's own counters are summed).

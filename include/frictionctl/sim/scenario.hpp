@@ -23,6 +23,7 @@ struct RunOptions {
   double sample_time = -1.0; ///< controller sample time Ts [s]; 0 = continuous controller; < 0 default
   double max_step = -1.0;    ///< CVODE max step [s]; 0 = unlimited; < 0 default
   long max_steps = 0;        ///< CVODE internal steps allowed per output interval
+  std::string kernels;       ///< CVODE linear algebra: "eigen" or "sundials" (see CvodeKernels)
 };
 
 struct RunResult {

@@ -182,6 +182,18 @@ inline nlohmann::json stats_json(const CvodeStats& s) {
 }  // namespace sim_detail
 
 /// What to measure and where: state column names and the metrics window.
+namespace sim_detail {
+inline CvodeOptions cvode_options(const RunOptions& opt) {
+  CvodeOptions co;
+  co.rtol = opt.rtol;
+  co.atol = opt.atol;
+  co.max_step = opt.max_step;
+  co.max_steps = opt.max_steps;
+  co.kernels = opt.kernels == "sundials" ? CvodeKernels::sundials : CvodeKernels::eigen;
+  return co;
+}
+}  // namespace sim_detail
+
 struct SimSpec {
   std::vector<std::string> state_names;  ///< one per plant state (friction states included)
   double metrics_from = 0.0;             ///< metrics over [metrics_from, t_end]
@@ -299,12 +311,7 @@ RunResult simulate(const Loop& loop, const typename Loop::PlantState& x0, const 
       solver["rhs_evals"] = 4 * steps;
       solver["dt"] = opt.dt;
     } else {
-      CvodeOptions co;
-      co.rtol = opt.rtol;
-      co.atol = opt.atol;
-      co.max_step = opt.max_step;
-      co.max_steps = opt.max_steps;
-      CvodeOde<sim_detail::LoopRhs<Loop>> ode(sim_detail::LoopRhs<Loop>{&loop}, 0.0, X0, co);
+      CvodeOde<sim_detail::LoopRhs<Loop>> ode(sim_detail::LoopRhs<Loop>{&loop}, 0.0, X0, sim_detail::cvode_options(opt));
       auto& cv = ode.solver();
       // Output times are interpolated (CV_NORMAL); only discontinuities stop the solver: the stop
       // time is always the next event (or t_end), so no step ever straddles a switch.
@@ -368,12 +375,7 @@ RunResult simulate(const Loop& loop, const typename Loop::PlantState& x0, const 
     std::optional<CvodeOde<sim_detail::HeldRhs<Loop>>> ode;
     long rk_steps = 0;
     if (opt.integrator == "cvode") {
-      CvodeOptions co;
-      co.rtol = opt.rtol;
-      co.atol = opt.atol;
-      co.max_step = opt.max_step;
-      co.max_steps = opt.max_steps;
-      ode.emplace(sim_detail::HeldRhs<Loop>{&loop, &u}, 0.0, x, co);
+      ode.emplace(sim_detail::HeldRhs<Loop>{&loop, &u}, 0.0, x, sim_detail::cvode_options(opt));
     }
     double t = 0.0;
     // tb: where to go now (an output, sample or event time); t_break: the next sample or event,

@@ -1,0 +1,284 @@
+// Eigen-backed N_Vector, dense-matrix and dense-LU operations for CVODE; see cvode_kernels.hpp.
+#include "cvode_kernels.hpp"
+
+#include <cmath>
+#include <new>
+#include <utility>
+
+#include <Eigen/Core>
+#include <Eigen/LU>
+
+namespace frictionctl::cvode_kernels {
+
+namespace {
+
+using R = sunrealtype;
+
+// Fixed-size views for N > 0 (loops unroll and vectorise), dynamic ones for N = 0.
+template <int N>
+using Vec = Eigen::Matrix<R, N == 0 ? Eigen::Dynamic : N, 1>;
+template <int N>
+using Mat = Eigen::Matrix<R, N == 0 ? Eigen::Dynamic : N, N == 0 ? Eigen::Dynamic : N>;
+
+template <int N>
+Eigen::Map<Vec<N>> vec(N_Vector v) noexcept {
+  if constexpr (N > 0)
+    return Eigen::Map<Vec<N>>(NV_DATA_S(v));
+  else
+    return Eigen::Map<Vec<N>>(NV_DATA_S(v), NV_LENGTH_S(v));
+}
+
+template <int N>
+Eigen::Map<Mat<N>> mat(SUNMatrix A) noexcept {
+  if constexpr (N > 0)
+    return Eigen::Map<Mat<N>>(SM_DATA_D(A));
+  else
+    return Eigen::Map<Mat<N>>(SM_DATA_D(A), SM_ROWS_D(A), SM_COLUMNS_D(A));
+}
+
+// ---- N_Vector ----
+// Every operation is coefficient-wise or a reduction, so an output that is also an input is safe.
+
+template <int N>
+struct VectorOps {
+  static void linear_sum(R a, N_Vector x, R b, N_Vector y, N_Vector z) { vec<N>(z) = a * vec<N>(x) + b * vec<N>(y); }
+  static void constant(R c, N_Vector z) { vec<N>(z).setConstant(c); }
+  static void prod(N_Vector x, N_Vector y, N_Vector z) { vec<N>(z) = vec<N>(x).cwiseProduct(vec<N>(y)); }
+  static void div(N_Vector x, N_Vector y, N_Vector z) { vec<N>(z) = vec<N>(x).cwiseQuotient(vec<N>(y)); }
+  static void scale(R c, N_Vector x, N_Vector z) { vec<N>(z) = c * vec<N>(x); }
+  static void abs(N_Vector x, N_Vector z) { vec<N>(z) = vec<N>(x).cwiseAbs(); }
+  static void inv(N_Vector x, N_Vector z) { vec<N>(z) = vec<N>(x).cwiseInverse(); }
+  static void add_const(N_Vector x, R b, N_Vector z) { vec<N>(z) = vec<N>(x).array() + b; }
+  static R dot(N_Vector x, N_Vector y) { return vec<N>(x).dot(vec<N>(y)); }
+  static R max_norm(N_Vector x) { return vec<N>(x).cwiseAbs().maxCoeff(); }
+  static R wsqr_sum(N_Vector x, N_Vector w) { return vec<N>(x).cwiseProduct(vec<N>(w)).squaredNorm(); }
+  static R wrms_norm(N_Vector x, N_Vector w) {
+    return std::sqrt(wsqr_sum(x, w) / static_cast<R>(NV_LENGTH_S(x)));
+  }
+  static R min(N_Vector x) { return vec<N>(x).minCoeff(); }
+
+  // z = sum_k c[k] X[k]; z may be X[0] (SUNDIALS allows that one alias).
+  static int linear_combination(int nv, R* c, N_Vector* X, N_Vector z) {
+    auto zv = vec<N>(z);
+    if (X[0] == z) {
+      if (c[0] != R(1)) zv *= c[0];
+    } else {
+      zv = c[0] * vec<N>(X[0]);
+    }
+    for (int k = 1; k < nv; ++k) zv += c[k] * vec<N>(X[k]);
+    return 0;
+  }
+  // Z[k] = a[k] x + Y[k]
+  static int scale_add_multi(int nv, R* a, N_Vector x, N_Vector* Y, N_Vector* Z) {
+    const auto xv = vec<N>(x);
+    for (int k = 0; k < nv; ++k) vec<N>(Z[k]) = a[k] * xv + vec<N>(Y[k]);
+    return 0;
+  }
+  // Z[k] = a X[k] + b Y[k]
+  static int linear_sum_array(int nv, R a, N_Vector* X, R b, N_Vector* Y, N_Vector* Z) {
+    for (int k = 0; k < nv; ++k) vec<N>(Z[k]) = a * vec<N>(X[k]) + b * vec<N>(Y[k]);
+    return 0;
+  }
+  // Z[k] = c[k] X[k]
+  static int scale_array(int nv, R* c, N_Vector* X, N_Vector* Z) {
+    for (int k = 0; k < nv; ++k) vec<N>(Z[k]) = c[k] * vec<N>(X[k]);
+    return 0;
+  }
+  static int const_array(int nv, R c, N_Vector* Z) {
+    for (int k = 0; k < nv; ++k) vec<N>(Z[k]).setConstant(c);
+    return 0;
+  }
+
+  static void install(N_Vector v) noexcept {
+    N_Vector_Ops o = v->ops;
+    o->nvlinearsum = linear_sum;
+    o->nvconst = constant;
+    o->nvprod = prod;
+    o->nvdiv = div;
+    o->nvscale = scale;
+    o->nvabs = abs;
+    o->nvinv = inv;
+    o->nvaddconst = add_const;
+    o->nvdotprod = dot;
+    o->nvdotprodlocal = dot;
+    o->nvmaxnorm = max_norm;
+    o->nvmaxnormlocal = max_norm;
+    o->nvwrmsnorm = wrms_norm;
+    o->nvwsqrsumlocal = wsqr_sum;
+    o->nvmin = min;
+    o->nvminlocal = min;
+    o->nvlinearcombination = linear_combination;
+    o->nvscaleaddmulti = scale_add_multi;
+    o->nvlinearsumvectorarray = linear_sum_array;
+    o->nvscalevectorarray = scale_array;
+    o->nvconstvectorarray = const_array;
+  }
+};
+
+// ---- dense matrix (column-major, contiguous) ----
+
+template <int N>
+struct MatrixOps {
+  static SUNMatrix clone(SUNMatrix A) {
+    SUNMatrix B = SUNDenseMatrix(SM_ROWS_D(A), SM_COLUMNS_D(A), A->sunctx);
+    if (B) install(B);
+    return B;
+  }
+  static int zero(SUNMatrix A) {
+    mat<N>(A).setZero();
+    return SUNMAT_SUCCESS;
+  }
+  static int copy(SUNMatrix A, SUNMatrix B) {
+    if (SUNMatGetID(B) != SUNMATRIX_DENSE || SM_ROWS_D(A) != SM_ROWS_D(B) || SM_COLUMNS_D(A) != SM_COLUMNS_D(B))
+      return SUNMAT_ILL_INPUT;
+    mat<N>(B) = mat<N>(A);
+    return SUNMAT_SUCCESS;
+  }
+  // A = c A + I (CVODE forms the Newton matrix I - gamma J this way from the saved J).
+  static int scale_add_identity(R c, SUNMatrix A) {
+    auto a = mat<N>(A);
+    a *= c;
+    a.diagonal().array() += R(1);
+    return SUNMAT_SUCCESS;
+  }
+  static void install(SUNMatrix A) noexcept {
+    A->ops->clone = clone;
+    A->ops->zero = zero;
+    A->ops->copy = copy;
+    A->ops->scaleaddi = scale_add_identity;
+  }
+};
+
+// ---- dense LU linear solver ----
+
+template <int N>
+struct LuSolver {
+  struct Content {
+    explicit Content(int size) : lu(size), work(size), n(size) {}
+    Eigen::PartialPivLU<Mat<N>> lu;
+    Vec<N> work;  // P b, then the solution (in-place permutation would allocate a mask)
+    sunindextype n;
+    sunindextype last_flag = 0;
+  };
+  static Content& content(SUNLinearSolver S) noexcept { return *static_cast<Content*>(S->content); }
+
+  static SUNLinearSolver_Type type(SUNLinearSolver) { return SUNLINEARSOLVER_DIRECT; }
+  static SUNLinearSolver_ID id(SUNLinearSolver) { return SUNLINEARSOLVER_CUSTOM; }
+  static int initialize(SUNLinearSolver S) {
+    content(S).last_flag = SUNLS_SUCCESS;
+    return SUNLS_SUCCESS;
+  }
+  static int setup(SUNLinearSolver S, SUNMatrix A) {
+    Content& c = content(S);
+    if (SUNMatGetID(A) != SUNMATRIX_DENSE || SM_ROWS_D(A) != c.n || SM_COLUMNS_D(A) != c.n) {
+      c.last_flag = SUNLS_ILL_INPUT;
+      return SUNLS_ILL_INPUT;
+    }
+    c.lu.compute(mat<N>(A));
+    // Eigen factors a singular matrix without complaint; report the first zero pivot the way
+    // SUNDIALS' dense solver does (1-based column, recoverable failure).
+    const auto& lu = c.lu.matrixLU();
+    for (Eigen::Index k = 0; k < c.n; ++k) {
+      if (!(lu(k, k) != R(0) && std::isfinite(lu(k, k)))) {
+        c.last_flag = k + 1;
+        return SUNLS_LUFACT_FAIL;
+      }
+    }
+    c.last_flag = SUNLS_SUCCESS;
+    return SUNLS_SUCCESS;
+  }
+  static int solve(SUNLinearSolver S, SUNMatrix /*A*/, N_Vector x, N_Vector b, R /*tol*/) {
+    Content& c = content(S);
+    c.work.noalias() = c.lu.permutationP() * vec<N>(b);  // b is read before x is written: x may be b
+    c.lu.matrixLU().template triangularView<Eigen::UnitLower>().solveInPlace(c.work);
+    c.lu.matrixLU().template triangularView<Eigen::Upper>().solveInPlace(c.work);
+    vec<N>(x) = c.work;
+    c.last_flag = SUNLS_SUCCESS;
+    return SUNLS_SUCCESS;
+  }
+  static sunindextype last_flag(SUNLinearSolver S) { return content(S).last_flag; }
+  static int space(SUNLinearSolver S, long* lrw, long* liw) {
+    const long n = static_cast<long>(content(S).n);
+    *lrw = n * n;
+    *liw = 2 * n;
+    return SUNLS_SUCCESS;
+  }
+  static int free(SUNLinearSolver S) {
+    if (!S) return SUNLS_SUCCESS;
+    delete static_cast<Content*>(S->content);
+    S->content = nullptr;
+    SUNLinSolFreeEmpty(S);
+    return SUNLS_SUCCESS;
+  }
+
+  static SUNLinearSolver make(int n, SUNContext ctx) {
+    SUNLinearSolver S = SUNLinSolNewEmpty(ctx);
+    if (!S) return nullptr;
+    S->content = new (std::nothrow) Content(n);
+    if (!S->content) {
+      SUNLinSolFreeEmpty(S);
+      return nullptr;
+    }
+    S->ops->gettype = type;
+    S->ops->getid = id;
+    S->ops->initialize = initialize;
+    S->ops->setup = setup;
+    S->ops->solve = solve;
+    S->ops->lastflag = last_flag;
+    S->ops->space = space;
+    S->ops->free = free;
+    return S;
+  }
+};
+
+// Calls F<N>::fn(args...) with N = n for 1 <= n <= max_fixed_size, else N = 0 (dynamic).
+template <template <int> class F, typename... A, int... Ns>
+auto dispatch(int n, std::integer_sequence<int, Ns...>, A&&... args) {
+  using Ret = decltype(F<0>::run(std::forward<A>(args)...));
+  Ret out{};
+  const bool hit = ((n == Ns + 1 ? (out = F<Ns + 1>::run(std::forward<A>(args)...), true) : false) || ...);
+  if (!hit) out = F<0>::run(std::forward<A>(args)...);
+  return out;
+}
+template <template <int> class F, typename... A>
+auto dispatch(int n, A&&... args) {
+  return dispatch<F>(n, std::make_integer_sequence<int, max_fixed_size>{}, std::forward<A>(args)...);
+}
+
+template <int N>
+struct InstallVector {
+  static bool run(N_Vector v) {
+    VectorOps<N>::install(v);
+    return true;
+  }
+};
+template <int N>
+struct InstallMatrix {
+  static bool run(SUNMatrix A) {
+    MatrixOps<N>::install(A);
+    return true;
+  }
+};
+template <int N>
+struct MakeSolver {
+  static SUNLinearSolver run(int n, SUNContext ctx) { return LuSolver<N>::make(n, ctx); }
+};
+
+}  // namespace
+
+void install_vector_ops(N_Vector v) noexcept {
+  dispatch<InstallVector>(static_cast<int>(NV_LENGTH_S(v)), v);
+}
+
+void install_matrix_ops(SUNMatrix A) noexcept {
+  // Only square matrices are ever handed in; a rectangular one keeps SUNDIALS' operations.
+  if (SM_ROWS_D(A) != SM_COLUMNS_D(A)) return;
+  dispatch<InstallMatrix>(static_cast<int>(SM_COLUMNS_D(A)), A);
+}
+
+SUNLinearSolver make_dense_lu_solver(int n, SUNContext ctx) {
+  if (n < 1) return nullptr;
+  return dispatch<MakeSolver>(n, n, ctx);
+}
+
+}  // namespace frictionctl::cvode_kernels
