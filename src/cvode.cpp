@@ -55,6 +55,8 @@ void validate_options(int n, const CvodeOptions& o) {
                ": must be >= 1 (a budget of no steps cannot advance; CVODE itself would read it as 500)");
   if (!(std::isfinite(o.init_step) && o.init_step >= 0.0))
     bad_option("init_step = " + num(o.init_step) + ": must be >= 0 (0: estimated)");
+  if (o.jac_eval_frequency < 1)
+    bad_option("jac_eval_frequency = " + std::to_string(o.jac_eval_frequency) + ": must be >= 1 (steps)");
   const int qmax = o.method == CvodeMethod::bdf ? 5 : 12;
   if (o.max_order < 0 || o.max_order > qmax)
     bad_option("max_order = " + std::to_string(o.max_order) + ": must be in [0, " + std::to_string(qmax) + "]");
@@ -343,6 +345,7 @@ Cvode::Cvode(int n, RhsFn rhs, void* user, double t0, const double* x0, const Cv
   I.LS = eigen ? cvode_kernels::make_dense_lu_solver(n, I.ctx) : SUNLinSol_Dense(I.y, I.A, I.ctx);
   if (!I.LS) throw std::bad_alloc();
   I.check(CVodeSetLinearSolver(I.mem, I.LS, I.A), "CVodeSetLinearSolver");
+  I.check(CVodeSetJacEvalFrequency(I.mem, opt.jac_eval_frequency), "CVodeSetJacEvalFrequency");
 }
 
 Cvode::~Cvode() = default;

@@ -4,7 +4,9 @@
 #include <memory>
 #include <string>
 
+#include <algorithm>
 #include <chrono>
+#include <vector>
 
 #include "frictionctl/io/tree.hpp"
 #include "frictionctl/sim/scenario.hpp"
@@ -56,16 +58,40 @@ class TreeScenario final : public Scenario {
     const auto loop = tree_.make_loop();
     return simulate(loop, loop.plant().initial_state(), resolve_options(opt, defaults()), tree_.spec());
   }
+  // The states come from a run with the default options (continuous controller), sampled on its
+  // output grid: the RHS is timed on the mix of branches (signs, saturation, stick and slip) a
+  // run actually visits, not at one point.
   double rhs_seconds(long n) const override {
     validate();
     const auto loop = tree_.make_loop();
     using X = typename decltype(loop)::State;
-    X x = loop.initial_state(loop.plant().initial_state()), dx = X::Zero(), acc = X::Zero();
+    std::vector<double> ts;
+    std::vector<X> xs;
+    SimSpec spec = tree_.spec();
+    spec.on_state = [&](double t, const double* x, int nx) {
+      if (nx == X::RowsAtCompileTime) {
+        ts.push_back(t);
+        xs.push_back(Eigen::Map<const X>(x));
+      }
+    };
+    RunOptions opt = defaults();
+    opt.sample_time = 0.0;
+    simulate(loop, loop.plant().initial_state(), resolve_options(opt, defaults()), spec);
+    // At most 1024 states, spread over the run (they stay in cache; the RHS does not).
+    const std::size_t stride = std::max<std::size_t>(1, xs.size() / 1024);
+    std::vector<double> ts_s;
+    std::vector<X> xs_s;
+    for (std::size_t i = 0; i < xs.size(); i += stride) {
+      ts_s.push_back(ts[i]);
+      xs_s.push_back(xs[i]);
+    }
+    X dx = X::Zero(), acc = X::Zero();
+    const std::size_t m = xs_s.size();
     const auto t0 = std::chrono::steady_clock::now();
     for (long k = 0; k < n; ++k) {
-      loop.deriv(1e-3 * static_cast<double>(k % 1000), x, dx);
+      const std::size_t i = static_cast<std::size_t>(k) % m;
+      loop.deriv(ts_s[i], xs_s[i], dx);
       acc += dx;
-      x(0) += 1e-12;  // keep the compiler from hoisting the call
     }
     const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     volatile double sink = acc.sum();

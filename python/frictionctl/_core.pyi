@@ -2217,7 +2217,7 @@ def _write_text(arg0: str, arg1: str) -> None:
     ...
 def _write_trace_csv(path: str, names: collections.abc.Sequence[str], columns: collections.abc.Sequence[typing.Annotated[numpy.typing.ArrayLike, numpy.float64]]) -> None:
     ...
-def integrate(plant: typing.Any, x0: typing.Any, t: typing.Any, u: typing.Any = 0.0, d: typing.Any = 0.0, method: str = 'cvode', rtol: typing.SupportsFloat | typing.SupportsIndex = 1e-06, atol: typing.Any = 1e-09, max_step: typing.SupportsFloat | typing.SupportsIndex = 0.0, max_steps: typing.SupportsInt | typing.SupportsIndex = 100000, lmm: str = 'bdf', jacobian: str = 'auto', init_step: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> typing.Any:
+def integrate(plant: typing.Any, x0: typing.Any, t: typing.Any, u: typing.Any = 0.0, d: typing.Any = 0.0, method: str = 'cvode', rtol: typing.SupportsFloat | typing.SupportsIndex = 1e-06, atol: typing.Any = 1e-09, max_step: typing.SupportsFloat | typing.SupportsIndex = 0.0, max_steps: typing.SupportsInt | typing.SupportsIndex = 100000, lmm: str = 'bdf', jacobian: str = 'auto', init_step: typing.SupportsFloat | typing.SupportsIndex = 0.0, kernels: str = 'eigen', jac_eval_frequency: typing.SupportsInt | typing.SupportsIndex = 10) -> typing.Any:
     """
     Integrate a plant's open-loop ODE x' = deriv(x, u, d) over the output times t.
     
@@ -2250,6 +2250,11 @@ def integrate(plant: typing.Any, x0: typing.Any, t: typing.Any, u: typing.Any = 
         unless u or d is a callable (which may depend on x).
     init_step : float, default 0
         CVODE's first step (0 = estimated).
+    kernels : {'eigen', 'sundials'}, default 'eigen'
+        CVODE's vector arithmetic and dense LU: Eigen code compiled with frictionctl, or the linked
+        SUNDIALS library's own (same equations; differs by rounding, slower with Debian's build).
+    jac_eval_frequency : int, default 10
+        CVODE: steps between Jacobian evaluations (CVODE's own default is 51).
     
     Returns
     -------

@@ -188,7 +188,7 @@ void bind_integrate(py::module_& m) {
       [](const py::object& plant, const py::object& x0, const py::object& t, const py::object& u, const py::object& d,
          const std::string& method, double rtol, const py::object& atol, double max_step, long max_steps,
          const std::string& lmm, const std::string& jacobian, double init_step,
-         const std::string& kernels) {
+         const std::string& kernels, long jac_eval_frequency) {
         Request r;
         auto ta = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(t);
         if (!ta || ta.ndim() != 1 || ta.shape(0) < 1) throw py::value_error("t must be a 1-D array of output times");
@@ -213,6 +213,9 @@ void bind_integrate(py::module_& m) {
         r.opt.rtol = rtol;
         r.opt.max_step = max_step;
         r.opt.max_steps = max_steps;
+        if (jac_eval_frequency < 1)
+          throw py::value_error("jac_eval_frequency = " + std::to_string(jac_eval_frequency) + ": must be >= 1");
+        r.opt.jac_eval_frequency = jac_eval_frequency;
         r.opt.init_step = init_step;
         r.opt.method = lmm == "bdf" ? fc::CvodeMethod::bdf : fc::CvodeMethod::adams;
         r.opt.kernels = kernels == "eigen" ? fc::CvodeKernels::eigen : fc::CvodeKernels::sundials;
@@ -228,7 +231,7 @@ void bind_integrate(py::module_& m) {
       py::arg("plant"), py::arg("x0").none(true), py::arg("t"), py::arg("u") = 0.0, py::arg("d") = 0.0,
       py::arg("method") = "cvode", py::arg("rtol") = 1e-6, py::arg("atol") = 1e-9, py::arg("max_step") = 0.0,
       py::arg("max_steps") = 100000, py::arg("lmm") = "bdf", py::arg("jacobian") = "auto", py::arg("init_step") = 0.0,
-      py::arg("kernels") = "eigen",
+      py::arg("kernels") = "eigen", py::arg("jac_eval_frequency") = 10,
       R"doc(Integrate a plant's open-loop ODE x' = deriv(x, u, d) over the output times t.
 
 Parameters
@@ -263,6 +266,8 @@ init_step : float, default 0
 kernels : {'eigen', 'sundials'}, default 'eigen'
     CVODE's vector arithmetic and dense LU: Eigen code compiled with frictionctl, or the linked
     SUNDIALS library's own (same equations; differs by rounding, slower with Debian's build).
+jac_eval_frequency : int, default 10
+    CVODE: steps between Jacobian evaluations (CVODE's own default is 51).
 
 Returns
 -------

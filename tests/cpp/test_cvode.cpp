@@ -177,6 +177,10 @@ TEST_CASE("cvode: impossible tolerance and exhausted step budget name the flag a
   zero.max_steps = 0;
   CHECK_THROWS_WITH_AS(fc::CvodeOde<Oscillator>(Oscillator{}, 0.0, V2(1.0, 0.0), zero),
                        doctest::Contains("max_steps = 0: must be >= 1"), std::invalid_argument);
+  fc::CvodeOptions nojac;
+  nojac.jac_eval_frequency = 0;
+  CHECK_THROWS_WITH_AS(fc::CvodeOde<Oscillator>(Oscillator{}, 0.0, V2(1.0, 0.0), nojac),
+                       doctest::Contains("jac_eval_frequency = 0: must be >= 1"), std::invalid_argument);
   fc::CvodeOptions neg;
   neg.rtol = -1;
   CHECK_THROWS_WITH_AS(fc::CvodeOde<Oscillator>(Oscillator{}, 0.0, V2(1.0, 0.0), neg),

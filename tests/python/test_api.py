@@ -76,6 +76,10 @@ def test_errors_are_python_exceptions_with_the_cli_messages():
         fc.run("pendulum", integrator="euler")
     with pytest.raises(ValueError, match="t_end = 0: must be > 0"):
         fc.run("pendulum", t_end=0)
+    with pytest.raises(ValueError, match="kernels = 'blas': must be one of eigen, sundials"):
+        fc.run("pendulum", kernels="blas")
+    with pytest.raises(ValueError, match='kernels: expected "eigen" or "sundials", got 3'):
+        fc.run("pendulum", kernels=3)
     with pytest.raises(fc.SolverError, match="t="):
         fc.run("induction-motor", t_end=1.0, max_steps=5)
     # one family of solver failures for scenarios and fc.integrate

@@ -120,6 +120,8 @@ def test_rk4_blow_up_is_an_error_not_garbage():
         (dict(rtol=-1.0), "rtol = -1: must be >= 0"),
         (dict(t=[0.0, 1.0, 1.0]), "t must be strictly increasing"),
         (dict(u=[1.0, 2.0]), "u as an array must have the shape of t"),
+        (dict(kernels="blas"), "kernels = 'blas': must be 'eigen' or 'sundials'"),
+        (dict(jac_eval_frequency=0), "jac_eval_frequency = 0: must be >= 1"),
     ],
 )
 def test_bad_options_raise_value_error(kwargs, message):

@@ -5,6 +5,8 @@ import json
 import numpy as np
 import pytest
 
+import frictionctl as fc
+
 
 def run(cli, tmp_path, name, *args):
     out = tmp_path / f"{name}.csv"
@@ -121,6 +123,7 @@ def test_describe_json_lists_every_parameter(cli):
         (["run", "pendulum", "--t-end", "0"], "t_end = 0: must be > 0"),
         (["run", "pendulum", "--atol", "0"], "atol = 0: must be > 0"),
         (["run", "pendulum", "--max-steps", "0"], "max_steps = 0: must be > 0"),
+        (["run", "pendulum", "--kernels", "blas"], "kernels = 'blas': must be one of eigen, sundials"),
     ],
 )
 def test_bad_input_is_one_line_with_exit_2(cli, tmp_path, args, message):
@@ -157,3 +160,20 @@ def test_solver_failure_reports_time_and_reason_and_writes_nothing(cli, tmp_path
     assert "solver failed" in err and "t=" in err.replace(" = ", "=")
     assert len(err.strip().splitlines()) == 1
     assert list(tmp_path.iterdir()) == []
+
+
+@pytest.mark.parametrize("name", ["coulomb-mass", "induction-motor", "maglev"])
+def test_eigen_and_sundials_kernels_give_the_same_run(name):
+    # The Eigen kernels replace SUNDIALS' vector arithmetic and dense LU; the integration must be the
+    # same up to rounding-driven step-size differences, i.e. within the solver's own tolerance.
+    # coulomb-mass runs past its hand-over at 50 s. maglev stops at its hand-over (100 s): right
+    # after it u swings between the +-3 bounds while the anti-windup rule freezes and releases the
+    # integrators (a discontinuous right-hand side), and rounding alone moves the trace by about 2 %
+    # (tighter tolerances end in CV_TOO_MUCH_WORK there; docs/scenarios.md).
+    t_end = {"coulomb-mass": 60.0, "induction-motor": 20.0, "maglev": 100.0}[name]
+    ours = fc.run(name, t_end=t_end, integrator="cvode")
+    ref = fc.run(name, t_end=t_end, integrator="cvode", kernels="sundials")
+    assert ours.options["kernels"] == "eigen" and ref.options["kernels"] == "sundials"
+    scale = max(1.0, float(np.max(np.abs(ref["x1"]))))
+    assert np.max(np.abs(ours["x1"] - ref["x1"])) < 1e-4 * scale
+    assert abs(ours.solver["steps"] - ref.solver["steps"]) <= 0.1 * ref.solver["steps"]

@@ -53,6 +53,10 @@ struct CvodeOptions {
   double init_step = 0.0;                 ///< first step; 0 lets CVODE estimate it
   int max_order = 0;                      ///< 0: the method's maximum (5 for BDF, 12 for Adams)
   bool nan_recoverable = true;            ///< non-finite RHS: let CVODE retry with a smaller step
+  /// Steps between Jacobian evaluations, >= 1 (CVodeSetJacEvalFrequency). CVODE's own default is 51;
+  /// friction laws change the Jacobian by orders of magnitude within a velocity reversal, and 10
+  /// cut the motor's steps by 17 % with the other scenarios unchanged (docs/benchmarks.md).
+  long jac_eval_frequency = 10;
   CvodeKernels kernels = CvodeKernels::eigen;  ///< vector / dense LU implementation
 };
 
