@@ -79,35 +79,36 @@ def bench_scenarios(repeat, lines):
     exe = cli_exe()
     lines += ["### Scenarios end to end", "",
               "CLI: `frictionctl run NAME -q` (no output file; includes process start). `fc.run`: the same run "
-              "from Python. Overhead = solver wall time / (RHS evaluations x cost of one RHS evaluation).", "",
+              "from Python. Overhead = solver wall time (inside `fc.run`) / (RHS evaluations x cost of one RHS "
+              "evaluation); the RHS cost is timed over up to 1024 closed-loop states of the scenario's default "
+              "run. `cvode, sundials kernels`: the same CVODE run with SUNDIALS' own vector operations and "
+              "dense LU (`--kernels sundials`) instead of frictionctl's Eigen ones.", "",
               "| scenario | integrator | t_end [s] | steps | RHS evals | CLI [s] | fc.run [s] | fc.run / CLI | "
               "RHS cost [ns] | overhead |",
               "|---|---|---|---|---|---|---|---|---|---|"]
     results = {}
     for name in fc.scenarios():
         rhs_cost = fc._core._rhs_seconds(name, [], 200000)
-        for integ in ("cvode", "rk4"):
-            opts = dict(integrator=integ)
-            if integ == "rk4":
-                opts.update(RK4_OPTIONS.get(name, {}))
-            args = [exe, "run", name, "-q", "--integrator", integ]
+        for label, opts in (("cvode", dict(integrator="cvode")),
+                            ("cvode, sundials kernels", dict(integrator="cvode", kernels="sundials")),
+                            ("rk4", dict(integrator="rk4", **RK4_OPTIONS.get(name, {})))):
+            args = [exe, "run", name, "-q"]
             for k, v in opts.items():
-                if k != "integrator":
-                    args += [f"--{k.replace('_', '-')}", str(v)]
+                args += [f"--{k.replace('_', '-')}", str(v)]
             try:
                 cli_t = statistics.median(run_child(args)[0] for _ in range(repeat))
                 py_t, tr = median_wall(lambda: fc.run(name, **opts), repeat)
             except (RuntimeError, fc.SolverError) as e:
                 reason = str(e).split("failed: ")[-1].strip().splitlines()[0]
-                lines.append(f"| {name} | {integ} | - | - | - | failed | failed | - | {rhs_cost * 1e9:.0f} | "
+                lines.append(f"| {name} | {label} | - | - | - | failed | failed | - | {rhs_cost * 1e9:.0f} | "
                              f"{reason[:90]} |")
                 print(lines[-1], flush=True)
                 continue
             st = tr.solver
             inner = tr.meta["wall_seconds"]
             overhead = inner / (st["rhs_evals"] * rhs_cost)
-            results[(name, integ)] = dict(cli=cli_t, py=py_t, trace=tr, rhs_cost=rhs_cost, overhead=overhead)
-            lines.append(f"| {name} | {integ} | {tr.options['t_end']:g} | {st['steps']} | {st['rhs_evals']} | "
+            results[(name, label)] = dict(cli=cli_t, py=py_t, trace=tr, rhs_cost=rhs_cost, overhead=overhead)
+            lines.append(f"| {name} | {label} | {tr.options['t_end']:g} | {st['steps']} | {st['rhs_evals']} | "
                          f"{cli_t:.3f} | {py_t:.3f} | {py_t / cli_t:.2f} | {rhs_cost * 1e9:.0f} | {overhead:.1f} |")
             print(lines[-1], flush=True)
     lines.append("")
@@ -131,8 +132,13 @@ def bench_motor_peer(repeat, lines, ours):
               "|---|---|---|---|---|"]
     ours_t = ours[("induction-motor", "cvode")]["py"]
     lines.append(f"| frictionctl CVODE BDF (fc.run) | {ours_t:.3f} | {tr.solver['rhs_evals']} | 1 | 0 (reference) |")
+    stock = ours.get(("induction-motor", "cvode, sundials kernels"))
+    if stock:
+        dev = float(np.max(np.abs(stock["trace"].x1 - tr.x1)) / 5.6)
+        lines.append(f"| frictionctl CVODE BDF, SUNDIALS' own kernels (fc.run) | {stock['py']:.3f} | "
+                     f"{stock['trace'].solver['rhs_evals']} | {stock['py'] / ours_t:.1f} | {dev:.2e} |")
+    # A Python right-hand side is slow: one run per scipy method keeps `make bench` short.
     for method in ("LSODA", "BDF", "Radau"):
-        reps = 1  # a Python right-hand side is slow; one run each keeps `make bench` short
         t0 = time.perf_counter()
         sol = solve_ivp(rhs, (0.0, t_end), X0, method=method, rtol=rtol, atol=atol, t_eval=t_eval)
         wall = time.perf_counter() - t0
@@ -142,7 +148,6 @@ def bench_motor_peer(repeat, lines, ours):
         dev = float(np.max(np.abs(sol.y[0] - tr.x1)) / 5.6)
         lines.append(f"| scipy {method} | {wall:.2f} | {sol.nfev} | {wall / ours_t:.0f} | {dev:.2e} |")
         print(lines[-1], flush=True)
-        del reps
     lines.append("")
 
 

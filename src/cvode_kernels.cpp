@@ -154,9 +154,10 @@ struct MatrixOps {
 template <int N>
 struct LuSolver {
   struct Content {
-    explicit Content(int size) : lu(size), work(size), n(size) {}
+    explicit Content(int size) : lu(size), work(size), inv_diag(size), n(size) {}
     Eigen::PartialPivLU<Mat<N>> lu;
-    Vec<N> work;  // P b, then the solution (in-place permutation would allocate a mask)
+    Vec<N> work;      // P b, then the solution (in-place permutation would allocate a mask)
+    Vec<N> inv_diag;  // 1 / U(k, k): one division per factorisation instead of n per solve
     sunindextype n;
     sunindextype last_flag = 0;
   };
@@ -184,15 +185,25 @@ struct LuSolver {
         return SUNLS_LUFACT_FAIL;
       }
     }
+    c.inv_diag = lu.diagonal().cwiseInverse();
     c.last_flag = SUNLS_SUCCESS;
     return SUNLS_SUCCESS;
   }
   static int solve(SUNLinearSolver S, SUNMatrix /*A*/, N_Vector x, N_Vector b, R /*tol*/) {
     Content& c = content(S);
-    c.work.noalias() = c.lu.permutationP() * vec<N>(b);  // b is read before x is written: x may be b
-    c.lu.matrixLU().template triangularView<Eigen::UnitLower>().solveInPlace(c.work);
-    c.lu.matrixLU().template triangularView<Eigen::Upper>().solveInPlace(c.work);
-    vec<N>(x) = c.work;
+    auto& w = c.work;
+    w.noalias() = c.lu.permutationP() * vec<N>(b);  // b is read before x is written: x may be b
+    // L y = P b, then U x = y, as column sweeps. Eigen's triangularView::solveInPlace is tuned for
+    // large matrices (panels plus a matrix-vector kernel) and unrolls only up to 8 x 8; at the
+    // sizes here these sweeps take about 0.65 of its time (10 x 10, with the reciprocal pivots).
+    const auto& LU = c.lu.matrixLU();
+    const Eigen::Index n = c.n;
+    for (Eigen::Index k = 0; k + 1 < n; ++k) w.tail(n - k - 1) -= w(k) * LU.col(k).tail(n - k - 1);
+    for (Eigen::Index k = n - 1; k >= 0; --k) {
+      w(k) *= c.inv_diag(k);
+      w.head(k) -= w(k) * LU.col(k).head(k);
+    }
+    vec<N>(x) = w;
     c.last_flag = SUNLS_SUCCESS;
     return SUNLS_SUCCESS;
   }

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <type_traits>
 #include <vector>
 
 #include "frictionctl/io/tree.hpp"
@@ -34,6 +35,64 @@ inline RunOptions run_defaults_with(const char* integrator, double t_end, double
   return o;
 }
 
+/// A closed loop that logs the (t, X) of its deriv() calls, for timing the RHS on a real run.
+/// Calls are kept in blocks of 1024 consecutive ones; when the log is full, every other block is
+/// dropped and only every second block is kept from then on, so the log spans the whole run in
+/// at most `cap` calls whatever its length.
+template <typename Loop>
+struct RhsRecorder : Loop {
+  using X = typename Loop::State;
+  struct Log {
+    static constexpr std::size_t block = 1024, cap = 128 * 1024;
+    std::vector<double> t;
+    std::vector<X> x;
+    std::vector<std::size_t> blk;
+    std::size_t calls = 0, stride = 1;
+    void add(double tt, const X& xx) {
+      const std::size_t b = calls++ / block;
+      if (b % stride != 0) return;
+      t.push_back(tt);
+      x.push_back(xx);
+      blk.push_back(b);
+      if (x.size() < cap) return;
+      stride *= 2;
+      std::size_t j = 0;
+      for (std::size_t i = 0; i < x.size(); ++i) {
+        if (blk[i] % stride != 0) continue;
+        t[j] = t[i];
+        x[j] = x[i];
+        blk[j] = blk[i];
+        ++j;
+      }
+      t.resize(j);
+      x.resize(j);
+      blk.resize(j);
+    }
+    double replay_seconds(const Loop& loop, long n) const {
+      if (x.empty()) return 0.0;
+      X dx = X::Zero(), acc = X::Zero();
+      const std::size_t m = x.size();
+      const auto t0 = std::chrono::steady_clock::now();
+      for (long k = 0; k < n; ++k) {
+        const std::size_t i = static_cast<std::size_t>(k) % m;
+        loop.deriv(t[i], x[i], dx);
+        acc += dx;
+      }
+      const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      volatile double sink = acc.sum();
+      (void)sink;
+      return s / static_cast<double>(n);
+    }
+  };
+  explicit RhsRecorder(const Loop& l) : Loop(l), log(std::make_shared<Log>()) {}
+  typename Loop::PlantState initial_plant_state() const { return this->plant().initial_state(); }
+  void deriv(double t, const X& x, X& dx) const {
+    log->add(t, x);
+    Loop::deriv(t, x, dx);
+  }
+  std::shared_ptr<Log> log;  // shared: simulate() works on a const reference
+};
+
 template <typename Tree>
 class TreeScenario final : public Scenario {
  public:
@@ -58,45 +117,17 @@ class TreeScenario final : public Scenario {
     const auto loop = tree_.make_loop();
     return simulate(loop, loop.plant().initial_state(), resolve_options(opt, defaults()), tree_.spec());
   }
-  // The states come from a run with the default options (continuous controller), sampled on its
-  // output grid: the RHS is timed on the mix of branches (signs, saturation, stick and slip) a
-  // run actually visits, not at one point.
+  // Replays the right-hand-side calls of the scenario's default run (continuous controller), in
+  // their order: the same states and the same branch pattern (signs, saturation, stick and slip) as
+  // the integrator saw, without the integrator's work in between. See RhsRecorder.
   double rhs_seconds(long n) const override {
     validate();
-    const auto loop = tree_.make_loop();
-    using X = typename decltype(loop)::State;
-    std::vector<double> ts;
-    std::vector<X> xs;
-    SimSpec spec = tree_.spec();
-    spec.on_state = [&](double t, const double* x, int nx) {
-      if (nx == X::RowsAtCompileTime) {
-        ts.push_back(t);
-        xs.push_back(Eigen::Map<const X>(x));
-      }
-    };
+    using Loop = std::decay_t<decltype(tree_.make_loop())>;
+    RhsRecorder<Loop> rec(tree_.make_loop());
     RunOptions opt = defaults();
     opt.sample_time = 0.0;
-    simulate(loop, loop.plant().initial_state(), resolve_options(opt, defaults()), spec);
-    // At most 1024 states, spread over the run (they stay in cache; the RHS does not).
-    const std::size_t stride = std::max<std::size_t>(1, xs.size() / 1024);
-    std::vector<double> ts_s;
-    std::vector<X> xs_s;
-    for (std::size_t i = 0; i < xs.size(); i += stride) {
-      ts_s.push_back(ts[i]);
-      xs_s.push_back(xs[i]);
-    }
-    X dx = X::Zero(), acc = X::Zero();
-    const std::size_t m = xs_s.size();
-    const auto t0 = std::chrono::steady_clock::now();
-    for (long k = 0; k < n; ++k) {
-      const std::size_t i = static_cast<std::size_t>(k) % m;
-      loop.deriv(ts_s[i], xs_s[i], dx);
-      acc += dx;
-    }
-    const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    volatile double sink = acc.sum();
-    (void)sink;
-    return s / static_cast<double>(n);
+    simulate(rec, rec.initial_plant_state(), resolve_options(opt, defaults()), tree_.spec());
+    return rec.log->replay_seconds(static_cast<const Loop&>(rec), n);
   }
 
  private:

@@ -63,7 +63,7 @@ struct InductionMotorScenario {
     const Plant p(plant, LuGre<double>(friction));
     return ClosedLoop<Plant, Ctrl>(p, Ctrl(controller), Signal<double, 2>(reference), Signal<double, 2>(disturbance));
   }
-  SimSpec spec() const { return SimSpec{{"x1", "x2", "x3", "z"}, 0.0, {}, {}}; }
+  SimSpec spec() const { return SimSpec{{"x1", "x2", "x3", "z"}, 0.0, {}}; }
 };
 
 }  // namespace

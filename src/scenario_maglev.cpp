@@ -61,7 +61,7 @@ struct MaglevScenario {
     const Ctrl c(NullController<double, 2>{}, Cascade<double, 2>(controller), schedule);
     return ClosedLoop<Plant, Ctrl>(p, c, Signal<double, 2>(reference), Signal<double, 2>(disturbance));
   }
-  SimSpec spec() const { return SimSpec{{"x1", "x2", "x3"}, schedule.t_switch, {}, {}}; }
+  SimSpec spec() const { return SimSpec{{"x1", "x2", "x3"}, schedule.t_switch, {}}; }
 };
 
 }  // namespace

@@ -73,7 +73,7 @@ struct PendulumScenario {
     const Ctrl c(Twisting<double, 2>(twisting), Cascade<double, 2>(controller), schedule);
     return ClosedLoop<Plant, Ctrl>(p, c, Signal<double, 2>(reference), Signal<double, 2>(disturbance));
   }
-  SimSpec spec() const { return SimSpec{{"x1", "x2"}, 0.0, {}, {}}; }
+  SimSpec spec() const { return SimSpec{{"x1", "x2"}, 0.0, {}}; }
 };
 
 }  // namespace

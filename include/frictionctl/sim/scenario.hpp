@@ -58,9 +58,9 @@ class Scenario {
   virtual RunOptions defaults() const = 0;
   /// Runs with `opt` (unset members take defaults()); throws SolverFailure or std::invalid_argument.
   virtual RunResult run(const RunOptions& opt) const = 0;
-  /// Wall time of one closed-loop right-hand-side evaluation [s], averaged over n calls cycling
-  /// through up to 1024 states of a default run (continuous controller): the unit by which
-  /// benchmarks measure integrator overhead.
+  /// Wall time of one closed-loop right-hand-side evaluation [s], averaged over n calls that
+  /// replay, in order, the RHS calls of a default run (continuous controller; up to 128 Ki calls
+  /// in blocks spread over the run): the unit by which benchmarks measure integrator overhead.
   virtual double rhs_seconds(long n) const = 0;
 };
 

@@ -12,7 +12,6 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <functional>
 #include <limits>
 #include <optional>
 #include <string>
@@ -199,9 +198,6 @@ struct SimSpec {
   std::vector<std::string> state_names;  ///< one per plant state (friction states included)
   double metrics_from = 0.0;             ///< metrics over [metrics_from, t_end]
   std::vector<double> events;            ///< further known discontinuity times
-  /// Continuous mode only: called at every output time with the whole closed-loop state (plant
-  /// then controller), e.g. to sample the states a run visits. Empty: not called.
-  std::function<void(double t, const double* X, int n)> on_state;
 };
 
 template <typename Loop>
@@ -310,7 +306,6 @@ RunResult simulate(const Loop& loop, const typename Loop::PlantState& x0, const 
           throw SolverFailure("rk4: state became non-finite before t = " + std::to_string(tk) +
                               " (step dt = " + std::to_string(opt.dt) + " too large for this stiffness?)");
         record(tk, Xs.template head<nx>(), loop.probe(tk, Xs));
-        if (spec.on_state) spec.on_state(tk, Xs.data(), static_cast<int>(Xs.size()));
       }
       solver["steps"] = steps;
       solver["rhs_evals"] = 4 * steps;
@@ -341,7 +336,6 @@ RunResult simulate(const Loop& loop, const typename Loop::PlantState& x0, const 
         }
         const X Xs = ode.state();
         record(tk, Xs.template head<nx>(), loop.probe(tk, Xs));
-        if (spec.on_state) spec.on_state(tk, Xs.data(), static_cast<int>(Xs.size()));
       }
       const CvodeStats st = ode.stats();
       solver["stats"] = sim_detail::stats_json(st);
