@@ -8,11 +8,25 @@
 #include <Eigen/Core>
 #include <Eigen/LU>
 
+#include <sundials/sundials_version.h>
+
 namespace frictionctl::cvode_kernels {
 
 namespace {
 
 using R = sunrealtype;
+
+// SUNDIALS 7 replaced the module-specific success and bad-argument codes by SUNErrCode values.
+#if SUNDIALS_VERSION_MAJOR >= 7
+constexpr int kOk = SUN_SUCCESS;
+constexpr int kMatBadArg = SUN_ERR_ARG_INCOMPATIBLE;
+constexpr int kLsBadArg = SUN_ERR_ARG_INCOMPATIBLE;
+#else
+constexpr int kOk = 0;  // SUNMAT_SUCCESS, SUNLS_SUCCESS
+constexpr int kMatBadArg = SUNMAT_ILL_INPUT;
+constexpr int kLsBadArg = SUNLS_ILL_INPUT;
+#endif
+static_assert(SUNLS_LUFACT_FAIL > 0, "a singular matrix must be a recoverable failure");
 
 // Fixed-size views for N > 0 (loops unroll and vectorise), dynamic ones for N = 0.
 template <int N>
@@ -126,20 +140,20 @@ struct MatrixOps {
   }
   static int zero(SUNMatrix A) {
     mat<N>(A).setZero();
-    return SUNMAT_SUCCESS;
+    return kOk;
   }
   static int copy(SUNMatrix A, SUNMatrix B) {
     if (SUNMatGetID(B) != SUNMATRIX_DENSE || SM_ROWS_D(A) != SM_ROWS_D(B) || SM_COLUMNS_D(A) != SM_COLUMNS_D(B))
-      return SUNMAT_ILL_INPUT;
+      return kMatBadArg;
     mat<N>(B) = mat<N>(A);
-    return SUNMAT_SUCCESS;
+    return kOk;
   }
   // A = c A + I (CVODE forms the Newton matrix I - gamma J this way from the saved J).
   static int scale_add_identity(R c, SUNMatrix A) {
     auto a = mat<N>(A);
     a *= c;
     a.diagonal().array() += R(1);
-    return SUNMAT_SUCCESS;
+    return kOk;
   }
   static void install(SUNMatrix A) noexcept {
     A->ops->clone = clone;
@@ -166,14 +180,14 @@ struct LuSolver {
   static SUNLinearSolver_Type type(SUNLinearSolver) { return SUNLINEARSOLVER_DIRECT; }
   static SUNLinearSolver_ID id(SUNLinearSolver) { return SUNLINEARSOLVER_CUSTOM; }
   static int initialize(SUNLinearSolver S) {
-    content(S).last_flag = SUNLS_SUCCESS;
-    return SUNLS_SUCCESS;
+    content(S).last_flag = kOk;
+    return kOk;
   }
   static int setup(SUNLinearSolver S, SUNMatrix A) {
     Content& c = content(S);
     if (SUNMatGetID(A) != SUNMATRIX_DENSE || SM_ROWS_D(A) != c.n || SM_COLUMNS_D(A) != c.n) {
-      c.last_flag = SUNLS_ILL_INPUT;
-      return SUNLS_ILL_INPUT;
+      c.last_flag = kLsBadArg;
+      return kLsBadArg;
     }
     c.lu.compute(mat<N>(A));
     // Eigen factors a singular matrix without complaint; report the first zero pivot the way
@@ -186,8 +200,8 @@ struct LuSolver {
       }
     }
     c.inv_diag = lu.diagonal().cwiseInverse();
-    c.last_flag = SUNLS_SUCCESS;
-    return SUNLS_SUCCESS;
+    c.last_flag = kOk;
+    return kOk;
   }
   static int solve(SUNLinearSolver S, SUNMatrix /*A*/, N_Vector x, N_Vector b, R /*tol*/) {
     Content& c = content(S);
@@ -204,22 +218,22 @@ struct LuSolver {
       w.head(k) -= w(k) * LU.col(k).head(k);
     }
     vec<N>(x) = w;
-    c.last_flag = SUNLS_SUCCESS;
-    return SUNLS_SUCCESS;
+    c.last_flag = kOk;
+    return kOk;
   }
   static sunindextype last_flag(SUNLinearSolver S) { return content(S).last_flag; }
   static int space(SUNLinearSolver S, long* lrw, long* liw) {
     const long n = static_cast<long>(content(S).n);
     *lrw = n * n;
     *liw = 2 * n;
-    return SUNLS_SUCCESS;
+    return kOk;
   }
   static int free(SUNLinearSolver S) {
-    if (!S) return SUNLS_SUCCESS;
+    if (!S) return kOk;
     delete static_cast<Content*>(S->content);
     S->content = nullptr;
     SUNLinSolFreeEmpty(S);
-    return SUNLS_SUCCESS;
+    return kOk;
   }
 
   static SUNLinearSolver make(int n, SUNContext ctx) {

@@ -1,5 +1,6 @@
 // The Eigen-backed SUNDIALS kernels (src/cvode_kernels.cpp) against SUNDIALS' own serial vector,
 // dense matrix and dense LU, operation by operation, and a stiff CVODE run with each.
+#include <algorithm>
 #include <cmath>
 #include <random>
 #include <vector>
@@ -8,6 +9,7 @@
 
 #include <nvector/nvector_serial.h>
 #include <sundials/sundials_context.h>
+#include <sundials/sundials_version.h>
 #include <sunlinsol/sunlinsol_dense.h>
 #include <sunmatrix/sunmatrix_dense.h>
 
@@ -65,6 +67,7 @@ double rel(double x, double y) {
 }
 
 constexpr double tight = 1e-14;  // only summation order may differ
+constexpr int kOk = 0;            // SUNMAT_SUCCESS / SUNLS_SUCCESS (SUN_SUCCESS from SUNDIALS 7)
 
 }  // namespace
 
@@ -176,10 +179,10 @@ TEST_CASE("cvode kernels: dense matrix operations and the Eigen LU agree with SU
     // CVODE's Newton matrix: M = I - gamma J, formed by copy and scale-add-identity on a clone.
     SUNMatrix Cr = SUNMatClone(Ar), Co = SUNMatClone(Ao);
     CHECK((Co->ops->scaleaddi == Ao->ops->scaleaddi));
-    REQUIRE(SUNMatCopy(Ar, Cr) == SUNMAT_SUCCESS);
-    REQUIRE(SUNMatCopy(Ao, Co) == SUNMAT_SUCCESS);
-    REQUIRE(SUNMatScaleAddI(-0.05, Cr) == SUNMAT_SUCCESS);
-    REQUIRE(SUNMatScaleAddI(-0.05, Co) == SUNMAT_SUCCESS);
+    REQUIRE(SUNMatCopy(Ar, Cr) == kOk);
+    REQUIRE(SUNMatCopy(Ao, Co) == kOk);
+    REQUIRE(SUNMatScaleAddI(-0.05, Cr) == kOk);
+    REQUIRE(SUNMatScaleAddI(-0.05, Co) == kOk);
     double mdiff = 0.0;
     for (int k = 0; k < n * n; ++k) mdiff = std::max(mdiff, std::abs(SM_DATA_D(Cr)[k] - SM_DATA_D(Co)[k]));
     CHECK(mdiff == 0.0);
@@ -190,12 +193,12 @@ TEST_CASE("cvode kernels: dense matrix operations and the Eigen LU agree with SU
     SUNLinearSolver Lo = ck::make_dense_lu_solver(n, c.ctx);
     REQUIRE(Lo != nullptr);
     CHECK(SUNLinSolGetType(Lo) == SUNLINEARSOLVER_DIRECT);
-    REQUIRE(SUNLinSolInitialize(Lr) == SUNLS_SUCCESS);
-    REQUIRE(SUNLinSolInitialize(Lo) == SUNLS_SUCCESS);
-    REQUIRE(SUNLinSolSetup(Lr, Cr) == SUNLS_SUCCESS);  // factors Cr in place
-    REQUIRE(SUNLinSolSetup(Lo, Co) == SUNLS_SUCCESS);  // Co is left as it is
-    REQUIRE(SUNLinSolSolve(Lr, Cr, x.ref, b.ref, 0.0) == SUNLS_SUCCESS);
-    REQUIRE(SUNLinSolSolve(Lo, Co, x.ours, b.ours, 0.0) == SUNLS_SUCCESS);
+    REQUIRE(SUNLinSolInitialize(Lr) == kOk);
+    REQUIRE(SUNLinSolInitialize(Lo) == kOk);
+    REQUIRE(SUNLinSolSetup(Lr, Cr) == kOk);  // factors Cr in place
+    REQUIRE(SUNLinSolSetup(Lo, Co) == kOk);  // Co is left as it is
+    REQUIRE(SUNLinSolSolve(Lr, Cr, x.ref, b.ref, 0.0) == kOk);
+    REQUIRE(SUNLinSolSolve(Lo, Co, x.ours, b.ours, 0.0) == kOk);
     CHECK(rel_diff(x.ref, x.ours) <= 1e-12);
     // Residual of our solution against the unfactored matrix.
     double res = 0.0;
@@ -207,10 +210,10 @@ TEST_CASE("cvode kernels: dense matrix operations and the Eigen LU agree with SU
     CHECK(res < 1e-13);
     // In place (x = b): the same answer.
     N_VScale(1.0, b.ours, b.ours);
-    REQUIRE(SUNLinSolSolve(Lo, Co, b.ours, b.ours, 0.0) == SUNLS_SUCCESS);
+    REQUIRE(SUNLinSolSolve(Lo, Co, b.ours, b.ours, 0.0) == kOk);
     CHECK(rel_diff(b.ours, x.ours) == 0.0);
     long lrw = 0, liw = 0;
-    CHECK(SUNLinSolSpace(Lo, &lrw, &liw) == SUNLS_SUCCESS);
+    CHECK(SUNLinSolSpace(Lo, &lrw, &liw) == kOk);
     CHECK(lrw == static_cast<long>(n) * n);
 
     // A zero column is singular: a recoverable failure naming that column (1-based), as SUNDIALS does.
