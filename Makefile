@@ -59,6 +59,7 @@ test: install
 # in the same run and writes the table into docs/benchmarks.md.
 bench: install
 	$(VPY) bench/run_all.py
+	$(VPY) bench/bench_motor_open_loop.py
 
 clean:
 	rm -rf $(BUILD) out

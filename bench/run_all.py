@@ -80,8 +80,8 @@ def bench_scenarios(repeat, lines):
     lines += ["### Scenarios end to end", "",
               "CLI: `frictionctl run NAME -q` (no output file; includes process start). `fc.run`: the same run "
               "from Python. Overhead = solver wall time (inside `fc.run`) / (RHS evaluations x cost of one RHS "
-              "evaluation); the RHS cost is timed over up to 1024 closed-loop states of the scenario's default "
-              "run. `cvode, sundials kernels`: the same CVODE run with SUNDIALS' own vector operations and "
+              "evaluation); the RHS cost is timed by replaying, in order, the RHS calls of the scenario's default "
+              "run (`Scenario::rhs_seconds`). `cvode, sundials kernels`: the same CVODE run with SUNDIALS' own vector operations and "
               "dense LU (`--kernels sundials`) instead of frictionctl's Eigen ones.", "",
               "| scenario | integrator | t_end [s] | steps | RHS evals | CLI [s] | fc.run [s] | fc.run / CLI | "
               "RHS cost [ns] | overhead |",
