@@ -16,7 +16,7 @@ namespace frictionctl::cli {
 namespace {
 
 const char* const kOptionKeys[] = {"t_end", "integrator", "rtol", "atol", "dt", "dt_out",
-                                   "sample_time", "max_step", "max_steps", "kernels"};
+                                   "sample_time", "max_step", "max_steps", "kernels", "stick_slip"};
 
 bool is_option_key(const std::string& k) {
   for (const char* o : kOptionKeys)
@@ -67,6 +67,7 @@ void apply_config(const nlohmann::json& cfg, const std::string& scenario, Scenar
     if (opt.max_step < 0.0) opt.max_step = o.max_step;
     if (opt.max_steps == 0) opt.max_steps = o.max_steps;
     if (opt.kernels.empty()) opt.kernels = o.kernels;
+    if (opt.stick_slip.empty()) opt.stick_slip = o.stick_slip;
   } catch (const std::invalid_argument& e) {
     throw InputError(std::string("--config: ") + e.what());
   }
@@ -120,6 +121,8 @@ void add_scenario_commands(CLI::App& app, ScenarioCommands& cmd) {
   r->add_option("--max-steps", cmd.opt.max_steps, "CVODE internal steps allowed per output interval");
   r->add_option("--kernels", cmd.opt.kernels,
                 "CVODE vector and dense-LU code: eigen (default) or sundials (the linked library's own)");
+  r->add_option("--stick-slip", cmd.opt.stick_slip,
+                "Stiction: band (Karnopp band, default) or events (exact stick/slip by root finding; CVODE)");
   r->add_option("--out,-o", cmd.out, "Trace CSV file; the sidecar goes beside it as .json");
   r->add_flag("--quiet,-q", cmd.quiet, "Print nothing on success");
 }
@@ -196,7 +199,12 @@ int run_scenario_command(const ScenarioCommands& cmd) {
       throw InputError(e.what());
     }
   }
-  const RunResult res = s->run(resolved);  // SolverFailure propagates: exit 1, nothing final written
+  RunResult res;
+  try {
+    res = s->run(resolved);  // SolverFailure propagates: exit 1, nothing final written
+  } catch (const std::invalid_argument& e) {
+    throw InputError(e.what());  // an option this scenario cannot honour
+  }
   if (!cmd.out.empty()) {
     io::write_csv(cmd.out, res.trace);
     io::write_text(sidecar_path(cmd.out), sidecar(*s, res).dump(2) + "\n");

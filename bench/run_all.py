@@ -83,12 +83,13 @@ def bench_scenarios(repeat, lines):
               "evaluation); the RHS cost is timed by replaying, in order, the RHS calls of the scenario's default "
               "run (`Scenario::rhs_seconds`). `cvode, sundials kernels`: the same CVODE run with SUNDIALS' own vector operations and "
               "dense LU (`--kernels sundials`) instead of frictionctl's Eigen ones.", "",
-              "| scenario | integrator | t_end [s] | steps | RHS evals | CLI [s] | fc.run [s] | fc.run / CLI | "
-              "RHS cost [ns] | overhead |",
-              "|---|---|---|---|---|---|---|---|---|---|"]
+              "Error-test and Newton failures, Jacobian evaluations: CVODE's counters.", "",
+              "| scenario | integrator | t_end [s] | steps | RHS evals | error-test / Newton fails / Jacobians | "
+              "CLI [s] | fc.run [s] | fc.run / CLI | RHS cost [ns] | overhead |",
+              "|---|---|---|---|---|---|---|---|---|---|---|"]
     results = {}
     for name in fc.scenarios():
-        rhs_cost = fc._core._rhs_seconds(name, [], 200000)
+        rhs_cost = statistics.median(fc._core._rhs_seconds(name, [], 200000) for _ in range(repeat))
         for label, opts in (("cvode", dict(integrator="cvode")),
                             ("cvode, sundials kernels", dict(integrator="cvode", kernels="sundials")),
                             ("rk4", dict(integrator="rk4", **RK4_OPTIONS.get(name, {})))):
@@ -97,18 +98,27 @@ def bench_scenarios(repeat, lines):
                 args += [f"--{k.replace('_', '-')}", str(v)]
             try:
                 cli_t = statistics.median(run_child(args)[0] for _ in range(repeat))
-                py_t, tr = median_wall(lambda: fc.run(name, **opts), repeat)
+                inner_walls = []
+
+                def one_run():
+                    r = fc.run(name, **opts)
+                    inner_walls.append(r.meta["wall_seconds"])
+                    return r
+
+                py_t, tr = median_wall(one_run, repeat)
             except (RuntimeError, fc.SolverError) as e:
                 reason = str(e).split("failed: ")[-1].strip().splitlines()[0]
-                lines.append(f"| {name} | {label} | - | - | - | failed | failed | - | {rhs_cost * 1e9:.0f} | "
+                lines.append(f"| {name} | {label} | - | - | - | - | failed | failed | - | {rhs_cost * 1e9:.0f} | "
                              f"{reason[:90]} |")
                 print(lines[-1], flush=True)
                 continue
             st = tr.solver
-            inner = tr.meta["wall_seconds"]
+            inner = statistics.median(inner_walls)
             overhead = inner / (st["rhs_evals"] * rhs_cost)
+            cs = st.get("stats")
+            fails = f"{cs['err_test_fails']} / {cs['nonlin_conv_fails']} / {cs['jac_evals']}" if cs else "-"
             results[(name, label)] = dict(cli=cli_t, py=py_t, trace=tr, rhs_cost=rhs_cost, overhead=overhead)
-            lines.append(f"| {name} | {label} | {tr.options['t_end']:g} | {st['steps']} | {st['rhs_evals']} | "
+            lines.append(f"| {name} | {label} | {tr.options['t_end']:g} | {st['steps']} | {st['rhs_evals']} | {fails} | "
                          f"{cli_t:.3f} | {py_t:.3f} | {py_t / cli_t:.2f} | {rhs_cost * 1e9:.0f} | {overhead:.1f} |")
             print(lines[-1], flush=True)
     lines.append("")
@@ -137,11 +147,9 @@ def bench_motor_peer(repeat, lines, ours):
         dev = float(np.max(np.abs(stock["trace"].x1 - tr.x1)) / 5.6)
         lines.append(f"| frictionctl CVODE BDF, SUNDIALS' own kernels (fc.run) | {stock['py']:.3f} | "
                      f"{stock['trace'].solver['rhs_evals']} | {stock['py'] / ours_t:.1f} | {dev:.2e} |")
-    # A Python right-hand side is slow: one run per scipy method keeps `make bench` short.
     for method in ("LSODA", "BDF", "Radau"):
-        t0 = time.perf_counter()
-        sol = solve_ivp(rhs, (0.0, t_end), X0, method=method, rtol=rtol, atol=atol, t_eval=t_eval)
-        wall = time.perf_counter() - t0
+        wall, sol = median_wall(
+            lambda: solve_ivp(rhs, (0.0, t_end), X0, method=method, rtol=rtol, atol=atol, t_eval=t_eval), repeat)
         if not sol.success:
             lines.append(f"| scipy {method} | {wall:.2f} | {sol.nfev} | failed: {sol.message} | - |")
             continue

@@ -28,6 +28,7 @@ RunOptions resolve_options(const RunOptions& o, const RunOptions& d) {
   if (r.max_step < 0.0) r.max_step = d.max_step;
   if (r.max_steps == 0) r.max_steps = d.max_steps;
   if (r.kernels.empty()) r.kernels = d.kernels.empty() ? "eigen" : d.kernels;
+  if (r.stick_slip.empty()) r.stick_slip = d.stick_slip.empty() ? "band" : d.stick_slip;
 
   require_range(std::isfinite(r.t_end) && r.t_end > 0.0 && r.t_end <= 1e7, "t_end", r.t_end, "in (0, 1e7]");
   if (r.integrator != "cvode" && r.integrator != "rk4")
@@ -45,6 +46,14 @@ RunOptions resolve_options(const RunOptions& o, const RunOptions& d) {
   if (r.max_steps < 1) throw std::invalid_argument("max_steps = " + std::to_string(r.max_steps) + ": must be >= 1");
   if (r.kernels != "eigen" && r.kernels != "sundials")
     throw std::invalid_argument("kernels = '" + r.kernels + "': must be one of eigen, sundials");
+  if (r.stick_slip != "band" && r.stick_slip != "events")
+    throw std::invalid_argument("stick_slip = '" + r.stick_slip + "': must be one of band, events");
+  if (r.stick_slip == "events" && r.integrator != "cvode")
+    throw std::invalid_argument("stick_slip = 'events': needs integrator = cvode (root finding), got '" +
+                                r.integrator + "'");
+  if (r.stick_slip == "events" && r.sample_time > 0.0)
+    throw std::invalid_argument("stick_slip = 'events': needs a continuous controller (sample_time = 0), got " +
+                                num(r.sample_time));
   return r;
 }
 
@@ -52,7 +61,7 @@ nlohmann::json options_to_json(const RunOptions& o) {
   return {{"t_end", o.t_end},   {"integrator", o.integrator}, {"rtol", o.rtol},
           {"atol", o.atol},     {"dt", o.dt},                 {"dt_out", o.dt_out},
           {"sample_time", o.sample_time}, {"max_step", o.max_step}, {"max_steps", o.max_steps},
-          {"kernels", o.kernels}};
+          {"kernels", o.kernels},   {"stick_slip", o.stick_slip}};
 }
 
 RunOptions options_from_json(const nlohmann::json& obj) {
@@ -83,6 +92,11 @@ RunOptions options_from_json(const nlohmann::json& obj) {
     if (!obj["kernels"].is_string())
       throw std::invalid_argument("kernels: expected \"eigen\" or \"sundials\", got " + obj["kernels"].dump());
     o.kernels = obj["kernels"].get<std::string>();
+  }
+  if (obj.contains("stick_slip")) {
+    if (!obj["stick_slip"].is_string())
+      throw std::invalid_argument("stick_slip: expected \"band\" or \"events\", got " + obj["stick_slip"].dump());
+    o.stick_slip = obj["stick_slip"].get<std::string>();
   }
   return o;
 }

@@ -32,6 +32,7 @@ inline RunOptions run_defaults_with(const char* integrator, double t_end, double
   o.max_step = max_step;
   o.max_steps = 100000;
   o.kernels = "eigen";
+  o.stick_slip = "band";
   return o;
 }
 

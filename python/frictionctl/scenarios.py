@@ -145,18 +145,20 @@ def run(name: str, *, t_end: Optional[float] = None, integrator: Optional[str] =
         rtol: Optional[float] = None, atol: Optional[float] = None, dt: Optional[float] = None,
         dt_out: Optional[float] = None, sample_time: Optional[float] = None,
         max_step: Optional[float] = None, max_steps: Optional[int] = None, kernels: Optional[str] = None,
-        **overrides: Any) -> Trace:
+        stick_slip: Optional[str] = None, **overrides: Any) -> Trace:
     """Runs a built-in scenario and returns its trace.
 
     Parameters
     ----------
     name : str
         One of :func:`scenarios` (``"coulomb-mass"``, ``"pendulum"``, ``"induction-motor"``, ``"maglev"``).
-    t_end, integrator, rtol, atol, dt, dt_out, sample_time, max_step, max_steps, kernels : optional
+    t_end, integrator, rtol, atol, dt, dt_out, sample_time, max_step, max_steps, kernels, stick_slip : optional
         Run options, as the CLI's ``--t-end``, ``--integrator`` (``"cvode"`` or ``"rk4"``) etc.;
         unset ones take the scenario's defaults (see ``describe(name)["run_defaults"]``).
         ``kernels`` picks CVODE's vector and dense-LU code: ``"eigen"`` (default) or
-        ``"sundials"`` (the linked library's own; same equations, slower here).
+        ``"sundials"`` (the linked library's own; same equations, slower here). ``stick_slip``:
+        ``"band"`` (default: stiction by the Karnopp band) or ``"events"`` (stick and slide phases
+        tracked exactly by CVODE root finding; continuous controller, Coulomb stiction only).
     **overrides
         Parameters: a section with a dict, ``controller={"delta1": [25, 10]}``, or the CLI's
         dotted keys, ``**{"controller.delta1": [25, 10]}``.
@@ -176,10 +178,12 @@ def run(name: str, *, t_end: Optional[float] = None, integrator: Optional[str] =
     """
     options = {k: v for k, v in dict(t_end=t_end, integrator=integrator, rtol=rtol, atol=atol, dt=dt,
                                       dt_out=dt_out, sample_time=sample_time, max_step=max_step,
-                                      max_steps=max_steps, kernels=kernels).items() if v is not None}
+                                      max_steps=max_steps, kernels=kernels,
+                                      stick_slip=stick_slip).items() if v is not None}
     if "t_end" in options and not options["t_end"] > 0:
         raise ValueError(f"t_end = {options['t_end']:g}: must be > 0")
-    for key, allowed in (("integrator", '"cvode" or "rk4"'), ("kernels", '"eigen" or "sundials"')):
+    for key, allowed in (("integrator", '"cvode" or "rk4"'), ("kernels", '"eigen" or "sundials"'),
+                         ("stick_slip", '"band" or "events"')):
         if key in options and not isinstance(options[key], str):
             raise ValueError(f"{key}: expected {allowed}, got {options[key]!r}")
     cols, meta, wall = _core._run(name, list(overrides.items()), json.dumps(options))

@@ -133,3 +133,37 @@ TEST_CASE("coulomb: validate names the bad field") {
   p.Fc = -0.1;
   CHECK(std::string(p.validate().field) == "Fc");
 }
+
+TEST_CASE("coulomb: event-tracked modes override the band: stick holds, slides are smooth in v") {
+  CoulombParams<double> p;
+  p.Fc = 0.3;
+  p.Fs = 0.45;
+  p.Fv = 0.1;
+  p.dv = 1e-3;
+  Coulomb<double> c(p);
+  CHECK(c.mode() == frictionctl::StictionMode::band);
+  CHECK(c.force(5e-4, 0.0, 0.2) == 0.2);  // band: inside dv counts as rest
+
+  c.set_mode(frictionctl::StictionMode::stick);
+  // Held whatever the velocity says: F cancels the applied force up to Fs, dF/dv = 0.
+  CHECK(c.force(0.0, 0.0, 0.2) == 0.2);
+  CHECK(c.force(0.01, 0.0, -0.4) == -0.4);
+  CHECK(c.force(0.0, 0.0, 0.9) == 0.45);
+  CHECK(c.sticks(0.0, 0.44));
+  CHECK_FALSE(c.sticks(0.0, 0.46));
+  CHECK(c.partials({}, 0.01).dF_dv == 0.0);
+
+  c.set_mode(frictionctl::StictionMode::slide_positive);
+  // +Fc + Fv v for any v, also a slightly negative one within a trial step, and never stuck.
+  CHECK(c.force(2.0, 0.0, 0.1) == doctest::Approx(0.3 + 0.1 * 2.0));
+  CHECK(c.force(-1e-6, 0.0, 0.1) == doctest::Approx(0.3 - 1e-7));
+  CHECK(c.force(0.0, 0.0, 0.1) == doctest::Approx(0.3));
+  CHECK_FALSE(c.sticks(0.0, 0.0));
+  CHECK(c.partials({}, 5e-4).dF_dv == 0.1);
+
+  c.set_mode(frictionctl::StictionMode::slide_negative);
+  CHECK(c.force(1e-6, 0.0, 0.1) == doctest::Approx(-0.3 + 1e-7));
+  CHECK(c.force(-2.0, 0.0, 0.0) == doctest::Approx(-0.3 - 0.2));
+  // steady_force is the sliding curve in every mode
+  CHECK(c.steady_force(-2.0) == doctest::Approx(-0.5));
+}

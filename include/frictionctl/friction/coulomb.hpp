@@ -39,6 +39,14 @@ struct CoulombParams {
   }
 };
 
+/// How a stiction model decides between sticking and sliding. `band` (the default, fixed-step
+/// friendly): from the velocity, with the Karnopp band |v| <= dv as rest. The other three are set
+/// by a simulator that tracks stick and slip exactly by events (the continuous CVODE loop with
+/// stick_slip = "events"): `stick` holds the body (F cancels the applied force up to Fs),
+/// `slide_positive` / `slide_negative` slide in that direction (F = +-Fc + Fv v, smooth whatever
+/// the sign of v in a trial step). See docs/friction.md.
+enum class StictionMode : signed char { band, stick, slide_positive, slide_negative };
+
 /// Static Coulomb/stiction model (no internal state). Needs the applied force at rest.
 template <typename Scalar = double>
 class Coulomb {
@@ -62,9 +70,14 @@ class Coulomb {
   const Params& params() const noexcept { return p_; }
   ParamError validate() const noexcept { return p_.validate(); }
 
-  /// Whether v lies in the rest band (v == 0 exactly when dv = 0).
+  StictionMode mode() const noexcept { return mode_; }
+  void set_mode(StictionMode m) noexcept { mode_ = m; }
+
+  /// Whether the body counts as at rest: v in the band (v == 0 exactly when dv = 0) in `band`
+  /// mode; in the event-tracked modes, whether the mode is `stick`.
   bool at_rest(Scalar v) const noexcept {
     using std::abs;
+    if (mode_ != StictionMode::band) return mode_ == StictionMode::stick;
     return abs(v) <= p_.dv;
   }
 
@@ -78,6 +91,8 @@ class Coulomb {
   /// feels no net force. q does not enter this model.
   Scalar force(const State& /*z*/, Scalar v, Scalar /*q*/ = Scalar(0), Scalar f_applied = Scalar(0)) const noexcept {
     if (at_rest(v)) return clamp(f_applied, -p_.Fs, p_.Fs);
+    if (mode_ == StictionMode::slide_positive) return p_.Fc + p_.Fv * v;
+    if (mode_ == StictionMode::slide_negative) return -p_.Fc + p_.Fv * v;
     return sliding_force(v);
   }
   /// Stateless shorthand, same argument order as StickSlip's; no defaults, so that f_applied is
@@ -101,6 +116,7 @@ class Coulomb {
   Scalar sliding_force(Scalar v) const noexcept { return p_.Fc * sign(v) + p_.Fv * v; }
 
   Params p_{};
+  StictionMode mode_ = StictionMode::band;
 };
 
 }  // namespace frictionctl

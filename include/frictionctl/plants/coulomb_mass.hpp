@@ -46,11 +46,14 @@ class CoulombMass {
   static constexpr int nx = n_chain + nz;
   using State = Vec<Scalar, nx>;
   static constexpr const char* name = "coulomb-mass";
+  /// The state component friction acts on (stick/slip events watch it).
+  static constexpr int velocity_index = 1;
 
   explicit CoulombMass(const Params& p = {}, const Friction& fr = {}) noexcept : p_(p), fr_(fr) {}
 
   const Params& params() const noexcept { return p_; }
   const Friction& friction() const noexcept { return fr_; }
+  Friction& friction() noexcept { return fr_; }
 
   /// Plant parameters first, then the friction model's (whose field names are unprefixed).
   ParamError validate() const noexcept {

@@ -36,6 +36,8 @@ class ClosedLoop {
       : plant_(plant), ctrl_(ctrl), ref_(ref), dist_(dist) {}
 
   const Plant& plant() const noexcept { return plant_; }
+  /// Mutable access for a simulator that switches the plant's friction mode between segments.
+  Plant& plant() noexcept { return plant_; }
   const Controller& controller() const noexcept { return ctrl_; }
   const Reference& reference() const noexcept { return ref_; }
   const Disturbance& disturbance() const noexcept { return dist_; }

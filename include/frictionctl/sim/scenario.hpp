@@ -24,6 +24,7 @@ struct RunOptions {
   double max_step = -1.0;    ///< CVODE max step [s]; 0 = unlimited; < 0 default
   long max_steps = 0;        ///< CVODE internal steps allowed per output interval
   std::string kernels;       ///< CVODE linear algebra: "eigen" or "sundials" (see CvodeKernels)
+  std::string stick_slip;    ///< stiction: "band" (Karnopp band) or "events" (exact, CVODE, continuous)
 };
 
 struct RunResult {

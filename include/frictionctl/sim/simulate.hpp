@@ -7,6 +7,9 @@
 // Known event times (controller hand-over, disturbance amplitude change, samples) stop the
 // integrator exactly; CVODE is restarted there, so no discontinuity is smeared. The trace holds
 // one row per dt_out, so memory grows with t_end / dt_out, not with the internal steps.
+// With stick_slip = "events" (continuous mode, CVODE, a plant with Coulomb stiction) the stick and
+// slide phases are tracked exactly: CVODE locates v = 0 and |F_applied| = Fs as roots and restarts
+// there with the friction in the new mode (StictionMode), instead of the Karnopp band.
 #pragma once
 
 #include <algorithm>
@@ -22,6 +25,7 @@
 
 #include "frictionctl/control/cascade.hpp"
 #include "frictionctl/control/switcher.hpp"
+#include "frictionctl/friction/coulomb.hpp"
 #include "frictionctl/integrate/cvode.hpp"
 #include "frictionctl/integrate/rk4.hpp"
 #include "frictionctl/io/trace.hpp"
@@ -155,6 +159,53 @@ struct LoopRhs {
     closed_loop_jacobian(*loop, t, x, J);
   }
 };
+
+// ---- exact stick/slip (stick_slip = "events") ----
+
+template <typename Plant, typename = void>
+struct has_stiction_modes : std::false_type {};
+template <typename Plant>
+struct has_stiction_modes<
+    Plant, std::void_t<decltype(Plant::velocity_index),
+                       decltype(std::declval<Plant&>().friction().set_mode(StictionMode::band)),
+                       decltype(std::declval<const Plant&>().friction().params().Fs),
+                       decltype(std::declval<const Plant&>().applied_force(
+                           std::declval<const typename Plant::State&>(), 0.0, 0.0))>> : std::true_type {};
+
+/// The non-friction force on the body at closed-loop state X (the controller's u included).
+template <typename Loop>
+double applied_force_at(const Loop& L, double t, const typename Loop::State& X) {
+  const auto p = L.probe(t, X);
+  return L.plant().applied_force(X.template head<Loop::nx>(), p.out.u, p.d);
+}
+
+/// Root functions by mode: while stuck, Fs - F_applied and Fs + F_applied (breakaway either way);
+/// while sliding, the velocity (and a constant, so that there are always two).
+template <typename Loop>
+int stick_slip_roots(double t, const double* x, double* g, void* user) {
+  using Ode = CvodeOde<LoopRhs<Loop>>;
+  const Loop& L = *static_cast<Ode*>(user)->system().loop;
+  const Eigen::Map<const typename Loop::State> X(x);
+  const auto& fr = L.plant().friction();
+  if (fr.mode() == StictionMode::stick) {
+    const double fa = applied_force_at(L, t, typename Loop::State(X));
+    g[0] = fr.params().Fs - fa;
+    g[1] = fr.params().Fs + fa;
+  } else {
+    g[0] = X(Loop::PlantType::velocity_index);
+    g[1] = 1.0;
+  }
+  return 0;
+}
+
+inline const char* mode_name(StictionMode m) {
+  switch (m) {
+    case StictionMode::stick: return "stick";
+    case StictionMode::slide_positive: return "slide+";
+    case StictionMode::slide_negative: return "slide-";
+    default: return "band";
+  }
+}
 
 /// The plant alone with its input held at *u (sampled-data mode).
 template <typename Loop>
@@ -311,32 +362,103 @@ RunResult simulate(const Loop& loop, const typename Loop::PlantState& x0, const 
       solver["rhs_evals"] = 4 * steps;
       solver["dt"] = opt.dt;
     } else {
-      CvodeOde<sim_detail::LoopRhs<Loop>> ode(sim_detail::LoopRhs<Loop>{&loop}, 0.0, X0, sim_detail::cvode_options(opt));
+      // A copy whose friction mode the stick/slip events may switch; the solver works on it.
+      Loop live = loop;
+      CvodeOde<sim_detail::LoopRhs<Loop>> ode(sim_detail::LoopRhs<Loop>{&live}, 0.0, X0, sim_detail::cvode_options(opt));
       auto& cv = ode.solver();
       // Output times are interpolated (CV_NORMAL); only discontinuities stop the solver: the stop
       // time is always the next event (or t_end), so no step ever straddles a switch.
       auto next_stop = [&] { return ev < events.size() ? events[ev] : opt.t_end; };
       cv.set_stop_time(next_stop());
+
+      // Exact stick/slip: the mode after a restart at (t, Xs), and the log of transitions.
+      nlohmann::json transitions = nlohmann::json::array();
+      long n_transitions = 0, at_same_time = 0;
+      double t_last_transition = -1.0;
+      // Returns whether the state was changed (the velocity set to exactly 0).
+      auto settle_mode = [&](double t, X& Xs, bool at_root) -> bool {
+        if constexpr (sim_detail::has_stiction_modes<typename Loop::PlantType>::value) {
+          constexpr int vi = Loop::PlantType::velocity_index;
+          auto& fr = live.plant().friction();
+          const double Fs = fr.params().Fs;
+          const StictionMode old = fr.mode();
+          StictionMode m = old;
+          bool changed = false;
+          if (old == StictionMode::band) {  // the start: sliding if moving, else by the applied force
+            m = Xs(vi) > 0.0 ? StictionMode::slide_positive
+                : Xs(vi) < 0.0 ? StictionMode::slide_negative
+                               : StictionMode::stick;
+          } else if (at_root && old != StictionMode::stick) {  // the velocity reached 0
+            Xs(vi) = 0.0;
+            changed = true;
+            m = StictionMode::stick;
+          }
+          if (m == StictionMode::stick) {
+            fr.set_mode(StictionMode::stick);
+            const double fa = sim_detail::applied_force_at(live, t, Xs);
+            if (std::abs(fa) > Fs || (at_root && old == StictionMode::stick))
+              m = fa > 0.0 ? StictionMode::slide_positive : StictionMode::slide_negative;
+          }
+          fr.set_mode(m);
+          if (m != old) {
+            ++n_transitions;
+            at_same_time = (t - t_last_transition <= 1e-12 * std::max(1.0, std::abs(t))) ? at_same_time + 1 : 0;
+            t_last_transition = t;
+            if (at_same_time > 50)
+              throw SolverFailure("cvode: stick/slip events accumulate at t = " + std::to_string(t) +
+                                  " (the applied force stays at the breakaway level Fs); use stick_slip = band");
+            if (transitions.size() < 10000) transitions.push_back({t, sim_detail::mode_name(m)});
+          }
+          return changed;
+        } else {
+          (void)t;
+          (void)Xs;
+          (void)at_root;
+          return false;
+        }
+      };
+      const bool exact = opt.stick_slip == "events";
+      if (exact) {
+        if constexpr (sim_detail::has_stiction_modes<typename Loop::PlantType>::value) {
+          settle_mode(0.0, X0, false);
+          ode.reinit(0.0, X0);
+          cv.set_stop_time(next_stop());
+          cv.set_roots(2, &sim_detail::stick_slip_roots<Loop>);
+        } else {
+          throw std::invalid_argument(
+              "stick_slip = 'events': this scenario's friction has no stiction to track (only 'band' applies)");
+        }
+      }
       for (std::size_t k = 1; k <= n_out; ++k) {
         const double tk = out_time(k);
         while (before(cv.t(), tk)) {
           const bool at_event = ev < events.size() && !before(tk, events[ev]);
           const double tb = at_event ? events[ev] : tk;
+          CvodeStatus status = CvodeStatus::reached;
           try {
-            if (before(cv.t(), tb)) ode.advance(tb);
+            if (before(cv.t(), tb)) status = ode.advance(tb);
           } catch (const CvodeError& e) {
             throw SolverFailure(std::string("cvode: ") + e.what());
+          }
+          if (status == CvodeStatus::root) {
+            X Xs = ode.state();
+            settle_mode(cv.t(), Xs, true);
+            ode.reinit(cv.t(), Xs);
+            cv.set_stop_time(next_stop());
+            continue;
           }
           if (at_event && !before(cv.t(), tb)) {
             X Xs = ode.state();
             handle_event(events[ev++], Xs);
+            if (exact) settle_mode(tb, Xs, false);
             ode.reinit(tb, Xs);
             cv.set_stop_time(next_stop());
           }
         }
         const X Xs = ode.state();
-        record(tk, Xs.template head<nx>(), loop.probe(tk, Xs));
+        record(tk, Xs.template head<nx>(), live.probe(tk, Xs));
       }
+      if (exact) solver["stick_slip"] = {{"transitions", n_transitions}, {"log", transitions}};
       const CvodeStats st = ode.stats();
       solver["stats"] = sim_detail::stats_json(st);
       solver["steps"] = st.steps;
