@@ -282,6 +282,7 @@ struct Cvode::Impl {
       if (!atol) {
         atol = N_VNew_Serial(static_cast<sunindextype>(n), ctx);
         if (!atol) throw std::bad_alloc();
+        if (opt.kernels == CvodeKernels::eigen) cvode_kernels::install_vector_ops(atol);
       }
       double* a = N_VGetArrayPointer(atol);
       for (int i = 0; i < n; ++i) a[i] = opt.atol_vec[static_cast<std::size_t>(i)];

@@ -21,10 +21,12 @@ using R = sunrealtype;
 constexpr int kOk = SUN_SUCCESS;
 constexpr int kMatBadArg = SUN_ERR_ARG_INCOMPATIBLE;
 constexpr int kLsBadArg = SUN_ERR_ARG_INCOMPATIBLE;
+constexpr int kLsMemFail = SUN_ERR_MEM_FAIL;
 #else
 constexpr int kOk = 0;  // SUNMAT_SUCCESS, SUNLS_SUCCESS
 constexpr int kMatBadArg = SUNMAT_ILL_INPUT;
 constexpr int kLsBadArg = SUNLS_ILL_INPUT;
+constexpr int kLsMemFail = SUNLS_MEM_FAIL;
 #endif
 static_assert(SUNLS_LUFACT_FAIL > 0, "a singular matrix must be a recoverable failure");
 
@@ -55,24 +57,24 @@ Eigen::Map<Mat<N>> mat(SUNMatrix A) noexcept {
 
 template <int N>
 struct VectorOps {
-  static void linear_sum(R a, N_Vector x, R b, N_Vector y, N_Vector z) { vec<N>(z) = a * vec<N>(x) + b * vec<N>(y); }
-  static void constant(R c, N_Vector z) { vec<N>(z).setConstant(c); }
-  static void prod(N_Vector x, N_Vector y, N_Vector z) { vec<N>(z) = vec<N>(x).cwiseProduct(vec<N>(y)); }
-  static void div(N_Vector x, N_Vector y, N_Vector z) { vec<N>(z) = vec<N>(x).cwiseQuotient(vec<N>(y)); }
-  static void scale(R c, N_Vector x, N_Vector z) { vec<N>(z) = c * vec<N>(x); }
-  static void abs(N_Vector x, N_Vector z) { vec<N>(z) = vec<N>(x).cwiseAbs(); }
-  static void inv(N_Vector x, N_Vector z) { vec<N>(z) = vec<N>(x).cwiseInverse(); }
-  static void add_const(N_Vector x, R b, N_Vector z) { vec<N>(z) = vec<N>(x).array() + b; }
-  static R dot(N_Vector x, N_Vector y) { return vec<N>(x).dot(vec<N>(y)); }
-  static R max_norm(N_Vector x) { return vec<N>(x).cwiseAbs().maxCoeff(); }
-  static R wsqr_sum(N_Vector x, N_Vector w) { return vec<N>(x).cwiseProduct(vec<N>(w)).squaredNorm(); }
-  static R wrms_norm(N_Vector x, N_Vector w) {
+  static void linear_sum(R a, N_Vector x, R b, N_Vector y, N_Vector z) noexcept { vec<N>(z) = a * vec<N>(x) + b * vec<N>(y); }
+  static void constant(R c, N_Vector z) noexcept { vec<N>(z).setConstant(c); }
+  static void prod(N_Vector x, N_Vector y, N_Vector z) noexcept { vec<N>(z) = vec<N>(x).cwiseProduct(vec<N>(y)); }
+  static void div(N_Vector x, N_Vector y, N_Vector z) noexcept { vec<N>(z) = vec<N>(x).cwiseQuotient(vec<N>(y)); }
+  static void scale(R c, N_Vector x, N_Vector z) noexcept { vec<N>(z) = c * vec<N>(x); }
+  static void abs(N_Vector x, N_Vector z) noexcept { vec<N>(z) = vec<N>(x).cwiseAbs(); }
+  static void inv(N_Vector x, N_Vector z) noexcept { vec<N>(z) = vec<N>(x).cwiseInverse(); }
+  static void add_const(N_Vector x, R b, N_Vector z) noexcept { vec<N>(z) = vec<N>(x).array() + b; }
+  static R dot(N_Vector x, N_Vector y) noexcept { return vec<N>(x).dot(vec<N>(y)); }
+  static R max_norm(N_Vector x) noexcept { return vec<N>(x).cwiseAbs().maxCoeff(); }
+  static R wsqr_sum(N_Vector x, N_Vector w) noexcept { return vec<N>(x).cwiseProduct(vec<N>(w)).squaredNorm(); }
+  static R wrms_norm(N_Vector x, N_Vector w) noexcept {
     return std::sqrt(wsqr_sum(x, w) / static_cast<R>(NV_LENGTH_S(x)));
   }
-  static R min(N_Vector x) { return vec<N>(x).minCoeff(); }
+  static R min(N_Vector x) noexcept { return vec<N>(x).minCoeff(); }
 
   // z = sum_k c[k] X[k]; z may be X[0] (SUNDIALS allows that one alias).
-  static int linear_combination(int nv, R* c, N_Vector* X, N_Vector z) {
+  static int linear_combination(int nv, R* c, N_Vector* X, N_Vector z) noexcept {
     auto zv = vec<N>(z);
     if (X[0] == z) {
       if (c[0] != R(1)) zv *= c[0];
@@ -83,22 +85,22 @@ struct VectorOps {
     return 0;
   }
   // Z[k] = a[k] x + Y[k]
-  static int scale_add_multi(int nv, R* a, N_Vector x, N_Vector* Y, N_Vector* Z) {
+  static int scale_add_multi(int nv, R* a, N_Vector x, N_Vector* Y, N_Vector* Z) noexcept {
     const auto xv = vec<N>(x);
     for (int k = 0; k < nv; ++k) vec<N>(Z[k]) = a[k] * xv + vec<N>(Y[k]);
     return 0;
   }
   // Z[k] = a X[k] + b Y[k]
-  static int linear_sum_array(int nv, R a, N_Vector* X, R b, N_Vector* Y, N_Vector* Z) {
+  static int linear_sum_array(int nv, R a, N_Vector* X, R b, N_Vector* Y, N_Vector* Z) noexcept {
     for (int k = 0; k < nv; ++k) vec<N>(Z[k]) = a * vec<N>(X[k]) + b * vec<N>(Y[k]);
     return 0;
   }
   // Z[k] = c[k] X[k]
-  static int scale_array(int nv, R* c, N_Vector* X, N_Vector* Z) {
+  static int scale_array(int nv, R* c, N_Vector* X, N_Vector* Z) noexcept {
     for (int k = 0; k < nv; ++k) vec<N>(Z[k]) = c[k] * vec<N>(X[k]);
     return 0;
   }
-  static int const_array(int nv, R c, N_Vector* Z) {
+  static int const_array(int nv, R c, N_Vector* Z) noexcept {
     for (int k = 0; k < nv; ++k) vec<N>(Z[k]).setConstant(c);
     return 0;
   }
@@ -133,23 +135,23 @@ struct VectorOps {
 
 template <int N>
 struct MatrixOps {
-  static SUNMatrix clone(SUNMatrix A) {
+  static SUNMatrix clone(SUNMatrix A) noexcept {
     SUNMatrix B = SUNDenseMatrix(SM_ROWS_D(A), SM_COLUMNS_D(A), A->sunctx);
     if (B) install(B);
     return B;
   }
-  static int zero(SUNMatrix A) {
+  static int zero(SUNMatrix A) noexcept {
     mat<N>(A).setZero();
     return kOk;
   }
-  static int copy(SUNMatrix A, SUNMatrix B) {
+  static int copy(SUNMatrix A, SUNMatrix B) noexcept {
     if (SUNMatGetID(B) != SUNMATRIX_DENSE || SM_ROWS_D(A) != SM_ROWS_D(B) || SM_COLUMNS_D(A) != SM_COLUMNS_D(B))
       return kMatBadArg;
     mat<N>(B) = mat<N>(A);
     return kOk;
   }
   // A = c A + I (CVODE forms the Newton matrix I - gamma J this way from the saved J).
-  static int scale_add_identity(R c, SUNMatrix A) {
+  static int scale_add_identity(R c, SUNMatrix A) noexcept {
     auto a = mat<N>(A);
     a *= c;
     a.diagonal().array() += R(1);
@@ -177,13 +179,23 @@ struct LuSolver {
   };
   static Content& content(SUNLinearSolver S) noexcept { return *static_cast<Content*>(S->content); }
 
-  static SUNLinearSolver_Type type(SUNLinearSolver) { return SUNLINEARSOLVER_DIRECT; }
-  static SUNLinearSolver_ID id(SUNLinearSolver) { return SUNLINEARSOLVER_CUSTOM; }
-  static int initialize(SUNLinearSolver S) {
+  static SUNLinearSolver_Type type(SUNLinearSolver) noexcept { return SUNLINEARSOLVER_DIRECT; }
+  static SUNLinearSolver_ID id(SUNLinearSolver) noexcept { return SUNLINEARSOLVER_CUSTOM; }
+  static int initialize(SUNLinearSolver S) noexcept {
     content(S).last_flag = kOk;
     return kOk;
   }
-  static int setup(SUNLinearSolver S, SUNMatrix A) {
+  // Nothing may unwind into CVODE's C frames: above the fixed sizes Eigen's blocked LU can take
+  // heap scratch for very large n, so a failed allocation becomes SUNDIALS' memory-failure code.
+  static int setup(SUNLinearSolver S, SUNMatrix A) noexcept {
+    try {
+      return factor(S, A);
+    } catch (...) {
+      content(S).last_flag = kLsMemFail;
+      return kLsMemFail;
+    }
+  }
+  static int factor(SUNLinearSolver S, SUNMatrix A) {
     Content& c = content(S);
     if (SUNMatGetID(A) != SUNMATRIX_DENSE || SM_ROWS_D(A) != c.n || SM_COLUMNS_D(A) != c.n) {
       c.last_flag = kLsBadArg;
@@ -200,10 +212,15 @@ struct LuSolver {
       }
     }
     c.inv_diag = lu.diagonal().cwiseInverse();
+    if (!c.inv_diag.allFinite()) {  // a subnormal pivot: its reciprocal overflows
+      for (Eigen::Index k = 0; k < c.n; ++k)
+        if (!std::isfinite(c.inv_diag(k))) c.last_flag = k + 1;
+      return SUNLS_LUFACT_FAIL;
+    }
     c.last_flag = kOk;
     return kOk;
   }
-  static int solve(SUNLinearSolver S, SUNMatrix /*A*/, N_Vector x, N_Vector b, R /*tol*/) {
+  static int solve(SUNLinearSolver S, SUNMatrix /*A*/, N_Vector x, N_Vector b, R /*tol*/) noexcept {
     Content& c = content(S);
     auto& w = c.work;
     w.noalias() = c.lu.permutationP() * vec<N>(b);  // b is read before x is written: x may be b
@@ -221,14 +238,14 @@ struct LuSolver {
     c.last_flag = kOk;
     return kOk;
   }
-  static sunindextype last_flag(SUNLinearSolver S) { return content(S).last_flag; }
-  static int space(SUNLinearSolver S, long* lrw, long* liw) {
+  static sunindextype last_flag(SUNLinearSolver S) noexcept { return content(S).last_flag; }
+  static int space(SUNLinearSolver S, long* lrw, long* liw) noexcept {
     const long n = static_cast<long>(content(S).n);
-    *lrw = n * n;
+    *lrw = n * n + 2 * n;  // LU factors, work vector, reciprocal pivots
     *liw = 2 * n;
     return kOk;
   }
-  static int free(SUNLinearSolver S) {
+  static int free(SUNLinearSolver S) noexcept {
     if (!S) return kOk;
     delete static_cast<Content*>(S->content);
     S->content = nullptr;
@@ -236,14 +253,19 @@ struct LuSolver {
     return kOk;
   }
 
-  static SUNLinearSolver make(int n, SUNContext ctx) {
-    SUNLinearSolver S = SUNLinSolNewEmpty(ctx);
-    if (!S) return nullptr;
-    S->content = new (std::nothrow) Content(n);
-    if (!S->content) {
-      SUNLinSolFreeEmpty(S);
+  static SUNLinearSolver make(int n, SUNContext ctx) noexcept {
+    Content* content = nullptr;
+    try {
+      content = new Content(n);
+    } catch (...) {
       return nullptr;
     }
+    SUNLinearSolver S = SUNLinSolNewEmpty(ctx);
+    if (!S) {
+      delete content;
+      return nullptr;
+    }
+    S->content = content;
     S->ops->gettype = type;
     S->ops->getid = id;
     S->ops->initialize = initialize;

@@ -11,9 +11,11 @@
 //   destroy and N_VGetArrayPointer keep SUNDIALS' code, and clones inherit the new ops.
 // - install_matrix_ops(A): the same for a SUNDIALS dense matrix (zero, copy, A = cA + I, clone).
 // - make_dense_lu_solver(n, ctx): a direct SUNLinearSolver: Eigen::PartialPivLU factorisation in
-//   setup, forward/back substitution in solve. Storage is allocated once here; setup and solve do
-//   not allocate. A zero pivot makes setup return SUNLS_LUFACT_FAIL (recoverable: CVODE retries
-//   with a smaller step), as SUNDIALS' own dense solver does.
+//   setup, forward/back substitution in solve. Storage is allocated once here; for up to
+//   max_fixed_size states setup and solve do not allocate (beyond that, Eigen's blocked LU may
+//   take scratch memory for very large n; a failure there is returned as a memory error, never
+//   thrown). A zero, subnormal or non-finite pivot makes setup return SUNLS_LUFACT_FAIL
+//   (recoverable: CVODE retries with a smaller step), as SUNDIALS' own dense solver does for zero.
 #pragma once
 
 #include <nvector/nvector_serial.h>

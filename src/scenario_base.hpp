@@ -42,6 +42,9 @@ inline RunOptions run_defaults_with(const char* integrator, double t_end, double
 /// at most `cap` calls whatever its length.
 template <typename Loop>
 struct RhsRecorder : Loop {
+  // The replay calls Loop::deriv on the recorder itself; a virtual deriv would log into the
+  // vector being replayed.
+  static_assert(!std::is_polymorphic_v<Loop>, "RhsRecorder needs a non-virtual deriv()");
   using X = typename Loop::State;
   struct Log {
     static constexpr std::size_t block = 1024, cap = 128 * 1024;
@@ -76,7 +79,7 @@ struct RhsRecorder : Loop {
       const auto t0 = std::chrono::steady_clock::now();
       for (long k = 0; k < n; ++k) {
         const std::size_t i = static_cast<std::size_t>(k) % m;
-        loop.deriv(t[i], x[i], dx);
+        loop.Loop::deriv(t[i], x[i], dx);
         acc += dx;
       }
       const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -127,7 +130,13 @@ class TreeScenario final : public Scenario {
     RhsRecorder<Loop> rec(tree_.make_loop());
     RunOptions opt = defaults();
     opt.sample_time = 0.0;
-    simulate(rec, rec.initial_plant_state(), resolve_options(opt, defaults()), tree_.spec());
+    try {
+      simulate(rec, rec.initial_plant_state(), resolve_options(opt, defaults()), tree_.spec());
+    } catch (const SolverFailure&) {
+      // a run that fails part-way still recorded the calls up to there
+    }
+    if (rec.log->x.empty()) throw SolverFailure(std::string("rhs_seconds: the default run of ") + Tree::name +
+                                                " failed before its first RHS call");
     return rec.log->replay_seconds(static_cast<const Loop&>(rec), n);
   }
 

@@ -267,7 +267,8 @@ kernels : {'eigen', 'sundials'}, default 'eigen'
     CVODE's vector arithmetic and dense LU: Eigen code compiled with frictionctl, or the linked
     SUNDIALS library's own (same equations; differs by rounding, slower with Debian's build).
 jac_eval_frequency : int, default 10
-    CVODE: steps between Jacobian evaluations (CVODE's own default is 51).
+    CVODE: the most steps a Jacobian is reused for (CVODE's default is 51). It is re-evaluated
+    only when the Newton matrix is set up (at most 20 steps apart, or after a failure).
 
 Returns
 -------

@@ -121,7 +121,10 @@ TEST_CASE("cvode kernels: every installed vector operation agrees with SUNDIALS'
     N_VAddConst(x.ours, 1.5, z.ours);
     CHECK(rel_diff(z.ref, z.ours) == 0.0);
 
-    CHECK(rel(N_VDotProd(x.ref, y.ref), N_VDotProd(x.ours, y.ours)) <= 1e-12);  // cancellation
+    // Relative to sum |x_i y_i|: the dot product itself may nearly cancel.
+    double abs_sum = 0.0;
+    for (int i = 0; i < n; ++i) abs_sum += std::abs(NV_Ith_S(x.ref, i) * NV_Ith_S(y.ref, i));
+    CHECK(std::abs(N_VDotProd(x.ref, y.ref) - N_VDotProd(x.ours, y.ours)) <= tight * abs_sum);
     CHECK(N_VMaxNorm(x.ref) == N_VMaxNorm(x.ours));
     CHECK(N_VMin(x.ref) == N_VMin(x.ours));
     CHECK(rel(N_VWrmsNorm(x.ref, w.ref), N_VWrmsNorm(x.ours, w.ours)) <= tight);
@@ -209,18 +212,21 @@ TEST_CASE("cvode kernels: dense matrix operations and the Eigen LU agree with SU
     }
     CHECK(res < 1e-13);
     // In place (x = b): the same answer.
-    N_VScale(1.0, b.ours, b.ours);
     REQUIRE(SUNLinSolSolve(Lo, Co, b.ours, b.ours, 0.0) == kOk);
     CHECK(rel_diff(b.ours, x.ours) == 0.0);
     long lrw = 0, liw = 0;
     CHECK(SUNLinSolSpace(Lo, &lrw, &liw) == kOk);
-    CHECK(lrw == static_cast<long>(n) * n);
+    CHECK(lrw == static_cast<long>(n) * n + 2 * n);  // LU factors, work vector, reciprocal pivots
 
     // A zero column is singular: a recoverable failure naming that column (1-based), as SUNDIALS does.
     if (n >= 3) {
       for (int i = 0; i < n; ++i) SM_ELEMENT_D(Co, i, 2) = 0.0;
       CHECK(SUNLinSolSetup(Lo, Co) == SUNLS_LUFACT_FAIL);
       CHECK(SUNLinSolLastFlag(Lo) == 3);
+      // A NaN entry (a Jacobian gone bad) also fails recoverably instead of returning NaN solutions.
+      for (int i = 0; i < n; ++i) SM_ELEMENT_D(Co, i, 2) = 1.0 + i;
+      SM_ELEMENT_D(Co, 1, 1) = std::nan("");
+      CHECK(SUNLinSolSetup(Lo, Co) == SUNLS_LUFACT_FAIL);
     }
     SUNLinSolFree(Lr);
     SUNLinSolFree(Lo);
@@ -248,6 +254,20 @@ struct Robertson {
 };
 }  // namespace
 
+TEST_CASE("cvode kernels: a subnormal pivot fails the factorisation instead of giving NaN") {
+  Ctx c;
+  SUNMatrix A = SUNDenseMatrix(2, 2, c.ctx);
+  SM_ELEMENT_D(A, 0, 0) = 1.0;
+  SM_ELEMENT_D(A, 1, 0) = 0.0;
+  SM_ELEMENT_D(A, 0, 1) = 0.0;
+  SM_ELEMENT_D(A, 1, 1) = 1e-310;  // 1 / 1e-310 overflows to inf
+  SUNLinearSolver L = ck::make_dense_lu_solver(2, c.ctx);
+  CHECK(SUNLinSolSetup(L, A) == SUNLS_LUFACT_FAIL);
+  CHECK(SUNLinSolLastFlag(L) == 2);
+  SUNLinSolFree(L);
+  SUNMatDestroy(A);
+}
+
 TEST_CASE("cvode kernels: Robertson's stiff problem is solved alike with Eigen and SUNDIALS kernels") {
   fc::CvodeOptions o;
   o.rtol = 1e-8;
@@ -268,6 +288,8 @@ TEST_CASE("cvode kernels: Robertson's stiff problem is solved alike with Eigen a
   CHECK(e.state()(0) == doctest::Approx(s.state()(0)).epsilon(1e-6));
   CHECK(e.state()(0) == doctest::Approx(0.0049394).epsilon(1e-3));
   CHECK(std::abs(e.state().sum() - 1.0) < 1e-8);  // mass is conserved
+  // The option really switches the code: the two runs round differently.
+  CHECK((e.state().array() != s.state().array()).any());
   const fc::CvodeStats se = e.stats(), ss = s.stats();
   // The same method on the same problem: step counts agree to within rounding-driven variation.
   CHECK(std::abs(se.steps - ss.steps) <= ss.steps / 10 + 5);

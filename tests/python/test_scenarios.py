@@ -174,6 +174,7 @@ def test_eigen_and_sundials_kernels_give_the_same_run(name):
     ours = fc.run(name, t_end=t_end, integrator="cvode")
     ref = fc.run(name, t_end=t_end, integrator="cvode", kernels="sundials")
     assert ours.options["kernels"] == "eigen" and ref.options["kernels"] == "sundials"
+    assert not np.array_equal(ours["x1"], ref["x1"])  # the option really switches the code
     scale = max(1.0, float(np.max(np.abs(ref["x1"]))))
     assert np.max(np.abs(ours["x1"] - ref["x1"])) < 1e-4 * scale
     assert abs(ours.solver["steps"] - ref.solver["steps"]) <= 0.1 * ref.solver["steps"]

@@ -37,7 +37,7 @@ enum class CvodeMethod { bdf, adams };
 /// Who does CVODE's vector arithmetic and dense linear algebra. `eigen` (the default): Eigen
 /// expressions and Eigen::PartialPivLU, compiled with frictionctl's flags and specialised for up to
 /// 16 states. `sundials`: SUNDIALS' own serial vector and dense solver, as linked (the Debian
-/// build is unoptimised, about 2x slower overall here). Both solve the same equations; results
+/// build is unoptimised: 2.4 to 3.3 times slower on the scenarios here). Both solve the same equations; results
 /// differ only by rounding. See docs/integrators.md.
 enum class CvodeKernels { eigen, sundials };
 
@@ -53,9 +53,11 @@ struct CvodeOptions {
   double init_step = 0.0;                 ///< first step; 0 lets CVODE estimate it
   int max_order = 0;                      ///< 0: the method's maximum (5 for BDF, 12 for Adams)
   bool nan_recoverable = true;            ///< non-finite RHS: let CVODE retry with a smaller step
-  /// Steps between Jacobian evaluations, >= 1 (CVodeSetJacEvalFrequency). CVODE's own default is 51;
-  /// friction laws change the Jacobian by orders of magnitude within a velocity reversal, and 10
-  /// cut the motor's steps by 17 % with the other scenarios unchanged (docs/benchmarks.md).
+  /// Largest number of steps a Jacobian is reused for, >= 1 (CVodeSetJacEvalFrequency; CVODE's
+  /// default is 51). CVODE only re-evaluates it when it sets up the linear solver (at most 20
+  /// steps apart, or after a failure), so this is an upper bound. Friction laws change the
+  /// Jacobian by orders of magnitude within a velocity reversal; 10 cut the motor's steps by 17 %
+  /// with the other scenarios unchanged (docs/benchmarks.md).
   long jac_eval_frequency = 10;
   CvodeKernels kernels = CvodeKernels::eigen;  ///< vector / dense LU implementation
 };

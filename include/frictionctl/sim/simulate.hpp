@@ -17,6 +17,7 @@
 #include <cmath>
 #include <limits>
 #include <optional>
+#include <stdexcept>
 #include <string>
 #include <type_traits>
 #include <vector>
@@ -232,7 +233,6 @@ inline nlohmann::json stats_json(const CvodeStats& s) {
 
 }  // namespace sim_detail
 
-/// What to measure and where: state column names and the metrics window.
 namespace sim_detail {
 inline CvodeOptions cvode_options(const RunOptions& opt) {
   CvodeOptions co;
@@ -240,11 +240,17 @@ inline CvodeOptions cvode_options(const RunOptions& opt) {
   co.atol = opt.atol;
   co.max_step = opt.max_step;
   co.max_steps = opt.max_steps;
-  co.kernels = opt.kernels == "sundials" ? CvodeKernels::sundials : CvodeKernels::eigen;
+  if (opt.kernels == "sundials")
+    co.kernels = CvodeKernels::sundials;
+  else if (opt.kernels == "eigen" || opt.kernels.empty())
+    co.kernels = CvodeKernels::eigen;
+  else
+    throw std::invalid_argument("kernels = '" + opt.kernels + "': must be one of eigen, sundials");
   return co;
 }
 }  // namespace sim_detail
 
+/// What to measure and where: state column names and the metrics window.
 struct SimSpec {
   std::vector<std::string> state_names;  ///< one per plant state (friction states included)
   double metrics_from = 0.0;             ///< metrics over [metrics_from, t_end]
