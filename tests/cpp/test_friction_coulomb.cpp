@@ -145,12 +145,13 @@ TEST_CASE("coulomb: event-tracked modes override the band: stick holds, slides a
   CHECK(c.force(5e-4, 0.0, 0.2) == 0.2);  // band: inside dv counts as rest
 
   c.set_mode(frictionctl::StictionMode::stick);
-  // Held whatever the velocity says: F cancels the applied force up to Fs, dF/dv = 0.
+  // Held whatever the velocity says: F cancels the applied force, dF/dv = 0. Past Fs too (a
+  // trial step overshooting breakaway stays smooth; the simulator ends the phase at Fs).
   CHECK(c.force(0.0, 0.0, 0.2) == 0.2);
   CHECK(c.force(0.01, 0.0, -0.4) == -0.4);
-  CHECK(c.force(0.0, 0.0, 0.9) == 0.45);
+  CHECK(c.force(0.0, 0.0, 0.46) == 0.46);
   CHECK(c.sticks(0.0, 0.44));
-  CHECK_FALSE(c.sticks(0.0, 0.46));
+  CHECK(c.sticks(0.0, 0.46));
   CHECK(c.partials({}, 0.01).dF_dv == 0.0);
 
   c.set_mode(frictionctl::StictionMode::slide_positive);

@@ -42,7 +42,8 @@ struct CoulombParams {
 /// How a stiction model decides between sticking and sliding. `band` (the default, fixed-step
 /// friendly): from the velocity, with the Karnopp band |v| <= dv as rest. The other three are set
 /// by a simulator that tracks stick and slip exactly by events (the continuous CVODE loop with
-/// stick_slip = "events"): `stick` holds the body (F cancels the applied force up to Fs),
+/// stick_slip = "events"): `stick` holds the body (F cancels the applied force, smoothly, also in
+/// a trial step past the breakaway level; the simulator ends the phase where |F_applied| = Fs),
 /// `slide_positive` / `slide_negative` slide in that direction (F = +-Fc + Fv v, smooth whatever
 /// the sign of v in a trial step). See docs/friction.md.
 enum class StictionMode : signed char { band, stick, slide_positive, slide_negative };
@@ -84,12 +85,14 @@ class Coulomb {
   /// Whether a body at velocity v under the non-friction force f_applied stays stuck.
   bool sticks(Scalar v, Scalar f_applied) const noexcept {
     using std::abs;
+    if (mode_ == StictionMode::stick) return true;
     return at_rest(v) && abs(f_applied) <= p_.Fs;
   }
 
   /// Friction force opposing motion; at rest it cancels f_applied up to Fs, so a stuck body
   /// feels no net force. q does not enter this model.
   Scalar force(const State& /*z*/, Scalar v, Scalar /*q*/ = Scalar(0), Scalar f_applied = Scalar(0)) const noexcept {
+    if (mode_ == StictionMode::stick) return f_applied;
     if (at_rest(v)) return clamp(f_applied, -p_.Fs, p_.Fs);
     if (mode_ == StictionMode::slide_positive) return p_.Fc + p_.Fv * v;
     if (mode_ == StictionMode::slide_negative) return -p_.Fc + p_.Fv * v;

@@ -180,8 +180,9 @@ double applied_force_at(const Loop& L, double t, const typename Loop::State& X) 
   return L.plant().applied_force(X.template head<Loop::nx>(), p.out.u, p.d);
 }
 
-/// Root functions by mode: while stuck, Fs - F_applied and Fs + F_applied (breakaway either way);
-/// while sliding, the velocity (and a constant, so that there are always two).
+/// Root functions by mode, each crossing zero downwards at its transition: while stuck, Fs - F_applied
+/// and Fs + F_applied (breakaway either way); while sliding in direction s, s v (and a constant, so
+/// that there are always two). A body that starts to slide has s v rising from 0: no false root.
 template <typename Loop>
 int stick_slip_roots(double t, const double* x, double* g, void* user) {
   using Ode = CvodeOde<LoopRhs<Loop>>;
@@ -193,7 +194,8 @@ int stick_slip_roots(double t, const double* x, double* g, void* user) {
     g[0] = fr.params().Fs - fa;
     g[1] = fr.params().Fs + fa;
   } else {
-    g[0] = X(Loop::PlantType::velocity_index);
+    const double sgn = fr.mode() == StictionMode::slide_negative ? -1.0 : 1.0;
+    g[0] = sgn * X(Loop::PlantType::velocity_index);
     g[1] = 1.0;
   }
   return 0;
@@ -339,7 +341,87 @@ RunResult simulate(const Loop& loop, const typename Loop::PlantState& x0, const 
         }
       }
     };
-    record(0.0, X0.template head<nx>(), loop.probe(0.0, X0));
+    // A copy whose friction mode the stick/slip events may switch; the CVODE branch works on it.
+    Loop live = loop;
+    const bool exact = opt.stick_slip == "events";
+    // Exact stick/slip: the mode after a (re)start at (t, Xs), and the log of transitions.
+    nlohmann::json transitions = nlohmann::json::array();
+    long n_transitions = 0, at_same_time = 0;
+    double t_last_transition = -1.0;
+    // at_root: CVODE located a transition of the current mode there.
+    auto settle_mode = [&](double t, X& Xs, bool at_root) {
+      if constexpr (sim_detail::has_stiction_modes<typename Loop::PlantType>::value) {
+        constexpr int vi = Loop::PlantType::velocity_index;
+        auto& fr = live.plant().friction();
+        const double Fs = fr.params().Fs;
+        const StictionMode old = fr.mode();
+        StictionMode m = old;
+        if (old == StictionMode::band) {  // the start: sliding if moving, else decided below
+          m = Xs(vi) > 0.0 ? StictionMode::slide_positive
+              : Xs(vi) < 0.0 ? StictionMode::slide_negative
+                             : StictionMode::stick;
+        } else if (at_root && old != StictionMode::stick) {  // the velocity reached 0
+          m = StictionMode::stick;
+        }
+        if (m == StictionMode::stick) {
+          Xs(vi) = 0.0;  // entering or leaving a stick phase happens at rest
+          fr.set_mode(StictionMode::stick);
+          const double fa = sim_detail::applied_force_at(live, t, Xs);
+          bool breaks = std::abs(fa) > Fs || (at_root && old == StictionMode::stick);
+          double dir = fa;
+          if (!breaks && std::abs(fa) >= Fs * (1.0 - 1e-12)) {
+            // At the breakaway level: CVODE cannot see a root that starts at zero, so look at
+            // where the applied force goes (one short step of the stuck dynamics).
+            X dX;
+            live.deriv(t, Xs, dX);
+            const double h = 1e-7 * std::max(1.0, std::abs(t));
+            const double fa2 = sim_detail::applied_force_at(live, t + h, X(Xs + h * dX));
+            breaks = std::abs(fa2) > std::abs(fa);
+            dir = fa2;
+          }
+          if (breaks) m = dir > 0.0 ? StictionMode::slide_positive : StictionMode::slide_negative;
+        }
+        fr.set_mode(m);
+        if (m != old) {
+          ++n_transitions;
+          at_same_time = (t - t_last_transition <= 1e-12 * std::max(1.0, std::abs(t))) ? at_same_time + 1 : 0;
+          t_last_transition = t;
+          if (at_same_time > 50 || n_transitions > 1000000)
+            throw SolverFailure("cvode: stick/slip events accumulate at t = " + std::to_string(t) + " (" +
+                                std::to_string(n_transitions) +
+                                " transitions; the applied force stays at the breakaway level Fs?); use stick_slip = band");
+          if (transitions.size() < 10000) transitions.push_back({t, sim_detail::mode_name(m)});
+        }
+      } else {
+        (void)t;
+        (void)Xs;
+        (void)at_root;
+      }
+    };
+    // A stick phase whose breakaway root was masked (the force already at Fs at a restart): caught
+    // at the next stop.
+    auto broke_away = [&](double t, const X& Xs) {
+      if constexpr (sim_detail::has_stiction_modes<typename Loop::PlantType>::value) {
+        const auto& fr = live.plant().friction();
+        return fr.mode() == StictionMode::stick &&
+               std::abs(sim_detail::applied_force_at(live, t, Xs)) > fr.params().Fs * (1.0 + 1e-9);
+      } else {
+        (void)t;
+        (void)Xs;
+        return false;
+      }
+    };
+    if (exact) {
+      if constexpr (sim_detail::has_stiction_modes<typename Loop::PlantType>::value) {
+        if (opt.integrator != "cvode")
+          throw std::invalid_argument("stick_slip = 'events': needs integrator = cvode");
+        settle_mode(0.0, X0, false);
+      } else {
+        throw std::invalid_argument(
+            "stick_slip = 'events': this scenario's friction has no stiction to track (only 'band' applies)");
+      }
+    }
+    record(0.0, X0.template head<nx>(), live.probe(0.0, X0));
     std::size_t ev = 0;
     if (opt.integrator == "rk4") {
       X Xs = X0;
@@ -368,71 +450,16 @@ RunResult simulate(const Loop& loop, const typename Loop::PlantState& x0, const 
       solver["rhs_evals"] = 4 * steps;
       solver["dt"] = opt.dt;
     } else {
-      // A copy whose friction mode the stick/slip events may switch; the solver works on it.
-      Loop live = loop;
       CvodeOde<sim_detail::LoopRhs<Loop>> ode(sim_detail::LoopRhs<Loop>{&live}, 0.0, X0, sim_detail::cvode_options(opt));
       auto& cv = ode.solver();
       // Output times are interpolated (CV_NORMAL); only discontinuities stop the solver: the stop
       // time is always the next event (or t_end), so no step ever straddles a switch.
       auto next_stop = [&] { return ev < events.size() ? events[ev] : opt.t_end; };
       cv.set_stop_time(next_stop());
-
-      // Exact stick/slip: the mode after a restart at (t, Xs), and the log of transitions.
-      nlohmann::json transitions = nlohmann::json::array();
-      long n_transitions = 0, at_same_time = 0;
-      double t_last_transition = -1.0;
-      // Returns whether the state was changed (the velocity set to exactly 0).
-      auto settle_mode = [&](double t, X& Xs, bool at_root) -> bool {
-        if constexpr (sim_detail::has_stiction_modes<typename Loop::PlantType>::value) {
-          constexpr int vi = Loop::PlantType::velocity_index;
-          auto& fr = live.plant().friction();
-          const double Fs = fr.params().Fs;
-          const StictionMode old = fr.mode();
-          StictionMode m = old;
-          bool changed = false;
-          if (old == StictionMode::band) {  // the start: sliding if moving, else by the applied force
-            m = Xs(vi) > 0.0 ? StictionMode::slide_positive
-                : Xs(vi) < 0.0 ? StictionMode::slide_negative
-                               : StictionMode::stick;
-          } else if (at_root && old != StictionMode::stick) {  // the velocity reached 0
-            Xs(vi) = 0.0;
-            changed = true;
-            m = StictionMode::stick;
-          }
-          if (m == StictionMode::stick) {
-            fr.set_mode(StictionMode::stick);
-            const double fa = sim_detail::applied_force_at(live, t, Xs);
-            if (std::abs(fa) > Fs || (at_root && old == StictionMode::stick))
-              m = fa > 0.0 ? StictionMode::slide_positive : StictionMode::slide_negative;
-          }
-          fr.set_mode(m);
-          if (m != old) {
-            ++n_transitions;
-            at_same_time = (t - t_last_transition <= 1e-12 * std::max(1.0, std::abs(t))) ? at_same_time + 1 : 0;
-            t_last_transition = t;
-            if (at_same_time > 50)
-              throw SolverFailure("cvode: stick/slip events accumulate at t = " + std::to_string(t) +
-                                  " (the applied force stays at the breakaway level Fs); use stick_slip = band");
-            if (transitions.size() < 10000) transitions.push_back({t, sim_detail::mode_name(m)});
-          }
-          return changed;
-        } else {
-          (void)t;
-          (void)Xs;
-          (void)at_root;
-          return false;
-        }
-      };
-      const bool exact = opt.stick_slip == "events";
-      if (exact) {
-        if constexpr (sim_detail::has_stiction_modes<typename Loop::PlantType>::value) {
-          settle_mode(0.0, X0, false);
-          ode.reinit(0.0, X0);
-          cv.set_stop_time(next_stop());
-          cv.set_roots(2, &sim_detail::stick_slip_roots<Loop>);
-        } else {
-          throw std::invalid_argument(
-              "stick_slip = 'events': this scenario's friction has no stiction to track (only 'band' applies)");
+      if constexpr (sim_detail::has_stiction_modes<typename Loop::PlantType>::value) {
+        if (exact) {
+          static const int falling[2] = {-1, -1};
+          cv.set_roots(2, &sim_detail::stick_slip_roots<Loop>, falling);
         }
       }
       for (std::size_t k = 1; k <= n_out; ++k) {
@@ -446,25 +473,36 @@ RunResult simulate(const Loop& loop, const typename Loop::PlantState& x0, const 
           } catch (const CvodeError& e) {
             throw SolverFailure(std::string("cvode: ") + e.what());
           }
-          if (status == CvodeStatus::root) {
+          const bool event_due = at_event && !before(cv.t(), tb);
+          // A root at a known event is the event's business: the root functions there already
+          // see the next controller, whose state handle_event has not set yet.
+          if (status == CvodeStatus::root && !event_due) {
             X Xs = ode.state();
             settle_mode(cv.t(), Xs, true);
             ode.reinit(cv.t(), Xs);
             cv.set_stop_time(next_stop());
             continue;
           }
-          if (at_event && !before(cv.t(), tb)) {
+          if (event_due) {
             X Xs = ode.state();
             handle_event(events[ev++], Xs);
             if (exact) settle_mode(tb, Xs, false);
             ode.reinit(tb, Xs);
+            cv.set_stop_time(next_stop());
+          } else if (exact && broke_away(cv.t(), ode.state())) {
+            X Xs = ode.state();
+            settle_mode(cv.t(), Xs, true);
+            ode.reinit(cv.t(), Xs);
             cv.set_stop_time(next_stop());
           }
         }
         const X Xs = ode.state();
         record(tk, Xs.template head<nx>(), live.probe(tk, Xs));
       }
-      if (exact) solver["stick_slip"] = {{"transitions", n_transitions}, {"log", transitions}};
+      if (exact)
+        solver["stick_slip"] = {{"transitions", n_transitions},
+                                {"log", transitions},
+                                {"log_truncated", n_transitions > static_cast<long>(transitions.size())}};
       const CvodeStats st = ode.stats();
       solver["stats"] = sim_detail::stats_json(st);
       solver["steps"] = st.steps;
