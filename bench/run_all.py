@@ -30,9 +30,11 @@ ROOT = Path(__file__).resolve().parents[1]
 BEGIN, END = "<!-- make-bench:begin -->", "<!-- make-bench:end -->"
 
 
-def median_wall(fn, repeat):
+def median_wall(fn, repeat, min_total=0.5, max_repeat=50):
+    """Median wall time of fn() over at least `repeat` calls, more (up to max_repeat) until they
+    add up to min_total seconds: short runs are noisy on a shared machine."""
     times, result = [], None
-    for _ in range(repeat):
+    while len(times) < repeat or (sum(times) < min_total and len(times) < max_repeat):
         t0 = time.perf_counter()
         result = fn()
         times.append(time.perf_counter() - t0)
@@ -81,7 +83,8 @@ def bench_scenarios(repeat, lines):
               "CLI: `frictionctl run NAME -q` (no output file; includes process start). `fc.run`: the same run "
               "from Python. Overhead = solver wall time (inside `fc.run`) / (RHS evaluations x cost of one RHS "
               "evaluation); the RHS cost is timed by replaying, in order, the RHS calls of the scenario's default "
-              "run (`Scenario::rhs_seconds`). `cvode, sundials kernels`: the same CVODE run with SUNDIALS' own vector operations and "
+              "run, with the same integrator (`Scenario::rhs_seconds`), median of 5. CLI and `fc.run` are timed "
+              "alternately, at least 3 times each and until they fill 1 s; medians. `cvode, sundials kernels`: the same CVODE run with SUNDIALS' own vector operations and "
               "dense LU (`--kernels sundials`) instead of frictionctl's Eigen ones.", "",
               "Error-test and Newton failures, Jacobian evaluations: CVODE's counters.", "",
               "| scenario | integrator | t_end [s] | steps | RHS evals | error-test / Newton fails / Jacobians | "
@@ -89,7 +92,6 @@ def bench_scenarios(repeat, lines):
               "|---|---|---|---|---|---|---|---|---|---|---|"]
     results = {}
     for name in fc.scenarios():
-        rhs_cost = statistics.median(fc._core._rhs_seconds(name, [], 200000) for _ in range(repeat))
         for label, opts in (("cvode", dict(integrator="cvode")),
                             ("cvode, sundials kernels", dict(integrator="cvode", kernels="sundials")),
                             ("rk4", dict(integrator="rk4", **RK4_OPTIONS.get(name, {})))):
@@ -97,18 +99,21 @@ def bench_scenarios(repeat, lines):
             for k, v in opts.items():
                 args += [f"--{k.replace('_', '-')}", str(v)]
             try:
-                cli_t = statistics.median(run_child(args)[0] for _ in range(repeat))
-                inner_walls = []
-
-                def one_run():
-                    r = fc.run(name, **opts)
-                    inner_walls.append(r.meta["wall_seconds"])
-                    return r
-
-                py_t, tr = median_wall(one_run, repeat)
+                # the RHS timed on the calls of this very run (its integrator, its step pattern)
+                rhs_cost = statistics.median(
+                    fc._core._rhs_seconds(name, [], 200000, json.dumps(opts)) for _ in range(max(repeat, 5)))
+                # CLI and fc.run alternate, so that a change in the machine's speed hits both alike
+                cli_ts, py_ts, inner_walls = [], [], []
+                while len(py_ts) < repeat or (sum(py_ts) + sum(cli_ts) < 1.0 and len(py_ts) < 50):
+                    cli_ts.append(run_child(args)[0])
+                    t0 = time.perf_counter()
+                    tr = fc.run(name, **opts)
+                    py_ts.append(time.perf_counter() - t0)
+                    inner_walls.append(tr.meta["wall_seconds"])
+                cli_t, py_t = statistics.median(cli_ts), statistics.median(py_ts)
             except (RuntimeError, fc.SolverError) as e:
                 reason = str(e).split("failed: ")[-1].strip().splitlines()[0]
-                lines.append(f"| {name} | {label} | - | - | - | - | failed | failed | - | {rhs_cost * 1e9:.0f} | "
+                lines.append(f"| {name} | {label} | - | - | - | - | failed | failed | - | - | "
                              f"{reason[:90]} |")
                 print(lines[-1], flush=True)
                 continue

@@ -124,18 +124,18 @@ class TreeScenario final : public Scenario {
   // Replays the right-hand-side calls of the scenario's default run (continuous controller), in
   // their order: the same states and the same branch pattern (signs, saturation, stick and slip) as
   // the integrator saw, without the integrator's work in between. See RhsRecorder.
-  double rhs_seconds(long n) const override {
+  double rhs_seconds(long n, const RunOptions& run_opt) const override {
     validate();
     using Loop = std::decay_t<decltype(tree_.make_loop())>;
     RhsRecorder<Loop> rec(tree_.make_loop());
-    RunOptions opt = defaults();
+    RunOptions opt = run_opt;
     opt.sample_time = 0.0;
     try {
       simulate(rec, rec.initial_plant_state(), resolve_options(opt, defaults()), tree_.spec());
     } catch (const SolverFailure&) {
       // a run that fails part-way still recorded the calls up to there
     }
-    if (rec.log->x.empty()) throw SolverFailure(std::string("rhs_seconds: the default run of ") + Tree::name +
+    if (rec.log->x.empty()) throw SolverFailure(std::string("rhs_seconds: the run of ") + Tree::name +
                                                 " failed before its first RHS call");
     return rec.log->replay_seconds(static_cast<const Loop&>(rec), n);
   }

@@ -78,12 +78,15 @@ void bind_sim(py::module_& m) {
 
   m.def(
       "_rhs_seconds",
-      [](const std::string& name, const std::vector<std::pair<std::string, py::object>>& overrides, long n) {
+      [](const std::string& name, const std::vector<std::pair<std::string, py::object>>& overrides, long n,
+         const std::string& options_json) {
         auto s = fc::make_scenario(name);
         for (const auto& [key, value] : overrides) s->update(nlohmann::json{{key, fc::py_bind::to_json(value, key)}});
-        return s->rhs_seconds(n);
+        const fc::RunOptions opt = fc::options_from_json(parse_json(options_json));
+        py::gil_scoped_release release;
+        return s->rhs_seconds(n, opt);
       },
-      py::arg("name"), py::arg("overrides"), py::arg("n") = 1000000);
+      py::arg("name"), py::arg("overrides"), py::arg("n") = 1000000, py::arg("options_json") = "{}");
   m.def(
       "_write_trace_csv",
       [](const std::string& path, const std::vector<std::string>& names, const std::vector<py::array_t<double>>& cols) {

@@ -60,9 +60,10 @@ class Scenario {
   /// Runs with `opt` (unset members take defaults()); throws SolverFailure or std::invalid_argument.
   virtual RunResult run(const RunOptions& opt) const = 0;
   /// Wall time of one closed-loop right-hand-side evaluation [s], averaged over n calls that
-  /// replay, in order, the RHS calls of a default run (continuous controller; up to 128 Ki calls
-  /// in blocks spread over the run): the unit by which benchmarks measure integrator overhead.
-  virtual double rhs_seconds(long n) const = 0;
+  /// replay, in order, the RHS calls of a run with `opt` (unset members: the defaults; always with
+  /// the continuous controller; up to 128 Ki calls in blocks spread over the run): the unit by
+  /// which benchmarks measure integrator overhead.
+  virtual double rhs_seconds(long n, const RunOptions& opt) const = 0;
 };
 
 /// Names of the built-in scenarios, in the chapter's order.
