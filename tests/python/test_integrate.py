@@ -134,3 +134,13 @@ def test_bad_options_raise_value_error(kwargs, message):
 def test_not_a_plant():
     with pytest.raises(TypeError, match="expected a frictionctl plant"):
         fc.integrate(fc.LuGre(), None, [0.0, 1.0])
+
+
+def test_jac_eval_frequency_reaches_cvode():
+    # CVODE re-evaluates the Jacobian at most every jac_eval_frequency steps (and only at a linear
+    # solver setup): reusing it for 1 step must take more evaluations than reusing it for 51.
+    t = np.linspace(0.0, 5.0, 51)
+    often = fc.integrate(fc.InductionMotor(), None, t, u=6.0, d=0.8, jac_eval_frequency=1)[2]
+    rarely = fc.integrate(fc.InductionMotor(), None, t, u=6.0, d=0.8, jac_eval_frequency=51)[2]
+    assert often["jac_evals"] > 1.5 * rarely["jac_evals"]
+    assert often["jac_evals"] <= often["lin_setups"]
