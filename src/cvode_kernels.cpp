@@ -3,6 +3,7 @@
 
 #include <cmath>
 #include <new>
+#include <type_traits>
 #include <utility>
 
 #include <Eigen/Core>
@@ -278,54 +279,40 @@ struct LuSolver {
   }
 };
 
-// Calls F<N>::fn(args...) with N = n for 1 <= n <= max_fixed_size, else N = 0 (dynamic).
-template <template <int> class F, typename... A, int... Ns>
-auto dispatch(int n, std::integer_sequence<int, Ns...>, A&&... args) {
-  using Ret = decltype(F<0>::run(std::forward<A>(args)...));
-  Ret out{};
-  const bool hit = ((n == Ns + 1 ? (out = F<Ns + 1>::run(std::forward<A>(args)...), true) : false) || ...);
-  if (!hit) out = F<0>::run(std::forward<A>(args)...);
+// f(std::integral_constant<int, N>{}) with N = n for 1 <= n <= max_fixed_size, else N = 0 (dynamic).
+template <typename F, int... Ns>
+auto dispatch(int n, F&& f, std::integer_sequence<int, Ns...>) {
+  decltype(f(std::integral_constant<int, 0>{})) out{};
+  const bool hit = ((n == Ns + 1 ? (out = f(std::integral_constant<int, Ns + 1>{}), true) : false) || ...);
+  if (!hit) out = f(std::integral_constant<int, 0>{});
   return out;
 }
-template <template <int> class F, typename... A>
-auto dispatch(int n, A&&... args) {
-  return dispatch<F>(n, std::make_integer_sequence<int, max_fixed_size>{}, std::forward<A>(args)...);
+template <typename F>
+auto dispatch(int n, F&& f) {
+  return dispatch(n, std::forward<F>(f), std::make_integer_sequence<int, max_fixed_size>{});
 }
-
-template <int N>
-struct InstallVector {
-  static bool run(N_Vector v) {
-    VectorOps<N>::install(v);
-    return true;
-  }
-};
-template <int N>
-struct InstallMatrix {
-  static bool run(SUNMatrix A) {
-    MatrixOps<N>::install(A);
-    return true;
-  }
-};
-template <int N>
-struct MakeSolver {
-  static SUNLinearSolver run(int n, SUNContext ctx) { return LuSolver<N>::make(n, ctx); }
-};
 
 }  // namespace
 
 void install_vector_ops(N_Vector v) noexcept {
-  dispatch<InstallVector>(static_cast<int>(NV_LENGTH_S(v)), v);
+  dispatch(static_cast<int>(NV_LENGTH_S(v)), [v](auto N) {
+    VectorOps<decltype(N)::value>::install(v);
+    return true;
+  });
 }
 
 void install_matrix_ops(SUNMatrix A) noexcept {
   // Only square matrices are ever handed in; a rectangular one keeps SUNDIALS' operations.
   if (SM_ROWS_D(A) != SM_COLUMNS_D(A)) return;
-  dispatch<InstallMatrix>(static_cast<int>(SM_COLUMNS_D(A)), A);
+  dispatch(static_cast<int>(SM_COLUMNS_D(A)), [A](auto N) {
+    MatrixOps<decltype(N)::value>::install(A);
+    return true;
+  });
 }
 
 SUNLinearSolver make_dense_lu_solver(int n, SUNContext ctx) {
   if (n < 1) return nullptr;
-  return dispatch<MakeSolver>(n, n, ctx);
+  return dispatch(n, [n, ctx](auto N) { return LuSolver<decltype(N)::value>::make(n, ctx); });
 }
 
 }  // namespace frictionctl::cvode_kernels

@@ -83,21 +83,15 @@ RunOptions options_from_json(const nlohmann::json& obj) {
       throw std::invalid_argument("max_steps: expected an integer, got " + obj["max_steps"].dump());
     o.max_steps = obj["max_steps"].get<long>();
   }
-  if (obj.contains("integrator")) {
-    if (!obj["integrator"].is_string())
-      throw std::invalid_argument("integrator: expected \"cvode\" or \"rk4\", got " + obj["integrator"].dump());
-    o.integrator = obj["integrator"].get<std::string>();
-  }
-  if (obj.contains("kernels")) {
-    if (!obj["kernels"].is_string())
-      throw std::invalid_argument("kernels: expected \"eigen\" or \"sundials\", got " + obj["kernels"].dump());
-    o.kernels = obj["kernels"].get<std::string>();
-  }
-  if (obj.contains("stick_slip")) {
-    if (!obj["stick_slip"].is_string())
-      throw std::invalid_argument("stick_slip: expected \"band\" or \"events\", got " + obj["stick_slip"].dump());
-    o.stick_slip = obj["stick_slip"].get<std::string>();
-  }
+  auto text = [&obj](const char* key, const char* allowed, std::string& out) {
+    if (!obj.contains(key)) return;
+    if (!obj[key].is_string())
+      throw std::invalid_argument(std::string(key) + ": expected " + allowed + ", got " + obj[key].dump());
+    out = obj[key].get<std::string>();
+  };
+  text("integrator", "\"cvode\" or \"rk4\"", o.integrator);
+  text("kernels", "\"eigen\" or \"sundials\"", o.kernels);
+  text("stick_slip", "\"band\" or \"events\"", o.stick_slip);
   return o;
 }
 

@@ -210,6 +210,93 @@ inline const char* mode_name(StictionMode m) {
   }
 }
 
+/// Exact stick/slip: the friction mode of the loop the solver integrates, switched at restarts,
+/// and the log of transitions. The specialisation below does nothing, for loops without stiction.
+template <typename Loop, bool = has_stiction_modes<typename Loop::PlantType>::value>
+class StickSlipTracker {
+ public:
+  static constexpr bool available = true;
+  using X = typename Loop::State;
+  explicit StickSlipTracker(Loop& live) : live_(live) {}
+
+  /// Sets the mode after a (re)start at (t, Xs); at_root: CVODE located a transition of the
+  /// current mode there. May set the velocity to exactly 0 (a stick phase begins or ends at rest).
+  void settle(double t, X& Xs, bool at_root) {
+    constexpr int vi = Loop::PlantType::velocity_index;
+    auto& fr = live_.plant().friction();
+    const double Fs = fr.params().Fs;
+    const StictionMode old = fr.mode();
+    StictionMode m = old;
+    if (old == StictionMode::band) {  // the start: sliding if moving, else decided below
+      m = Xs(vi) > 0.0 ? StictionMode::slide_positive
+          : Xs(vi) < 0.0 ? StictionMode::slide_negative
+                         : StictionMode::stick;
+    } else if (at_root && old != StictionMode::stick) {  // the velocity reached 0
+      m = StictionMode::stick;
+    }
+    if (m == StictionMode::stick) {
+      Xs(vi) = 0.0;
+      fr.set_mode(StictionMode::stick);
+      const double fa = applied_force_at(live_, t, Xs);
+      bool breaks = std::abs(fa) > Fs || (at_root && old == StictionMode::stick);
+      double dir = fa;
+      if (!breaks && std::abs(fa) >= Fs * (1.0 - 1e-12)) {
+        // At the breakaway level: CVODE cannot see a root that starts at zero, so look at where
+        // the applied force goes (one short step of the stuck dynamics).
+        X dX;
+        live_.deriv(t, Xs, dX);
+        const double h = 1e-7 * std::max(1.0, std::abs(t));
+        const double fa2 = applied_force_at(live_, t + h, X(Xs + h * dX));
+        breaks = std::abs(fa2) > std::abs(fa);
+        dir = fa2;
+      }
+      if (breaks) m = dir > 0.0 ? StictionMode::slide_positive : StictionMode::slide_negative;
+    }
+    fr.set_mode(m);
+    if (m != old) log(t, m);
+  }
+
+  /// A stick phase whose breakaway root was masked (the force already at Fs at a restart).
+  bool broke_away(double t, const X& Xs) const {
+    const auto& fr = live_.plant().friction();
+    return fr.mode() == StictionMode::stick &&
+           std::abs(applied_force_at(live_, t, Xs)) > fr.params().Fs * (1.0 + 1e-9);
+  }
+
+  nlohmann::json summary() const {
+    return {{"transitions", n_},
+            {"log", log_},
+            {"log_truncated", n_ > static_cast<long>(log_.size())}};
+  }
+
+ private:
+  void log(double t, StictionMode m) {
+    ++n_;
+    at_same_time_ = (t - t_last_ <= 1e-12 * std::max(1.0, std::abs(t))) ? at_same_time_ + 1 : 0;
+    t_last_ = t;
+    if (at_same_time_ > 50 || n_ > 1000000)
+      throw SolverFailure("cvode: stick/slip events accumulate at t = " + std::to_string(t) + " (" +
+                          std::to_string(n_) +
+                          " transitions; the applied force stays at the breakaway level Fs?); use stick_slip = band");
+    if (log_.size() < 10000) log_.push_back({t, mode_name(m)});
+  }
+
+  Loop& live_;
+  nlohmann::json log_ = nlohmann::json::array();
+  long n_ = 0, at_same_time_ = 0;
+  double t_last_ = -1.0;
+};
+
+template <typename Loop>
+class StickSlipTracker<Loop, false> {
+ public:
+  static constexpr bool available = false;
+  explicit StickSlipTracker(Loop&) {}
+  void settle(double, typename Loop::State&, bool) {}
+  bool broke_away(double, const typename Loop::State&) const { return false; }
+  nlohmann::json summary() const { return nullptr; }
+};
+
 /// The plant alone with its input held at *u (sampled-data mode).
 template <typename Loop>
 struct HeldRhs {
@@ -233,9 +320,6 @@ inline nlohmann::json stats_json(const CvodeStats& s) {
           {"last_order", s.last_order}};
 }
 
-}  // namespace sim_detail
-
-namespace sim_detail {
 inline CvodeOptions cvode_options(const RunOptions& opt) {
   CvodeOptions co;
   co.rtol = opt.rtol;
@@ -344,82 +428,13 @@ RunResult simulate(const Loop& loop, const typename Loop::PlantState& x0, const 
     // A copy whose friction mode the stick/slip events may switch; the CVODE branch works on it.
     Loop live = loop;
     const bool exact = opt.stick_slip == "events";
-    // Exact stick/slip: the mode after a (re)start at (t, Xs), and the log of transitions.
-    nlohmann::json transitions = nlohmann::json::array();
-    long n_transitions = 0, at_same_time = 0;
-    double t_last_transition = -1.0;
-    // at_root: CVODE located a transition of the current mode there.
-    auto settle_mode = [&](double t, X& Xs, bool at_root) {
-      if constexpr (sim_detail::has_stiction_modes<typename Loop::PlantType>::value) {
-        constexpr int vi = Loop::PlantType::velocity_index;
-        auto& fr = live.plant().friction();
-        const double Fs = fr.params().Fs;
-        const StictionMode old = fr.mode();
-        StictionMode m = old;
-        if (old == StictionMode::band) {  // the start: sliding if moving, else decided below
-          m = Xs(vi) > 0.0 ? StictionMode::slide_positive
-              : Xs(vi) < 0.0 ? StictionMode::slide_negative
-                             : StictionMode::stick;
-        } else if (at_root && old != StictionMode::stick) {  // the velocity reached 0
-          m = StictionMode::stick;
-        }
-        if (m == StictionMode::stick) {
-          Xs(vi) = 0.0;  // entering or leaving a stick phase happens at rest
-          fr.set_mode(StictionMode::stick);
-          const double fa = sim_detail::applied_force_at(live, t, Xs);
-          bool breaks = std::abs(fa) > Fs || (at_root && old == StictionMode::stick);
-          double dir = fa;
-          if (!breaks && std::abs(fa) >= Fs * (1.0 - 1e-12)) {
-            // At the breakaway level: CVODE cannot see a root that starts at zero, so look at
-            // where the applied force goes (one short step of the stuck dynamics).
-            X dX;
-            live.deriv(t, Xs, dX);
-            const double h = 1e-7 * std::max(1.0, std::abs(t));
-            const double fa2 = sim_detail::applied_force_at(live, t + h, X(Xs + h * dX));
-            breaks = std::abs(fa2) > std::abs(fa);
-            dir = fa2;
-          }
-          if (breaks) m = dir > 0.0 ? StictionMode::slide_positive : StictionMode::slide_negative;
-        }
-        fr.set_mode(m);
-        if (m != old) {
-          ++n_transitions;
-          at_same_time = (t - t_last_transition <= 1e-12 * std::max(1.0, std::abs(t))) ? at_same_time + 1 : 0;
-          t_last_transition = t;
-          if (at_same_time > 50 || n_transitions > 1000000)
-            throw SolverFailure("cvode: stick/slip events accumulate at t = " + std::to_string(t) + " (" +
-                                std::to_string(n_transitions) +
-                                " transitions; the applied force stays at the breakaway level Fs?); use stick_slip = band");
-          if (transitions.size() < 10000) transitions.push_back({t, sim_detail::mode_name(m)});
-        }
-      } else {
-        (void)t;
-        (void)Xs;
-        (void)at_root;
-      }
-    };
-    // A stick phase whose breakaway root was masked (the force already at Fs at a restart): caught
-    // at the next stop.
-    auto broke_away = [&](double t, const X& Xs) {
-      if constexpr (sim_detail::has_stiction_modes<typename Loop::PlantType>::value) {
-        const auto& fr = live.plant().friction();
-        return fr.mode() == StictionMode::stick &&
-               std::abs(sim_detail::applied_force_at(live, t, Xs)) > fr.params().Fs * (1.0 + 1e-9);
-      } else {
-        (void)t;
-        (void)Xs;
-        return false;
-      }
-    };
+    sim_detail::StickSlipTracker<Loop> stick_slip(live);
     if (exact) {
-      if constexpr (sim_detail::has_stiction_modes<typename Loop::PlantType>::value) {
-        if (opt.integrator != "cvode")
-          throw std::invalid_argument("stick_slip = 'events': needs integrator = cvode");
-        settle_mode(0.0, X0, false);
-      } else {
+      if (!stick_slip.available)
         throw std::invalid_argument(
             "stick_slip = 'events': this scenario's friction has no stiction to track (only 'band' applies)");
-      }
+      if (opt.integrator != "cvode") throw std::invalid_argument("stick_slip = 'events': needs integrator = cvode");
+      stick_slip.settle(0.0, X0, false);
     }
     record(0.0, X0.template head<nx>(), live.probe(0.0, X0));
     std::size_t ev = 0;
@@ -456,7 +471,7 @@ RunResult simulate(const Loop& loop, const typename Loop::PlantState& x0, const 
       // time is always the next event (or t_end), so no step ever straddles a switch.
       auto next_stop = [&] { return ev < events.size() ? events[ev] : opt.t_end; };
       cv.set_stop_time(next_stop());
-      if constexpr (sim_detail::has_stiction_modes<typename Loop::PlantType>::value) {
+      if constexpr (sim_detail::StickSlipTracker<Loop>::available) {
         if (exact) {
           static const int falling[2] = {-1, -1};
           cv.set_roots(2, &sim_detail::stick_slip_roots<Loop>, falling);
@@ -476,33 +491,20 @@ RunResult simulate(const Loop& loop, const typename Loop::PlantState& x0, const 
           const bool event_due = at_event && !before(cv.t(), tb);
           // A root at a known event is the event's business: the root functions there already
           // see the next controller, whose state handle_event has not set yet.
-          if (status == CvodeStatus::root && !event_due) {
-            X Xs = ode.state();
-            settle_mode(cv.t(), Xs, true);
-            ode.reinit(cv.t(), Xs);
-            cv.set_stop_time(next_stop());
-            continue;
-          }
-          if (event_due) {
-            X Xs = ode.state();
-            handle_event(events[ev++], Xs);
-            if (exact) settle_mode(tb, Xs, false);
-            ode.reinit(tb, Xs);
-            cv.set_stop_time(next_stop());
-          } else if (exact && broke_away(cv.t(), ode.state())) {
-            X Xs = ode.state();
-            settle_mode(cv.t(), Xs, true);
-            ode.reinit(cv.t(), Xs);
-            cv.set_stop_time(next_stop());
-          }
+          const bool transition =
+              exact && !event_due && (status == CvodeStatus::root || stick_slip.broke_away(cv.t(), ode.state()));
+          if (!event_due && !transition) continue;
+          X Xs = ode.state();
+          const double t_restart = event_due ? tb : cv.t();
+          if (event_due) handle_event(events[ev++], Xs);
+          if (exact) stick_slip.settle(t_restart, Xs, transition);
+          ode.reinit(t_restart, Xs);
+          cv.set_stop_time(next_stop());
         }
         const X Xs = ode.state();
         record(tk, Xs.template head<nx>(), live.probe(tk, Xs));
       }
-      if (exact)
-        solver["stick_slip"] = {{"transitions", n_transitions},
-                                {"log", transitions},
-                                {"log_truncated", n_transitions > static_cast<long>(transitions.size())}};
+      if (exact) solver["stick_slip"] = stick_slip.summary();
       const CvodeStats st = ode.stats();
       solver["stats"] = sim_detail::stats_json(st);
       solver["steps"] = st.steps;
