@@ -1,6 +1,9 @@
-// `frictionctl list | describe | run`: the chapter's scenarios from the command line.
+// `frictionctl list | describe | new | run`: loops from the command line, by preset name or as a
+// loop description file (JSON; a sidecar of an earlier run works too).
 #include "scenario_commands.hpp"
 
+#include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -9,68 +12,145 @@
 #include "frictionctl/io/output.hpp"
 #include "frictionctl/io/params_io.hpp"
 #include "frictionctl/io/trace.hpp"
+#include "frictionctl/sim/loop.hpp"
 #include "frictionctl/sim/scenario.hpp"
 
 namespace frictionctl::cli {
 
 namespace {
 
-const char* const kOptionKeys[] = {"t_end", "integrator", "rtol", "atol", "dt", "dt_out",
-                                   "sample_time", "max_step", "max_steps", "kernels", "stick_slip"};
-
 bool is_option_key(const std::string& k) {
-  for (const char* o : kOptionKeys)
-    if (k == o) return true;
-  return false;
+  const auto& keys = option_keys();
+  return std::find(keys.begin(), keys.end(), k) != keys.end();
 }
 
-nlohmann::json read_config(const std::string& path) {
+nlohmann::json read_json_file(const std::string& path, const char* what) {
   std::ifstream in(path);
-  if (!in) throw InputError("--config: cannot read '" + path + "'");
+  if (!in) throw InputError(std::string(what) + ": cannot read '" + path + "'");
   try {
     return nlohmann::json::parse(in);
   } catch (const nlohmann::json::parse_error& e) {
-    std::string what = e.what();
-    const auto colon = what.find("] ");
-    throw InputError("--config: '" + path + "' is not valid JSON: " +
-                     (colon == std::string::npos ? what : what.substr(colon + 2)));
+    std::string msg = e.what();
+    const auto colon = msg.find("] ");
+    throw InputError(std::string(what) + ": '" + path + "' is not valid JSON: " +
+                     (colon == std::string::npos ? msg : msg.substr(colon + 2)));
   }
 }
 
-/// Applies a config file: either a flat object (options and parameter sections side by side) or
-/// a sidecar written by `run` ({"parameters": ..., "options": ...}), which reproduces that run.
-void apply_config(const nlohmann::json& cfg, const std::string& scenario, Scenario& s, RunOptions& opt) {
+/// A NAME that is a file: anything ending in .json or containing a path separator.
+bool names_a_file(const std::string& name) {
+  return name.find('/') != std::string::npos ||
+         (name.size() > 5 && name.compare(name.size() - 5, 5, ".json") == 0);
+}
+
+/// A sidecar written by `run` ({"scenario", "parameters", "options", ...}) as a description.
+nlohmann::json description_of_sidecar(const nlohmann::json& side) {
+  nlohmann::json d = side["parameters"];
+  if (side.contains("scenario") && side["scenario"].is_string()) d["name"] = side["scenario"];
+  if (side.contains("summary") && side["summary"].is_string()) d["summary"] = side["summary"];
+  if (side.contains("options") && side["options"].is_object()) {
+    nlohmann::json o = side["options"];
+    o.erase("window_note");
+    d["options"] = o;
+  }
+  return d;
+}
+
+std::unique_ptr<Scenario> load(const std::string& name) {
+  try {
+    if (!names_a_file(name)) return make_scenario(name);
+    const nlohmann::json j = read_json_file(name, "loop");
+    if (j.is_object() && j.contains("parameters")) return make_loop(description_of_sidecar(j));
+    return make_loop(j);
+  } catch (const std::invalid_argument& e) {
+    if (names_a_file(name)) throw InputError(name + ": " + e.what());
+    throw InputError(e.what());
+  }
+}
+
+/// --set key=value in order, except that type/model changes go first (they reset their section).
+void apply_sets(Scenario& s, const std::vector<std::string>& sets) {
+  std::vector<std::pair<std::string, std::string>> kv;
+  for (const auto& a : sets) {
+    const auto eq = a.find('=');
+    if (eq == std::string::npos || eq == 0) throw InputError("--set expects section.key=value, got '" + a + "'");
+    kv.emplace_back(a.substr(0, eq), a.substr(eq + 1));
+  }
+  auto is_type = [](const std::string& k) {
+    const auto dot = k.rfind('.');
+    const std::string leaf = dot == std::string::npos ? k : k.substr(dot + 1);
+    return leaf == "type" || leaf == "model";
+  };
+  std::stable_partition(kv.begin(), kv.end(), [&](const auto& p) { return is_type(p.first); });
+  for (const auto& [key, value] : kv) {
+    try {
+      s.set(key, value);
+    } catch (const std::invalid_argument& e) {
+      throw InputError(e.what());
+    }
+  }
+}
+
+/// Applies a config file: a flat object (options and parameter sections side by side) or a sidecar
+/// of an earlier run ({"parameters": ..., "options": ...}), which reproduces that run.
+RunOptions apply_config(const nlohmann::json& cfg, Scenario& s) {
   if (!cfg.is_object()) throw InputError("--config: expected a JSON object at top level");
-  if (cfg.contains("scenario") && cfg["scenario"] != scenario)
-    throw InputError("--config: the file is for scenario " + cfg["scenario"].dump() + ", not '" + scenario + "'");
+  if (cfg.contains("scenario") && cfg["scenario"] != s.name())
+    throw InputError("--config: the file is for scenario " + cfg["scenario"].dump() + ", not '" + s.name() + "'");
   nlohmann::json params = nlohmann::json::object(), options = nlohmann::json::object();
   if (cfg.contains("parameters")) {
     params = cfg["parameters"];
     if (cfg.contains("options")) options = cfg["options"];
+    options.erase("window_note");
   } else {
     for (auto it = cfg.begin(); it != cfg.end(); ++it) {
       if (it.key() == "scenario") continue;
+      if (it.key() == "options" && it.value().is_object()) {
+        for (auto jt = it.value().begin(); jt != it.value().end(); ++jt) options[jt.key()] = jt.value();
+        continue;
+      }
       (is_option_key(it.key()) ? options : params)[it.key()] = it.value();
     }
   }
   try {
     s.update(params);
-    const RunOptions o = options_from_json(options);
-    // Config values fill what the command line did not set.
-    if (opt.t_end == 0.0) opt.t_end = o.t_end;
-    if (opt.integrator.empty()) opt.integrator = o.integrator;
-    if (opt.rtol == 0.0) opt.rtol = o.rtol;
-    if (opt.atol == 0.0) opt.atol = o.atol;
-    if (opt.dt == 0.0) opt.dt = o.dt;
-    if (opt.dt_out == 0.0) opt.dt_out = o.dt_out;
-    if (opt.sample_time < 0.0) opt.sample_time = o.sample_time;
-    if (opt.max_step < 0.0) opt.max_step = o.max_step;
-    if (opt.max_steps == 0) opt.max_steps = o.max_steps;
-    if (opt.kernels.empty()) opt.kernels = o.kernels;
-    if (opt.stick_slip.empty()) opt.stick_slip = o.stick_slip;
+    return options_from_json(options, true);
   } catch (const std::invalid_argument& e) {
     throw InputError(std::string("--config: ") + e.what());
   }
+}
+
+/// "55:100", "55:" (to t_end), ":100".
+void parse_window(const std::string& text, RunOptions& o) {
+  const auto colon = text.find(':');
+  if (colon == std::string::npos) throw InputError("--window: expected T0:T1 (either may be empty), got '" + text + "'");
+  try {
+    const std::string a = text.substr(0, colon), b = text.substr(colon + 1);
+    if (!a.empty()) o.window_t0 = io::parse_number(a, "window");
+    if (!b.empty()) o.window_t1 = io::parse_number(b, "window");
+  } catch (const std::invalid_argument& e) {
+    throw InputError(e.what());
+  }
+}
+
+RunOptions options_given(const ScenarioCommands& cmd) {
+  const auto& a = cmd.args;
+  const CLI::App& r = *cmd.run;
+  RunOptions o;
+  auto given = [&r](const char* flag) { return r.count(flag) > 0; };
+  if (given("--t-end")) o.t_end = a.t_end;
+  if (given("--rtol")) o.rtol = a.rtol;
+  if (given("--atol")) o.atol = a.atol;
+  if (given("--dt")) o.dt = a.dt;
+  if (given("--dt-out")) o.dt_out = a.dt_out;
+  if (given("--sample-time")) o.sample_time = a.sample_time;
+  if (given("--max-step")) o.max_step = a.max_step;
+  if (given("--max-steps")) o.max_steps = a.max_steps;
+  if (given("--integrator")) o.integrator = a.integrator;
+  if (given("--kernels")) o.kernels = a.kernels;
+  if (given("--stick-slip")) o.stick_slip = a.stick_slip;
+  if (given("--window")) parse_window(a.window, o);
+  return o;
 }
 
 std::string sidecar_path(const std::string& csv) {
@@ -80,49 +160,78 @@ std::string sidecar_path(const std::string& csv) {
   return csv + ".json";
 }
 
-void print_summary(const Scenario& s, const RunResult& r, std::ostream& os) {
+void print_summary(const Scenario& s, const RunResult& r, double write_seconds, std::ostream& os) {
   const auto& m = r.metrics;
-  char buf[512];
+  char buf[768];
   std::snprintf(buf, sizeof buf,
-                "%s: t_end = %g s, %s (%s), %ld steps, %ld RHS evaluations, %.3f s wall\n"
+                "%s: t_end = %g s, %s (%s), %ld steps, %ld RHS evaluations, %.3f s simulating, %.3f s writing\n"
                 "  window [%g, %g]: IAE %.4g, RMS error %.4g, max |e| %.4g, chattering %.4g /s, "
                 "saturated %.1f %%\n",
                 s.name().c_str(), r.options["t_end"].get<double>(), r.solver["integrator"].get<std::string>().c_str(),
                 r.solver["mode"].get<std::string>().c_str(), r.solver["steps"].get<long>(),
-                r.solver["rhs_evals"].get<long>(), r.wall_seconds, m["window"][0].get<double>(),
+                r.solver["rhs_evals"].get<long>(), r.wall_seconds, write_seconds, m["window"][0].get<double>(),
                 m["window"][1].get<double>(), m["iae"].get<double>(), m["rms_error"].get<double>(),
                 m["max_abs_error"].get<double>(), m["chattering"].get<double>(),
                 100.0 * m["saturated_fraction"].get<double>());
   os << buf;
+  if (r.options.contains("window_note")) os << "  (" << r.options["window_note"].get<std::string>() << ")\n";
+}
+
+void print_describe(const nlohmann::json& d) {
+  std::cout << d["name"].get<std::string>() << ": " << d["summary"].get<std::string>() << "\n";
+  for (auto it = d["parameters"].begin(); it != d["parameters"].end(); ++it) {
+    std::cout << "\n[" << it.key() << "]\n";
+    for (const auto& p : it.value()) {
+      const std::string unit = p["unit"].get<std::string>();
+      const std::string value = p["value"].is_string() ? p["value"].get<std::string>() : p["value"].dump();
+      std::printf("  %-16s = %-22s %-12s %-14s %s\n", p["name"].get<std::string>().c_str(), value.c_str(),
+                  unit.empty() || unit == "-" ? "" : ("[" + unit + "]").c_str(), p["range"].get<std::string>().c_str(),
+                  p["doc"].get<std::string>().c_str());
+    }
+  }
+  std::cout << "\n[run defaults]\n";
+  for (auto it = d["run_defaults"].begin(); it != d["run_defaults"].end(); ++it)
+    std::printf("  %-16s = %s\n", it.key().c_str(), it.value().dump().c_str());
+  std::fflush(stdout);
 }
 
 }  // namespace
 
 void add_scenario_commands(CLI::App& app, ScenarioCommands& cmd) {
-  cmd.list = app.add_subcommand("list", "List the built-in scenarios (the chapter's section 4)");
+  cmd.list = app.add_subcommand("list", "List the presets (the chapter's section 4) and the parts a loop can use");
 
-  cmd.describe = app.add_subcommand("describe", "Every parameter of a scenario: value, unit, allowed range");
-  cmd.describe->add_option("name", cmd.name, "Scenario name (see `frictionctl list`)")->required();
+  const char* what = "Preset name (see `frictionctl list`) or a loop description file (.json)";
+  cmd.describe = app.add_subcommand("describe", "Every parameter of a loop: value, unit, allowed range");
+  cmd.describe->add_option("name", cmd.name, what)->required();
+  cmd.describe->add_option("--set", cmd.sets, "Parameter override section.key=value (repeatable)")->expected(1);
   cmd.describe->add_flag("--json", cmd.json, "Print the description as JSON");
 
-  cmd.run = app.add_subcommand("run", "Simulate a scenario; write the trace as CSV with a JSON sidecar");
+  cmd.make_new = app.add_subcommand("new", "Print a preset (or a description file) as a loop description to start from");
+  cmd.make_new->add_option("name", cmd.name, what)->required();
+  cmd.make_new->add_option("--set", cmd.sets, "Parameter override section.key=value (repeatable)")->expected(1);
+
+  cmd.run = app.add_subcommand("run", "Simulate a loop; write the trace as CSV with a JSON sidecar");
   auto* r = cmd.run;
-  r->add_option("name", cmd.name, "Scenario name (see `frictionctl list`)")->required();
-  r->add_option("--t-end", cmd.opt.t_end, "End time [s] (default: the scenario's)");
-  r->add_option("--set", cmd.sets, "Parameter override section.key=value (repeatable), e.g. controller.delta1=25,10");
+  auto& a = cmd.args;
+  r->add_option("name", cmd.name, what)->required();
+  r->add_option("--t-end", a.t_end, "End time [s] (default: the loop's)");
+  r->add_option("--set", cmd.sets,
+                "Parameter override section.key=value (repeatable), e.g. controller.delta1=25,10 or friction.model=lugre")
+      ->expected(1);
   r->add_option("--config", cmd.config, "JSON file with parameters and options (a sidecar of an earlier run works)");
-  r->add_option("--integrator", cmd.opt.integrator, "cvode or rk4");
-  r->add_option("--rtol", cmd.opt.rtol, "CVODE relative tolerance");
-  r->add_option("--atol", cmd.opt.atol, "CVODE absolute tolerance");
-  r->add_option("--dt", cmd.opt.dt, "RK4 step [s]");
-  r->add_option("--dt-out", cmd.opt.dt_out, "Trace output spacing [s]");
-  r->add_option("--sample-time", cmd.opt.sample_time, "Controller sample time Ts [s]; 0 = continuous controller");
-  r->add_option("--max-step", cmd.opt.max_step, "CVODE largest step [s]; 0 = unlimited");
-  r->add_option("--max-steps", cmd.opt.max_steps, "CVODE internal steps allowed per output interval");
-  r->add_option("--kernels", cmd.opt.kernels,
+  r->add_option("--integrator", a.integrator, "cvode or rk4");
+  r->add_option("--rtol", a.rtol, "CVODE relative tolerance");
+  r->add_option("--atol", a.atol, "CVODE absolute tolerance");
+  r->add_option("--dt", a.dt, "RK4 step [s] (at most dt_out)");
+  r->add_option("--dt-out", a.dt_out, "Trace output spacing [s]");
+  r->add_option("--sample-time", a.sample_time, "Controller sample time Ts [s]; 0 = continuous controller");
+  r->add_option("--max-step", a.max_step, "CVODE largest step [s]; 0 = unlimited");
+  r->add_option("--max-steps", a.max_steps, "CVODE internal steps allowed per output interval");
+  r->add_option("--kernels", a.kernels,
                 "CVODE vector and dense-LU code: eigen (default) or sundials (the linked library's own)");
-  r->add_option("--stick-slip", cmd.opt.stick_slip,
+  r->add_option("--stick-slip", a.stick_slip,
                 "Stiction: band (Karnopp band, default) or events (exact stick/slip by root finding; CVODE)");
+  r->add_option("--window", a.window, "Metrics window T0:T1 [s] (either end may be left out), e.g. 55:100");
   r->add_option("--out,-o", cmd.out, "Trace CSV file; the sidecar goes beside it as .json");
   r->add_flag("--quiet,-q", cmd.quiet, "Print nothing on success");
 }
@@ -130,64 +239,45 @@ void add_scenario_commands(CLI::App& app, ScenarioCommands& cmd) {
 int run_scenario_command(const ScenarioCommands& cmd) {
   if (cmd.list->parsed()) {
     for (const auto& n : scenario_names()) std::cout << n << "  " << make_scenario(n)->summary() << '\n';
+    auto line = [](const char* what, const std::vector<std::string>& v) {
+      std::cout << what;
+      for (std::size_t i = 0; i < v.size(); ++i) std::cout << (i ? ", " : " ") << v[i];
+      std::cout << '\n';
+    };
+    std::cout << '\n';
+    line("plant types:", plant_types());
+    line("friction models:", friction_models());
+    line("controller types:", controller_types());
+    line("signal terms:", signal_term_types());
     return 0;
   }
-  std::unique_ptr<Scenario> s;
-  try {
-    s = make_scenario(cmd.name);
-  } catch (const std::invalid_argument& e) {
-    throw InputError(e.what());
-  }
+  std::unique_ptr<Scenario> s = load(cmd.name);
+  apply_sets(*s, cmd.sets);
   if (cmd.describe->parsed()) {
     const nlohmann::json d = s->describe();
     if (cmd.json) {
       std::cout << d.dump(2) << '\n';
       return 0;
     }
-    std::cout << d["name"].get<std::string>() << ": " << d["summary"].get<std::string>() << "\n";
-    for (auto it = d["parameters"].begin(); it != d["parameters"].end(); ++it) {
-      std::cout << "\n[" << it.key() << "]\n";
-      for (const auto& p : it.value()) {
-        std::string unit = p["unit"].get<std::string>();
-        std::printf("  %-16s = %-22s %-10s %-14s %s\n", p["name"].get<std::string>().c_str(), p["value"].dump().c_str(),
-                    unit.empty() || unit == "-" ? "" : ("[" + unit + "]").c_str(), p["range"].get<std::string>().c_str(),
-                    p["doc"].get<std::string>().c_str());
-      }
-    }
-    std::cout << "\n[run defaults]\n";
-    for (auto it = d["run_defaults"].begin(); it != d["run_defaults"].end(); ++it)
-      std::printf("  %-16s = %s\n", it.key().c_str(), it.value().dump().c_str());
-    std::fflush(stdout);
+    print_describe(d);
+    return 0;
+  }
+  if (cmd.make_new->parsed()) {
+    std::cout << loop_description(*s).dump(2) << '\n';
     return 0;
   }
 
-  // run
-  RunOptions opt = cmd.opt;
-  // In RunOptions 0 means "the scenario's default"; typed on the command line, 0 is a bad value.
-  const std::pair<const char*, double> must_be_positive[] = {
-      {"t_end", opt.t_end}, {"rtol", opt.rtol}, {"atol", opt.atol}, {"dt", opt.dt}, {"dt_out", opt.dt_out},
-      {"max_steps", static_cast<double>(opt.max_steps)}};
-  for (const auto& [key, value] : must_be_positive) {
-    std::string flag = std::string("--") + key;
-    for (auto& c : flag) c = c == '_' ? '-' : c;
-    if (cmd.run->count(flag) > 0 && value == 0.0)  // other bad values get the full range below
-      throw InputError(std::string(key) + " = " + io::format_number(value) + ": must be > 0");
+  // run. Precedence: the loop's defaults < config file < --set and the command-line options.
+  RunOptions opt;
+  if (!cmd.config.empty()) {
+    opt = apply_config(read_json_file(cmd.config, "--config"), *s);
+    apply_sets(*s, cmd.sets);  // --set wins over the config's parameters
   }
-  // Precedence: scenario defaults < config file < --set and the command-line options.
-  if (!cmd.config.empty()) apply_config(read_config(cmd.config), cmd.name, *s, opt);
-  for (const auto& kv : cmd.sets) {
-    const auto eq = kv.find('=');
-    if (eq == std::string::npos || eq == 0) throw InputError("--set expects section.key=value, got '" + kv + "'");
-    try {
-      s->set(kv.substr(0, eq), kv.substr(eq + 1));
-    } catch (const std::invalid_argument& e) {
-      throw InputError(e.what());
-    }
-  }
-  RunOptions resolved;
+  opt.merge(options_given(cmd));
+  RunSettings resolved;
   try {
     s->validate();
-    resolved = resolve_options(opt, s->defaults());
+    resolved = resolve_options(opt, *s);
   } catch (const std::invalid_argument& e) {
     throw InputError(e.what());
   }
@@ -203,14 +293,16 @@ int run_scenario_command(const ScenarioCommands& cmd) {
   try {
     res = s->run(resolved);  // SolverFailure propagates: exit 1, nothing final written
   } catch (const std::invalid_argument& e) {
-    throw InputError(e.what());  // an option this scenario cannot honour
+    throw InputError(e.what());  // an option this loop cannot honour
   }
+  const auto w0 = std::chrono::steady_clock::now();
   if (!cmd.out.empty()) {
     io::write_csv(cmd.out, res.trace);
     io::write_text(sidecar_path(cmd.out), sidecar(*s, res).dump(2) + "\n");
   }
+  const double write_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - w0).count();
   if (!cmd.quiet) {
-    print_summary(*s, res, std::cout);
+    print_summary(*s, res, write_seconds, std::cout);
     if (!cmd.out.empty())
       std::cout << "  wrote " << cmd.out << " (" << res.trace.rows() << " rows) and " << sidecar_path(cmd.out) << '\n';
   }

@@ -1,4 +1,4 @@
-// The scenario subcommands of the frictionctl program.
+// The loop subcommands of the frictionctl program: list, describe, new, run.
 #pragma once
 
 #include <stdexcept>
@@ -16,21 +16,29 @@ struct InputError : std::invalid_argument {
   using std::invalid_argument::invalid_argument;
 };
 
+/// Run options as typed on the command line; only those given (count() > 0) are used.
+struct OptionArgs {
+  double t_end = 0, rtol = 0, atol = 0, dt = 0, dt_out = 0, sample_time = 0, max_step = 0;
+  long max_steps = 0;
+  std::string integrator, kernels, stick_slip, window;
+};
+
 struct ScenarioCommands {
   CLI::App* list = nullptr;
   CLI::App* describe = nullptr;
+  CLI::App* make_new = nullptr;
   CLI::App* run = nullptr;
   std::string name;
   bool json = false;
   bool quiet = false;
-  RunOptions opt;
+  OptionArgs args;
   std::vector<std::string> sets;
   std::string config;
   std::string out;
 };
 
 void add_scenario_commands(CLI::App& app, ScenarioCommands& cmd);
-/// Runs whichever of list/describe/run was parsed; throws InputError or SolverFailure.
+/// Runs whichever of list/describe/new/run was parsed; throws InputError or SolverFailure.
 int run_scenario_command(const ScenarioCommands& cmd);
 
 }  // namespace frictionctl::cli

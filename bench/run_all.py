@@ -101,7 +101,7 @@ def bench_scenarios(repeat, lines):
             try:
                 # the RHS timed on the calls of this very run (its integrator, its step pattern)
                 rhs_cost = statistics.median(
-                    fc._core._rhs_seconds(name, [], 200000, json.dumps(opts)) for _ in range(max(repeat, 5)))
+                    fc._core._rhs_seconds(name, False, "[]", 200000, json.dumps(opts)) for _ in range(max(repeat, 5)))
                 # CLI and fc.run alternate, so that a change in the machine's speed hits both alike
                 cli_ts, py_ts, inner_walls = [], [], []
                 while len(py_ts) < repeat or (sum(py_ts) + sum(cli_ts) < 1.0 and len(py_ts) < 50):

@@ -99,6 +99,11 @@ void throw_unknown_key(const std::string& key, const std::string& prefix, const 
 }
 
 namespace detail {
+std::string short_dump(const nlohmann::json& v) {
+  std::string s = v.dump();
+  return s.size() > 80 ? s.substr(0, 77) + "..." : s;
+}
+
 void throw_unknown_section(const std::string& key, const std::vector<std::string>& sections,
                            const std::vector<std::string>& dotted) {
   std::string msg = "unknown parameter '" + key + "'";

@@ -1,5 +1,6 @@
 #include "frictionctl/sim/scenario.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -10,40 +11,81 @@ namespace frictionctl {
 
 namespace {
 std::string num(double x) { return io::format_number(x); }
-void require_range(bool ok, const char* what, double value, const char* range) {
+void require_range(bool ok, const char* what, double value, const std::string& range) {
   if (!ok) throw std::invalid_argument(std::string(what) + " = " + num(value) + ": must be " + range);
 }
 }  // namespace
 
-RunOptions resolve_options(const RunOptions& o, const RunOptions& d) {
-  RunOptions r = o;
-  if (!(std::isfinite(r.t_end)) || r.t_end < 0.0) require_range(false, "t_end", r.t_end, "> 0");
-  if (r.t_end == 0.0) r.t_end = d.t_end;
-  if (r.integrator.empty()) r.integrator = d.integrator;
-  if (r.rtol == 0.0) r.rtol = d.rtol;
-  if (r.atol == 0.0) r.atol = d.atol;
-  if (r.dt == 0.0) r.dt = d.dt;
-  if (r.dt_out == 0.0) r.dt_out = d.dt_out;
-  if (r.sample_time < 0.0) r.sample_time = d.sample_time;
-  if (r.max_step < 0.0) r.max_step = d.max_step;
-  if (r.max_steps == 0) r.max_steps = d.max_steps;
-  if (r.kernels.empty()) r.kernels = d.kernels.empty() ? "eigen" : d.kernels;
-  if (r.stick_slip.empty()) r.stick_slip = d.stick_slip.empty() ? "band" : d.stick_slip;
+RunOptions& RunOptions::merge(const RunOptions& o) {
+  auto take = [](auto& dst, const auto& src) {
+    if (src) dst = src;
+  };
+  take(t_end, o.t_end);
+  take(integrator, o.integrator);
+  take(rtol, o.rtol);
+  take(atol, o.atol);
+  take(dt, o.dt);
+  take(dt_out, o.dt_out);
+  take(sample_time, o.sample_time);
+  take(max_step, o.max_step);
+  take(max_steps, o.max_steps);
+  take(kernels, o.kernels);
+  take(stick_slip, o.stick_slip);
+  take(window_t0, o.window_t0);
+  take(window_t1, o.window_t1);
+  return *this;
+}
 
-  require_range(std::isfinite(r.t_end) && r.t_end > 0.0 && r.t_end <= 1e7, "t_end", r.t_end, "in (0, 1e7]");
+RunSettings resolve_options(const RunOptions& request, const Scenario& s) {
+  return resolve_options(request, s.defaults());
+}
+
+RunSettings resolve_options(const RunOptions& request, const RunOptions& defaults) {
+  RunOptions o = defaults;
+  o.merge(request);
+  auto need = [](const auto& v, const char* what) {
+    if (!v) throw std::invalid_argument(std::string("run option '") + what + "' has no value and no default");
+    return *v;
+  };
+  RunSettings r;
+  r.t_end = need(o.t_end, "t_end");
+  r.integrator = need(o.integrator, "integrator");
+  r.rtol = need(o.rtol, "rtol");
+  r.atol = need(o.atol, "atol");
+  r.dt = need(o.dt, "dt");
+  r.dt_out = need(o.dt_out, "dt_out");
+  r.sample_time = need(o.sample_time, "sample_time");
+  r.max_step = need(o.max_step, "max_step");
+  r.max_steps = need(o.max_steps, "max_steps");
+  r.kernels = o.kernels.value_or("eigen");
+  r.stick_slip = o.stick_slip.value_or("band");
+
+  require_range(std::isfinite(r.t_end) && r.t_end > 0.0, "t_end", r.t_end, "> 0");
+  require_range(r.t_end <= 1e7, "t_end", r.t_end, "in (0, 1e7]");
   if (r.integrator != "cvode" && r.integrator != "rk4")
     throw std::invalid_argument("integrator = '" + r.integrator + "': must be one of cvode, rk4");
   require_range(std::isfinite(r.rtol) && r.rtol >= 1e-14 && r.rtol < 1.0, "rtol", r.rtol, "in [1e-14, 1)");
-  require_range(std::isfinite(r.atol) && r.atol > 0.0 && r.atol < 1.0, "atol", r.atol, "in (0, 1)");
-  require_range(std::isfinite(r.dt) && r.dt > 0.0 && r.dt <= r.t_end, "dt", r.dt, "in (0, t_end]");
-  require_range(std::isfinite(r.dt_out) && r.dt_out > 0.0 && r.dt_out <= r.t_end, "dt_out", r.dt_out,
-                "in (0, t_end]");
+  require_range(std::isfinite(r.atol) && r.atol > 0.0, "atol", r.atol, "> 0");
+  require_range(r.atol < 1.0, "atol", r.atol, "in (0, 1)");
+  require_range(std::isfinite(r.dt_out) && r.dt_out > 0.0, "dt_out", r.dt_out, "> 0");
+  require_range(r.dt_out <= r.t_end, "dt_out", r.dt_out, "in (0, t_end]");
   require_range(r.t_end / r.dt_out <= 1e8, "dt_out", r.dt_out, ">= t_end / 1e8 (at most 1e8 trace rows)");
+  require_range(std::isfinite(r.dt) && r.dt > 0.0, "dt", r.dt, "> 0");
   require_range(r.t_end / r.dt <= 1e10, "dt", r.dt, ">= t_end / 1e10");
+  if (r.integrator == "rk4" && r.dt > r.dt_out * (1.0 + 1e-12))
+    throw std::invalid_argument("dt = " + num(r.dt) + ": must be <= dt_out = " + num(r.dt_out) +
+                                " (every output time ends an RK4 step; raise dt_out or lower dt)");
+  // The simulator treats times within 1e-10 max(1, t) of each other as one instant: a shorter
+  // sample time would never advance the plant.
+  const double tiny = 1e-9 * std::max(1.0, r.t_end);
   require_range(std::isfinite(r.sample_time) && r.sample_time >= 0.0 && r.sample_time <= r.t_end, "sample_time",
-                r.sample_time, "0 (continuous) or in (0, t_end]");
+                r.sample_time, "0 (continuous) or in [" + num(tiny) + ", t_end]");
+  require_range(r.sample_time == 0.0 || r.sample_time >= tiny, "sample_time", r.sample_time,
+                "0 (continuous) or in [" + num(tiny) + ", t_end]");
   require_range(std::isfinite(r.max_step) && r.max_step >= 0.0, "max_step", r.max_step, ">= 0 (0 = unlimited)");
-  if (r.max_steps < 1) throw std::invalid_argument("max_steps = " + std::to_string(r.max_steps) + ": must be >= 1");
+  require_range(r.max_step == 0.0 || r.max_step >= tiny, "max_step", r.max_step,
+                "0 (unlimited) or >= " + num(tiny));
+  if (r.max_steps < 1) throw std::invalid_argument("max_steps = " + std::to_string(r.max_steps) + ": must be > 0");
   if (r.kernels != "eigen" && r.kernels != "sundials")
     throw std::invalid_argument("kernels = '" + r.kernels + "': must be one of eigen, sundials");
   if (r.stick_slip != "band" && r.stick_slip != "events")
@@ -54,22 +96,74 @@ RunOptions resolve_options(const RunOptions& o, const RunOptions& d) {
   if (r.stick_slip == "events" && r.sample_time > 0.0)
     throw std::invalid_argument("stick_slip = 'events': needs a continuous controller (sample_time = 0), got " +
                                 num(r.sample_time));
+
+  // Metrics window: what the user asked for must fit the run; a default that does not fit t_end
+  // (e.g. a preset's window starting at its hand-over, in a shorter run) widens to the whole run,
+  // and says so in the result.
+  const bool asked0 = request.window_t0.has_value(), asked1 = request.window_t1.has_value();
+  r.window_t0 = o.window_t0.value_or(0.0);
+  r.window_t1 = o.window_t1.value_or(r.t_end);
+  if (!asked1 && r.window_t1 > r.t_end) r.window_t1 = r.t_end;
+  if (!asked0 && r.window_t0 >= r.window_t1) {
+    r.window_note = "the default window start " + num(r.window_t0) + " is not before " + num(r.window_t1) +
+                    "; metrics over the whole run";
+    r.window_t0 = 0.0;
+  }
+  const std::string wtext = "[" + num(r.window_t0) + ", " + num(r.window_t1) + "]";
+  if (!(std::isfinite(r.window_t0) && std::isfinite(r.window_t1) && r.window_t0 >= 0.0 && r.window_t0 < r.window_t1 &&
+        r.window_t1 <= r.t_end * (1.0 + 1e-12)))
+    throw std::invalid_argument("window = " + wtext + ": must be [t0, t1] with 0 <= t0 < t1 <= t_end = " +
+                                num(r.t_end));
   return r;
 }
 
-nlohmann::json options_to_json(const RunOptions& o) {
-  return {{"t_end", o.t_end},   {"integrator", o.integrator}, {"rtol", o.rtol},
-          {"atol", o.atol},     {"dt", o.dt},                 {"dt_out", o.dt_out},
-          {"sample_time", o.sample_time}, {"max_step", o.max_step}, {"max_steps", o.max_steps},
-          {"kernels", o.kernels},   {"stick_slip", o.stick_slip}};
+nlohmann::json options_to_json(const RunSettings& o) {
+  nlohmann::json j = {{"t_end", o.t_end},   {"integrator", o.integrator}, {"rtol", o.rtol},
+                      {"atol", o.atol},     {"dt", o.dt},                 {"dt_out", o.dt_out},
+                      {"sample_time", o.sample_time}, {"max_step", o.max_step}, {"max_steps", o.max_steps},
+                      {"kernels", o.kernels},   {"stick_slip", o.stick_slip},
+                      {"window", {o.window_t0, o.window_t1}}};
+  if (!o.window_note.empty()) j["window_note"] = o.window_note;
+  return j;
 }
 
-RunOptions options_from_json(const nlohmann::json& obj) {
+nlohmann::json options_to_json(const RunOptions& o) {
+  nlohmann::json j = nlohmann::json::object();
+  auto put = [&j](const char* k, const auto& v) {
+    if (v) j[k] = *v;
+  };
+  put("t_end", o.t_end);
+  put("integrator", o.integrator);
+  put("rtol", o.rtol);
+  put("atol", o.atol);
+  put("dt", o.dt);
+  put("dt_out", o.dt_out);
+  put("sample_time", o.sample_time);
+  put("max_step", o.max_step);
+  put("max_steps", o.max_steps);
+  put("kernels", o.kernels);
+  put("stick_slip", o.stick_slip);
+  if (o.window_t0 || o.window_t1)
+    j["window"] = {o.window_t0 ? nlohmann::json(*o.window_t0) : nlohmann::json(),
+                   o.window_t1 ? nlohmann::json(*o.window_t1) : nlohmann::json()};
+  return j;
+}
+
+const std::vector<std::string>& option_keys() {
+  static const std::vector<std::string> keys{"t_end",    "integrator", "rtol",      "atol",       "dt",
+                                             "dt_out",   "sample_time", "max_step", "max_steps",  "kernels",
+                                             "stick_slip", "window",   "window_note"};
+  return keys;
+}
+
+RunOptions options_from_json(const nlohmann::json& obj, bool strict) {
+  if (!obj.is_object()) throw std::invalid_argument("options: expected a JSON object, got " + io::detail::short_dump(obj));
   RunOptions o;
-  auto number = [&obj](const char* key, double& out) {
+  auto number = [&obj](const char* key, std::optional<double>& out) {
     if (!obj.contains(key)) return;
-    if (!obj[key].is_number()) throw std::invalid_argument(std::string(key) + ": expected a number, got " + obj[key].dump());
-    out = obj[key].get<double>();
+    const auto& v = obj[key];
+    if (!v.is_number()) throw std::invalid_argument(std::string(key) + ": expected a number, got " + io::detail::short_dump(v));
+    out = v.get<double>();
   };
   number("t_end", o.t_end);
   number("rtol", o.rtol);
@@ -79,19 +173,38 @@ RunOptions options_from_json(const nlohmann::json& obj) {
   number("sample_time", o.sample_time);
   number("max_step", o.max_step);
   if (obj.contains("max_steps")) {
-    if (!obj["max_steps"].is_number_integer())
-      throw std::invalid_argument("max_steps: expected an integer, got " + obj["max_steps"].dump());
-    o.max_steps = obj["max_steps"].get<long>();
+    const auto& v = obj["max_steps"];
+    if (!v.is_number_integer() || v.get<double>() > 9e18)
+      throw std::invalid_argument("max_steps: expected an integer, got " + io::detail::short_dump(v));
+    o.max_steps = v.get<long>();
   }
-  auto text = [&obj](const char* key, const char* allowed, std::string& out) {
+  auto text = [&obj](const char* key, const char* allowed, std::optional<std::string>& out) {
     if (!obj.contains(key)) return;
     if (!obj[key].is_string())
-      throw std::invalid_argument(std::string(key) + ": expected " + allowed + ", got " + obj[key].dump());
+      throw std::invalid_argument(std::string(key) + ": expected " + allowed + ", got " + io::detail::short_dump(obj[key]));
     out = obj[key].get<std::string>();
   };
   text("integrator", "\"cvode\" or \"rk4\"", o.integrator);
   text("kernels", "\"eigen\" or \"sundials\"", o.kernels);
   text("stick_slip", "\"band\" or \"events\"", o.stick_slip);
+  if (obj.contains("window")) {
+    const auto& w = obj["window"];
+    const bool ok = w.is_array() && w.size() == 2 && (w[0].is_number() || w[0].is_null()) &&
+                    (w[1].is_number() || w[1].is_null());
+    if (!ok) throw std::invalid_argument("window: expected [t0, t1] (numbers; null for a default), got " + io::detail::short_dump(w));
+    if (w[0].is_number()) o.window_t0 = w[0].get<double>();
+    if (w[1].is_number()) o.window_t1 = w[1].get<double>();
+  }
+  if (strict) {
+    for (auto it = obj.begin(); it != obj.end(); ++it) {
+      const auto& keys = option_keys();
+      if (std::find(keys.begin(), keys.end(), it.key()) == keys.end()) {
+        const std::string guess = io::closest_match(it.key(), keys);
+        throw std::invalid_argument("unknown run option '" + it.key() + "'" +
+                                    (guess.empty() ? std::string() : " (did you mean '" + guess + "'?)"));
+      }
+    }
+  }
   return o;
 }
 

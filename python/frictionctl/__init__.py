@@ -14,11 +14,13 @@ for _name in dir(_core):
         __all__.append(_name)
 del _name
 
-from .scenarios import SolverError, Trace, describe, read_trace, run, scenarios  # noqa: E402
+from .scenarios import SolverError, Trace, describe, read_trace, run, scenarios, simulate  # noqa: E402
+from .loop import Chirp, Constant, Loop, Ramp, Schedule, Signal, SignalSum, Sines, Step, Table, parts  # noqa: E402
 
 from .plot import plot_friction, plot_trace  # noqa: E402
 
 plot = plot_trace
 
-__all__ += [n for n in ("SolverError", "Trace", "describe", "read_trace", "run", "scenarios", "plot", "plot_trace",
-                        "plot_friction") if n not in __all__]
+__all__ += [n for n in ("SolverError", "Trace", "describe", "read_trace", "run", "scenarios", "simulate", "plot",
+                        "plot_trace", "plot_friction", "Loop", "Schedule", "Signal", "SignalSum", "Sines", "Constant",
+                        "Step", "Ramp", "Chirp", "Table", "parts") if n not in __all__]

@@ -4,17 +4,16 @@ from __future__ import annotations
 
 import json
 import os
-from typing import Any, Dict, Iterator, List, Optional
+from typing import Any, Dict, Iterator, List, Optional, Tuple
 
 import numpy as np
 
 from . import _core
 
-__all__ = ["Trace", "scenarios", "describe", "run", "read_trace", "SolverError"]
+__all__ = ["Trace", "scenarios", "describe", "run", "simulate", "read_trace", "SolverError"]
 
 SolverError = _core.SolverError
 
-_OPTION_KEYS = ("t_end", "integrator", "rtol", "atol", "dt", "dt_out", "sample_time", "max_step", "max_steps")
 
 
 class Trace:
@@ -128,40 +127,136 @@ def _sidecar_path(path: str) -> str:
 
 
 def scenarios() -> List[str]:
-    """Names of the built-in scenarios, in the chapter's order."""
+    """Names of the built-in presets (the chapter's scenarios), in the chapter's order."""
     return list(_core._scenario_names())
 
 
-def describe(name: str) -> dict:
-    """Every parameter of scenario ``name`` with value, unit, doc and allowed range.
+def _loop_arg(name: Any):
+    """(text, is_description) for the core: a preset name, a Loop, or a description dict."""
+    from .loop import Loop
+    if isinstance(name, str):
+        return name, False
+    if isinstance(name, Loop):
+        return json.dumps(name._desc), True
+    if isinstance(name, dict):
+        return json.dumps(name), True
+    kind = type(name).__name__
+    raise TypeError(f"expected a preset name (fc.scenarios()), an fc.Loop or a description dict, got {kind}; "
+                    f"build a loop with fc.Loop(plant=..., controller=...)")
+
+
+def describe(name: Any) -> dict:
+    """Every parameter of a preset or loop with value, unit, doc and allowed range.
 
     The same tree as ``frictionctl describe NAME --json``: ``{"name", "summary",
     "parameters": {section: [ {name, value, unit, doc, range}, ...]}, "run_defaults": {...}}``.
     """
-    return json.loads(_core._describe(name))
+    text, is_desc = _loop_arg(name)
+    return json.loads(_core._describe(text, is_desc))
 
 
-def run(name: str, *, t_end: Optional[float] = None, integrator: Optional[str] = None,
+_NUMBER_OPTIONS = ("t_end", "rtol", "atol", "dt", "dt_out", "sample_time", "max_step")
+_TEXT_OPTIONS = {"integrator": '"cvode" or "rk4"', "kernels": '"eigen" or "sundials"',
+                 "stick_slip": '"band" or "events"'}
+
+
+def _options(options: Dict[str, Any]) -> str:
+    """Run options as JSON for the core, each checked for its type here (ranges are the core's)."""
+    out: Dict[str, Any] = {}
+    for key, v in options.items():
+        if v is None:
+            continue
+        if key in _NUMBER_OPTIONS:
+            if isinstance(v, bool) or not isinstance(v, (int, float, np.integer, np.floating)) or np.ndim(v) != 0:
+                raise ValueError(f"{key}: expected a number, got {v!r}")
+            v = float(v)
+            if not np.isfinite(v):
+                raise ValueError(f"{key} = {v:g}: must be finite")
+        elif key == "max_steps":
+            if isinstance(v, bool) or not isinstance(v, (int, np.integer)):
+                raise ValueError(f"max_steps: expected an integer, got {v!r}")
+            v = int(v)
+        elif key in _TEXT_OPTIONS:
+            if not isinstance(v, str):
+                raise ValueError(f"{key}: expected {_TEXT_OPTIONS[key]}, got {v!r}")
+        elif key == "window":
+            if not (isinstance(v, (tuple, list)) and len(v) == 2):
+                raise ValueError(f"window: expected (t0, t1) (either may be None), got {v!r}")
+            w = []
+            for x in v:
+                if x is not None and (isinstance(x, bool) or not isinstance(x, (int, float, np.integer, np.floating))
+                                      or not np.isfinite(x)):
+                    raise ValueError(f"window: expected (t0, t1) with finite numbers or None, got {v!r}")
+                w.append(None if x is None else float(x))
+            v = w
+        out[key] = v
+    return json.dumps(out)
+
+
+def _json_value(v: Any, what: str, depth: int = 0, seen: Optional[set] = None) -> Any:
+    """A parameter value as JSON data, checked: finite numbers, strings, bools, lists, dicts."""
+    if depth > 32:
+        raise ValueError(f"{what}: nested too deeply (more than 32 levels)")
+    if isinstance(v, np.ndarray):
+        if v.ndim == 0:
+            return _json_value(v.item(), what, depth, seen)
+        v = v.tolist()
+    if isinstance(v, np.generic):
+        v = v.item()
+    if v is None or isinstance(v, (bool, str)):
+        return v
+    if isinstance(v, int):
+        if abs(v) > 2 ** 63:
+            raise ValueError(f"{what} = {v:.6g}: out of range" if abs(v) < 10 ** 300 else f"{what}: a number out of range")
+        return v
+    if isinstance(v, float):
+        if not np.isfinite(v):
+            raise ValueError(f"{what} = {v}: must be finite")
+        return v
+    seen = set() if seen is None else seen
+    if id(v) in seen:
+        raise ValueError(f"{what}: a value that contains itself")
+    if isinstance(v, dict):
+        seen = seen | {id(v)}
+        return {str(k): _json_value(x, f"{what}.{k}", depth + 1, seen) for k, x in v.items()}
+    if isinstance(v, (list, tuple)):
+        seen = seen | {id(v)}
+        return [_json_value(x, f"{what}[{i}]", depth + 1, seen) for i, x in enumerate(v)]
+    from .loop import Signal
+    if isinstance(v, Signal):
+        return v.to_json()
+    raise ValueError(f"{what}: expected a number, string, bool, list or dict, got {type(v).__name__}")
+
+
+def _overrides(overrides: Dict[str, Any]) -> str:
+    return json.dumps([[k, _json_value(v, k)] for k, v in overrides.items()])
+
+
+def run(name: Any, *, t_end: Optional[float] = None, integrator: Optional[str] = None,
         rtol: Optional[float] = None, atol: Optional[float] = None, dt: Optional[float] = None,
         dt_out: Optional[float] = None, sample_time: Optional[float] = None,
         max_step: Optional[float] = None, max_steps: Optional[int] = None, kernels: Optional[str] = None,
-        stick_slip: Optional[str] = None, **overrides: Any) -> Trace:
-    """Runs a built-in scenario and returns its trace.
+        stick_slip: Optional[str] = None, window: Optional[Tuple[Optional[float], Optional[float]]] = None,
+        **overrides: Any) -> Trace:
+    """Runs a preset or a loop and returns its trace.
 
     Parameters
     ----------
-    name : str
-        One of :func:`scenarios` (``"coulomb-mass"``, ``"pendulum"``, ``"induction-motor"``, ``"maglev"``).
+    name : str, Loop or dict
+        A preset (``fc.scenarios()``: ``"coulomb-mass"``, ``"pendulum"``, ``"induction-motor"``,
+        ``"maglev"``), an :class:`fc.Loop`, or a loop description dict.
     t_end, integrator, rtol, atol, dt, dt_out, sample_time, max_step, max_steps, kernels, stick_slip : optional
         Run options, as the CLI's ``--t-end``, ``--integrator`` (``"cvode"`` or ``"rk4"``) etc.;
-        unset ones take the scenario's defaults (see ``describe(name)["run_defaults"]``).
+        unset ones take the loop's defaults (see ``describe(name)["run_defaults"]``).
         ``kernels`` picks CVODE's vector and dense-LU code: ``"eigen"`` (default) or
         ``"sundials"`` (the linked library's own; same equations, slower here). ``stick_slip``:
         ``"band"`` (default: stiction by the Karnopp band) or ``"events"`` (stick and slide phases
         tracked exactly by CVODE root finding; continuous controller, Coulomb stiction only).
+    window : (t0, t1), optional
+        Metrics window [s]; either end may be None (the loop's default, or t_end).
     **overrides
-        Parameters: a section with a dict, ``controller={"delta1": [25, 10]}``, or the CLI's
-        dotted keys, ``**{"controller.delta1": [25, 10]}``.
+        Parameters: a section with a dict, ``controller={"delta1": [25, 10]}``,
+        ``friction={"model": "lugre"}``, or the CLI's dotted keys, ``**{"controller.delta1": [25, 10]}``.
 
     Returns
     -------
@@ -172,24 +267,31 @@ def run(name: str, *, t_end: Optional[float] = None, integrator: Optional[str] =
     KeyError
         Unknown parameter (the message suggests the closest name).
     ValueError
-        Unknown scenario, wrong type, or a value outside its allowed range (the CLI's message).
+        Unknown preset, wrong type, or a value outside its allowed range (the CLI's message).
     SolverError
         The integrator failed; the message says when and why.
     """
-    options = {k: v for k, v in dict(t_end=t_end, integrator=integrator, rtol=rtol, atol=atol, dt=dt,
-                                      dt_out=dt_out, sample_time=sample_time, max_step=max_step,
-                                      max_steps=max_steps, kernels=kernels,
-                                      stick_slip=stick_slip).items() if v is not None}
-    if "t_end" in options and not options["t_end"] > 0:
-        raise ValueError(f"t_end = {options['t_end']:g}: must be > 0")
-    for key, allowed in (("integrator", '"cvode" or "rk4"'), ("kernels", '"eigen" or "sundials"'),
-                         ("stick_slip", '"band" or "events"')):
-        if key in options and not isinstance(options[key], str):
-            raise ValueError(f"{key}: expected {allowed}, got {options[key]!r}")
-    cols, meta, wall = _core._run(name, list(overrides.items()), json.dumps(options))
+    text, is_desc = _loop_arg(name)
+    options = _options(dict(t_end=t_end, integrator=integrator, rtol=rtol, atol=atol, dt=dt, dt_out=dt_out,
+                            sample_time=sample_time, max_step=max_step, max_steps=max_steps, kernels=kernels,
+                            stick_slip=stick_slip, window=window))
+    cols, meta, wall = _core._run(text, is_desc, _overrides(overrides), options)
     tr = Trace(cols, json.loads(meta))
     tr.meta["wall_seconds"] = wall
     return tr
+
+
+def simulate(loop: Any, **kwargs: Any) -> Trace:
+    """Runs an :class:`fc.Loop` (or a description dict, or a preset name) and returns its trace.
+
+    Takes the run options and overrides of :func:`run`: ``fc.simulate(loop, t_end=100, rtol=1e-8)``.
+    """
+    from .loop import Loop
+    if not isinstance(loop, (Loop, dict, str)):
+        if type(loop).__module__ == _core.__name__:
+            raise TypeError(f"simulate: {type(loop).__name__} is a part, not a loop; wrap it: "
+                            f"fc.simulate(fc.Loop(plant=..., controller=...))")
+    return run(loop, **kwargs)
 
 
 def read_trace(path: str | os.PathLike) -> Trace:

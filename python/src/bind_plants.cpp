@@ -51,10 +51,39 @@ py::array_t<double> to_array(const V& v) {
   return a;
 }
 
+/// A Python subclass of a bound friction model that overrides its methods (force, dz, ...) would
+/// be ignored by the compiled plant, which runs the library's own equations: refuse it by name.
+void refuse_python_override(const py::object& obj) {
+  const py::tuple mro = py::type::of(obj).attr("__mro__");
+  py::object core;
+  for (const auto& cls : mro) {
+    if (py::str(cls.attr("__module__")).cast<std::string>() == "frictionctl._core") {
+      core = py::reinterpret_borrow<py::object>(cls);
+      break;
+    }
+  }
+  if (!core || core.is(py::type::of(obj))) return;
+  std::string over;
+  for (const auto& cls : mro) {
+    if (cls.is(core)) break;
+    for (const auto& item : py::dict(cls.attr("__dict__"))) {
+      const std::string k = py::str(item.first);
+      if (k.rfind("__", 0) == 0 || !py::hasattr(core, k.c_str())) continue;
+      over += (over.empty() ? "" : ", ") + k;
+    }
+  }
+  if (over.empty()) return;
+  const std::string sub = py::str(py::type::of(obj).attr("__name__")), base = py::str(core.attr("__name__"));
+  throw py::type_error("friction: " + sub + " overrides " + base + "." + over + "; the compiled plant runs fc." + base +
+                       "'s own equations and would ignore the override. Pass an fc." + base +
+                       ", or add the model in C++ (docs/scenarios.md, 'Your own parts')");
+}
+
 /// friction=None -> the plant's default model; otherwise one of the bound friction classes.
 template <template <typename, typename> class PlantT, typename Default>
 FrictionPlant<PlantT> make_friction_plant(const py::object& fr, const typename FrictionPlant<PlantT>::Params& p) {
   if (fr.is_none()) return {PlantT<double, Default>(p, Default{})};
+  refuse_python_override(fr);
   if (py::isinstance<fc::LuGre<double>>(fr)) return {PlantT<double, fc::LuGre<double>>(p, fr.cast<fc::LuGre<double>>())};
   if (py::isinstance<fc::Dahl<double>>(fr)) return {PlantT<double, fc::Dahl<double>>(p, fr.cast<fc::Dahl<double>>())};
   if (py::isinstance<fc::Coulomb<double>>(fr))

@@ -1,5 +1,7 @@
 // The scenarios for Python: the same registry, parameter trees and driver as the CLI.
 // The Python-facing API (fc.run, fc.Trace, ...) is in python/frictionctl/scenarios.py.
+#include <algorithm>
+
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
@@ -8,7 +10,9 @@
 #include "frictionctl/io/params_io.hpp"
 #include "frictionctl/io/trace.hpp"
 #include "frictionctl/sim/metrics.hpp"
+#include "frictionctl/sim/loop.hpp"
 #include "frictionctl/sim/scenario.hpp"
+#include "frictionctl/sim/signal.hpp"
 #include "params_binding.hpp"
 
 namespace py = pybind11;
@@ -28,6 +32,31 @@ py::dict trace_columns(const fc::io::Trace& tr) {
     cols[py::str(tr.names()[j])] = std::move(a);
   }
   return cols;
+}
+
+std::unique_ptr<fc::Scenario> load(const std::string& name_or_desc, bool is_desc) {
+  return is_desc ? fc::make_loop(parse_json(name_or_desc)) : fc::make_scenario(name_or_desc);
+}
+
+/// Python keyword overrides, as a JSON list of [key, value] (checked and converted in Python): a
+/// section with a dict, or the CLI's dotted keys. Type and model changes first (they reset their
+/// section's other parameters).
+void apply_overrides(fc::Scenario& s, const std::string& overrides_json) {
+  std::vector<std::pair<std::string, nlohmann::json>> kv;
+  for (const auto& item : parse_json(overrides_json)) kv.emplace_back(item[0].get<std::string>(), item[1]);
+  auto is_type = [](const std::string& k) {
+    const auto dot = k.rfind('.');
+    const std::string leaf = dot == std::string::npos ? k : k.substr(dot + 1);
+    return leaf == "type" || leaf == "model";
+  };
+  std::stable_partition(kv.begin(), kv.end(), [&](const auto& p) { return is_type(p.first); });
+  for (const auto& [key, value] : kv) {
+    try {
+      s.update(nlohmann::json{{key, value}});
+    } catch (const fc::io::UnknownKey& e) {
+      throw py::key_error(e.what());
+    }
+  }
 }
 
 fc::io::Trace trace_from(const std::vector<std::string>& names, const std::vector<py::array_t<double>>& cols) {
@@ -51,42 +80,74 @@ void bind_sim(py::module_& m) {
   py::register_exception<fc::SolverFailure>(m, "SolverError", m.attr("IntegrationError"));
 
   m.def("_scenario_names", &fc::scenario_names);
-  m.def("_describe", [](const std::string& name) { return fc::make_scenario(name)->describe().dump(); });
+  m.def("_parts", [] {
+    py::dict d;
+    d["plants"] = fc::plant_types();
+    d["friction"] = fc::friction_models();
+    d["controllers"] = fc::controller_types();
+    d["signals"] = fc::signal_term_types();
+    return d;
+  });
+  m.def("_preset", [](const std::string& name) { return fc::preset(name).dump(); });
+  m.def("_normalize", [](const std::string& desc) {
+    return fc::loop_description(*fc::make_loop(parse_json(desc))).dump();
+  });
+  m.def("_with_value", [](const std::string& desc, const std::string& key, const std::string& value) {
+    auto s = fc::make_loop(parse_json(desc));
+    try {
+      s->update(nlohmann::json{{key, parse_json(value)}});
+    } catch (const fc::io::UnknownKey& e) {
+      throw py::key_error(e.what());
+    }
+    return fc::loop_description(*s).dump();
+  });
+  m.def("_describe", [](const std::string& name_or_desc, bool is_desc) {
+    return load(name_or_desc, is_desc)->describe().dump();
+  }, py::arg("name_or_desc"), py::arg("is_desc") = false);
   m.def(
       "_run",
-      [](const std::string& name, const std::vector<std::pair<std::string, py::object>>& overrides,
+      [](const std::string& name_or_desc, bool is_desc, const std::string& overrides,
          const std::string& options_json) {
-        auto s = fc::make_scenario(name);
-        for (const auto& [key, value] : overrides) {
-          try {
-            s->update(nlohmann::json{{key, fc::py_bind::to_json(value, key)}});
-          } catch (const fc::io::UnknownKey& e) {
-            throw py::key_error(e.what());
-          }
-        }
-        const fc::RunOptions opt = fc::options_from_json(parse_json(options_json));
+        auto s = load(name_or_desc, is_desc);
+        apply_overrides(*s, overrides);
+        const fc::RunOptions opt = fc::options_from_json(parse_json(options_json), true);
         s->validate();
-        const fc::RunOptions resolved = fc::resolve_options(opt, s->defaults());
+        const fc::RunSettings resolved = fc::resolve_options(opt, *s);
         fc::RunResult res;
         {
           py::gil_scoped_release release;
           res = s->run(resolved);
         }
-        return py::make_tuple(trace_columns(res.trace), fc::sidecar(*s, res).dump(), res.wall_seconds);
+        nlohmann::json side = fc::sidecar(*s, res);
+        side["description"] = fc::loop_description(*s);
+        return py::make_tuple(trace_columns(res.trace), side.dump(), res.wall_seconds);
       },
-      py::arg("name"), py::arg("overrides"), py::arg("options_json"));
+      py::arg("name_or_desc"), py::arg("is_desc"), py::arg("overrides"), py::arg("options_json"));
+  m.def(
+      "_signal",
+      [](const std::string& section, py::array_t<double, py::array::c_style | py::array::forcecast> t) {
+        const fc::SignalSum sig = fc::make_signal(parse_json(section), "signal");
+        py::array_t<double> v(t.size()), dv(t.size());
+        const double* tp = t.data();
+        double* vp = v.mutable_data();
+        double* dvp = dv.mutable_data();
+        for (py::ssize_t i = 0; i < t.size(); ++i) sig.eval(tp[i], vp[i], dvp[i]);
+        return py::make_tuple(v, dv, sig.events());
+      },
+      py::arg("section"), py::arg("t"));
 
   m.def(
       "_rhs_seconds",
-      [](const std::string& name, const std::vector<std::pair<std::string, py::object>>& overrides, long n,
+      [](const std::string& name_or_desc, bool is_desc, const std::string& overrides, long n,
          const std::string& options_json) {
-        auto s = fc::make_scenario(name);
-        for (const auto& [key, value] : overrides) s->update(nlohmann::json{{key, fc::py_bind::to_json(value, key)}});
-        const fc::RunOptions opt = fc::options_from_json(parse_json(options_json));
+        auto s = load(name_or_desc, is_desc);
+        apply_overrides(*s, overrides);
+        const fc::RunOptions opt = fc::options_from_json(parse_json(options_json), true);
         py::gil_scoped_release release;
         return s->rhs_seconds(n, opt);
       },
-      py::arg("name"), py::arg("overrides"), py::arg("n") = 1000000, py::arg("options_json") = "{}");
+      py::arg("name_or_desc"), py::arg("is_desc"), py::arg("overrides"), py::arg("n") = 1000000,
+      py::arg("options_json") = "{}");
   m.def(
       "_write_trace_csv",
       [](const std::string& path, const std::vector<std::string>& names, const std::vector<py::array_t<double>>& cols) {

@@ -9,6 +9,7 @@
 #include "frictionctl/control/cascade.hpp"
 #include "frictionctl/friction/lugre.hpp"
 #include "frictionctl/plants/induction_motor.hpp"
+#include "frictionctl/sim/dyn_loop.hpp"
 #include "frictionctl/sim/simulate.hpp"
 
 namespace fc = frictionctl;
@@ -17,7 +18,7 @@ namespace {
 
 using Plant = fc::InductionMotor<double, fc::LuGre<double>>;
 using Ctrl = fc::Cascade<double, 3>;
-using Loop = fc::ClosedLoop<Plant, Ctrl>;
+using Loop = fc::DynLoop<Plant>;
 
 Loop motor_loop(double u_max) {
   fc::CascadeParams<double, 3> c;
@@ -28,19 +29,22 @@ Loop motor_loop(double u_max) {
   c.g << 1.0, m.K_T / m.J, m.b;
   c.u_min = -u_max;
   c.u_max = u_max;
-  fc::SignalParams<double, 2> r;
-  r.amplitude(0) = 5.6;
-  r.omega(0) = 0.4 * M_PI;
+  fc::signal_terms::Sines r;
+  r.amplitude = {5.6};
+  r.omega = {0.4 * M_PI};
+  r.phase = {0.0};
   r.envelope_omega = 0.02 * M_PI;
-  fc::SignalParams<double, 2> d;
-  d.offset = 0.8;
-  return Loop(Plant(m, fc::LuGre<double>()), Ctrl(c), fc::Signal<double, 2>(r), fc::Signal<double, 2>(d));
+  fc::signal_terms::Constant d;
+  d.value = 0.8;
+  fc::Schedule<3>::Stage st;
+  st.controller = std::make_shared<fc::ControllerModel<Ctrl>>(Ctrl(c));
+  return Loop(Plant(m, fc::LuGre<double>()), fc::Schedule<3>({st}), fc::SignalSum({r}), fc::SignalSum({d}));
 }
 
 // Largest entry difference, relative to the largest entry of its row (stiff and slow rows alike).
 double mismatch(const Loop& loop, double t, const Loop::State& X) {
-  constexpr int n = Loop::n;
-  Eigen::Matrix<double, n, n> J, Jfd;
+  const int n = loop.n();
+  Loop::Jacobian J, Jfd(n, n);
   fc::sim_detail::closed_loop_jacobian(loop, t, X, J);
   for (int k = 0; k < n; ++k) {
     const double h = 1e-7 * (1.0 + std::abs(X(k)));
@@ -63,7 +67,7 @@ double mismatch(const Loop& loop, double t, const Loop::State& X) {
 
 TEST_CASE("sim: closed-loop Jacobian of the motor cascade matches finite differences of the loop") {
   const Loop loop = motor_loop(1e6);
-  Loop::State X;
+  Loop::State X(10);
   // angle, speed, current, bristle deflection, three integrals, three observer states
   X << 0.3, 1.2, -0.4, 8e-6, 0.05, -0.2, 0.1, -1.0, 2.0, -3.0;
   CHECK(mismatch(loop, 1.7, X) < 1e-5);
@@ -73,10 +77,10 @@ TEST_CASE("sim: closed-loop Jacobian of the motor cascade matches finite differe
 
 TEST_CASE("sim: closed-loop Jacobian sees that a saturated input does not depend on the state") {
   const Loop loop = motor_loop(1e-3);  // every state here drives u into its limit
-  Loop::State X;
+  Loop::State X(10);
   X << 0.3, 1.2, -0.4, 8e-6, 0.05, -0.2, 0.1, -1.0, 2.0, -3.0;
   CHECK(mismatch(loop, 1.7, X) < 1e-5);
-  Eigen::Matrix<double, Loop::n, Loop::n> J;
+  Loop::Jacobian J;
   fc::sim_detail::closed_loop_jacobian(loop, 1.7, X, J);
   // x3' = a1 x2 + a2 x3 + b u: with u stuck at its limit only the plant's own terms remain
   CHECK(J(2, 0) == 0.0);

@@ -31,8 +31,15 @@ def window(d, t0, t1):
 def test_list_names_the_four_scenarios(cli):
     code, out, _ = cli("list")
     assert code == 0
-    assert [line.split()[0] for line in out.strip().splitlines()] == [
+    presets, parts = out.strip().split("\n\n")
+    assert [line.split()[0] for line in presets.splitlines()] == [
         "coulomb-mass", "pendulum", "induction-motor", "maglev"]
+    lines = dict(line.split(": ", 1) for line in parts.splitlines())
+    assert lines["plant types"].split(", ") == fc.parts()["plants"] == [
+        "coulomb-mass", "pendulum", "induction-motor", "maglev"]
+    assert lines["friction models"].split(", ") == ["coulomb", "dahl", "stribeck", "lugre", "stick-slip"]
+    assert lines["controller types"].split(", ") == ["ihosmc", "twisting", "super-twisting", "pid", "none"]
+    assert lines["signal terms"].split(", ") == ["sines", "constant", "step", "ramp", "chirp", "table"]
 
 
 def test_coulomb_mass_claims(cli, tmp_path):
@@ -65,7 +72,7 @@ def test_induction_motor_tracks_eq24_under_load(cli, tmp_path):
     d, side, _ = run(cli, tmp_path, "induction-motor")
     assert side["solver"]["integrator"] == "cvode"
     assert side["parameters"]["friction"]["sigma0"] == 1e5
-    assert side["parameters"]["disturbance"]["offset"] == 0.8
+    assert side["parameters"]["disturbance"] == {"type": "constant", "value": 0.8}
     r = 5.6 * np.sin(0.4 * np.pi * d["t"]) * np.sin(0.02 * np.pi * d["t"])
     np.testing.assert_allclose(d["r"], r, atol=1e-12)
     w = window(d, 5, 100)

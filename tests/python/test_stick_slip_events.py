@@ -116,7 +116,7 @@ def case(request):
     amp, x10, x20, fr = CASES[request.param]
     P = params(**fr)
     pieces, transitions = hybrid_reference(P, T_END, amp, x10, x20)
-    kw = dict(t_end=T_END, rtol=1e-10, atol=1e-12, disturbance={"amplitude": [amp, 0.0]},
+    kw = dict(t_end=T_END, rtol=1e-10, atol=1e-12, disturbance={"amplitude": [amp]},
               plant={"x10": x10, "x20": x20}, friction=fr)
     # tight tolerances, so that the comparison measures the event handling, not rtol = 1e-6
     ours = fc.run("coulomb-mass", stick_slip="events", **kw)
@@ -160,8 +160,8 @@ def test_trace_matches_the_hybrid_reference_and_sticks_exactly(case):
 def test_stuck_at_the_hand_over_stays_stuck():
     # A = 0.3 < Fs: the mass never moves before t = 50. The hand-over must not invent a breakaway
     # from the new controller's not yet initialised state; u stays continuous (bumpless).
-    ev = fc.run("coulomb-mass", t_end=60.0, stick_slip="events", disturbance={"amplitude": [0.3, 0.0]})
-    band = fc.run("coulomb-mass", t_end=60.0, disturbance={"amplitude": [0.3, 0.0]})
+    ev = fc.run("coulomb-mass", t_end=60.0, stick_slip="events", disturbance={"amplitude": [0.3]})
+    band = fc.run("coulomb-mass", t_end=60.0, disturbance={"amplitude": [0.3]})
     i50 = int(np.argmin(np.abs(ev.t - 50.0)))
     assert abs(ev["u"][i50] - band["u"][i50]) < 1e-9
     assert np.all(ev["x1"][ev.t <= 50.0] == 0.0) and np.all(ev["x2"][ev.t <= 50.0] == 0.0)

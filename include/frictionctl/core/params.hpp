@@ -77,9 +77,15 @@ ParamError check_member(const Field& f, const T& v) noexcept {
     return {};
   } else if constexpr (std::is_arithmetic_v<T>) {
     return check_value(f, static_cast<double>(v), -1);
-  } else {  // Eigen fixed-size vector
+  } else if constexpr (std::is_base_of_v<Eigen::EigenBase<T>, T>) {  // Eigen fixed-size vector
     for (int i = 0; i < static_cast<int>(v.size()); ++i) {
       ParamError e = check_value(f, static_cast<double>(v(i)), i);
+      if (!e.ok()) return e;
+    }
+    return {};
+  } else {  // a runtime-sized container (std::vector in the non-embedded layers)
+    for (int i = 0; i < static_cast<int>(v.size()); ++i) {
+      ParamError e = check_value(f, static_cast<double>(v[static_cast<std::size_t>(i)]), i);
       if (!e.ok()) return e;
     }
     return {};

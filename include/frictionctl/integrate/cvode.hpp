@@ -152,13 +152,16 @@ struct has_jacobian<S, std::void_t<decltype(&S::jacobian)>> : std::true_type {};
 /// CVODE on a C++ system. System provides `using State = Eigen vector;`,
 /// `void operator()(double t, const State& x, State& dx)` and, optionally,
 /// `void jacobian(double t, const State& x, Eigen::Matrix<double, nx, nx>& J)` (used unless
-/// use_jacobian = false). State may be fixed-size or Eigen::VectorXd (size from x0).
+/// use_jacobian = false). State may be fixed-size, runtime-sized with a fixed capacity
+/// (Eigen::Matrix<double, Dynamic, 1, 0, Max, 1>) or Eigen::VectorXd (size from x0).
 template <typename System>
 class CvodeOde {
  public:
   using State = typename System::State;
   static constexpr int N = State::RowsAtCompileTime;
-  using Jacobian = Eigen::Matrix<double, N, N>;
+  static constexpr int NMax = State::MaxRowsAtCompileTime;
+  /// Fixed-size, runtime-sized with a fixed capacity (no heap), or dynamic, as State is.
+  using Jacobian = Eigen::Matrix<double, N, N, 0, NMax, NMax>;
 
   CvodeOde(System sys, double t0, const State& x0, const CvodeOptions& opt = {}, bool use_jacobian = true)
       : sys_(std::move(sys)),

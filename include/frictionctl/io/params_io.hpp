@@ -62,6 +62,14 @@ void throw_if_invalid(const P& p, const std::string& prefix = "") {
 
 namespace detail {
 template <typename T>
+struct is_std_vector : std::false_type {};
+template <typename T, typename A>
+struct is_std_vector<std::vector<T, A>> : std::true_type {};
+
+/// A JSON value for an error message, cut to a readable length.
+std::string short_dump(const nlohmann::json& v);
+
+template <typename T>
 void assign_json(T& member, const nlohmann::json& v, const std::string& what) {
   if constexpr (std::is_same_v<T, bool>) {
     if (!v.is_boolean()) throw std::invalid_argument(what + ": expected true or false, got " + v.dump());
@@ -72,6 +80,15 @@ void assign_json(T& member, const nlohmann::json& v, const std::string& what) {
       if (!v.is_number_integer()) throw std::invalid_argument(what + ": expected an integer, got " + v.dump());
     }
     member = static_cast<T>(v.get<double>());
+  } else if constexpr (is_std_vector<T>::value) {  // runtime length: any JSON array of numbers
+    if (!v.is_array()) throw std::invalid_argument(what + ": expected an array of numbers, got " + short_dump(v));
+    T out;
+    out.reserve(v.size());
+    for (const auto& x : v) {
+      if (!x.is_number()) throw std::invalid_argument(what + ": expected numbers, got " + short_dump(v));
+      out.push_back(static_cast<typename T::value_type>(x.get<double>()));
+    }
+    member = std::move(out);
   } else {  // Eigen fixed-size vector: a JSON array of the same length
     const auto n = static_cast<std::size_t>(member.size());
     if (!v.is_array() || v.size() != n)
@@ -87,6 +104,8 @@ template <typename T>
 nlohmann::json to_json_value(const T& member) {
   if constexpr (std::is_arithmetic_v<T>) {
     return member;
+  } else if constexpr (is_std_vector<T>::value) {
+    return nlohmann::json(member);
   } else {
     nlohmann::json a = nlohmann::json::array();
     for (Eigen::Index i = 0; i < member.size(); ++i) a.push_back(static_cast<double>(member(i)));

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -12,24 +13,41 @@
 
 namespace frictionctl {
 
-/// How to integrate a scenario. Zero/empty members mean "the scenario's default".
+/// Run options as a user asks for them: every member unset means "the loop's default". A set
+/// member is used as given or refused with a message; it is never replaced silently.
 struct RunOptions {
-  double t_end = 0.0;        ///< end time [s]
-  std::string integrator;    ///< "cvode" or "rk4"
-  double rtol = 0.0;         ///< CVODE relative tolerance
-  double atol = 0.0;         ///< CVODE absolute tolerance (all components)
-  double dt = 0.0;           ///< RK4 step [s]
-  double dt_out = 0.0;       ///< output grid spacing of the trace [s]
-  double sample_time = -1.0; ///< controller sample time Ts [s]; 0 = continuous controller; < 0 default
-  double max_step = -1.0;    ///< CVODE max step [s]; 0 = unlimited; < 0 default
-  long max_steps = 0;        ///< CVODE internal steps allowed per output interval
-  std::string kernels;       ///< CVODE linear algebra: "eigen" or "sundials" (see CvodeKernels)
-  std::string stick_slip;    ///< stiction: "band" (Karnopp band) or "events" (exact, CVODE, continuous)
+  std::optional<double> t_end;        ///< end time [s]
+  std::optional<std::string> integrator;  ///< "cvode" or "rk4"
+  std::optional<double> rtol;         ///< CVODE relative tolerance
+  std::optional<double> atol;         ///< CVODE absolute tolerance (all components)
+  std::optional<double> dt;           ///< RK4 step [s] (at most; steps end at output and event times)
+  std::optional<double> dt_out;       ///< output grid spacing of the trace [s]
+  std::optional<double> sample_time;  ///< controller sample time Ts [s]; 0 = continuous controller
+  std::optional<double> max_step;     ///< CVODE max step [s]; 0 = unlimited
+  std::optional<long> max_steps;      ///< CVODE internal steps allowed per output interval
+  std::optional<std::string> kernels;     ///< CVODE linear algebra: "eigen" or "sundials" (see CvodeKernels)
+  std::optional<std::string> stick_slip;  ///< stiction: "band" (Karnopp band) or "events" (exact, CVODE, continuous)
+  std::optional<double> window_t0;    ///< metrics window start [s]
+  std::optional<double> window_t1;    ///< metrics window end [s] (default: t_end)
+
+  /// Members set in `over` replace those here.
+  RunOptions& merge(const RunOptions& over);
+};
+
+/// Every run option decided: what a run uses and records in its sidecar.
+struct RunSettings {
+  double t_end = 0.0;
+  std::string integrator;
+  double rtol = 0.0, atol = 0.0, dt = 0.0, dt_out = 0.0, sample_time = 0.0, max_step = 0.0;
+  long max_steps = 0;
+  std::string kernels, stick_slip;
+  double window_t0 = 0.0, window_t1 = 0.0;
+  std::string window_note;  ///< set when the loop's default window did not fit t_end and was widened
 };
 
 struct RunResult {
   io::Trace trace;
-  nlohmann::json options;   ///< the RunOptions actually used
+  nlohmann::json options;   ///< the RunSettings actually used
   nlohmann::json solver;    ///< integrator name and statistics
   nlohmann::json metrics;   ///< {"window": [t0, t1], "iae": ..., ...}
   double wall_seconds = 0.0;
@@ -56,9 +74,10 @@ class Scenario {
   virtual void update(const nlohmann::json& obj) = 0;
   /// Throws std::invalid_argument naming the first bad parameter.
   virtual void validate() const = 0;
+  /// The loop's default run options (every member set).
   virtual RunOptions defaults() const = 0;
-  /// Runs with `opt` (unset members take defaults()); throws SolverFailure or std::invalid_argument.
-  virtual RunResult run(const RunOptions& opt) const = 0;
+  /// Runs with settings from resolve_options(); throws SolverFailure or std::invalid_argument.
+  virtual RunResult run(const RunSettings& opt) const = 0;
   /// Wall time of one closed-loop right-hand-side evaluation [s], averaged over n calls that
   /// replay, in order, the RHS calls of a run with `opt` (unset members: the defaults; always with
   /// the continuous controller; up to 128 Ki calls in blocks spread over the run): the unit by
@@ -73,10 +92,16 @@ std::unique_ptr<Scenario> make_scenario(const std::string& name);
 
 /// Fills unset members of `opt` from `defaults`, then checks every value;
 /// throws std::invalid_argument naming the option and its allowed range.
-RunOptions resolve_options(const RunOptions& opt, const RunOptions& defaults);
+RunSettings resolve_options(const RunOptions& opt, const RunOptions& defaults);
+/// Resolves against the loop's defaults.
+RunSettings resolve_options(const RunOptions& opt, const Scenario& s);
+nlohmann::json options_to_json(const RunSettings& opt);
+/// The set members only.
 nlohmann::json options_to_json(const RunOptions& opt);
-/// Reads the run settings that a config file may carry at top level (t_end, integrator, ...).
-RunOptions options_from_json(const nlohmann::json& obj);
+/// Reads run options (t_end, integrator, ...); unknown keys are errors when `strict`.
+RunOptions options_from_json(const nlohmann::json& obj, bool strict = false);
+/// Names of the run options, as JSON keys.
+const std::vector<std::string>& option_keys();
 
 /// The JSON sidecar written beside a trace: scenario, parameters, options, solver, metrics, version.
 nlohmann::json sidecar(const Scenario& s, const RunResult& r);

@@ -38,59 +38,15 @@ namespace frictionctl {
 
 namespace sim_detail {
 
-template <typename C, typename = void>
-struct has_switch_time : std::false_type {};
-template <typename C>
-struct has_switch_time<C, std::void_t<decltype(std::declval<const C&>().switch_time())>> : std::true_type {};
-
-template <typename O, typename = void>
-struct has_loops : std::false_type {};
-template <typename O>
-struct has_loops<O, std::void_t<decltype(std::declval<const O&>().ref), decltype(std::declval<const O&>().eta)>>
-    : std::true_type {};
-
-template <typename O, typename = void>
-struct is_switch_output : std::false_type {};
-template <typename O>
-struct is_switch_output<O, std::void_t<decltype(std::declval<const O&>().second)>> : std::true_type {};
-
-/// Number of cascade loops whose inner references and estimates go into the trace.
-template <typename O>
-constexpr int loops_of() {
-  if constexpr (is_switch_output<O>::value) {
-    return std::max(loops_of<decltype(O::a)>(), loops_of<decltype(O::b)>());
-  } else if constexpr (has_loops<O>::value) {
-    return static_cast<int>(decltype(O::ref)::RowsAtCompileTime);
-  } else {
-    return 0;
-  }
-}
-
-/// refs[i] = r_{i+2} (inner references), etas[i] = eta_{i+1}; zeros where a loop does not exist.
+/// refs[i] = r_{i+2} (inner references), etas[i] = eta_{i+1}, for the active stage's cascade loops;
+/// zeros where a loop does not exist (or the stage is not a cascade).
 template <typename O>
 void loop_columns(const O& out, double* refs, double* etas, int n) {
-  if constexpr (is_switch_output<O>::value) {
-    if (out.second)
-      loop_columns(out.b, refs, etas, n);
-    else
-      loop_columns(out.a, refs, etas, n);
-  } else if constexpr (has_loops<O>::value) {
-    const int m = static_cast<int>(out.ref.size());
-    for (int i = 0; i < n; ++i) {
-      refs[i] = i + 1 < m ? static_cast<double>(out.ref(i + 1)) : 0.0;
-      etas[i] = i < m ? static_cast<double>(out.eta(i)) : 0.0;
-    }
-  } else {
-    for (int i = 0; i < n; ++i) refs[i] = etas[i] = 0.0;
+  const int m = out.loops;
+  for (int i = 0; i < n; ++i) {
+    refs[i] = i + 1 < m ? out.ref(i + 1) : 0.0;
+    etas[i] = i < m ? out.eta(i) : 0.0;
   }
-}
-
-template <typename O>
-double active_of(const O& out) {
-  if constexpr (is_switch_output<O>::value)
-    return out.second ? 1.0 + active_of(out.b) : active_of(out.a);
-  else
-    return 0.0;
 }
 
 /// Jacobian of the continuous closed loop X' = [f(x, u(X), d); fc(X)], X = [x; xc].
@@ -103,9 +59,9 @@ double active_of(const O& out) {
 /// which is why no closed form is attempted: a difference quotient gives the finite secant slope
 /// that Newton's method needs there, like CVODE's own difference quotients.
 template <typename Loop>
-void closed_loop_jacobian(const Loop& loop, double t, const typename Loop::State& X,
-                          Eigen::Matrix<double, Loop::n, Loop::n>& J) {
-  constexpr int nx = Loop::nx, nc = Loop::nc, ny = Loop::ny;
+void closed_loop_jacobian(const Loop& loop, double t, const typename Loop::State& X, typename Loop::Jacobian& J) {
+  constexpr int nx = Loop::nx, ny = Loop::ny;
+  const int nc = loop.nc();
   using PX = typename Loop::PlantState;
   using CX = typename Loop::CState;
   using Y = typename Loop::Measurement;
@@ -114,7 +70,7 @@ void closed_loop_jacobian(const Loop& loop, double t, const typename Loop::State
   loop.reference().eval(t, r, dr);
   const double d = loop.disturbance().value(t);
   const PX x = X.template head<nx>();
-  const CX xc = X.template tail<nc>();
+  const CX xc = X.tail(nc);
   const Y y = Loop::measure(x);
   CX dxc0, dxc1;
   const double u0 = ctrl.evaluate(t, xc, y, r, dr, dxc0).u;
@@ -130,7 +86,7 @@ void closed_loop_jacobian(const Loop& loop, double t, const typename Loop::State
   loop.plant().deriv(x, u0 + hu, d, f1);
   const PX dfdu = (f1 - f0) / hu;
 
-  J.setZero();
+  J.setZero(nx + nc, nx + nc);
   J.template topLeftCorner<nx, nx>() = Jp;
   for (int j = 0; j < ny; ++j) {
     Y yj = y;
@@ -138,7 +94,7 @@ void closed_loop_jacobian(const Loop& loop, double t, const typename Loop::State
     yj(j) += h;
     const double du = (ctrl.evaluate(t, xc, yj, r, dr, dxc1).u - u0) / h;
     J.template block<nx, 1>(0, j) += dfdu * du;
-    J.template block<nc, 1>(nx, j) = (dxc1 - dxc0) / h;
+    J.block(nx, j, nc, 1) = (dxc1 - dxc0) / h;
   }
   for (int k = 0; k < nc; ++k) {
     CX xk = xc;
@@ -146,7 +102,7 @@ void closed_loop_jacobian(const Loop& loop, double t, const typename Loop::State
     xk(k) += h;
     const double du = (ctrl.evaluate(t, xk, y, r, dr, dxc1).u - u0) / h;
     J.template block<nx, 1>(0, nx + k) = dfdu * du;
-    J.template block<nc, 1>(nx, nx + k) = (dxc1 - dxc0) / h;
+    J.block(nx, nx + k, nc, 1) = (dxc1 - dxc0) / h;
   }
 }
 
@@ -156,7 +112,7 @@ struct LoopRhs {
   using State = typename Loop::State;
   const Loop* loop;
   void operator()(double t, const State& x, State& dx) const { loop->deriv(t, x, dx); }
-  void jacobian(double t, const State& x, Eigen::Matrix<double, Loop::n, Loop::n>& J) const {
+  void jacobian(double t, const State& x, typename Loop::Jacobian& J) const {
     closed_loop_jacobian(*loop, t, x, J);
   }
 };
@@ -187,7 +143,7 @@ template <typename Loop>
 int stick_slip_roots(double t, const double* x, double* g, void* user) {
   using Ode = CvodeOde<LoopRhs<Loop>>;
   const Loop& L = *static_cast<Ode*>(user)->system().loop;
-  const Eigen::Map<const typename Loop::State> X(x);
+  const Eigen::Map<const typename Loop::State> X(x, L.n());
   const auto& fr = L.plant().friction();
   if (fr.mode() == StictionMode::stick) {
     const double fa = applied_force_at(L, t, typename Loop::State(X));
@@ -320,7 +276,7 @@ inline nlohmann::json stats_json(const CvodeStats& s) {
           {"last_order", s.last_order}};
 }
 
-inline CvodeOptions cvode_options(const RunOptions& opt) {
+inline CvodeOptions cvode_options(const RunSettings& opt) {
   CvodeOptions co;
   co.rtol = opt.rtol;
   co.atol = opt.atol;
@@ -328,7 +284,7 @@ inline CvodeOptions cvode_options(const RunOptions& opt) {
   co.max_steps = opt.max_steps;
   if (opt.kernels == "sundials")
     co.kernels = CvodeKernels::sundials;
-  else if (opt.kernels == "eigen" || opt.kernels.empty())
+  else if (opt.kernels == "eigen")
     co.kernels = CvodeKernels::eigen;
   else
     throw std::invalid_argument("kernels = '" + opt.kernels + "': must be one of eigen, sundials");
@@ -336,22 +292,21 @@ inline CvodeOptions cvode_options(const RunOptions& opt) {
 }
 }  // namespace sim_detail
 
-/// What to measure and where: state column names and the metrics window.
+/// What to call the trace's state columns, and further known discontinuity times.
 struct SimSpec {
   std::vector<std::string> state_names;  ///< one per plant state (friction states included)
-  double metrics_from = 0.0;             ///< metrics over [metrics_from, t_end]
   std::vector<double> events;            ///< further known discontinuity times
 };
 
 template <typename Loop>
-RunResult simulate(const Loop& loop, const typename Loop::PlantState& x0, const RunOptions& opt, const SimSpec& spec) {
+RunResult simulate(const Loop& loop, const typename Loop::PlantState& x0, const RunSettings& opt, const SimSpec& spec) {
   using S = typename Loop::Scalar;
   static_assert(std::is_same_v<S, double>, "the simulator runs in double");
   using X = typename Loop::State;
-  using Output = typename Loop::Output;
   constexpr int nx = Loop::nx;
-  constexpr int nc = Loop::nc;
-  constexpr int nl = sim_detail::loops_of<Output>();
+  const int nc = loop.nc();
+  const int nl = loop.controller().loops();
+  constexpr int max_loops = Loop::ny;
   const auto wall0 = std::chrono::steady_clock::now();
 
   // ---- columns ----
@@ -366,7 +321,7 @@ RunResult simulate(const Loop& loop, const typename Loop::PlantState& x0, const 
   const auto n_out = static_cast<std::size_t>(std::llround(opt.t_end / opt.dt_out));
   res.trace.reserve(n_out + 2);
   std::vector<double> row(names.size());
-  MetricsAccumulator<double> acc(spec.metrics_from, opt.t_end);
+  MetricsAccumulator<double> acc(opt.window_t0, opt.window_t1);
 
   auto record = [&](double t, const typename Loop::PlantState& x, const typename Loop::Probe& p) {
     std::size_t j = 0;
@@ -379,9 +334,9 @@ RunResult simulate(const Loop& loop, const typename Loop::PlantState& x0, const 
     row[j++] = p.out.u_unsat;
     row[j++] = p.friction;
     row[j++] = p.d;
-    row[j++] = sim_detail::active_of(p.out);
-    if constexpr (nl > 0) {
-      double refs[nl], etas[nl];
+    row[j++] = static_cast<double>(p.out.stage);
+    if (nl > 0) {
+      double refs[max_loops], etas[max_loops];
       sim_detail::loop_columns(p.out, refs, etas, nl);
       for (int i = 0; i + 1 < nl; ++i) row[j++] = refs[i];
       for (int i = 0; i < nl; ++i) row[j++] = etas[i];
@@ -394,11 +349,10 @@ RunResult simulate(const Loop& loop, const typename Loop::PlantState& x0, const 
 
   // ---- breakpoints: output grid, events, samples ----
   std::vector<double> events = spec.events;
-  if constexpr (sim_detail::has_switch_time<typename Loop::Controller>::value)
-    events.push_back(static_cast<double>(loop.controller().switch_time()));
-  const auto& dp = loop.disturbance().params();
-  if (dp.step_fraction != 0.0) events.push_back(dp.t_step);
+  for (double te : loop.event_times()) events.push_back(te);
   std::sort(events.begin(), events.end());
+  events.erase(std::unique(events.begin(), events.end()), events.end());
+  const std::vector<double> switch_times = loop.controller().switch_times();
   events.erase(std::remove_if(events.begin(), events.end(), [&](double te) { return !(te > 0.0 && te < opt.t_end); }),
                events.end());
   const double Ts = opt.sample_time;
@@ -412,21 +366,25 @@ RunResult simulate(const Loop& loop, const typename Loop::PlantState& x0, const 
   if (Ts <= 0.0) {
     // ================= continuous closed loop =================
     X X0 = loop.initial_state(x0);
+    // A copy whose friction mode the stick/slip events may switch and whose schedule the
+    // hand-overs advance; both branches integrate it.
+    Loop live = loop;
+    std::size_t next_switch = 0;
+    nlohmann::json switches = nlohmann::json::array();
     auto handle_event = [&](double te, X& Xs) {
-      if constexpr (sim_detail::has_switch_time<typename Loop::Controller>::value) {
-        if (te == static_cast<double>(loop.controller().switch_time())) {
-          typename Loop::CState xc = Xs.template tail<nc>();
-          double r, dr;
-          loop.reference().eval(te, r, dr);
-          const bool bumpless = loop.controller().on_switch(te, xc, Loop::measure(Xs.template head<nx>()), r, dr);
-          Xs.template tail<nc>() = xc;
-          solver["switch_time"] = te;
-          solver["switch_bumpless"] = bumpless;
-        }
+      // Hand-overs due at te (several stages may share a time: each runs in turn).
+      while (next_switch < switch_times.size() && !before(te, switch_times[next_switch])) {
+        typename Loop::CState xc = Xs.tail(nc);
+        double r, dr;
+        live.reference().eval(te, r, dr);
+        const bool bumpless = live.controller().on_switch(te, xc, Loop::measure(Xs.template head<nx>()), r, dr);
+        Xs.tail(nc) = xc;
+        switches.push_back({{"t", te}, {"stage", live.controller().active()}, {"bumpless", bumpless}});
+        solver["switch_time"] = te;  // the last hand-over (what a figure marks)
+        solver["switch_bumpless"] = bumpless;
+        ++next_switch;
       }
     };
-    // A copy whose friction mode the stick/slip events may switch; the CVODE branch works on it.
-    Loop live = loop;
     const bool exact = opt.stick_slip == "events";
     sim_detail::StickSlipTracker<Loop> stick_slip(live);
     if (exact) {
@@ -441,7 +399,8 @@ RunResult simulate(const Loop& loop, const typename Loop::PlantState& x0, const 
     if (opt.integrator == "rk4") {
       X Xs = X0;
       long steps = 0;
-      auto f = [&loop](double t, const X& x, X& dx) { loop.deriv(t, x, dx); };
+      double h_max = 0.0;  // the longest step taken: dt, or less where an output or event time ends a step
+      auto f = [&live](double t, const X& x, X& dx) { live.deriv(t, x, dx); };
       double t = 0.0;
       for (std::size_t k = 1; k <= n_out; ++k) {
         const double tk = out_time(k);
@@ -452,6 +411,7 @@ RunResult simulate(const Loop& loop, const typename Loop::PlantState& x0, const 
             const auto n = static_cast<int>(std::max(1.0, std::ceil((tb - t) / opt.dt - 1e-9)));
             rk4_integrate(f, t, tb, Xs, n);
             steps += n;
+            h_max = std::max(h_max, (tb - t) / n);
           }
           t = tb;
           if (at_event) handle_event(events[ev++], Xs);
@@ -459,11 +419,12 @@ RunResult simulate(const Loop& loop, const typename Loop::PlantState& x0, const 
         if (!Xs.allFinite())
           throw SolverFailure("rk4: state became non-finite before t = " + std::to_string(tk) +
                               " (step dt = " + std::to_string(opt.dt) + " too large for this stiffness?)");
-        record(tk, Xs.template head<nx>(), loop.probe(tk, Xs));
+        record(tk, Xs.template head<nx>(), live.probe(tk, Xs));
       }
       solver["steps"] = steps;
       solver["rhs_evals"] = 4 * steps;
       solver["dt"] = opt.dt;
+      solver["dt_max_used"] = h_max;
     } else {
       CvodeOde<sim_detail::LoopRhs<Loop>> ode(sim_detail::LoopRhs<Loop>{&live}, 0.0, X0, sim_detail::cvode_options(opt));
       auto& cv = ode.solver();
@@ -512,6 +473,7 @@ RunResult simulate(const Loop& loop, const typename Loop::PlantState& x0, const 
       solver["rtol"] = opt.rtol;
       solver["atol"] = opt.atol;
     }
+    if (!switches.empty()) solver["switches"] = switches;
   } else {
     // ================= sampled-data loop =================
     using PX = typename Loop::PlantState;

@@ -1,0 +1,349 @@
+// A closed loop composed at run time: a compiled plant (with its friction model) under a schedule of
+// controllers picked by name, driven by signal sums. What a loop description (sim/loop.hpp) builds.
+//
+// The plant stays a concrete type, so its right-hand side and Jacobian are compiled as in the
+// embedded ClosedLoop. The controllers sit behind a thin virtual boundary (one call per evaluation:
+// AnyController), because a schedule may chain any of them; their states are one runtime-sized
+// vector with a fixed capacity (no heap in the right-hand side), laid out stage after stage.
+//
+// Schedule semantics (the chapter's switch-on at t = 50, 15 and 100, generalised to any number of
+// stages): stage k drives the plant from its t_on until the next stage's t_on. While it does, every
+// later stage that can (a cascade's observers) tracks the plant under the input actually applied,
+// so it is warm when its turn comes; the others hold still. At a hand-over the simulator calls
+// on_switch(), which starts the incoming stage and, if its `bumpless` flag is set, lets it match
+// the outgoing stage's last output. The active stage is state of the schedule, switched only by
+// on_switch(): a solver step that ends at a hand-over is integrated entirely with the law that holds
+// before it, whatever times its stages are evaluated at.
+//
+// Not embedded: virtual calls, shared_ptr, std::vector.
+#pragma once
+
+#include <algorithm>
+#include <memory>
+#include <type_traits>
+#include <utility>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "frictionctl/control/switcher.hpp"
+#include "frictionctl/core/types.hpp"
+#include "frictionctl/sim/signal.hpp"
+
+namespace frictionctl {
+
+/// Capacity of a schedule's controller state (all stages together).
+inline constexpr int kMaxControllerStates = 24;
+
+/// What any controller reports besides u: for a cascade, its per-loop references and estimates.
+template <int N>
+struct AnyOutput {
+  double u = 0.0;
+  double u_unsat = 0.0;
+  int stage = 0;  ///< index of the schedule stage in control
+  int loops = 0;  ///< number of cascade loops whose ref/eta are set (0: not a cascade)
+  Vec<double, N> ref = Vec<double, N>::Zero();
+  Vec<double, N> eta = Vec<double, N>::Zero();
+};
+
+/// A controller measuring y_1..y_N, behind a virtual boundary. States are passed as raw pointers to
+/// nc() doubles. All methods are const: one instance can be shared by copies of a loop and threads.
+template <int N>
+class AnyController {
+ public:
+  using Measurement = Vec<double, N>;
+  virtual ~AnyController() = default;
+  virtual const char* type() const noexcept = 0;
+  virtual int nc() const noexcept = 0;
+  virtual int loops() const noexcept = 0;
+  /// Has observers that can follow the plant while another controller drives it.
+  virtual bool can_track() const noexcept = 0;
+  virtual void evaluate(double t, const double* xc, const Measurement& y, double r, double dr, double* dxc,
+                        AnyOutput<N>& out) const noexcept = 0;
+  virtual void track(const double* xc, const Measurement& y, double u_applied, double* dxc) const noexcept = 0;
+  virtual void initial_state(const Measurement& y0, double r0, double* xc) const noexcept = 0;
+  virtual bool match_output(double* xc, const Measurement& y, double r, double dr, double u_target) const noexcept = 0;
+};
+
+namespace dyn_detail {
+template <typename O, typename = void>
+struct has_loops : std::false_type {};
+template <typename O>
+struct has_loops<O, std::void_t<decltype(std::declval<const O&>().ref), decltype(std::declval<const O&>().eta)>>
+    : std::true_type {};
+}  // namespace dyn_detail
+
+/// Any library controller C (Cascade, Twisting, SuperTwisting, Pid, NullController) as an AnyController.
+template <typename C>
+class ControllerModel final : public AnyController<C::ny> {
+ public:
+  static constexpr int N = C::ny;
+  using Measurement = Vec<double, N>;
+  using CS = typename C::CState;
+  explicit ControllerModel(const C& c) : c_(c) {}
+  const C& controller() const noexcept { return c_; }
+
+  const char* type() const noexcept override { return C::name; }
+  int nc() const noexcept override { return C::nc; }
+  int loops() const noexcept override {
+    if constexpr (dyn_detail::has_loops<typename C::Output>::value)
+      return static_cast<int>(decltype(C::Output::ref)::RowsAtCompileTime);
+    else
+      return 0;
+  }
+  bool can_track() const noexcept override { return detail::has_track<C>::value; }
+
+  void evaluate(double t, const double* xc, const Measurement& y, double r, double dr, double* dxc,
+                AnyOutput<N>& out) const noexcept override {
+    const CS x = state(xc);
+    CS d;
+    const auto o = c_.evaluate(t, x, y, r, dr, d);
+    store(d, dxc);
+    out.u = o.u;
+    out.u_unsat = o.u_unsat;
+    if constexpr (dyn_detail::has_loops<typename C::Output>::value) {
+      constexpr int L = static_cast<int>(decltype(o.ref)::RowsAtCompileTime);
+      out.loops = L;
+      out.ref.template head<L>() = o.ref;
+      out.eta.template head<L>() = o.eta;
+    } else {
+      out.loops = 0;
+    }
+  }
+  void track(const double* xc, const Measurement& y, double u_applied, double* dxc) const noexcept override {
+    if constexpr (detail::has_track<C>::value) {
+      CS d;
+      c_.track(state(xc), y, u_applied, d);
+      store(d, dxc);
+    } else {
+      for (int i = 0; i < C::nc; ++i) dxc[i] = 0.0;
+    }
+  }
+  void initial_state(const Measurement& y0, double r0, double* xc) const noexcept override {
+    store(c_.initial_state(y0, r0), xc);
+  }
+  bool match_output(double* xc, const Measurement& y, double r, double dr, double u_target) const noexcept override {
+    CS x = state(xc);
+    const bool ok = c_.match_output(x, y, r, dr, u_target);
+    store(x, xc);
+    return ok;
+  }
+
+ private:
+  static CS state(const double* p) noexcept {
+    CS x;
+    for (int i = 0; i < C::nc; ++i) x(i) = p[i];
+    return x;
+  }
+  static void store(const CS& x, double* p) noexcept {
+    for (int i = 0; i < C::nc; ++i) p[i] = x(i);
+  }
+  C c_;
+};
+
+/// Stages of controllers handed over at given times; continuous and sampled forms.
+template <int N>
+class Schedule {
+ public:
+  static constexpr int ny = N;
+  static constexpr int max_nc = kMaxControllerStates;
+  using scalar_type = double;
+  using Measurement = Vec<double, N>;
+  using CState = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, max_nc, 1>;
+  using Output = AnyOutput<N>;
+
+  struct Stage {
+    double t_on = 0.0;      ///< when this stage takes over (0 for the first)
+    bool bumpless = false;  ///< match the outgoing stage's last output at the hand-over
+    std::shared_ptr<const AnyController<N>> controller;
+  };
+
+  Schedule() = default;
+  /// Stages in order of t_on, the first at t_on = 0 (checked by the description layer).
+  explicit Schedule(std::vector<Stage> stages) : stages_(std::move(stages)) {
+    int off = 0;
+    for (const Stage& s : stages_) {
+      offset_.push_back(off);
+      off += s.controller->nc();
+      loops_ = std::max(loops_, s.controller->loops());
+    }
+    nc_ = off;
+  }
+
+  int nc() const noexcept { return nc_; }
+  int stages() const noexcept { return static_cast<int>(stages_.size()); }
+  const Stage& stage(int k) const noexcept { return stages_[static_cast<std::size_t>(k)]; }
+  /// Most cascade loops of any stage: the per-loop columns of a trace.
+  int loops() const noexcept { return loops_; }
+  /// The hand-over times (t_on of every stage but the first).
+  std::vector<double> switch_times() const {
+    std::vector<double> t;
+    for (std::size_t k = 1; k < stages_.size(); ++k) t.push_back(stages_[k].t_on);
+    return t;
+  }
+  int active() const noexcept { return active_; }
+
+  Output evaluate(double t, const CState& xc, const Measurement& y, double r, double dr,
+                  CState& dxc) const noexcept {
+    Output out;
+    dxc.setZero(nc_);
+    const int k = active_;
+    stages_[k].controller->evaluate(t, xc.data() + offset_[k], y, r, dr, dxc.data() + offset_[k], out);
+    out.stage = k;
+    for (std::size_t j = static_cast<std::size_t>(k) + 1; j < stages_.size(); ++j)
+      if (stages_[j].controller->can_track())
+        stages_[j].controller->track(xc.data() + offset_[j], y, out.u, dxc.data() + offset_[j]);
+    return out;
+  }
+
+  CState initial_state(const Measurement& y0, double r0) const noexcept {
+    CState xc = CState::Zero(nc_);
+    for (std::size_t k = 0; k < stages_.size(); ++k) stages_[k].controller->initial_state(y0, r0, xc.data() + offset_[k]);
+    return xc;
+  }
+
+  /// The hand-over to stage active() + 1 at time t: starts it (its tracked observers kept; the
+  /// other states from their initial values) and, if bumpless, matches the outgoing output.
+  /// Returns whether the incoming stage's first output equals the outgoing one's last.
+  bool on_switch(double t, CState& xc, const Measurement& y, double r, double dr) noexcept {
+    const int k = active_;
+    if (k + 1 >= stages()) return false;
+    Output prev;
+    CState scratch(nc_);
+    stages_[k].controller->evaluate(t, xc.data() + offset_[k], y, r, dr, scratch.data() + offset_[k], prev);
+    const Stage& in = stages_[k + 1];
+    double* xb = xc.data() + offset_[k + 1];
+    if (!in.controller->can_track()) in.controller->initial_state(y, r, xb);
+    const bool matched = in.bumpless && in.controller->match_output(xb, y, r, dr, prev.u);
+    active_ = k + 1;
+    return matched;
+  }
+
+  // ---- sampled form: the controller of a firmware loop, run every Ts with its states advanced by
+  // one explicit Euler step (as SampledForm); a hand-over happens at the first sample within half a
+  // sample time of its t_on.
+  void reset(const Measurement& y0, double r0) noexcept {
+    active_ = 0;
+    xs_ = initial_state(y0, r0);
+    ts_ = 0.0;
+    last_ = Output{};
+    last_bumpless_ = false;
+  }
+  double step(const Measurement& y, double r, double dr, double dt) noexcept {
+    while (active_ + 1 < stages() && ts_ + dt / 2.0 >= stages_[active_ + 1].t_on)
+      last_bumpless_ = on_switch(ts_, xs_, y, r, dr);
+    CState dxc(nc_);
+    last_ = evaluate(ts_, xs_, y, r, dr, dxc);
+    xs_ += dt * dxc;
+    ts_ += dt;
+    return last_.u;
+  }
+  const Output& last_output() const noexcept { return last_; }
+  bool last_switch_bumpless() const noexcept { return last_bumpless_; }
+
+ private:
+  std::vector<Stage> stages_;
+  std::vector<int> offset_;
+  int nc_ = 0;
+  int loops_ = 0;
+  int active_ = 0;
+  // sampled form
+  CState xs_;
+  double ts_ = 0.0;
+  Output last_{};
+  bool last_bumpless_ = false;
+};
+
+/// Plant + schedule + reference + disturbance as one ODE (continuous form) or as the plant under
+/// zero-order hold (sampled form). The interface simulate() drives.
+template <typename Plant>
+class DynLoop {
+ public:
+  using Scalar = double;
+  using PlantType = Plant;
+  static constexpr int nx = Plant::nx;
+  static constexpr int ny = Plant::n_chain;
+  using Controller = Schedule<ny>;
+  static constexpr int max_n = nx + Controller::max_nc;
+  using State = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, max_n, 1>;
+  using Jacobian = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, max_n, max_n>;
+  using PlantState = typename Plant::State;
+  using CState = typename Controller::CState;
+  using Measurement = Vec<double, ny>;
+  using Output = typename Controller::Output;
+
+  struct Probe {
+    double r = 0, dr = 0, d = 0, friction = 0;
+    Output out{};
+  };
+
+  DynLoop(const Plant& plant, Controller ctrl, SignalSum ref, SignalSum dist)
+      : plant_(plant), ctrl_(std::move(ctrl)), ref_(std::move(ref)), dist_(std::move(dist)) {}
+
+  const Plant& plant() const noexcept { return plant_; }
+  Plant& plant() noexcept { return plant_; }
+  const Controller& controller() const noexcept { return ctrl_; }
+  Controller& controller() noexcept { return ctrl_; }
+  const SignalSum& reference() const noexcept { return ref_; }
+  const SignalSum& disturbance() const noexcept { return dist_; }
+  int nc() const noexcept { return ctrl_.nc(); }
+  int n() const noexcept { return nx + ctrl_.nc(); }
+
+  /// Every known discontinuity: hand-overs and the signals' jumps and kinks (unsorted).
+  std::vector<double> event_times() const {
+    std::vector<double> ev = ctrl_.switch_times();
+    for (double t : ref_.events()) ev.push_back(t);
+    for (double t : dist_.events()) ev.push_back(t);
+    return ev;
+  }
+
+  static Measurement measure(const PlantState& x) noexcept { return x.template head<ny>(); }
+
+  void deriv(double t, const State& X, State& dX) const noexcept {
+    double r, dr;
+    ref_.eval(t, r, dr);
+    const double d = dist_.value(t);
+    const PlantState x = X.template head<nx>();
+    const CState xc = X.tail(nc());
+    CState dxc;
+    const Output out = ctrl_.evaluate(t, xc, measure(x), r, dr, dxc);
+    PlantState dx;
+    plant_.deriv(x, out.u, d, dx);
+    dX.resize(n());
+    dX.template head<nx>() = dx;
+    dX.tail(nc()) = dxc;
+  }
+
+  Probe probe(double t, const State& X) const noexcept {
+    Probe p;
+    ref_.eval(t, p.r, p.dr);
+    p.d = dist_.value(t);
+    const PlantState x = X.template head<nx>();
+    const CState xc = X.tail(nc());
+    CState dxc;
+    p.out = ctrl_.evaluate(t, xc, measure(x), p.r, p.dr, dxc);
+    p.friction = plant_.friction_force(x, p.out.u, p.d);
+    return p;
+  }
+
+  State initial_state(const PlantState& x0) const noexcept {
+    double r, dr;
+    ref_.eval(0.0, r, dr);
+    State X(n());
+    X.template head<nx>() = x0;
+    X.tail(nc()) = ctrl_.initial_state(measure(x0), r);
+    return X;
+  }
+
+  void held_deriv(double t, const PlantState& x, double u, PlantState& dx) const noexcept {
+    plant_.deriv(x, u, dist_.value(t), dx);
+  }
+
+ private:
+  Plant plant_;
+  Controller ctrl_;
+  SignalSum ref_;
+  SignalSum dist_;
+};
+
+}  // namespace frictionctl

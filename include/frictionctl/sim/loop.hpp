@@ -1,0 +1,55 @@
+// Loops as data: one JSON description of a closed loop, the same in C++, Python, the CLI and the
+// sidecar of every run.
+//
+//   {
+//     "plant":       {"type": "coulomb-mass", "m": 1, ...},            plant type and parameters
+//     "friction":    {"model": "lugre", "sigma0": 1e5, ...},           any model, on plants with a friction force
+//     "controller":  {"type": "ihosmc", "delta1": [25, 10], ...},      named controller sections ...
+//     "twisting":    {"type": "twisting", "r1": 30, ...},
+//     "schedule":    [{"t": 0, "controller": "twisting"},              ... and when each drives (optional
+//                     {"t": 15, "controller": "controller", "bumpless": false}],   with one section)
+//     "reference":   {"type": "sines", "amplitude": [0.3], ...}  or  [term, term, ...] (their sum)
+//     "disturbance": ...,
+//     "options":     {"t_end": 100, "integrator": "cvode", ...}       the loop's run defaults
+//   }
+//
+// Plant types: plant_types(); friction models: friction_models(); controller types:
+// controller_types() (ihosmc, twisting, super-twisting, pid, none); signal terms:
+// signal_term_types() (sines, constant, step, ramp, chirp, table). Every combination runs compiled:
+// the plant and its friction model are one concrete type (instantiated in src/loop_run_*.cpp), the
+// controllers sit behind one virtual call per evaluation (sim/dyn_loop.hpp). The chapter's four
+// scenarios are presets of this description (preset(name)). Not embedded.
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "frictionctl/sim/scenario.hpp"
+#include "frictionctl/sim/signal.hpp"
+
+namespace frictionctl {
+
+/// A runnable loop from its description: checked and completed with defaults (every missing
+/// parameter takes its type's default); throws std::invalid_argument naming the first bad field.
+std::unique_ptr<Scenario> make_loop(const nlohmann::json& description);
+
+/// The description of a built-in preset (the chapter's scenarios); throws for an unknown name.
+nlohmann::json preset(const std::string& name);
+
+/// The whole, normalised description of a loop made by make_loop or make_scenario (with its
+/// "name", "summary" and "options").
+nlohmann::json loop_description(const Scenario& s);
+
+/// A reference or disturbance section (one term object, or an array of terms) as a signal;
+/// `name` prefixes error messages.
+SignalSum make_signal(const nlohmann::json& section, const std::string& name);
+
+std::vector<std::string> plant_types();
+std::vector<std::string> friction_models();
+std::vector<std::string> controller_types();
+std::vector<std::string> signal_term_types();
+
+}  // namespace frictionctl

@@ -1,0 +1,704 @@
+// Loop descriptions: a closed loop as one JSON value (plant, friction, controllers, schedule,
+// reference, disturbance, run options), normalised and validated here, run by the compiled
+// PlantRunners of loop_run_*.cpp. The chapter's four scenarios are presets of it (presets.cpp).
+#include <algorithm>
+#include <cctype>
+#include <fstream>
+#include <functional>
+#include <set>
+#include <stdexcept>
+
+#include "frictionctl/control/cascade.hpp"
+#include "frictionctl/control/null_controller.hpp"
+#include "frictionctl/control/pid.hpp"
+#include "frictionctl/control/super_twisting.hpp"
+#include "frictionctl/control/twisting.hpp"
+#include "frictionctl/friction.hpp"
+#include "frictionctl/io/output.hpp"
+#include "frictionctl/io/params_io.hpp"
+#include "frictionctl/io/trace.hpp"
+#include "frictionctl/plants/coulomb_mass.hpp"
+#include "frictionctl/plants/induction_motor.hpp"
+#include "frictionctl/plants/maglev.hpp"
+#include "frictionctl/plants/pendulum.hpp"
+#include "frictionctl/sim/loop.hpp"
+#include "loop_run.hpp"
+#include "presets.hpp"
+
+namespace frictionctl {
+
+namespace loop_detail {
+
+std::vector<std::string> state_names(int nx, int n_chain, int n_plant, int nz) {
+  std::vector<std::string> names;
+  for (int i = 0; i < n_plant; ++i) names.push_back("x" + std::to_string(i + 1));
+  (void)n_chain;
+  if (nz == 1) names.emplace_back("z");
+  else
+    for (int i = 0; i < nz; ++i) names.push_back("z" + std::to_string(i + 1));
+  names.resize(static_cast<std::size_t>(nx));
+  return names;
+}
+
+}  // namespace loop_detail
+
+namespace {
+
+using nlohmann::json;
+using loop_detail::Runner;
+
+std::string num(double x) { return io::format_number(x); }
+[[noreturn]] void fail(const std::string& msg) { throw std::invalid_argument(msg); }
+
+std::string join(const std::vector<std::string>& v, const char* sep = ", ") {
+  std::string s;
+  for (const auto& x : v) s += (s.empty() ? "" : sep) + x;
+  return s;
+}
+
+// ---- parameter types: a name, and the three things done with its Params struct ---------------
+
+struct ParamType {
+  std::string name;
+  std::string summary;
+  json (*defaults)();
+  json (*normalize)(const json& values, const std::string& prefix);
+  json (*describe)(const json& values);
+};
+
+template <typename P>
+json defaults_of() {
+  return io::to_json(P{});
+}
+template <typename P>
+json normalize_as(const json& values, const std::string& prefix) {
+  P p{};
+  io::update_from_json(p, values, prefix);
+  io::throw_if_invalid(p, prefix);
+  return io::to_json(p);
+}
+template <typename P>
+json describe_as(const json& values) {
+  P p{};
+  io::update_from_json(p, values, "");
+  return io::describe(p);
+}
+template <typename P>
+ParamType ptype(std::string name, std::string summary) {
+  return {std::move(name), std::move(summary), &defaults_of<P>, &normalize_as<P>, &describe_as<P>};
+}
+
+const std::vector<ParamType>& friction_types() {
+  static const std::vector<ParamType> t{
+      ptype<CoulombParams<double>>("coulomb", "Coulomb with viscous term and stiction (Karnopp band or exact events)"),
+      ptype<DahlParams<double>>("dahl", "Dahl's first-order bristle model, eq. (2)"),
+      ptype<StribeckParams<double>>("stribeck", "static Stribeck curve with viscous term, eq. (3)"),
+      ptype<LuGreParams<double>>("lugre", "LuGre bristle model, eq. (4)/(22)-(23)"),
+      ptype<StickSlipParams<double>>("stick-slip", "the composite stick-slip law, eq. (5)-(6)"),
+  };
+  return t;
+}
+
+template <int N>
+const std::vector<ParamType>& controller_types_n() {
+  static const std::vector<ParamType> t{
+      ptype<CascadeParams<double, N>>("ihosmc", "recursive IHOSMC cascade with uncertainty observers, one loop per chain state"),
+      ptype<TwistingParams<double>>("twisting", "twisting law u = -r1 sign(e) - r2 sign(e')"),
+      ptype<SuperTwistingParams<double>>("super-twisting", "super-twisting on s = e' + c e"),
+      ptype<PidParams<double>>("pid", "PID with anti-windup"),
+      ptype<NullParams<double>>("none", "u = 0 (control off)"),
+  };
+  return t;
+}
+const std::vector<ParamType>& controller_types_for(int n_chain) {
+  return n_chain == 3 ? controller_types_n<3>() : controller_types_n<2>();
+}
+
+const std::vector<ParamType>& signal_types() {
+  using namespace signal_terms;
+  static const std::vector<ParamType> t{
+      ptype<Sines>(Sines::type, Sines::summary),          ptype<Constant>(Constant::type, Constant::summary),
+      ptype<Step>(Step::type, Step::summary),             ptype<Ramp>(Ramp::type, Ramp::summary),
+      ptype<Chirp>(Chirp::type, Chirp::summary),          ptype<Table>(Table::type, Table::summary),
+  };
+  return t;
+}
+
+struct PlantType {
+  ParamType params;
+  int n_chain;
+  bool rotary;                   ///< friction in N m against rad/s
+  const char* default_friction;  ///< nullptr: the friction is part of the plant's equations
+  const char* builtin_friction;  ///< what that built-in friction is
+  const std::vector<loop_detail::ModelRunner>* (*runners)();
+  Runner (*builtin_runner)();
+};
+
+const std::vector<PlantType>& plant_types_table() {
+  static const std::vector<PlantType> t{
+      {ptype<CoulombMassParams<double>>("coulomb-mass", "mass on a spring with friction, eq. (18)"), 2, false,
+       "coulomb", nullptr, [] { return &loop_detail::coulomb_mass_runners(); }, nullptr},
+      {ptype<PendulumParams<double>>("pendulum", "pendulum with viscous and Coulomb friction, eq. (20)"), 2, true,
+       nullptr, "viscous v_s x2 + Coulomb p_s sign(x2) torque, part of eq. (20) (plant.v_s, plant.p_s)", nullptr,
+       &loop_detail::pendulum_runner},
+      {ptype<InductionMotorParams<double>>("induction-motor", "field-oriented induction motor, eq. (21)"), 3, true,
+       "lugre", nullptr, [] { return &loop_detail::induction_motor_runners(); }, nullptr},
+      {ptype<MaglevParams<double>>("maglev", "superconducting levitation with hysteresis, eq. (25)-(26)"), 2, false,
+       nullptr, "the hysteretic levitation force of eq. (26) (plant.F0, mu1, mu2, eps)", nullptr,
+       &loop_detail::maglev_runner},
+  };
+  return t;
+}
+
+template <typename T>
+std::vector<std::string> names_of(const std::vector<T>& table) {
+  std::vector<std::string> n;
+  for (const auto& e : table) {
+    if constexpr (std::is_same_v<T, PlantType>)
+      n.push_back(e.params.name);
+    else
+      n.push_back(e.name);
+  }
+  return n;
+}
+
+const ParamType& find_type(const std::vector<ParamType>& table, const std::string& name, const std::string& what) {
+  for (const auto& e : table)
+    if (e.name == name) return e;
+  const std::string guess = io::closest_match(name, names_of(table));
+  fail(what + " = '" + name + "': unknown" + (guess.empty() ? "" : " (did you mean '" + guess + "'?)") +
+       "; known: " + join(names_of(table)));
+}
+
+const PlantType& find_plant(const std::string& name) {
+  for (const auto& e : plant_types_table())
+    if (e.params.name == name) return e;
+  const std::string guess = io::closest_match(name, names_of(plant_types_table()));
+  fail("plant.type = '" + name + "': unknown" + (guess.empty() ? "" : " (did you mean '" + guess + "'?)") +
+       "; known: " + join(names_of(plant_types_table())));
+}
+
+// ---- the description ------------------------------------------------------------------------
+
+const std::set<std::string>& reserved_keys() {
+  static const std::set<std::string> k{"name", "summary", "plant", "friction", "schedule",
+                                       "reference", "disturbance", "options"};
+  return k;
+}
+
+std::string type_key(const std::string& section) { return section == "friction" ? "model" : "type"; }
+
+/// A typed section {"type": T, ...fields}: the type checked, the fields completed and validated.
+json normalize_typed(const json& in, const std::string& section, const std::vector<ParamType>& table,
+                     const std::string& what, const char* default_type = nullptr) {
+  const std::string key = type_key(section);
+  if (!in.is_object()) fail(section + ": expected an object {\"" + key + "\": ..., parameters}, got " + io::detail::short_dump(in));
+  std::string type;
+  if (in.contains(key)) {
+    if (!in[key].is_string()) fail(section + "." + key + ": expected a string, got " + io::detail::short_dump(in[key]));
+    type = in[key].get<std::string>();
+  } else if (default_type) {
+    type = default_type;
+  } else {
+    fail(section + ": no '" + key + "' (" + what + ": one of " + join(names_of(table)) + ")");
+  }
+  const ParamType& t = find_type(table, type, section + "." + key);
+  json values = in;
+  values.erase(key);
+  json out = t.normalize(values, section + ".");
+  out[key] = type;
+  return out;
+}
+
+/// Signal terms: one object, or an array of them (their sum). A table may name a CSV file
+/// (`"file": "path.csv"`, columns t and a second one), read here: the description keeps the data.
+json normalize_term(const json& in, const std::string& prefix) {
+  json term = in;
+  if (term.is_object() && term.value("type", "") == "table" && term.contains("file")) {
+    if (!term["file"].is_string()) fail(prefix + "file: expected a path, got " + io::detail::short_dump(term["file"]));
+    const std::string path = term["file"].get<std::string>();
+    io::Trace tr;
+    try {
+      tr = io::read_csv(path);
+    } catch (const std::exception& e) {
+      fail(prefix + "file: " + e.what());
+    }
+    if (tr.cols() < 2) fail(prefix + "file: '" + path + "' needs two columns (t and the value)");
+    std::size_t it = 0;
+    for (std::size_t j = 0; j < tr.cols(); ++j)
+      if (tr.names()[j] == "t") it = j;
+    const std::size_t iy = it == 0 ? 1 : 0;
+    term.erase("file");
+    term["t"] = tr.column(it);
+    term["y"] = tr.column(iy);
+  }
+  const std::string sec = prefix.substr(0, prefix.size() - 1);
+  return normalize_typed(term, sec, signal_types(), "signal term");
+}
+
+json normalize_signal(const json& in, const std::string& section) {
+  if (in.is_array()) {
+    if (in.empty()) fail(section + ": an empty sum; give at least one term (e.g. {\"type\": \"constant\", \"value\": 0})");
+    json out = json::array();
+    for (std::size_t k = 0; k < in.size(); ++k) out.push_back(normalize_term(in[k], section + "." + std::to_string(k) + "."));
+    return out;
+  }
+  return normalize_term(in, section + ".");
+}
+
+/// Checks and completes a description; throws std::invalid_argument naming the field.
+json normalize(const json& in) {
+  if (!in.is_object()) fail("loop description: expected a JSON object, got " + io::detail::short_dump(in));
+  json out = json::object();
+  for (const char* k : {"name", "summary"}) {
+    if (!in.contains(k)) continue;
+    if (!in[k].is_string()) fail(std::string(k) + ": expected a string, got " + io::detail::short_dump(in[k]));
+    out[k] = in[k];
+  }
+  // plant
+  if (!in.contains("plant")) fail("plant: missing (one of " + join(names_of(plant_types_table())) + ")");
+  {
+    const json& p = in["plant"];
+    if (!p.is_object() || !p.contains("type") || !p["type"].is_string())
+      fail("plant: expected an object with \"type\" (one of " + join(names_of(plant_types_table())) + "), got " +
+           io::detail::short_dump(p));
+  }
+  const PlantType& plant = find_plant(in["plant"]["type"].get<std::string>());
+  out["plant"] = normalize_typed(in["plant"], "plant", {plant.params}, "plant type");
+  // friction
+  if (plant.default_friction) {
+    out["friction"] = normalize_typed(in.contains("friction") ? in["friction"] : json::object(), "friction",
+                                      friction_types(), "friction model", plant.default_friction);
+  } else if (in.contains("friction")) {
+    const json& f = in["friction"];
+    const std::string model = f.is_object() && f.contains("model") && f["model"].is_string() ? f["model"].get<std::string>() : "";
+    if (!(model == "builtin" && f.size() == 1))
+      fail("friction: plant '" + plant.params.name + "' has its friction in its own equations (" +
+           plant.builtin_friction + "); only {\"model\": \"builtin\"} applies");
+  }
+  // controllers
+  const auto& ctypes = controller_types_for(plant.n_chain);
+  std::vector<std::string> sections;
+  for (auto it = in.begin(); it != in.end(); ++it) {
+    if (reserved_keys().count(it.key())) continue;
+    const std::string& name = it.key();
+    if (name == "none") fail("'none' is the name of the built-in off controller; pick another section name");
+    if (!it.value().is_object() || !it.value().contains("type")) {
+      const std::string guess = io::closest_match(name, {reserved_keys().begin(), reserved_keys().end()});
+      fail("unknown section '" + name + "'" + (guess.empty() ? "" : " (did you mean '" + guess + "'?)") +
+           "; a controller section needs \"type\": one of " + join(names_of(ctypes)));
+    }
+    try {
+      out[name] = normalize_typed(it.value(), name, ctypes, "controller type");
+    } catch (const std::invalid_argument& e) {
+      const std::string msg = e.what();
+      if (it.value().value("type", "") == "ihosmc" && msg.find("expected an array of") != std::string::npos)
+        fail(msg + " (plant '" + plant.params.name + "' has a chain of " + std::to_string(plant.n_chain) +
+             " states: an ihosmc cascade has one loop per state)");
+      throw;
+    }
+    sections.push_back(name);
+  }
+  // schedule
+  json sched = json::array();
+  if (!in.contains("schedule")) {
+    if (sections.size() > 1)
+      fail("schedule: missing, with several controller sections (" + join(sections) +
+           "): say when each drives, e.g. [{\"t\": 0, \"controller\": \"" + sections[0] + "\"}, {\"t\": 10, \"controller\": \"" +
+           sections[1] + "\"}]");
+    sched.push_back({{"t", 0.0}, {"controller", sections.empty() ? "none" : sections[0]}, {"bumpless", true}});
+  } else {
+    const json& s = in["schedule"];
+    if (!s.is_array() || s.empty())
+      fail("schedule: expected a list of stages [{\"t\": 0, \"controller\": NAME}, ...], got " + io::detail::short_dump(s));
+    std::set<std::string> used;
+    for (std::size_t k = 0; k < s.size(); ++k) {
+      const std::string pre = "schedule." + std::to_string(k) + ".";
+      const json& st = s[k];
+      if (!st.is_object()) fail(pre.substr(0, pre.size() - 1) + ": expected {\"t\", \"controller\", \"bumpless\"}, got " + io::detail::short_dump(st));
+      for (auto it = st.begin(); it != st.end(); ++it)
+        if (it.key() != "t" && it.key() != "controller" && it.key() != "bumpless") {
+          const std::string guess = io::closest_match(it.key(), {"t", "controller", "bumpless"});
+          fail("unknown parameter '" + pre + it.key() + "'" + (guess.empty() ? "" : " (did you mean '" + pre + guess + "'?)"));
+        }
+      if (!st.contains("t") || !st["t"].is_number()) fail(pre + "t: expected the stage's start time [s]");
+      const double t = st["t"].get<double>();
+      if (!std::isfinite(t) || t < 0.0) fail(pre + "t = " + num(t) + ": must be >= 0");
+      if (k == 0 && t != 0.0) fail(pre + "t = " + num(t) + ": the first stage must start at 0");
+      if (k > 0 && !(t > sched[k - 1]["t"].get<double>()))
+        fail(pre + "t = " + num(t) + ": must be > schedule." + std::to_string(k - 1) + ".t = " +
+             num(sched[k - 1]["t"].get<double>()) + " (stages in order of time)");
+      if (!st.contains("controller") || !st["controller"].is_string())
+        fail(pre + "controller: expected the name of a controller section or \"none\"");
+      const std::string c = st["controller"].get<std::string>();
+      if (c != "none" && !out.contains(c)) {
+        const std::string guess = io::closest_match(c, sections);
+        fail(pre + "controller = '" + c + "': no such controller section" +
+             (guess.empty() ? "" : " (did you mean '" + guess + "'?)") + "; sections: " +
+             (sections.empty() ? std::string("none") : join(sections)));
+      }
+      bool bumpless = true;
+      if (st.contains("bumpless")) {
+        if (!st["bumpless"].is_boolean()) fail(pre + "bumpless: expected true or false, got " + io::detail::short_dump(st["bumpless"]));
+        bumpless = st["bumpless"].get<bool>();
+      }
+      used.insert(c);
+      sched.push_back({{"t", t}, {"controller", c}, {"bumpless", bumpless}});
+    }
+    for (const auto& name : sections)
+      if (!used.count(name)) fail(name + ": controller section not used by the schedule");
+  }
+  out["schedule"] = sched;
+  // signals
+  for (const char* sig : {"reference", "disturbance"})
+    out[sig] = normalize_signal(in.contains(sig) ? in[sig] : json{{"type", "constant"}, {"value", 0.0}}, sig);
+  // options
+  if (in.contains("options")) {
+    try {
+      out["options"] = options_to_json(options_from_json(in["options"], true));
+    } catch (const std::invalid_argument& e) {
+      fail(std::string("options.") + e.what());
+    }
+  }
+  return out;
+}
+
+/// Generic run defaults of a description that does not set them.
+RunOptions generic_defaults() {
+  RunOptions o;
+  o.t_end = 10.0;
+  o.integrator = "cvode";
+  o.rtol = 1e-6;
+  o.atol = 1e-8;
+  o.dt = 1e-4;
+  o.dt_out = 0.01;
+  o.sample_time = 0.0;
+  o.max_step = 0.0;
+  o.max_steps = 100000;
+  o.kernels = "eigen";
+  o.stick_slip = "band";
+  return o;
+}
+
+const PlantType& plant_of(const json& desc) { return find_plant(desc.at("plant").at("type").get<std::string>()); }
+
+Runner runner_for(const json& desc) {
+  const PlantType& p = plant_of(desc);
+  if (!p.default_friction) return p.builtin_runner();
+  const std::string model = desc.at("friction").at("model").get<std::string>();
+  for (const auto& r : *p.runners())
+    if (model == r.model) return r.runner;
+  fail("friction.model = '" + model + "': not compiled for plant '" + p.params.name + "'");
+}
+
+// ---- dotted access ----------------------------------------------------------------------------
+
+std::vector<std::string> split_dots(const std::string& s) {
+  std::vector<std::string> parts;
+  std::size_t start = 0;
+  while (true) {
+    const auto dot = s.find('.', start);
+    parts.push_back(s.substr(start, dot == std::string::npos ? std::string::npos : dot - start));
+    if (dot == std::string::npos) break;
+    start = dot + 1;
+  }
+  return parts;
+}
+
+void collect_keys(const json& v, const std::string& prefix, std::vector<std::string>& out) {
+  if (v.is_object()) {
+    for (auto it = v.begin(); it != v.end(); ++it) collect_keys(it.value(), prefix + it.key() + ".", out);
+  } else if (v.is_array() && !v.empty() && v[0].is_object()) {
+    for (std::size_t k = 0; k < v.size(); ++k) collect_keys(v[k], prefix + std::to_string(k) + ".", out);
+  } else {
+    out.push_back(prefix.substr(0, prefix.size() - 1));
+  }
+}
+
+[[noreturn]] void unknown_key(const json& desc, const std::string& dotted) {
+  std::vector<std::string> keys;
+  collect_keys(desc, "", keys);
+  keys.erase(std::remove_if(keys.begin(), keys.end(),
+                            [](const std::string& k) { return k.rfind("name", 0) == 0 || k.rfind("summary", 0) == 0; }),
+             keys.end());
+  std::string msg = "unknown parameter '" + dotted + "'";
+  const std::string guess = io::closest_match(dotted, keys);
+  if (!guess.empty()) {
+    msg += " (did you mean '" + guess + "'?)";
+  } else {
+    std::vector<std::string> secs;
+    for (auto it = desc.begin(); it != desc.end(); ++it)
+      if (it.key() != "name" && it.key() != "summary") secs.push_back(it.key());
+    msg += "; sections: " + join(secs, " ");
+  }
+  throw io::UnknownKey(msg, keys);
+}
+
+/// The JSON value at a dotted path, or nullptr.
+const json* find_path(const json& desc, const std::vector<std::string>& parts) {
+  const json* v = &desc;
+  for (const auto& p : parts) {
+    if (v->is_object()) {
+      if (!v->contains(p)) return nullptr;
+      v = &(*v)[p];
+    } else if (v->is_array()) {
+      if (p.empty() || !std::all_of(p.begin(), p.end(), [](unsigned char c) { return std::isdigit(c); })) return nullptr;
+      const std::size_t k = std::stoul(p);
+      if (k >= v->size()) return nullptr;
+      v = &(*v)[k];
+    } else {
+      return nullptr;
+    }
+  }
+  return v;
+}
+
+/// Sets one value; a new "type"/"model" replaces its section by that type's defaults.
+json with_value(const json& desc, const std::string& dotted, const json& value) {
+  const auto parts = split_dots(dotted);
+  json out = desc;
+  if (parts.size() == 1) {
+    const std::string& sec = parts[0];
+    const bool new_controller = value.is_object() && value.contains("type") && !desc.contains(sec);
+    if (sec == "name" || sec == "summary" || reserved_keys().count(sec) || desc.contains(sec) || new_controller) {
+      out[sec] = value;  // a whole section (or a new controller section)
+      return normalize(out);
+    }
+    if (value.is_object() && value.begin() != value.end()) unknown_key(desc, dotted + "." + value.begin().key());
+    unknown_key(desc, dotted);
+  }
+  const json* parent = find_path(desc, {parts.begin(), parts.end() - 1});
+  const std::string& leaf = parts.back();
+  const bool type_change = parent && parent->is_object() && (leaf == "type" || leaf == "model") && parent->contains(leaf);
+  if (type_change && (*parent)[leaf] == value) return desc;  // the same type: nothing to reset
+  if (!parent && parts[0] == "friction" && desc.contains("plant")) {
+    const PlantType& pt = plant_of(desc);
+    if (!pt.default_friction)
+      fail(dotted + ": plant '" + pt.params.name + "' has its friction in its own equations (" + pt.builtin_friction +
+           "); no friction model applies");
+  }
+  if (!parent || !(parent->is_object() && parent->contains(leaf)) ) {
+    if (!(parent && parent->is_array())) unknown_key(desc, dotted);
+  }
+  // Walk to the parent in the copy.
+  json* p = &out;
+  for (std::size_t i = 0; i + 1 < parts.size(); ++i) p = p->is_array() ? &(*p)[std::stoul(parts[i])] : &(*p)[parts[i]];
+  if (p->is_array()) {
+    if (!std::all_of(leaf.begin(), leaf.end(), [](unsigned char c) { return std::isdigit(c); }) || leaf.empty())
+      unknown_key(desc, dotted);
+    const std::size_t k = std::stoul(leaf);
+    if (k > p->size()) unknown_key(desc, dotted);
+    if (k == p->size()) p->push_back(value);  // append a stage or a signal term
+    else (*p)[k] = value;
+    return normalize(out);
+  }
+  if (type_change) {
+    if (!value.is_string()) fail(dotted + ": expected a string, got " + io::detail::short_dump(value));
+    *p = json{{leaf, value}};
+    if (parts.size() == 2 && parts[0] == "plant") {
+      const PlantType& np = find_plant(value.get<std::string>());
+      if (!np.default_friction) out.erase("friction");
+      else if (!out.contains("friction")) out["friction"] = {{"model", np.default_friction}};
+    }
+  } else {
+    (*p)[leaf] = value;
+  }
+  return normalize(out);
+}
+
+/// Command-line text as the JSON type of the value it replaces ("25,10" for an array...).
+json text_value(const json& desc, const std::string& dotted, const std::string& text) {
+  const json* cur = find_path(desc, split_dots(dotted));
+  if (!cur || cur->is_string()) return text;
+  if (cur->is_boolean()) return io::parse_bool(text, dotted);
+  if (cur->is_number()) return io::parse_number(text, dotted);
+  if (cur->is_array()) {
+    std::string body = text;
+    if (!body.empty() && body.front() == '[' && body.back() == ']') body = body.substr(1, body.size() - 2);
+    json a = json::array();
+    if (body.empty()) return a;
+    std::size_t start = 0;
+    while (start <= body.size()) {
+      const std::size_t comma = body.find(',', start);
+      a.push_back(io::parse_number(body.substr(start, comma == std::string::npos ? std::string::npos : comma - start), dotted));
+      if (comma == std::string::npos) break;
+      start = comma + 1;
+    }
+    return a;
+  }
+  return text;
+}
+
+// ---- describe -------------------------------------------------------------------------------
+
+/// Units of a friction model's fields on a rotary plant (forces are torques, velocities angular).
+std::string rotary_unit(const std::string& u) {
+  static const std::pair<const char*, const char*> map[] = {
+      {"N", "N m"}, {"m/s", "rad/s"}, {"N/m", "N m/rad"}, {"N s/m", "N m s/rad"}, {"m", "rad"}, {"1/m", "1/rad"}, {"s/m", "s/rad"}};
+  for (const auto& [lin, rot] : map)
+    if (u == lin) return rot;
+  return u;
+}
+
+json type_entry(const std::string& key, const std::string& value, const std::vector<std::string>& allowed, const std::string& doc) {
+  return {{"name", key}, {"value", value}, {"unit", ""}, {"doc", doc}, {"range", join(allowed, "|")}};
+}
+
+json describe_typed(const json& sec, const std::string& section, const std::vector<ParamType>& table, const std::string& doc,
+                    const std::string& prefix = "") {
+  const std::string key = type_key(section);
+  const std::string type = sec.at(key).get<std::string>();
+  const ParamType& t = find_type(table, type, section + "." + key);
+  json values = sec;
+  values.erase(key);
+  json entries = json::array();
+  entries.push_back(type_entry(prefix + key, type, names_of(table), doc + " (" + t.summary + ")"));
+  for (auto e : t.describe(values)) {
+    e["name"] = prefix + e["name"].get<std::string>();
+    entries.push_back(e);
+  }
+  return entries;
+}
+
+json describe_description(const json& desc, const RunOptions& defaults) {
+  const PlantType& plant = plant_of(desc);
+  json params = json::object();
+  params["plant"] = describe_typed(desc["plant"], "plant", {plant.params}, "plant type");
+  if (desc.contains("friction")) {
+    json f = describe_typed(desc["friction"], "friction", friction_types(), "friction model");
+    if (plant.rotary)
+      for (auto& e : f) e["unit"] = rotary_unit(e["unit"].get<std::string>());
+    params["friction"] = f;
+  }
+  for (auto it = desc.begin(); it != desc.end(); ++it) {
+    if (reserved_keys().count(it.key())) continue;
+    params[it.key()] = describe_typed(it.value(), it.key(), controller_types_for(plant.n_chain), "controller type");
+  }
+  json sched = json::array();
+  for (std::size_t k = 0; k < desc["schedule"].size(); ++k) {
+    const json& st = desc["schedule"][k];
+    const std::string pre = std::to_string(k) + ".";
+    sched.push_back({{"name", pre + "t"}, {"value", st["t"]}, {"unit", "s"}, {"doc", "time this stage takes over"}, {"range", "[0, inf)"}});
+    sched.push_back({{"name", pre + "controller"}, {"value", st["controller"]}, {"unit", ""},
+                     {"doc", "controller section that drives in this stage (none: off)"}, {"range", "section name|none"}});
+    sched.push_back({{"name", pre + "bumpless"}, {"value", st["bumpless"]}, {"unit", ""},
+                     {"doc", "start from the previous stage's last output where the controller can"}, {"range", "true|false"}});
+  }
+  params["schedule"] = sched;
+  for (const char* sig : {"reference", "disturbance"}) {
+    const json& s = desc[sig];
+    if (s.is_array()) {
+      json all = json::array();
+      for (std::size_t k = 0; k < s.size(); ++k)
+        for (const auto& e : describe_typed(s[k], sig, signal_types(), "signal term", std::to_string(k) + ".")) all.push_back(e);
+      params[sig] = all;
+    } else {
+      params[sig] = describe_typed(s, sig, signal_types(), "signal term");
+    }
+  }
+  json d = {{"name", desc.value("name", "loop")}, {"summary", desc.value("summary", "")}, {"parameters", params}};
+  RunOptions shown = defaults;
+  json rd = options_to_json(shown);
+  d["run_defaults"] = rd;
+  return d;
+}
+
+// ---- the Scenario of a description ------------------------------------------------------------
+
+class LoopScenario final : public Scenario {
+ public:
+  explicit LoopScenario(const json& description) : desc_(normalize(description)) {}
+
+  std::string name() const override { return desc_.value("name", "loop"); }
+  std::string summary() const override { return desc_.value("summary", ""); }
+  json params() const override {
+    json p = desc_;
+    p.erase("name");
+    p.erase("summary");
+    p.erase("options");
+    return p;
+  }
+  json description() const { return desc_; }
+  json describe() const override { return describe_description(desc_, defaults()); }
+  void set(const std::string& dotted, const std::string& text) override {
+    desc_ = with_value(desc_, dotted, text_value(desc_, dotted, text));
+  }
+  void update(const json& obj) override {
+    if (!obj.is_object()) fail("parameters: expected a JSON object, got " + io::detail::short_dump(obj));
+    for (auto it = obj.begin(); it != obj.end(); ++it) {
+      const json& v = it.value();
+      const json* cur = find_path(desc_, split_dots(it.key()));
+      if (v.is_object() && cur && cur->is_object()) {
+        // Field by field into the existing section; a type/model change first (it resets the rest).
+        const std::string key = type_key(it.key());
+        if (v.contains(key)) desc_ = with_value(desc_, it.key() + "." + key, v[key]);
+        for (auto jt = v.begin(); jt != v.end(); ++jt)
+          if (jt.key() != key) desc_ = with_value(desc_, it.key() + "." + jt.key(), jt.value());
+      } else {
+        desc_ = with_value(desc_, it.key(), v);
+      }
+    }
+  }
+  void validate() const override { (void)normalize(desc_); }
+  RunOptions defaults() const override {
+    RunOptions o = generic_defaults();
+    if (desc_.contains("options")) o.merge(options_from_json(desc_["options"], true));
+    return o;
+  }
+  RunResult run(const RunSettings& opt) const override { return runner_for(desc_).run(desc_, opt); }
+  double rhs_seconds(long n, const RunOptions& opt) const override {
+    return runner_for(desc_).rhs_seconds(desc_, n, resolve_options(opt, defaults()));
+  }
+
+ private:
+  json desc_;
+};
+
+}  // namespace
+
+SignalSum loop_detail::build_signal(const json& section, const std::string& prefix) {
+  using namespace signal_terms;
+  std::vector<SignalSum::Term> terms;
+  auto add = [&](const json& t, const std::string& pre) {
+    const std::string type = t.at("type").get<std::string>();
+    if (type == Sines::type) terms.emplace_back(params_from<Sines>(t, pre));
+    else if (type == Constant::type) terms.emplace_back(params_from<Constant>(t, pre));
+    else if (type == Step::type) terms.emplace_back(params_from<Step>(t, pre));
+    else if (type == Ramp::type) terms.emplace_back(params_from<Ramp>(t, pre));
+    else if (type == Chirp::type) terms.emplace_back(params_from<Chirp>(t, pre));
+    else if (type == Table::type) terms.emplace_back(params_from<Table>(t, pre));
+    else fail(pre + "type = '" + type + "': unknown signal term");
+  };
+  if (section.is_array()) {
+    for (std::size_t k = 0; k < section.size(); ++k) add(section[k], prefix + "." + std::to_string(k) + ".");
+  } else {
+    add(section, prefix + ".");
+  }
+  return SignalSum(std::move(terms));
+}
+
+SignalSum make_signal(const nlohmann::json& section, const std::string& name) {
+  return loop_detail::build_signal(normalize_signal(section, name), name);
+}
+
+std::unique_ptr<Scenario> make_loop(const nlohmann::json& description) {
+  return std::make_unique<LoopScenario>(description);
+}
+
+nlohmann::json loop_description(const Scenario& s) {
+  if (const auto* l = dynamic_cast<const LoopScenario*>(&s)) return l->description();
+  throw std::invalid_argument("not a loop description");
+}
+
+std::vector<std::string> plant_types() { return names_of(plant_types_table()); }
+std::vector<std::string> friction_models() { return names_of(friction_types()); }
+std::vector<std::string> controller_types() { return names_of(controller_types_n<2>()); }
+std::vector<std::string> signal_term_types() { return names_of(signal_types()); }
+
+std::vector<std::string> scenario_names() { return presets::names(); }
+
+nlohmann::json preset(const std::string& name) { return presets::description(name); }
+
+std::unique_ptr<Scenario> make_scenario(const std::string& name) { return make_loop(preset(name)); }
+
+}  // namespace frictionctl

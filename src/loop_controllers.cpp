@@ -1,0 +1,57 @@
+// The controllers of a loop description, behind AnyController, for plants whose chain has 2 or 3
+// states.
+#include <stdexcept>
+
+#include "frictionctl/control/cascade.hpp"
+#include "frictionctl/control/null_controller.hpp"
+#include "frictionctl/control/pid.hpp"
+#include "frictionctl/control/super_twisting.hpp"
+#include "frictionctl/control/twisting.hpp"
+#include "loop_run.hpp"
+
+namespace frictionctl::loop_detail {
+
+namespace {
+
+template <typename C>
+std::shared_ptr<const AnyController<C::ny>> model(const json& section, const std::string& prefix) {
+  return std::make_shared<ControllerModel<C>>(C(params_from<typename C::Params>(section, prefix)));
+}
+
+template <int N>
+std::shared_ptr<const AnyController<N>> make_controller(const json& section, const std::string& name) {
+  const std::string type = section.at("type").get<std::string>();
+  const std::string prefix = name + ".";
+  if (type == "ihosmc") return model<Cascade<double, N>>(section, prefix);
+  if (type == "twisting") return model<Twisting<double, N>>(section, prefix);
+  if (type == "super-twisting") return model<SuperTwisting<double, N>>(section, prefix);
+  if (type == "pid") return model<Pid<double, N>>(section, prefix);
+  if (type == "none") return model<NullController<double, N>>(section, prefix);
+  throw std::invalid_argument(prefix + "type = '" + type + "': unknown controller");
+}
+
+}  // namespace
+
+template <int N>
+Schedule<N> build_schedule(const json& desc) {
+  std::vector<typename Schedule<N>::Stage> stages;
+  for (const json& st : desc.at("schedule")) {
+    typename Schedule<N>::Stage s;
+    s.t_on = st.at("t").get<double>();
+    s.bumpless = st.at("bumpless").get<bool>();
+    const std::string name = st.at("controller").get<std::string>();
+    s.controller = name == "none" ? make_controller<N>(json{{"type", "none"}}, name)
+                                  : make_controller<N>(desc.at(name), name);
+    stages.push_back(std::move(s));
+  }
+  Schedule<N> sched(std::move(stages));
+  if (sched.nc() > Schedule<N>::max_nc)
+    throw std::invalid_argument("schedule: its controllers have " + std::to_string(sched.nc()) +
+                                " states together; at most " + std::to_string(Schedule<N>::max_nc) + " fit");
+  return sched;
+}
+
+template Schedule<2> build_schedule<2>(const json&);
+template Schedule<3> build_schedule<3>(const json&);
+
+}  // namespace frictionctl::loop_detail

@@ -1,0 +1,115 @@
+// The chapter's section 4 as data: each scenario is a loop description (sim/loop.hpp), printed by
+// `frictionctl new NAME`. Parameter choices and their sources are in docs/scenarios.md.
+#include "presets.hpp"
+
+#include <stdexcept>
+
+namespace frictionctl::presets {
+
+namespace {
+
+struct Preset {
+  const char* name;
+  const char* json;
+};
+
+// Sec. 4.1. The friction levels are phi mu_k and phi mu_s of eq. (19); lambda stays below the
+// open-loop frequency sqrt(alpha/m) = 1; g = [1, 1/m] is the nominal chain of eq. (7).
+const char* const kCoulombMass = R"json({
+  "name": "coulomb-mass",
+  "summary": "Sec. 4.1: mass-spring with Coulomb friction and stiction, eq. (18)-(19); 2-loop IHOSMC on at t = 50 tracks 0.3 sin(0.5 t) under A sin(1.25 t), A +20 % at t = 75, |u| <= 10",
+  "plant": {"type": "coulomb-mass", "m": 1.0, "alpha": 1.0, "x10": 0.0, "x20": 0.0},
+  "friction": {"model": "coulomb", "Fc": 0.3, "Fs": 0.45, "Fv": 0.0, "dv": 1e-4},
+  "controller": {"type": "ihosmc", "delta1": [25.0, 10.0], "delta2": [2.3, 1.0], "lambda": [0.5, 0.5],
+                 "g": [1.0, 1.0], "p": [2.0, 2.0], "ff": [1.0, 0.0], "u_min": -10.0, "u_max": 10.0,
+                 "observer": true, "anti_windup": true},
+  "schedule": [{"t": 0.0, "controller": "none"}, {"t": 50.0, "controller": "controller", "bumpless": true}],
+  "reference": {"type": "sines", "amplitude": [0.3], "omega": [0.5], "phase": [0.0]},
+  "disturbance": {"type": "sines", "amplitude": [1.0], "omega": [1.25], "phase": [0.0],
+                  "t_step": 75.0, "step_fraction": 0.2},
+  "options": {"t_end": 100.0, "integrator": "cvode", "rtol": 1e-6, "atol": 1e-8, "dt": 1e-3, "dt_out": 0.01,
+              "sample_time": 0.0, "max_step": 0.01, "max_steps": 100000, "kernels": "eigen",
+              "stick_slip": "band", "window": [50.0, null]}
+})json";
+
+// Sec. 4.2. Twisting: r1 - r2 must exceed the worst-case drift |g/l sin x1| + |tau_d| + ... ~ 12.5.
+// The cascade's observers have tracked the plant since t = 0, so it takes over from its own law
+// (bumpless = false: matching twisting's momentary +-(r1 + r2) would inject a transient).
+const char* const kPendulum = R"json({
+  "name": "pendulum",
+  "summary": "Sec. 4.2: pendulum with viscous and Coulomb friction, eq. (20), tracking sin(t) under 0.5 sin(2t) + 0.5 cos(5t); twisting for t < 15, 2-loop IHOSMC from t = 15",
+  "plant": {"type": "pendulum", "m": 1.0, "l": 1.0, "g": 9.81, "v_s": 0.2, "p_s": 0.5, "x10": 0.0, "x20": 0.0},
+  "twisting": {"type": "twisting", "r1": 30.0, "r2": 15.0, "u_min": -50.0, "u_max": 50.0},
+  "controller": {"type": "ihosmc", "delta1": [12.0, 7.0], "delta2": [1.0, 0.5], "lambda": [2.0, 10.0],
+                 "g": [1.0, 1.0], "p": [2.0, 2.0], "ff": [1.0, 0.0], "u_min": -50.0, "u_max": 50.0,
+                 "observer": true, "anti_windup": true},
+  "schedule": [{"t": 0.0, "controller": "twisting"}, {"t": 15.0, "controller": "controller", "bumpless": false}],
+  "reference": {"type": "sines", "amplitude": [1.0], "omega": [1.0], "phase": [0.0]},
+  "disturbance": {"type": "sines", "amplitude": [0.5, 0.5], "omega": [2.0, 5.0], "phase": [0.0, 1.5707963267948966]},
+  "options": {"t_end": 30.0, "integrator": "rk4", "rtol": 1e-6, "atol": 1e-8, "dt": 1e-4, "dt_out": 0.001,
+              "sample_time": 0.0, "max_step": 0.001, "max_steps": 100000, "kernels": "eigen",
+              "stick_slip": "band"}
+})json";
+
+// Sec. 4.3. Outer loop: the chapter's 25 / 2.3; each inner loop faster than the loop it serves
+// (docs/scenarios.md); g = [1, K_T/J, b] is the nominal chain. RK4 (if chosen) needs dt <= ~3e-6.
+const char* const kInductionMotor = R"json({
+  "name": "induction-motor",
+  "summary": "Sec. 4.3: field-oriented induction motor with LuGre friction, eq. (21)-(23), 0.8 N m load; 3-loop IHOSMC tracks 5.6 sin(0.4 pi t) sin(0.02 pi t), eq. (24)",
+  "plant": {"type": "induction-motor", "J": 0.01, "K_T": 1.0, "a1": -50.0, "a2": -100.0, "b": 50.0,
+            "x10": 0.0, "x20": 0.0, "x30": 0.0},
+  "friction": {"model": "lugre", "sigma0": 1e5, "sigma1": 316.22776601683796, "sigma2": 0.4, "Fc": 1.0, "Fs": 1.5,
+               "vs": 1e-3, "vd": 0.0},
+  "controller": {"type": "ihosmc", "delta1": [25.0, 100.0, 500.0], "delta2": [2.3, 10.0, 50.0],
+                 "lambda": [5.0, 20.0, 50.0], "g": [1.0, 100.0, 50.0], "p": [2.0, 2.0, 2.0], "ff": [1.0, 0.0, 0.0],
+                 "u_min": -100.0, "u_max": 100.0, "observer": true, "anti_windup": true},
+  "reference": {"type": "sines", "amplitude": [5.6], "omega": [1.2566370614359172], "phase": [0.0],
+                "envelope_omega": 0.06283185307179587},
+  "disturbance": {"type": "constant", "value": 0.8},
+  "options": {"t_end": 100.0, "integrator": "cvode", "rtol": 1e-6, "atol": 1e-9, "dt": 2e-6, "dt_out": 0.01,
+              "sample_time": 0.0, "max_step": 0.0, "max_steps": 100000, "kernels": "eigen",
+              "stick_slip": "band"}
+})json";
+
+// Sec. 4.4. Holding the gap at 0 takes u ~ -F0 = -2, so the limits +-3 exceed it and the input
+// saturates only while the oscillation is caught.
+const char* const kMaglev = R"json({
+  "name": "maglev",
+  "summary": "Sec. 4.4: superconducting levitation with hysteresis, eq. (25)-(26), periodic excitation; 2-loop IHOSMC on at t = 100 regulates the gap to 0, saturating early",
+  "plant": {"type": "maglev", "delta": 0.2, "gamma": 10.0, "F0": 2.0, "mu1": 0.2, "mu2": 0.2, "eps": 0.01,
+            "x10": 0.0, "x20": 0.0, "x30": 0.0},
+  "controller": {"type": "ihosmc", "delta1": [25.0, 10.0], "delta2": [2.3, 1.0], "lambda": [0.5, 0.5],
+                 "g": [1.0, 1.0], "p": [2.0, 2.0], "ff": [1.0, 0.0], "u_min": -3.0, "u_max": 3.0,
+                 "observer": true, "anti_windup": true},
+  "schedule": [{"t": 0.0, "controller": "none"}, {"t": 100.0, "controller": "controller", "bumpless": true}],
+  "reference": {"type": "constant", "value": 0.0},
+  "disturbance": {"type": "sines", "amplitude": [0.5], "omega": [1.2], "phase": [0.0]},
+  "options": {"t_end": 200.0, "integrator": "cvode", "rtol": 1e-6, "atol": 1e-8, "dt": 1e-3, "dt_out": 0.01,
+              "sample_time": 0.0, "max_step": 0.01, "max_steps": 100000, "kernels": "eigen",
+              "stick_slip": "band", "window": [100.0, null]}
+})json";
+
+const Preset kPresets[] = {
+    {"coulomb-mass", kCoulombMass},
+    {"pendulum", kPendulum},
+    {"induction-motor", kInductionMotor},
+    {"maglev", kMaglev},
+};
+
+}  // namespace
+
+std::vector<std::string> names() {
+  std::vector<std::string> n;
+  for (const auto& p : kPresets) n.emplace_back(p.name);
+  return n;
+}
+
+nlohmann::json description(const std::string& name) {
+  for (const auto& p : kPresets)
+    if (name == p.name) return nlohmann::json::parse(p.json);
+  std::string known;
+  for (const auto& p : kPresets) known += std::string(known.empty() ? "" : ", ") + p.name;
+  throw std::invalid_argument("unknown scenario '" + name + "'; known: " + known);
+}
+
+}  // namespace frictionctl::presets
