@@ -179,9 +179,18 @@ void print_summary(const Scenario& s, const RunResult& r, double write_seconds, 
 
 void print_describe(const nlohmann::json& d) {
   std::cout << d["name"].get<std::string>() << ": " << d["summary"].get<std::string>() << "\n";
-  for (auto it = d["parameters"].begin(); it != d["parameters"].end(); ++it) {
-    std::cout << "\n[" << it.key() << "]\n";
-    for (const auto& p : it.value()) {
+  // In the order of the loop: plant, friction, controllers, schedule, signals.
+  const auto& params = d["parameters"];
+  std::vector<std::string> order{"plant", "friction"};
+  for (auto it = params.begin(); it != params.end(); ++it)
+    if (it.key() != "plant" && it.key() != "friction" && it.key() != "schedule" && it.key() != "reference" &&
+        it.key() != "disturbance")
+      order.push_back(it.key());
+  for (const char* k : {"schedule", "reference", "disturbance"}) order.emplace_back(k);
+  for (const auto& key : order) {
+    if (!params.contains(key)) continue;
+    std::cout << "\n[" << key << "]\n";
+    for (const auto& p : params[key]) {
       const std::string unit = p["unit"].get<std::string>();
       const std::string value = p["value"].is_string() ? p["value"].get<std::string>() : p["value"].dump();
       std::printf("  %-16s = %-22s %-12s %-14s %s\n", p["name"].get<std::string>().c_str(), value.c_str(),
@@ -203,12 +212,12 @@ void add_scenario_commands(CLI::App& app, ScenarioCommands& cmd) {
   const char* what = "Preset name (see `frictionctl list`) or a loop description file (.json)";
   cmd.describe = app.add_subcommand("describe", "Every parameter of a loop: value, unit, allowed range");
   cmd.describe->add_option("name", cmd.name, what)->required();
-  cmd.describe->add_option("--set", cmd.sets, "Parameter override section.key=value (repeatable)")->expected(1);
+  cmd.describe->add_option("--set", cmd.sets, "Parameter override section.key=value (repeatable)")->allow_extra_args(false);
   cmd.describe->add_flag("--json", cmd.json, "Print the description as JSON");
 
   cmd.make_new = app.add_subcommand("new", "Print a preset (or a description file) as a loop description to start from");
   cmd.make_new->add_option("name", cmd.name, what)->required();
-  cmd.make_new->add_option("--set", cmd.sets, "Parameter override section.key=value (repeatable)")->expected(1);
+  cmd.make_new->add_option("--set", cmd.sets, "Parameter override section.key=value (repeatable)")->allow_extra_args(false);
 
   cmd.run = app.add_subcommand("run", "Simulate a loop; write the trace as CSV with a JSON sidecar");
   auto* r = cmd.run;
@@ -217,7 +226,7 @@ void add_scenario_commands(CLI::App& app, ScenarioCommands& cmd) {
   r->add_option("--t-end", a.t_end, "End time [s] (default: the loop's)");
   r->add_option("--set", cmd.sets,
                 "Parameter override section.key=value (repeatable), e.g. controller.delta1=25,10 or friction.model=lugre")
-      ->expected(1);
+      ->allow_extra_args(false);
   r->add_option("--config", cmd.config, "JSON file with parameters and options (a sidecar of an earlier run works)");
   r->add_option("--integrator", a.integrator, "cvode or rk4");
   r->add_option("--rtol", a.rtol, "CVODE relative tolerance");
