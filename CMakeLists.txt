@@ -29,15 +29,23 @@ find_package(nlohmann_json 3.9 REQUIRED)
 set(FRICTIONCTL_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
 
 # ---- header-only core: frictionctl::frictionctl --------------------------------------------
-configure_file(include/frictionctl/version.hpp.in
-               "${PROJECT_BINARY_DIR}/generated/frictionctl/version.hpp" @ONLY)
+# version.hpp is a plain header (the core must compile without CMake); it must say what
+# pyproject.toml says.
+file(STRINGS include/frictionctl/version.hpp _fc_header_version REGEX "^#define FRICTIONCTL_VERSION")
+set(_fc_expected_version
+  "#define FRICTIONCTL_VERSION \"${PROJECT_VERSION}\""
+  "#define FRICTIONCTL_VERSION_MAJOR ${PROJECT_VERSION_MAJOR}"
+  "#define FRICTIONCTL_VERSION_MINOR ${PROJECT_VERSION_MINOR}"
+  "#define FRICTIONCTL_VERSION_PATCH ${PROJECT_VERSION_PATCH}")
+if(NOT _fc_header_version STREQUAL _fc_expected_version)
+  message(FATAL_ERROR "include/frictionctl/version.hpp does not say version ${PROJECT_VERSION} (pyproject.toml's): update its four FRICTIONCTL_VERSION macros")
+endif()
 
 add_library(frictionctl_headers INTERFACE)
 add_library(frictionctl::frictionctl ALIAS frictionctl_headers)
 set_target_properties(frictionctl_headers PROPERTIES EXPORT_NAME frictionctl)
 target_include_directories(frictionctl_headers INTERFACE
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
-  $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/generated>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(frictionctl_headers INTERFACE Eigen3::Eigen)
 target_compile_features(frictionctl_headers INTERFACE cxx_std_17)
@@ -116,8 +124,6 @@ endif()
 
 install(DIRECTORY include/frictionctl DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} COMPONENT dev
         FILES_MATCHING PATTERN "*.hpp")
-install(FILES "${PROJECT_BINARY_DIR}/generated/frictionctl/version.hpp"
-        DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/frictionctl COMPONENT dev)
 install(TARGETS frictionctl_headers frictionctl_sim EXPORT frictionctlTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} COMPONENT dev)
 set(FRICTIONCTL_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/frictionctl)

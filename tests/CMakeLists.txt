@@ -32,3 +32,10 @@ add_test(NAME package.find_package_consumer
            -DGENERATOR=${CMAKE_GENERATOR}
            -DCXX=${CMAKE_CXX_COMPILER}
            -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/consumer.cmake)
+
+# The header-only core outside CMake: the umbrella header compiles with only the include
+# directory and Eigen's on the command line (nothing generated, nothing linked).
+add_test(NAME header_only.umbrella_without_cmake
+         COMMAND ${CMAKE_CXX_COMPILER} -std=c++17 -fsyntax-only
+           -I ${PROJECT_SOURCE_DIR}/include -I ${EIGEN3_INCLUDE_DIR}
+           ${CMAKE_CURRENT_SOURCE_DIR}/header_only/umbrella.cpp)
