@@ -1,4 +1,4 @@
-find_package(doctest 2.4 REQUIRED)
+frictionctl_require(doctest doctest-dev 2.4)
 include(doctest)
 
 # All C++ unit tests in one doctest binary; every TEST_CASE becomes a ctest test.

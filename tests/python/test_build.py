@@ -1,5 +1,5 @@
-"""The build as a user meets it: the header-only core compiles without CMake, and version.hpp
-says pyproject's version."""
+"""The build as a user meets it: the header-only core compiles without CMake, a missing system
+library is named with its Debian package in one line, and version.hpp says pyproject's version."""
 
 import re
 import shutil
@@ -29,3 +29,24 @@ def test_umbrella_header_compiles_with_include_and_eigen_only(tmp_path):
     p = subprocess.run(["c++", "-std=c++17", "-fsyntax-only", "-I", str(ROOT / "include"), "-I", str(EIGEN),
                         str(ROOT / "tests" / "header_only" / "umbrella.cpp")], capture_output=True, text=True)
     assert p.returncode == 0, p.stderr
+
+
+# Each system library of CMakeLists.txt, and the Debian package scripts/install-deps installs for it.
+SYSTEM_LIBRARIES = [("Eigen3", "libeigen3-dev"), ("SUNDIALS", "libsundials-dev"),
+                    ("nlohmann_json", "nlohmann-json3-dev"), ("CLI11", "libcli11-dev")]
+
+
+@pytest.mark.parametrize("package, debian", SYSTEM_LIBRARIES)
+def test_missing_system_library_names_its_debian_package(package, debian, tmp_path):
+    cmake = shutil.which("cmake")
+    if cmake is None:
+        pytest.skip("needs cmake")
+    assert re.search(rf"^\s*{re.escape(debian)}\b", (ROOT / "scripts" / "install-deps").read_text(), flags=re.M)
+    # CMAKE_DISABLE_FIND_PACKAGE_<name> makes find_package fail as if the library were not installed.
+    p = subprocess.run([cmake, "-S", str(ROOT), "-B", str(tmp_path / "build"), f"-DCMAKE_DISABLE_FIND_PACKAGE_{package}=ON",
+                        "-DFRICTIONCTL_BUILD_TESTS=OFF", "-DFRICTIONCTL_BUILD_PYTHON=OFF"],
+                       capture_output=True, text=True, timeout=300)
+    assert p.returncode != 0
+    lines = [line.strip() for line in p.stderr.splitlines() if debian in line]
+    assert lines == [f"frictionctl needs {package}, which CMake did not find: install the Debian package {debian} "
+                     f"(apt-get install {debian}, or scripts/install-deps for all of them)"], p.stderr
