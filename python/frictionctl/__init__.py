@@ -14,7 +14,8 @@ for _name in dir(_core):
         __all__.append(_name)
 del _name
 
-from .scenarios import SolverError, Trace, describe, read_trace, run, scenarios  # noqa: E402
+from .scenarios import SolverError, describe, run, scenarios  # noqa: E402
+from .trace import Trace, read_trace  # noqa: E402
 
 from .plot import plot_friction, plot_trace  # noqa: E402
 

@@ -8,7 +8,7 @@ import sys
 from typing import Optional, Sequence
 
 from .plot import plot_trace
-from .scenarios import read_trace
+from .trace import read_trace
 
 
 def main(argv: Optional[Sequence[str]] = None) -> int:

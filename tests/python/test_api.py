@@ -119,3 +119,13 @@ def test_to_pandas_when_available():
     pd = pytest.importorskip("pandas")
     df = fc.run("maglev", t_end=1.0).to_pandas()
     assert isinstance(df, pd.DataFrame) and list(df.columns)[:2] == ["t", "x1"]
+
+
+def test_trace_names_still_reachable_from_the_scenarios_module():
+    import importlib
+
+    sc = importlib.import_module("frictionctl.scenarios")
+    tr = importlib.import_module("frictionctl.trace")
+    assert sc.Trace is tr.Trace is fc.Trace
+    assert sc.read_trace is tr.read_trace is fc.read_trace
+    assert sc._sidecar_path("a/b.csv") == "a/b.json"

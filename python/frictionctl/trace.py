@@ -1,0 +1,135 @@
+"""Traces: the table a run returns or a trace file holds, with the metadata that produced it."""
+
+from __future__ import annotations
+
+import json
+import os
+from typing import Dict, Iterator, List, Optional
+
+import numpy as np
+
+from . import _core
+
+__all__ = ["Trace", "read_trace"]
+
+
+class Trace:
+    """A simulation trace: named columns (numpy arrays) plus what produced them.
+
+    Columns are reached by name, ``tr["x1"]``, or as attributes for the common ones
+    (``tr.t``, ``tr.u``...). ``names`` lists them in file order.
+
+    Attributes
+    ----------
+    names : list of str
+        Column names, in the order of the CSV file.
+    metrics : dict
+        The run's metrics over its window (IAE, ISE, ITAE, RMS and max error, chattering
+        index, control energy, saturated fraction).
+    params : dict
+        Every parameter used, as a nested dict (section -> name -> value).
+    solver : dict
+        Integrator name, mode and statistics.
+    options : dict
+        The run options used (t_end, integrator, tolerances, steps).
+    scenario : str or None
+        The scenario name.
+    meta : dict
+        The whole sidecar (what ``frictionctl run`` writes as JSON beside the CSV).
+    """
+
+    def __init__(self, columns: Dict[str, np.ndarray], meta: Optional[dict] = None):
+        self._cols = {k: np.asarray(v, dtype=float) for k, v in columns.items()}
+        self.names: List[str] = list(self._cols)
+        self.meta: dict = dict(meta or {})
+
+    # -- columns ---------------------------------------------------------------------------
+    def __getitem__(self, name: str) -> np.ndarray:
+        try:
+            return self._cols[name]
+        except KeyError:
+            raise KeyError(f"no column '{name}' in trace; columns: {' '.join(self.names)}") from None
+
+    def __getattr__(self, name: str) -> np.ndarray:
+        cols = self.__dict__.get("_cols", {})
+        if name in cols:
+            return cols[name]
+        raise AttributeError(f"Trace has no attribute or column '{name}'")
+
+    def __contains__(self, name: str) -> bool:
+        return name in self._cols
+
+    def __iter__(self) -> Iterator[str]:
+        return iter(self.names)
+
+    def __len__(self) -> int:
+        return len(self._cols[self.names[0]]) if self.names else 0
+
+    def __repr__(self) -> str:
+        scen = self.scenario or "trace"
+        return f"<Trace {scen}: {len(self)} rows, columns {', '.join(self.names)}>"
+
+    # -- metadata --------------------------------------------------------------------------
+    @property
+    def metrics(self) -> dict:
+        return self.meta.get("metrics", {})
+
+    @property
+    def params(self) -> dict:
+        return self.meta.get("parameters", {})
+
+    @property
+    def solver(self) -> dict:
+        return self.meta.get("solver", {})
+
+    @property
+    def options(self) -> dict:
+        return self.meta.get("options", {})
+
+    @property
+    def scenario(self) -> Optional[str]:
+        return self.meta.get("scenario")
+
+    def metrics_over(self, t0: float, t1: float) -> dict:
+        """Metrics of the error column ``e`` and input ``u`` over [t0, t1] (same definitions as ``metrics``)."""
+        sat = self["u"] != self["u_unsat"] if "u_unsat" in self else None
+        return _core.metrics(self["t"], self["e"], self["u"], sat, t0, t1)
+
+    # -- files -----------------------------------------------------------------------------
+    def to_csv(self, path: str | os.PathLike, sidecar: bool = True) -> str:
+        """Writes the CSV exactly as ``frictionctl run --out`` does, plus the JSON sidecar.
+
+        Returns the path written. The sidecar goes beside it with the extension ``.json``.
+        """
+        path = os.fspath(path)
+        _core._write_trace_csv(path, self.names, [self._cols[n] for n in self.names])
+        if sidecar and self.meta:
+            _core._write_text(_sidecar_path(path), json.dumps(self.meta, indent=2) + "\n")
+        return path
+
+    def to_pandas(self):
+        """The columns as a pandas DataFrame (pandas is an optional dependency)."""
+        try:
+            import pandas as pd
+        except ImportError as e:  # pragma: no cover - depends on the environment
+            raise ImportError("Trace.to_pandas needs pandas: pip install pandas") from e
+        df = pd.DataFrame({n: self._cols[n] for n in self.names})
+        df.attrs.update(self.meta)
+        return df
+
+
+def _sidecar_path(path: str) -> str:
+    root, ext = os.path.splitext(path)
+    return (root if ext else path) + ".json"
+
+
+def read_trace(path: str | os.PathLike) -> Trace:
+    """Reads a trace written by ``frictionctl run --out`` or :meth:`Trace.to_csv`, with its sidecar if present."""
+    path = os.fspath(path)
+    names, cols = _core._read_trace_csv(path)
+    meta = {}
+    side = _sidecar_path(path)
+    if os.path.exists(side):
+        with open(side) as f:
+            meta = json.load(f)
+    return Trace({n: cols[n] for n in names}, meta)
