@@ -36,6 +36,9 @@ class Trace:
         The scenario name.
     meta : dict
         The whole sidecar (what ``frictionctl run`` writes as JSON beside the CSV).
+    time, outputs, inputs : ndarray, shape (nt,)
+        python-control's names for a single-input single-output response: the ``t``, ``x1``
+        (the output y = x1 the cascade controls) and ``u`` (the input as applied) columns.
     """
 
     def __init__(self, columns: Dict[str, np.ndarray], meta: Optional[dict] = None):
@@ -68,6 +71,22 @@ class Trace:
     def __repr__(self) -> str:
         scen = self.scenario or "trace"
         return f"<Trace {scen}: {len(self)} rows, columns {', '.join(self.names)}>"
+
+    # -- python-control's names (single input, single output) -------------------------------
+    @property
+    def time(self) -> np.ndarray:
+        """The ``t`` column."""
+        return self["t"]
+
+    @property
+    def outputs(self) -> np.ndarray:
+        """The controlled output y = x1 (the ``x1`` column)."""
+        return self["x1"]
+
+    @property
+    def inputs(self) -> np.ndarray:
+        """The control input as applied to the plant (the ``u`` column)."""
+        return self["u"]
 
     # -- metadata --------------------------------------------------------------------------
     @property
@@ -107,15 +126,48 @@ class Trace:
             _core._write_text(_sidecar_path(path), json.dumps(self.meta, indent=2) + "\n")
         return path
 
-    def to_pandas(self):
-        """The columns as a pandas DataFrame (pandas is an optional dependency)."""
+    def to_pandas(self, index: Optional[str] = "t"):
+        """The columns as a pandas DataFrame (pandas is an optional dependency).
+
+        Parameters
+        ----------
+        index : str or None, default "t"
+            The column that becomes the index (time by default, as for a time series);
+            None keeps every column, ``t`` included, with a plain 0..n-1 index.
+
+        The sidecar is in ``df.attrs``.
+        """
         try:
             import pandas as pd
-        except ImportError as e:  # pragma: no cover - depends on the environment
-            raise ImportError("Trace.to_pandas needs pandas: pip install pandas") from e
+        except ImportError:
+            raise ImportError('Trace.to_pandas needs pandas, which is not installed: pip install pandas') from None
         df = pd.DataFrame({n: self._cols[n] for n in self.names})
+        if index is not None:
+            if index not in self._cols:
+                raise KeyError(f"index: no column '{index}' in trace; columns: {' '.join(self.names)}")
+            df = df.set_index(index)
         df.attrs.update(self.meta)
         return df
+
+    def to_xarray(self):
+        """The trace as an ``xarray.Dataset`` on the time coordinate ``t`` (xarray is optional).
+
+        Every other column is a data variable over ``t``. ``ds.attrs`` holds the scenario
+        name and the whole sidecar as JSON text (``ds.attrs["sidecar"]``), so that the dataset
+        can be written to netCDF as it is.
+        """
+        try:
+            import xarray as xr
+        except ImportError:
+            raise ImportError('Trace.to_xarray needs xarray, which is not installed: pip install xarray') from None
+        t = self._cols["t"]
+        ds = xr.Dataset({n: ("t", self._cols[n]) for n in self.names if n != "t"}, coords={"t": t})
+        ds["t"].attrs["units"] = "s"
+        if self.scenario:
+            ds.attrs["scenario"] = self.scenario
+        if self.meta:
+            ds.attrs["sidecar"] = json.dumps(self.meta)
+        return ds
 
 
 def _sidecar_path(path: str) -> str:

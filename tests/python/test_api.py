@@ -1,6 +1,7 @@
 """fc.run and friends: the same core as the CLI, feeling like Python."""
 
 import json
+import sys
 
 import numpy as np
 import pytest
@@ -117,8 +118,41 @@ def test_sampled_data_mode_holds_u_and_converges_to_continuous():
 
 def test_to_pandas_when_available():
     pd = pytest.importorskip("pandas")
-    df = fc.run("maglev", t_end=1.0).to_pandas()
-    assert isinstance(df, pd.DataFrame) and list(df.columns)[:2] == ["t", "x1"]
+    tr = fc.run("maglev", t_end=1.0)
+    df = tr.to_pandas()  # a time series: indexed by t
+    assert isinstance(df, pd.DataFrame) and df.index.name == "t" and list(df.columns)[:2] == ["x1", "x2"]
+    np.testing.assert_array_equal(df.index.to_numpy(), tr.t)
+    np.testing.assert_array_equal(df["u"].to_numpy(), tr.u)
+    assert df.attrs["scenario"] == "maglev"
+    flat = tr.to_pandas(index=None)
+    assert list(flat.columns) == tr.names and isinstance(flat.index, pd.RangeIndex)
+    with pytest.raises(KeyError, match="index: no column 'time'"):
+        tr.to_pandas(index="time")
+
+
+def test_to_xarray_when_available():
+    xr = pytest.importorskip("xarray")
+    tr = fc.run("induction-motor", t_end=1.0)
+    ds = tr.to_xarray()
+    assert isinstance(ds, xr.Dataset) and list(ds.coords) == ["t"]
+    assert set(ds.data_vars) == set(tr.names) - {"t"}
+    np.testing.assert_array_equal(ds["x1"].sel(t=tr.t[10]).item(), tr.x1[10])
+    assert ds.attrs["scenario"] == "induction-motor"
+    assert json.loads(ds.attrs["sidecar"])["parameters"] == tr.params
+
+
+@pytest.mark.parametrize("method, module", [("to_pandas", "pandas"), ("to_xarray", "xarray")])
+def test_optional_table_libraries_missing_give_the_install_command(monkeypatch, method, module):
+    tr = fc.run("maglev", t_end=0.1)
+    monkeypatch.setitem(sys.modules, module, None)  # import now fails as if not installed
+    with pytest.raises(ImportError, match=f"needs {module}, which is not installed: pip install {module}$"):
+        getattr(tr, method)()
+
+
+def test_trace_has_python_control_names():
+    tr = fc.run("pendulum", t_end=2.0)
+    assert tr.time is tr.t and tr.outputs is tr.x1 and tr.inputs is tr.u
+    assert tr.time.shape == tr.outputs.shape == tr.inputs.shape == (len(tr),)
 
 
 def test_trace_names_still_reachable_from_the_scenarios_module():
