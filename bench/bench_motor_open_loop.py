@@ -66,9 +66,10 @@ def main():
     results = {}
     for label, kw in [("CVODE BDF, analytic Jacobian (fc.integrate)", dict(jacobian="analytic")),
                       ("CVODE BDF, difference-quotient Jacobian (fc.integrate)", dict(jacobian="dq"))]:
-        wall, (_, x, st) = timed(lambda: fc.integrate(motor, x0, t, u=u, d=LOAD, rtol=RTOL, atol=ATOL, **kw),
-                                 max(args.repeats, 5))
-        results[label] = x
+        wall, res = timed(lambda: fc.integrate(motor, x0, t, u=u, d=LOAD, rtol=RTOL, atol=ATOL, **kw),
+                          max(args.repeats, 5))
+        st = res.stats
+        results[label] = res.y.T
         rows.append((label, wall, st["steps"], st["total_rhs_evals"], st["jac_evals"]))
     for method in ("LSODA", "BDF"):
         label = f"scipy solve_ivp {method} (numpy RHS, finite-difference Jacobian)"

@@ -17,9 +17,10 @@ del _name
 from .scenarios import SolverError, describe, run, scenarios  # noqa: E402
 from .trace import Trace, read_trace  # noqa: E402
 
+from .integrate import IntegrationResult, integrate  # noqa: E402  (wraps _core.integrate)
 from .plot import plot_friction, plot_trace  # noqa: E402
 
 plot = plot_trace
 
 __all__ += [n for n in ("SolverError", "Trace", "describe", "read_trace", "run", "scenarios", "plot", "plot_trace",
-                        "plot_friction") if n not in __all__]
+                        "plot_friction", "integrate", "IntegrationResult") if n not in __all__]

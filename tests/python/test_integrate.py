@@ -11,15 +11,20 @@ def decay_plant(k=0.4):
 
 
 def exact_decay(t, k=0.4):
-    return np.c_[(1 - np.exp(-k * t)) / k, np.exp(-k * t)]
+    """Shape (2, nt): one row per state, as IntegrationResult.y."""
+    return np.vstack([(1 - np.exp(-k * t)) / k, np.exp(-k * t)])
 
 
-def test_cvode_returns_arrays_and_stats():
+def test_cvode_returns_named_result_states_as_rows():
     t = np.linspace(0, 5, 51)
-    tt, x, stats = fc.integrate(decay_plant(), None, t, rtol=1e-10, atol=1e-12)
-    np.testing.assert_array_equal(tt, t)
-    assert x.shape == (51, 2)
-    np.testing.assert_allclose(x, exact_decay(t), atol=1e-8)
+    res = fc.integrate(decay_plant(), None, t, rtol=1e-10, atol=1e-12)
+    assert isinstance(res, fc.IntegrationResult)
+    np.testing.assert_array_equal(res.t, t)
+    assert res.y.shape == (2, 51)  # (nx, nt), as scipy's solve_ivp
+    np.testing.assert_allclose(res.y, exact_decay(t), atol=1e-8)
+    assert res.time is res.t and res.states is res.y  # python-control's names
+    np.testing.assert_array_equal(res.inputs, np.zeros(51))
+    stats = res.stats
     for key in ("steps", "rhs_evals", "lin_rhs_evals", "jac_evals", "err_test_fails", "nonlin_conv_fails", "last_step"):
         assert key in stats
     assert stats["steps"] > 0 and stats["method"] == "cvode-bdf"
@@ -29,9 +34,9 @@ def test_rk4_converges_at_fourth_order():
     t = np.linspace(0, 5, 6)
     errs = []
     for h in (0.2, 0.1, 0.05):
-        _, x, stats = fc.integrate(decay_plant(), None, t, method="rk4", max_step=h)
-        assert stats["steps"] == round(5 / h)
-        errs.append(np.abs(x - exact_decay(t)).max())
+        res = fc.integrate(decay_plant(), None, t, method="rk4", max_step=h)
+        assert res.stats["steps"] == round(5 / h)
+        errs.append(np.abs(res.y - exact_decay(t)).max())
     orders = np.log2(np.array(errs[:-1]) / np.array(errs[1:]))
     np.testing.assert_allclose(orders, 4.0, atol=0.1)
 
@@ -39,38 +44,40 @@ def test_rk4_converges_at_fourth_order():
 def test_adams_and_bdf_agree_with_exact_solution():
     t = np.linspace(0, 5, 11)
     for lmm in ("adams", "bdf"):
-        _, x, stats = fc.integrate(decay_plant(), None, t, lmm=lmm, rtol=1e-10, atol=1e-12)
-        np.testing.assert_allclose(x, exact_decay(t), atol=1e-8)
-        assert stats["method"] == "cvode-" + lmm
+        res = fc.integrate(decay_plant(), None, t, lmm=lmm, rtol=1e-10, atol=1e-12)
+        np.testing.assert_allclose(res.y, exact_decay(t), atol=1e-8)
+        assert res.stats["method"] == "cvode-" + lmm
 
 
 def test_inputs_number_array_and_callable_agree():
     m = fc.CoulombMass(alpha=0.0)
     t = np.linspace(0, 2, 201)
     u_values = 3.0 + 0.0 * t
-    _, xa, _ = fc.integrate(m, None, t, u=3.0, rtol=1e-10, atol=1e-12)
-    _, xb, _ = fc.integrate(m, None, t, u=u_values, rtol=1e-10, atol=1e-12)
-    _, xc, sc = fc.integrate(m, None, t, u=lambda tt, x: 3.0, rtol=1e-10, atol=1e-12)
-    np.testing.assert_allclose(xb, xa, atol=1e-12)
-    np.testing.assert_allclose(xc, xa, atol=1e-9)
-    assert sc["jacobian"] == "difference-quotient"  # a callable may depend on x
+    a = fc.integrate(m, None, t, u=3.0, rtol=1e-10, atol=1e-12)
+    b = fc.integrate(m, None, t, u=u_values, rtol=1e-10, atol=1e-12)
+    c = fc.integrate(m, None, t, u=lambda tt, x: 3.0, rtol=1e-10, atol=1e-12)
+    np.testing.assert_allclose(b.y, a.y, atol=1e-12)
+    np.testing.assert_allclose(c.y, a.y, atol=1e-9)
+    assert c.stats["jacobian"] == "difference-quotient"  # a callable may depend on x
     # (3 - Fc) t^2 / 2 with Fc = 1, m = 1
-    np.testing.assert_allclose(xa[:, 0], t**2, atol=1e-8)
+    np.testing.assert_allclose(a.y[0], t**2, atol=1e-8)
+    for res in (a, b, c):  # the input at the output times, whichever way it was given
+        np.testing.assert_array_equal(res.inputs, u_values)
 
 
 def test_array_input_is_linearly_interpolated():
     # x'' = u(t) with u sampled from a ramp: linear interpolation is exact, x = t^3/6
     plant = fc.ChainedPlant(lambda x, d: [0.0, 0.0], lambda x: [1.0, 1.0], n=2)
     t = np.linspace(0, 2, 5)
-    _, x, _ = fc.integrate(plant, None, t, u=t.copy(), rtol=1e-11, atol=1e-13)
-    np.testing.assert_allclose(x[:, 0], t**3 / 6, atol=1e-8)
+    res = fc.integrate(plant, None, t, u=t.copy(), rtol=1e-11, atol=1e-13)
+    np.testing.assert_allclose(res.y[0], t**3 / 6, atol=1e-8)
 
 
 def test_per_state_atol_and_x0():
     m = fc.InductionMotor()
     t = np.linspace(0, 0.5, 11)
-    _, x, _ = fc.integrate(m, [0.1, 0.0, 0.0, 0.0], t, u=6.0, atol=[1e-8, 1e-8, 1e-8, 1e-12])
-    assert x[0, 0] == 0.1 and x[-1, 1] > 0
+    y = fc.integrate(m, [0.1, 0.0, 0.0, 0.0], t, u=6.0, atol=[1e-8, 1e-8, 1e-8, 1e-12]).y
+    assert y[0, 0] == 0.1 and y[1, -1] > 0
     with pytest.raises(ValueError, match="atol has 2 components: the plant has 4 states"):
         fc.integrate(m, None, t, atol=[1e-8, 1e-8])
     with pytest.raises(ValueError, match="x0 must be a 1-D array of 4 states"):
@@ -140,7 +147,26 @@ def test_jac_eval_frequency_reaches_cvode():
     # CVODE re-evaluates the Jacobian at most every jac_eval_frequency steps (and only at a linear
     # solver setup): reusing it for 1 step must take more evaluations than reusing it for 51.
     t = np.linspace(0.0, 5.0, 51)
-    often = fc.integrate(fc.InductionMotor(), None, t, u=6.0, d=0.8, jac_eval_frequency=1)[2]
-    rarely = fc.integrate(fc.InductionMotor(), None, t, u=6.0, d=0.8, jac_eval_frequency=51)[2]
+    often = fc.integrate(fc.InductionMotor(), None, t, u=6.0, d=0.8, jac_eval_frequency=1).stats
+    rarely = fc.integrate(fc.InductionMotor(), None, t, u=6.0, d=0.8, jac_eval_frequency=51).stats
     assert often["jac_evals"] > 1.5 * rarely["jac_evals"]
     assert often["jac_evals"] <= often["lin_setups"]
+
+
+def test_tuple_unpacking_still_works_with_a_deprecation_warning():
+    t = np.linspace(0, 5, 11)
+    res = fc.integrate(decay_plant(), None, t)
+    with pytest.warns(DeprecationWarning, match=r"use res\.t, res\.y \(shape \(nx, nt\)\) and res\.stats"):
+        tt, x, stats = res
+    assert tt is res.t and stats is res.stats
+    assert x.shape == (11, 2)  # the old layout: one row per output time
+    np.testing.assert_array_equal(x, res.y.T)
+    with pytest.warns(DeprecationWarning):
+        assert res[2] is res.stats
+
+
+def test_callable_input_is_evaluated_on_the_returned_states():
+    m = fc.CoulombMass(alpha=0.0)
+    t = np.linspace(0, 1, 11)
+    res = fc.integrate(m, None, t, u=lambda tt, x: 2.0 + x[1])
+    np.testing.assert_allclose(res.inputs, 2.0 + res.y[1], rtol=0, atol=0)

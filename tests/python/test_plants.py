@@ -113,9 +113,9 @@ def test_chained_plant_reproduces_the_pendulum():
     np.testing.assert_allclose(chain.deriv(x, 0.3, 0.2), pend.deriv(x, 0.3, 0.2), rtol=1e-14)
     np.testing.assert_allclose(chain.jacobian(x, 0.3, 0.2), pend.jacobian(x, 0.3, 0.2), rtol=1e-6, atol=1e-8)
     t = np.linspace(0, 3, 31)
-    _, xc, _ = fc.integrate(chain, None, t, u=0.1, rtol=1e-10, atol=1e-12)
-    _, xp, _ = fc.integrate(pend, None, t, u=0.1, rtol=1e-10, atol=1e-12)
-    np.testing.assert_allclose(xc, xp, atol=1e-7)
+    yc = fc.integrate(chain, None, t, u=0.1, rtol=1e-10, atol=1e-12).y
+    yp = fc.integrate(pend, None, t, u=0.1, rtol=1e-10, atol=1e-12).y
+    np.testing.assert_allclose(yc, yp, atol=1e-7)
 
 
 def test_chained_plant_checks_its_callables():

@@ -86,8 +86,8 @@ def test_open_loop_motor_stiff_lugre_matches_radau(jacobian):
     t = np.linspace(0.0, 4.0, 401)
     u = lambda tt: 6.0 * np.sin(np.pi * tt)  # voltage reversals: the rotor sticks and breaks away
     d = lambda tt: 0.3
-    _, x, stats = fc.integrate(motor, None, t, u=lambda tt, xx: u(tt), d=0.3, rtol=RTOL, atol=ATOL,
-                               jacobian=jacobian)
+    res = fc.integrate(motor, None, t, u=lambda tt, xx: u(tt), d=0.3, rtol=RTOL, atol=ATOL, jacobian=jacobian)
+    x, stats = res.y.T, res.stats  # one row per time, as the scipy reference below
     ref = radau(motor_rhs(motor.params, motor.friction.params), motor.initial_state(), t, u, d)
     rel = assert_close_by_state(x, ref)
     assert rel.max() < BOUND
@@ -102,7 +102,7 @@ def test_coulomb_mass_matches_the_piecewise_harmonic_solution_and_radau():
     # u + Fc = 6 with amplitude 2.
     mass = fc.CoulombMass()
     t = np.linspace(0.0, 6.0, 601)
-    _, x, _ = fc.integrate(mass, None, t, u=5.0, rtol=RTOL, atol=ATOL)
+    x = fc.integrate(mass, None, t, u=5.0, rtol=RTOL, atol=ATOL).y.T
     exact = np.where(t <= np.pi, 4 - 4 * np.cos(t), 6 - 2 * np.cos(t))
     np.testing.assert_allclose(x[:, 0], exact, atol=1e-6)
     ref = radau(mass_rhs(mass.params, mass.friction.params), mass.initial_state(), t, lambda tt: 5.0, lambda tt: 0.0)
@@ -116,7 +116,7 @@ def test_pendulum_with_coulomb_friction_matches_scipy():
     pend = fc.Pendulum(x10=1.0)
     t = np.linspace(0.0, 5.0, 501)
     d = lambda tt: 0.5 * np.sin(2 * tt) + 0.5 * np.cos(5 * tt)  # the chapter's tau_d
-    _, x, _ = fc.integrate(pend, None, t, d=lambda tt, xx: d(tt), rtol=RTOL, atol=ATOL)
+    x = fc.integrate(pend, None, t, d=lambda tt, xx: d(tt), rtol=RTOL, atol=ATOL).y.T
     ref = radau(pendulum_rhs(pend.params), pend.initial_state(), t, lambda tt: 0.0, d, method="DOP853")
     assert_close_by_state(x, ref)
     assert np.count_nonzero(np.diff(np.sign(x[:, 1]))) >= 4  # several reversals in the run
@@ -126,7 +126,7 @@ def test_maglev_with_hysteresis_matches_radau():
     mag = fc.Maglev()
     t = np.linspace(0.0, 30.0, 601)
     d = lambda tt: 0.5 * np.sin(0.8 * tt)
-    _, x, _ = fc.integrate(mag, None, t, d=lambda tt, xx: d(tt), rtol=RTOL, atol=ATOL)
+    x = fc.integrate(mag, None, t, d=lambda tt, xx: d(tt), rtol=RTOL, atol=ATOL).y.T
     ref = radau(maglev_rhs(mag.params), mag.initial_state(), t, lambda tt: 0.0, d)
     assert_close_by_state(x, ref)
     assert np.abs(x[:, 1]).max() > mag.eps  # the run leaves the linear band
