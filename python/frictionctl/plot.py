@@ -23,8 +23,19 @@ _LABELS = {
 }
 
 
+# What to install when matplotlib is missing: the package's extra, or matplotlib itself.
+INSTALL_HINT = 'pip install "frictionctl[plot]" (or pip install matplotlib)'
+
+
+class MissingMatplotlib(ImportError):
+    """matplotlib is not installed; the message is one line with the pip command."""
+
+
 def _pyplot():
-    import matplotlib
+    try:
+        import matplotlib
+    except ImportError:
+        raise MissingMatplotlib(f"figures need matplotlib, which is not installed: {INSTALL_HINT}") from None
 
     if not os.environ.get("DISPLAY") and not os.environ.get("MPLBACKEND"):
         matplotlib.use("Agg")

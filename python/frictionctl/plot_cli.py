@@ -7,7 +7,7 @@ import os
 import sys
 from typing import Optional, Sequence
 
-from .plot import plot_trace
+from .plot import MissingMatplotlib, plot_trace
 from .trace import read_trace
 
 
@@ -33,6 +33,9 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
     try:
         plot_trace(tr, tmp, title=args.title, dpi=args.dpi)
         os.replace(tmp, out)
+    except MissingMatplotlib as e:
+        print(f"frictionctl: error: {e}", file=sys.stderr)
+        return 2
     except (OSError, ValueError) as e:
         if os.path.exists(tmp):
             os.remove(tmp)

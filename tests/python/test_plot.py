@@ -1,5 +1,11 @@
 """Figures: check the axes and their contents, not pixels."""
 
+import os
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
 import numpy as np
 import pytest
 
@@ -57,3 +63,43 @@ def test_friction_figure(model, tmp_path):
         # a hysteresis loop encloses area: the shoelace formula is clearly non-zero
         area = 0.5 * abs(np.dot(x, np.roll(F, -1)) - np.dot(F, np.roll(x, -1)))
         assert area > 0.01 * np.ptp(x) * np.ptp(F)
+
+
+# A stand-in that fails to import as a missing matplotlib does; first on PYTHONPATH, it hides the real one.
+NO_MATPLOTLIB = "raise ModuleNotFoundError(\"No module named 'matplotlib'\", name='matplotlib')\n"
+HINT = 'pip install "frictionctl[plot]" (or pip install matplotlib)'
+
+
+def without_matplotlib(tmp_path):
+    shim = tmp_path / "shim"
+    shim.mkdir()
+    (shim / "matplotlib.py").write_text(NO_MATPLOTLIB)
+    env = dict(os.environ)
+    env["PYTHONPATH"] = os.pathsep.join([str(shim)] + [os.path.abspath(p) for p in
+                                                      env.get("PYTHONPATH", "").split(os.pathsep) if p])
+    env.pop("MPLBACKEND", None)
+    return env
+
+
+def test_fc_plot_without_matplotlib_names_the_install_command(tmp_path):
+    code = ("import frictionctl as fc\n"
+            "tr = fc.run('maglev', t_end=1.0)\n"
+            "try:\n"
+            "    fc.plot(tr, 'x.png')\n"
+            "except ImportError as e:\n"
+            "    print(type(e).__mro__[1].__name__, e)\n")
+    p = subprocess.run([sys.executable, "-c", code], env=without_matplotlib(tmp_path), cwd=tmp_path,
+                       capture_output=True, text=True, timeout=120)
+    assert p.returncode == 0, p.stderr
+    assert p.stdout.strip() == f"ImportError figures need matplotlib, which is not installed: {HINT}"
+
+
+def test_cli_plot_without_matplotlib_exits_2_with_one_line(cli, tmp_path):
+    csv = tmp_path / "m.csv"
+    cli("run", "maglev", "--t-end", "1", "--out", csv, check=True)
+    exe = shutil.which("frictionctl", path=os.environ.get("PATH", "") + os.pathsep + str(Path(sys.executable).parent))
+    p = subprocess.run([exe, "plot", str(csv), "-o", str(tmp_path / "m.png")], env=without_matplotlib(tmp_path),
+                       capture_output=True, text=True, timeout=120)
+    assert p.returncode == 2
+    assert p.stderr.strip() == f"frictionctl: error: figures need matplotlib, which is not installed: {HINT}"
+    assert not (tmp_path / "m.png").exists()
