@@ -36,6 +36,19 @@ TEST_CASE("sim.metrics: samples outside the window are ignored") {
   CHECK(m.iae == doctest::Approx(1.0));
 }
 
+TEST_CASE("sim.metrics: ITAE weights time from the first covered sample, so the default window is finite") {
+  // e = 1 on [2, 4]: ITAE = int_2^4 (t - 2) dt = 2, whatever the window's requested start.
+  MetricsAccumulator<double> open;            // (-inf, inf)
+  MetricsAccumulator<double> early(-5.0, 10.0);
+  for (int k = 0; k <= 200; ++k) {
+    open.add(2.0 + 0.01 * k, 1.0, 0.0, false);
+    early.add(2.0 + 0.01 * k, 1.0, 0.0, false);
+  }
+  CHECK(std::isfinite(open.result().itae));
+  CHECK(open.result().itae == doctest::Approx(2.0));
+  CHECK(early.result().itae == doctest::Approx(2.0));
+}
+
 TEST_CASE("core.signals: value and derivative of the chapter's signals") {
   using Sig = frictionctl::Signal<double, 2>;
   Sig::Params p;

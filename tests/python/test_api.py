@@ -95,6 +95,21 @@ def test_metrics_function_matches_closed_forms():
     assert m["chattering"] == pytest.approx(4 / (2 * np.pi), rel=1e-6)
 
 
+def test_itae_weights_time_from_the_first_covered_sample():
+    # the default window is (-inf, inf): a weight t - (-inf) made ITAE inf or NaN
+    assert fc.metrics([0, 1, 2], [0, 1, 0], [0, 0, 0])["itae"] == pytest.approx(1.0)
+    # int (t - t_first) |e| dt does not depend on where the time axis starts or on the requested start
+    t = np.linspace(0, 4, 4001)
+    e = np.sin(t)
+    ref = fc.metrics(t, e, 0 * t)["itae"]
+    assert np.isfinite(ref)
+    assert fc.metrics(t + 100, e, 0 * t)["itae"] == pytest.approx(ref, rel=1e-12)
+    assert fc.metrics(t, e, 0 * t, None, -50.0, 10.0)["itae"] == pytest.approx(ref, rel=1e-12)
+    # a window starting inside the run weights from its first sample
+    w = fc.metrics(t, e, 0 * t, None, 2.0, 4.0)
+    assert w["itae"] == pytest.approx(fc.metrics(t[t >= 2] - 2, e[t >= 2], 0 * t[t >= 2])["itae"], rel=1e-12)
+
+
 def test_sampled_data_mode_holds_u_and_converges_to_continuous():
     cont = fc.run("coulomb-mass", t_end=60.0)
     coarse = fc.run("coulomb-mass", t_end=60.0, sample_time=0.05)

@@ -1,7 +1,9 @@
 // Closed-loop performance metrics, accumulated sample by sample (no storage, no heap).
 //
 // Fed with (t, e, u, saturated) on a time grid, over the window [t_begin, t_end]:
-//   IAE = int |e| dt, ISE = int e^2 dt, ITAE = int (t - t_begin) |e| dt   (trapezoidal rule)
+//   IAE = int |e| dt, ISE = int e^2 dt, ITAE = int (t - t_first) |e| dt   (trapezoidal rule)
+// t_first is the first sample inside the window, not the window's requested start: the default
+// window is (-inf, inf), and a weight measured from -inf would make ITAE infinite or NaN.
 //   RMS = sqrt(ISE / T), max |e|
 //   chattering index = sum |u_k - u_{k-1}| / T   (total variation of u per unit time)
 //   control energy = int u^2 dt, saturated fraction = time with u at a limit / T
@@ -34,7 +36,7 @@ class MetricsAccumulator {
       const Scalar h = t - t_prev_;
       m_.iae += h * (abs(e) + abs(e_prev_)) / Scalar(2);
       m_.ise += h * (e * e + e_prev_ * e_prev_) / Scalar(2);
-      m_.itae += h * ((t - w0_) * abs(e) + (t_prev_ - w0_) * abs(e_prev_)) / Scalar(2);
+      m_.itae += h * ((t - m_.t_begin) * abs(e) + (t_prev_ - m_.t_begin) * abs(e_prev_)) / Scalar(2);
       m_.control_energy += h * (u * u + u_prev_ * u_prev_) / Scalar(2);
       tv_ += abs(u - u_prev_);
       if (sat_prev_) sat_time_ += h;
