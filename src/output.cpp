@@ -1,6 +1,8 @@
 #include "frictionctl/io/output.hpp"
 
 #include <cerrno>
+#include <charconv>
+#include <cmath>
 #include <cstring>
 #include <stdexcept>
 #include <unistd.h>
@@ -42,12 +44,13 @@ void check_writable(const std::string& path) {
 }
 
 std::string format_double(double x) {
-  char buf[32];
-  for (int prec = 15; prec <= 17; ++prec) {
-    std::snprintf(buf, sizeof buf, "%.*g", prec, x);
-    if (std::strtod(buf, nullptr) == x) break;
-  }
-  return buf;
+  // Shortest digits that read back (strtod, numpy) to exactly x, with no locale, no format string
+  // and no parse-back loop. Non-finite values are spelled nan, inf, -inf (a NaN's sign is dropped).
+  if (std::isnan(x)) return "nan";
+  if (std::isinf(x)) return x > 0 ? "inf" : "-inf";
+  char buf[32];  // the longest shortest form of a double, "-2.2250738585072014e-308", is 24 characters
+  const auto res = std::to_chars(buf, buf + sizeof buf, x);
+  return std::string(buf, res.ptr);
 }
 
 void write_csv(const std::string& path, const std::vector<std::string>& names,

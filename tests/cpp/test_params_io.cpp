@@ -1,3 +1,7 @@
+#include <cmath>
+#include <cstdlib>
+#include <string>
+
 #include <doctest/doctest.h>
 
 #include "frictionctl/core/math.hpp"
@@ -61,4 +65,22 @@ TEST_CASE("output: format_double round-trips") {
     CHECK(std::strtod(io::format_double(x).c_str(), nullptr) == x);
   }
   CHECK(io::format_double(0.5) == "0.5");
+}
+
+TEST_CASE("output: format_double is the shortest exact text, and spells non-finite values nan, inf, -inf") {
+  // Exact round trip, sign of zero included, down to the subnormals and up to the largest double.
+  for (double x : {0.1 + 0.2, 1.0 / 3.0, 5e-324, 2.2250738585072014e-308, 1.7976931348623157e308, -0.0,
+                   9007199254740993.0, 0.30000000000000004, 100000.0, 1e-5}) {
+    const std::string s = io::format_double(x);
+    CHECK_MESSAGE(std::strtod(s.c_str(), nullptr) == x, s);
+    CHECK(std::signbit(std::strtod(s.c_str(), nullptr)) == std::signbit(x));
+  }
+  CHECK(io::format_double(0.1 + 0.2) == "0.30000000000000004");
+  CHECK(io::format_double(100000.0) == "1e+05");  // to_chars takes the shorter of fixed and scientific
+  CHECK(io::format_double(100.0) == "100");
+  CHECK(io::format_double(1e22) == "1e+22");
+  CHECK(io::format_double(std::nan("")) == "nan");
+  CHECK(io::format_double(-std::nan("")) == "nan");
+  CHECK(io::format_double(HUGE_VAL) == "inf");
+  CHECK(io::format_double(-HUGE_VAL) == "-inf");
 }

@@ -110,6 +110,24 @@ def test_itae_weights_time_from_the_first_covered_sample():
     assert w["itae"] == pytest.approx(fc.metrics(t[t >= 2] - 2, e[t >= 2], 0 * t[t >= 2])["itae"], rel=1e-12)
 
 
+def test_csv_values_round_trip_exactly(tmp_path):
+    # shortest text that reads back to the same double, through fc.read_trace and through numpy
+    rng = np.random.default_rng(7)
+    x = np.concatenate([rng.standard_normal(2000) * 10.0 ** rng.integers(-300, 300, 2000),
+                        [0.0, -0.0, 0.1 + 0.2, 1 / 3, 5e-324, 2.2250738585072014e-308, 1.7976931348623157e308,
+                         100000.0, 1e-5, np.inf, -np.inf, np.nan]])
+    tr = fc.Trace({"t": np.arange(len(x), dtype=float), "x1": x})
+    path = tr.to_csv(tmp_path / "x.csv", sidecar=False)
+    back = fc.read_trace(path)["x1"]
+    loaded = np.loadtxt(path, delimiter=",", skiprows=1)[:, 1]
+    for y in (back, loaded):
+        np.testing.assert_array_equal(y.view(np.int64)[:-1], x.view(np.int64)[:-1])  # bit for bit, -0.0 too
+        assert np.isnan(y[-1])
+    text = (tmp_path / "x.csv").read_text().splitlines()
+    assert text[-12:-9] == ["2000,0", "2001,-0", "2002,0.30000000000000004"]
+    assert text[-5:] == ["2007,1e+05", "2008,1e-05", "2009,inf", "2010,-inf", "2011,nan"]
+
+
 def test_sampled_data_mode_holds_u_and_converges_to_continuous():
     cont = fc.run("coulomb-mass", t_end=60.0)
     coarse = fc.run("coulomb-mass", t_end=60.0, sample_time=0.05)

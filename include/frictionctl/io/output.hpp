@@ -32,7 +32,7 @@ class AtomicFile {
 /// so a run can fail before computing anything.
 void check_writable(const std::string& path);
 
-/// Shortest text that reads back to the same double ("%.17g" trimmed).
+/// Shortest text that reads back to the same double (std::to_chars; "nan", "inf", "-inf" otherwise).
 std::string format_double(double x);
 
 /// Writes a CSV file (header row, plain numbers) atomically. All columns must have equal length.
