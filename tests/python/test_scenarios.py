@@ -41,10 +41,10 @@ def test_coulomb_mass_claims(cli, tmp_path):
     # Uncontrolled, the forced stick-slip oscillation is far larger than the reference (0.3).
     assert np.ptp(d["x1"][before & (d["t"] > 20)]) > 1.0
     assert np.all(d["u"][before] == 0.0)
-    # After switch-on the position tracks 0.3 sin(0.5 t) ...
-    assert window(d, 55, 75)["max"] < 0.01
+    # After switch-on and a catch-up of 5 s the position tracks 0.3 sin(0.5 t) ...
+    assert window(d, 55, 75)["max"] < 0.005
     # ... and keeps tracking after the 20 % disturbance increase at t = 75.
-    assert window(d, 80, 100)["max"] < 0.01
+    assert window(d, 75, 100)["max"] < 0.005
     assert np.all(np.abs(d["u"]) <= 10.0 + 1e-12)
     assert side["solver"]["switch_time"] == 50.0
 
@@ -81,8 +81,8 @@ def test_maglev_regulated_after_switch_on(cli, tmp_path):
     assert np.abs(d["x1"][after]).max() < 0.01 * np.ptp(d["x1"][before])  # regulated to 0
     lim = side["parameters"]["controller"]["u_max"]
     sat = np.abs(d["u"]) >= lim - 1e-12
-    assert np.any(sat[(d["t"] >= 100) & (d["t"] <= 120)])  # saturates early ...
-    assert not np.any(sat[d["t"] > 130])                   # ... and only early
+    assert np.any(sat[(d["t"] >= 100) & (d["t"] <= 101)])  # saturates early ...
+    assert not np.any(sat[d["t"] > 101])                   # ... and only early
     assert np.all(np.abs(d["u"]) <= lim + 1e-12)
 
 
@@ -168,8 +168,8 @@ def test_eigen_and_sundials_kernels_give_the_same_run(name):
     # same up to rounding-driven step-size differences, i.e. within the solver's own tolerance.
     # coulomb-mass runs past its hand-over at 50 s. maglev stops at its hand-over (100 s): right
     # after it u swings between the +-3 bounds while the anti-windup rule freezes and releases the
-    # integrators (a discontinuous right-hand side), and rounding alone moves the trace by about 2 %
-    # (tighter tolerances end in CV_TOO_MUCH_WORK there; docs/scenarios.md).
+    # integrators (a discontinuous right-hand side), where rounding alone moves x1 by up to 3e-4
+    # (tighter tolerances end in CV_TOO_MUCH_WORK there; docs/scenarios.md, test_claims.py).
     t_end = {"coulomb-mass": 60.0, "induction-motor": 20.0, "maglev": 100.0}[name]
     ours = fc.run(name, t_end=t_end, integrator="cvode")
     ref = fc.run(name, t_end=t_end, integrator="cvode", kernels="sundials")
