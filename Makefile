@@ -43,7 +43,7 @@ install: deps venv
 SCENARIOS := coulomb-mass pendulum induction-motor maglev
 
 # The chapter's four examples: out/<scenario>.csv (trace), .json (parameters, solver, metrics)
-# and .png (the two-panel figure).
+# and .png (output and reference, tracking error, input).
 demo: install
 	@mkdir -p out
 	@for s in $(SCENARIOS); do \

@@ -22,7 +22,7 @@ std::string self_dir() {
 }  // namespace
 
 CLI::App* add_plot_command(CLI::App& app) {
-  auto* p = app.add_subcommand("plot", "Draw the two-panel figure of a trace CSV: frictionctl plot TRACE.csv -o FIG.png");
+  auto* p = app.add_subcommand("plot", "Draw the figure of a trace CSV (output and reference, tracking error, input): frictionctl plot TRACE.csv -o FIG.png");
   p->allow_extras();
   p->prefix_command();  // everything after `plot` goes to the Python side untouched
   return p;

@@ -1,4 +1,5 @@
-"""Figures: the chapter's two-panel closed-loop figure and friction curves.
+"""Figures: the chapter's closed-loop figure (with the tracking error between its two panels) and
+friction curves.
 
 Uses matplotlib with a non-interactive backend when no display is available. The command line
 ``frictionctl plot TRACE.csv -o FIG.png`` runs ``python -m frictionctl.plot_cli``.
@@ -54,8 +55,49 @@ def _limits(trace) -> Sequence[float]:
     return lims
 
 
+def _error_panel(ax, t, e):
+    """|e| on a log axis when it spans decades (tracking errors after switch-on are orders of
+    magnitude below the swings before it), e itself on a linear axis otherwise."""
+    ae = np.abs(e)
+    nz = ae[np.isfinite(ae) & (ae > 0)]
+    log = nz.size > 0 and np.percentile(nz, 99) > 100 * np.percentile(nz, 1)
+    if log:
+        floor = np.percentile(nz, 0.1)
+        ax.semilogy(t, np.maximum(ae, floor), lw=0.8, color="C3", label="$|e|$")
+        ax.set_ylabel("$|e| = |x_1 - x_{1,ref}|$")
+    else:
+        ax.plot(t, e, lw=0.8, color="C3", label="$e$")
+        ax.axhline(0.0, color="k", lw=0.5)
+        ax.set_ylabel("$e = x_1 - x_{1,ref}$")
+    ax.set_title("(b) tracking error" + (" (log scale)" if log else ""), loc="left", fontsize=10)
+    return log
+
+
+def _input_panel(ax, t, u, lims, ulab):
+    """u with its saturation limits; the scale follows u, a limit far outside u's range is named
+    in the legend instead of squeezing u into a flat line."""
+    ax.plot(t, u, lw=0.8, color="C2", label="$u$ (applied)")
+    lo, hi = float(np.min(u)), float(np.max(u))
+    span = max(hi - lo, 1e-12 * max(1.0, abs(hi)), 1e-300)
+    shown, hidden = [], []
+    for lim in lims:
+        (shown if lo - 0.25 * span <= lim <= hi + 0.25 * span else hidden).append(lim)
+    for i, lim in enumerate(shown):
+        ax.axhline(lim, ls=":", color="k", lw=0.8, label="saturation" if i == 0 else None)
+    top = max([hi] + shown)
+    bottom = min([lo] + shown)
+    pad = 0.06 * max(top - bottom, span)
+    ax.set_ylim(bottom - pad, top + pad)
+    if hidden:
+        ax.plot([], [], ls=":", color="k", lw=0.8,
+                label="saturation " + ", ".join(f"{v:g}" for v in sorted(hidden)) + " (off scale)")
+    ax.set_ylabel(ulab)
+    ax.set_title("(c) control input", loc="left", fontsize=10)
+
+
 def plot_trace(trace, path: Optional[str | os.PathLike] = None, *, title: Optional[str] = None, dpi: int = 120):
-    """The chapter's figure for a trace: (a) output and reference, (b) control input.
+    """The chapter's figure for a trace, with the tracking error between its two panels:
+    (a) output and reference, (b) the error, (c) control input.
 
     Parameters
     ----------
@@ -71,36 +113,45 @@ def plot_trace(trace, path: Optional[str | os.PathLike] = None, *, title: Option
     Returns
     -------
     matplotlib.figure.Figure
-        With two axes: ``fig.axes[0]`` output vs reference (switch-on time dashed),
-        ``fig.axes[1]`` the input with its saturation limits dotted.
+        With three axes: ``fig.axes[0]`` output vs reference, ``fig.axes[1]`` the error ``e``
+        (``|e|`` on a log scale when it spans more than two decades), ``fig.axes[2]`` the input,
+        scaled to ``u``, with the saturation limits dotted where they fall in that range. The
+        switch-on time is dashed on every panel and named above panel (a), outside the curves.
     """
     plt = _pyplot()
     ylab, ulab = _LABELS.get(trace.scenario or "", ("output $x_1$", "input $u$"))
-    fig, (ax, bx) = plt.subplots(2, 1, figsize=(8, 6), sharex=True, constrained_layout=True)
+    fig, (ax, ex, bx) = plt.subplots(3, 1, figsize=(8, 8), sharex=True, constrained_layout=True,
+                                     gridspec_kw={"height_ratios": [3, 2, 2]})
     t = trace["t"]
     ax.plot(t, trace["x1"], lw=1.2, label="$x_1$ (output)")
     ax.plot(t, trace["r"], "--", lw=1.0, label="$x_{1,ref}$ (reference)")
     ax.set_ylabel(ylab)
     ax.set_title("(a) output and reference", loc="left", fontsize=10)
-    bx.plot(t, trace["u"], lw=0.8, color="C2", label="$u$ (applied)")
-    for i, lim in enumerate(_limits(trace)):
-        bx.axhline(lim, ls=":", color="k", lw=0.8, label="saturation" if i == 0 else None)
-    bx.set_ylabel(ulab)
+    e = trace["e"] if "e" in trace else trace["x1"] - trace["r"]
+    _error_panel(ex, t, e)
+    _input_panel(bx, t, trace["u"], _limits(trace), ulab)
     bx.set_xlabel("time $t$ [s]")
-    bx.set_title("(b) control input", loc="left", fontsize=10)
     ts = trace.solver.get("switch_time")
     if ts is not None:
-        for a in (ax, bx):
+        for a in (ax, ex, bx):
             a.axvline(ts, color="0.4", ls="--", lw=0.8)
-        ax.annotate(f"controller switched at t = {ts:g}", xy=(ts, 1.0), xycoords=("data", "axes fraction"),
-                    xytext=(4, -12), textcoords="offset points", fontsize=8, color="0.3")
-    for a in (ax, bx):
+        # named in the title row, right-aligned: it never covers a curve
+        ax.set_title(f"controller switched at t = {ts:g} (dashed)", loc="right", fontsize=8, color="0.3")
+    for a in (ax, ex, bx):
         a.grid(True, alpha=0.3)
-        a.legend(loc="upper right", fontsize=8)
+        a.legend(loc="best", fontsize=8)
     fig.suptitle(title or (trace.scenario or "trace"))
     if path is not None:
         fig.savefig(os.fspath(path), dpi=dpi)
     return fig
+
+
+def _velocity_unit(vmax: float):
+    """(factor, unit) that puts vmax in [1, 1000) of m/s, mm/s or um/s."""
+    for scale, unit in ((1.0, "m/s"), (1e3, "mm/s"), (1e6, r"$\mu$m/s")):
+        if vmax * scale >= 1.0:
+            return scale, unit
+    return 1e6, r"$\mu$m/s"
 
 
 def plot_friction(model, v=None, path: Optional[str | os.PathLike] = None, *, amplitude: Optional[float] = None,
@@ -136,7 +187,14 @@ def plot_friction(model, v=None, path: Optional[str | os.PathLike] = None, *, am
     fig, axes = plt.subplots(1, 2 if dynamic else 1, figsize=(10 if dynamic else 5.5, 4), constrained_layout=True)
     axes = np.atleast_1d(axes)
     axes[0].plot(v, model.steady_force(v), lw=1.2)
-    axes[0].set_xlabel("velocity $v$ [m/s]")
+    # Velocities of a few Stribeck widths are ~1e-2 m/s: ticks in a unit that makes them short
+    # numbers (mm/s, um/s), the data left in m/s.
+    scale, unit = _velocity_unit(np.max(np.abs(v)) if v.size else 1.0)
+    from matplotlib.ticker import FuncFormatter, MaxNLocator
+
+    axes[0].xaxis.set_major_locator(MaxNLocator(nbins=6, symmetric=True))
+    axes[0].xaxis.set_major_formatter(FuncFormatter(lambda x, _pos: f"{x * scale:.6g}".replace("-", "\u2212")))
+    axes[0].set_xlabel(f"velocity $v$ [{unit}]")
     axes[0].set_ylabel("steady friction $F_{ss}$ [N]")
     axes[0].set_title(f"{type(model).__name__}: steady state", fontsize=10)
     axes[0].axhline(0, color="k", lw=0.5)

@@ -1,4 +1,4 @@
-"""``frictionctl plot TRACE.csv -o FIG.png``: the two-panel figure of a trace file."""
+"""``frictionctl plot TRACE.csv -o FIG.png``: the figure of a trace file: output and reference, tracking error, input."""
 
 from __future__ import annotations
 
@@ -12,8 +12,9 @@ from .trace import read_trace
 
 
 def main(argv: Optional[Sequence[str]] = None) -> int:
-    """``frictionctl plot TRACE.csv -o FIG.png``: the two-panel figure of a trace file."""
-    ap = argparse.ArgumentParser(prog="frictionctl plot", description="Two-panel figure of a trace CSV.")
+    """``frictionctl plot TRACE.csv -o FIG.png``: the figure of a trace file: output and reference, tracking error, input."""
+    ap = argparse.ArgumentParser(prog="frictionctl plot", description="The figure of a trace CSV: (a) output and "
+                                 "reference, (b) tracking error, (c) control input.")
     ap.add_argument("trace", help="trace CSV written by `frictionctl run --out` (its .json sidecar is read too)")
     ap.add_argument("-o", "--out", required=True, help="output image (png, pdf, svg)")
     ap.add_argument("--title", default=None)

@@ -17,22 +17,89 @@ def pendulum():
     return fc.run("pendulum", t_end=20.0)
 
 
-def test_two_panel_figure_has_output_reference_switch_and_limits(pendulum, tmp_path):
+def test_trace_figure_has_output_error_input_switch_and_limits(pendulum, tmp_path):
     path = tmp_path / "p.png"
     fig = fc.plot(pendulum, path)
     assert path.exists() and path.stat().st_size > 10_000
-    a, b = fig.axes
+    a, e, b = fig.axes
     labels_a = [l.get_label() for l in a.get_lines()]
     assert "$x_1$ (output)" in labels_a and "$x_{1,ref}$ (reference)" in labels_a
     np.testing.assert_array_equal(a.get_lines()[0].get_ydata(), pendulum["x1"])
     assert "rad" in a.get_ylabel() and "[s]" in b.get_xlabel() and "N m" in b.get_ylabel()
-    # the hand-over at t = 15 is marked on both panels
-    for ax in (a, b):
+    # the hand-over at t = 15 is marked on every panel
+    for ax in (a, e, b):
         assert any(np.allclose(l.get_xdata(), 15.0) for l in ax.get_lines())
-    # the saturation limits are drawn at +-u_max
+    # the saturation limits are drawn at +-u_max (u reaches 45 of 50)
     lim = pendulum.params["controller"]["u_max"]
     assert any(np.allclose(l.get_ydata(), lim) for l in b.get_lines())
     assert any(np.allclose(l.get_ydata(), -lim) for l in b.get_lines())
+
+
+def switch_texts(fig):
+    return [t for ax in fig.axes for t in [*ax.texts, ax.title, ax._left_title, ax._right_title]
+            if "switched" in t.get_text()]
+
+
+@pytest.mark.parametrize("name", ["coulomb-mass", "induction-motor"])
+def test_error_panel_shows_the_claimed_accuracy(name):
+    tr = fc.run(name)
+    fig = fc.plot(tr)
+    e_ax = fig.axes[1]
+    line = e_ax.get_lines()[0]
+    # |e| spans decades in both runs (before/after switch-on, peaks/zero crossings): log scale, |e| plotted
+    assert e_ax.get_yscale() == "log"
+    y = np.asarray(line.get_ydata())
+    big = np.abs(tr.e) > 1e-3
+    np.testing.assert_array_equal(y[big], np.abs(tr.e)[big])
+    lo, hi = e_ax.get_ylim()
+    assert lo < 1e-3 and hi > np.abs(tr.e).max()  # an error of 0.005 or 0.045 is readable, not a flat line
+
+
+def test_input_panel_is_scaled_to_the_input():
+    tr = fc.run("induction-motor")  # |u| <= 17 V against limits of +-100 V
+    fig = fc.plot(tr)
+    b = fig.axes[2]
+    lo, hi = b.get_ylim()
+    u = tr.u
+    assert lo <= u.min() and hi >= u.max()
+    assert hi - lo < 1.3 * np.ptp(u)
+    # the limits are off that scale: named in the legend, not drawn
+    assert not any(np.allclose(l.get_ydata(), 100.0) for l in b.get_lines() if len(l.get_ydata()))
+    assert any("100 (off scale)" in t.get_text() for t in b.get_legend().get_texts())
+
+
+@pytest.mark.parametrize("name", ["coulomb-mass", "pendulum", "maglev"])
+def test_switch_annotation_is_clear_of_the_curves(name):
+    fig = fc.plot(fc.run(name))
+    fig.canvas.draw()
+    texts = switch_texts(fig)
+    assert len(texts) == 1
+    renderer = fig.canvas.get_renderer()
+    box = texts[0].get_window_extent(renderer)
+    for ax in fig.axes:  # outside every plotting area, so no curve can run under it
+        assert not box.overlaps(ax.get_window_extent(renderer))
+
+
+def tick_labels_overlap(fig):
+    fig.canvas.draw()
+    renderer = fig.canvas.get_renderer()
+    clashes = []
+    for ax in fig.axes:
+        for axis in (ax.xaxis, ax.yaxis):
+            boxes = [t.get_window_extent(renderer) for t in axis.get_ticklabels() if t.get_visible() and t.get_text()]
+            clashes += [(ax, i) for i in range(len(boxes) - 1) if boxes[i].overlaps(boxes[i + 1])]
+    return clashes
+
+
+@pytest.mark.parametrize("model", [fc.Stribeck(), fc.Coulomb(), fc.LuGre(), fc.Dahl(), fc.StickSlip()])
+def test_friction_figure_tick_labels_do_not_run_together(model):
+    fig = fc.plot_friction(model)
+    assert tick_labels_overlap(fig) == []
+    assert "/s]" in fig.axes[0].get_xlabel()
+
+
+def test_trace_figure_tick_labels_do_not_run_together(pendulum):
+    assert tick_labels_overlap(fc.plot(pendulum)) == []
 
 
 def test_cli_plot_writes_png(cli, tmp_path):
