@@ -50,3 +50,18 @@ def test_missing_system_library_names_its_debian_package(package, debian, tmp_pa
     lines = [line.strip() for line in p.stderr.splitlines() if debian in line]
     assert lines == [f"frictionctl needs {package}, which CMake did not find: install the Debian package {debian} "
                      f"(apt-get install {debian}, or scripts/install-deps for all of them)"], p.stderr
+
+
+def test_readme_pip_section_names_what_install_deps_installs():
+    readme = (ROOT / "README.md").read_text()
+    section = readme[readme.index("## Installing with pip"):readme.index("## The chapter's examples")]
+    assert "pip install -v ." in section and 'pip install ".[plot]"' in section
+    named = set(re.findall(r"`([a-z0-9][a-z0-9.+-]*-dev|python3-venv)`", section))
+    deps = (ROOT / "scripts" / "install-deps").read_text()
+    installed = set(re.findall(r"^\s+([a-z0-9][a-z0-9.+-]+)\s+#", deps, flags=re.M)) | {"python3-dev", "python3-venv"}
+    assert {"libeigen3-dev", "libsundials-dev", "nlohmann-json3-dev", "libcli11-dev"} <= named
+    assert named <= installed, named - installed
+    # every library the build looks for is named there with its package
+    cmake = (ROOT / "CMakeLists.txt").read_text()
+    for deb in re.findall(r"frictionctl_require\(\w+ (\S+)", cmake):
+        assert deb in named, deb
