@@ -3,6 +3,7 @@
 #include "plot_command.hpp"
 
 #include <cerrno>
+#include <cstdlib>
 #include <cstring>
 #include <string>
 #include <unistd.h>
@@ -44,9 +45,24 @@ int run_plot_command(const CLI::App& plot) {
       ::execv(candidate.c_str(), argv.data());
     }
   }
-  ::execvp("python3", argv.data());
+  // Not installed beside a Python (a CMake install): the first python3 on PATH, started by its full
+  // path for the same reason, so that a virtual environment's python3 finds its packages.
+  const char* path = std::getenv("PATH");
+  std::string dirs = path ? path : "";
+  for (std::size_t begin = 0; begin <= dirs.size();) {
+    std::size_t end = dirs.find(':', begin);
+    if (end == std::string::npos) end = dirs.size();
+    const std::string d = end > begin ? dirs.substr(begin, end - begin) : std::string(".");
+    const std::string candidate = d + "/python3";
+    if (::access(candidate.c_str(), X_OK) == 0) {
+      args[0] = candidate;
+      argv[0] = args[0].data();
+      ::execv(candidate.c_str(), argv.data());
+    }
+    begin = end + 1;
+  }
   throw std::runtime_error(std::string("plot needs Python with the frictionctl package: cannot start python3: ") +
-                           std::strerror(errno));
+                           std::strerror(errno ? errno : ENOENT));
 }
 
 }  // namespace frictionctl::cli
