@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import math
 import os
+import sys
 from typing import Optional, Sequence
 
 import numpy as np
@@ -35,8 +36,11 @@ class MissingMatplotlib(ImportError):
 def _pyplot():
     try:
         import matplotlib
-    except ImportError:
-        raise MissingMatplotlib(f"figures need matplotlib, which is not installed: {INSTALL_HINT}") from None
+    except ModuleNotFoundError as e:
+        if e.name != "matplotlib":  # matplotlib is there but one of its own imports fails: show that
+            raise
+        raise MissingMatplotlib(f"figures need matplotlib, which is not installed for {sys.executable}: "
+                                f"{INSTALL_HINT}") from None
 
     if not os.environ.get("DISPLAY") and not os.environ.get("MPLBACKEND"):
         matplotlib.use("Agg")

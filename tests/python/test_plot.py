@@ -1,6 +1,7 @@
 """Figures: check the axes and their contents, not pixels."""
 
 import os
+import re
 import shutil
 import subprocess
 import sys
@@ -158,7 +159,8 @@ def test_fc_plot_without_matplotlib_names_the_install_command(tmp_path):
     p = subprocess.run([sys.executable, "-c", code], env=without_matplotlib(tmp_path), cwd=tmp_path,
                        capture_output=True, text=True, timeout=120)
     assert p.returncode == 0, p.stderr
-    assert p.stdout.strip() == f"ImportError figures need matplotlib, which is not installed: {HINT}"
+    assert p.stdout.strip() == (f"ImportError figures need matplotlib, which is not installed for {sys.executable}: "
+                                f"{HINT}")
 
 
 def test_cli_plot_without_matplotlib_exits_2_with_one_line(cli, tmp_path):
@@ -168,5 +170,7 @@ def test_cli_plot_without_matplotlib_exits_2_with_one_line(cli, tmp_path):
     p = subprocess.run([exe, "plot", str(csv), "-o", str(tmp_path / "m.png")], env=without_matplotlib(tmp_path),
                        capture_output=True, text=True, timeout=120)
     assert p.returncode == 2
-    assert p.stderr.strip() == f"frictionctl: error: figures need matplotlib, which is not installed: {HINT}"
+    line = p.stderr.strip()
+    assert re.fullmatch(rf"frictionctl: error: figures need matplotlib, which is not installed for \S*python3?\S*: "
+                        rf"{re.escape(HINT)}", line), line
     assert not (tmp_path / "m.png").exists()
