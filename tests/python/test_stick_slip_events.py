@@ -129,7 +129,7 @@ def test_transitions_match_the_hybrid_reference(case):
     log = collapse([tuple(e) for e in ours.solver["stick_slip"]["log"]])
     ref = collapse(ref)
     assert [m for _, m in log] == [m for _, m in ref]
-    assert max(abs(a - b) for (a, _), (b, _) in zip(log, ref)) < 1e-8
+    assert max(abs(a - b) for (a, _), (b, _) in zip(log, ref)) < 5e-10  # docs/scenarios.md: "to 5e-10 s"
     if name == "from-rest":
         assert len([m for _, m in ref if m == "stick"]) >= 3  # the case really sticks, repeatedly
         # the first breakaway is analytic: A sin(w t) = Fs
@@ -141,8 +141,8 @@ def test_transitions_match_the_hybrid_reference(case):
 def test_trace_matches_the_hybrid_reference_and_sticks_exactly(case):
     _, pieces, _, ours, band = case
     x_ref, v_ref = evaluate(pieces, ours.t)
-    assert np.max(np.abs(ours["x1"] - x_ref)) < 1e-8
-    assert np.max(np.abs(ours["x2"] - v_ref)) < 1e-8
+    assert np.max(np.abs(ours["x1"] - x_ref)) < 5e-10  # docs/scenarios.md: "the trace to 5e-10"
+    assert np.max(np.abs(ours["x2"] - v_ref)) < 5e-10
     # in every stick phase the velocity is exactly zero and x is constant, on every row
     stuck_rows = 0
     for kind, t0, t1, xs in pieces:
@@ -155,6 +155,8 @@ def test_trace_matches_the_hybrid_reference_and_sticks_exactly(case):
     if stuck_rows:
         # the Karnopp band only approximates this: its velocity creeps inside the band
         assert np.max(np.abs(band["x1"] - x_ref)) > 10 * np.max(np.abs(ours["x1"] - x_ref))
+    # docs/scenarios.md: "the band runs are off by 1e-4 to 0.03"
+    assert 1e-4 < np.max(np.abs(band["x1"] - x_ref)) < 0.03
 
 
 def test_stuck_at_the_hand_over_stays_stuck():
