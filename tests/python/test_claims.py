@@ -167,6 +167,20 @@ def test_induction_motor_docs(runs):
     assert np.abs(tr.x3).max() < 5.0 and np.abs(tr.u).max() < 17.0
 
 
+def test_induction_motor_rk4_step_docs():
+    says("docs/scenarios.md", "(explicit RK4, driven open loop at 6 V for 1 s, overflows with steps of 4e-5 s and "
+                              "longer and needs 1e-5 s to agree with CVODE to 1e-6)")
+    says("docs/integrators.md", "driven open loop at 6 V for 1 s, steps of 4e-5 s and longer make the state "
+                                "overflow, and it takes 1e-5 s to agree with CVODE to 1e-6")
+    t = np.linspace(0.0, 1.0, 11)
+    ref = fc.integrate(fc.InductionMotor(), None, t, u=6.0, rtol=1e-10, atol=1e-12).y
+    for h in (1e-3, 1e-4, 4e-5):
+        with pytest.raises(fc.IntegrationError, match="RK4 state became non-finite"):
+            fc.integrate(fc.InductionMotor(), None, t, u=6.0, method="rk4", max_step=h)
+    fine = fc.integrate(fc.InductionMotor(), None, t, u=6.0, method="rk4", max_step=1e-5).y
+    assert np.abs(fine - ref).max() < 1e-6
+
+
 # ---- maglev --------------------------------------------------------------------------------------------
 
 def saturated(tr):
