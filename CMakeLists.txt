@@ -22,22 +22,32 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
 
-find_package(Eigen3 3.4 REQUIRED NO_MODULE)
-find_package(SUNDIALS REQUIRED COMPONENTS cvode nvecserial sunmatrixdense sunlinsoldense)
-find_package(nlohmann_json 3.9 REQUIRED)
+# System libraries, from Debian (scripts/install-deps); a missing one stops with one line naming its package.
+include(cmake/frictionctl_require.cmake)
+frictionctl_require(Eigen3 libeigen3-dev 3.4 NO_MODULE)
+frictionctl_require(SUNDIALS libsundials-dev COMPONENTS cvode nvecserial sunmatrixdense sunlinsoldense)
+frictionctl_require(nlohmann_json nlohmann-json3-dev 3.9)
 
 set(FRICTIONCTL_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
 
 # ---- header-only core: frictionctl::frictionctl --------------------------------------------
-configure_file(include/frictionctl/version.hpp.in
-               "${PROJECT_BINARY_DIR}/generated/frictionctl/version.hpp" @ONLY)
+# version.hpp is a plain header (the core must compile without CMake); it must say what
+# pyproject.toml says.
+file(STRINGS include/frictionctl/version.hpp _fc_header_version REGEX "^#define FRICTIONCTL_VERSION")
+set(_fc_expected_version
+  "#define FRICTIONCTL_VERSION \"${PROJECT_VERSION}\""
+  "#define FRICTIONCTL_VERSION_MAJOR ${PROJECT_VERSION_MAJOR}"
+  "#define FRICTIONCTL_VERSION_MINOR ${PROJECT_VERSION_MINOR}"
+  "#define FRICTIONCTL_VERSION_PATCH ${PROJECT_VERSION_PATCH}")
+if(NOT _fc_header_version STREQUAL _fc_expected_version)
+  message(FATAL_ERROR "include/frictionctl/version.hpp does not say version ${PROJECT_VERSION} (pyproject.toml's): update its four FRICTIONCTL_VERSION macros")
+endif()
 
 add_library(frictionctl_headers INTERFACE)
 add_library(frictionctl::frictionctl ALIAS frictionctl_headers)
 set_target_properties(frictionctl_headers PROPERTIES EXPORT_NAME frictionctl)
 target_include_directories(frictionctl_headers INTERFACE
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
-  $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/generated>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(frictionctl_headers INTERFACE Eigen3::Eigen)
 target_compile_features(frictionctl_headers INTERFACE cxx_std_17)
@@ -54,7 +64,7 @@ target_compile_options(frictionctl_sim PRIVATE ${FRICTIONCTL_WARNINGS})
 
 # ---- command-line program ------------------------------------------------------------------
 if(FRICTIONCTL_BUILD_CLI)
-  find_package(CLI11 2.1 REQUIRED)
+  frictionctl_require(CLI11 libcli11-dev 2.1)
   file(GLOB FRICTIONCTL_CLI_SOURCES CONFIGURE_DEPENDS "${PROJECT_SOURCE_DIR}/apps/*.cpp")
   add_executable(frictionctl_cli ${FRICTIONCTL_CLI_SOURCES})
   set_target_properties(frictionctl_cli PROPERTIES OUTPUT_NAME frictionctl)
@@ -72,7 +82,10 @@ if(FRICTIONCTL_BUILD_PYTHON)
       set(pybind11_DIR "${_pybind11_dir}")
     endif()
   endif()
-  find_package(pybind11 2.12 CONFIG REQUIRED)
+  find_package(pybind11 2.12 CONFIG QUIET)
+  if(NOT pybind11_FOUND)
+    message(FATAL_ERROR "the Python module needs pybind11 >= 2.12 for ${Python_EXECUTABLE}: pip install \"pybind11>=2.12\" (pip install . brings it itself)")
+  endif()
   file(GLOB FRICTIONCTL_BINDING_SOURCES CONFIGURE_DEPENDS "${PROJECT_SOURCE_DIR}/python/src/*.cpp")
   pybind11_add_module(_core MODULE ${FRICTIONCTL_BINDING_SOURCES})
   target_link_libraries(_core PRIVATE frictionctl::sim)
@@ -116,8 +129,6 @@ endif()
 
 install(DIRECTORY include/frictionctl DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} COMPONENT dev
         FILES_MATCHING PATTERN "*.hpp")
-install(FILES "${PROJECT_BINARY_DIR}/generated/frictionctl/version.hpp"
-        DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/frictionctl COMPONENT dev)
 install(TARGETS frictionctl_headers frictionctl_sim EXPORT frictionctlTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} COMPONENT dev)
 set(FRICTIONCTL_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/frictionctl)

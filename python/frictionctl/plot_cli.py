@@ -1,4 +1,4 @@
-"""``frictionctl plot TRACE.csv -o FIG.png``: the two-panel figure of a trace file."""
+"""``frictionctl plot TRACE.csv -o FIG.png``: the figure of a trace file: output and reference, tracking error, input."""
 
 from __future__ import annotations
 
@@ -7,13 +7,14 @@ import os
 import sys
 from typing import Optional, Sequence
 
-from .plot import plot_trace
-from .scenarios import read_trace
+from .plot import MissingMatplotlib, plot_trace
+from .trace import read_trace
 
 
 def main(argv: Optional[Sequence[str]] = None) -> int:
-    """``frictionctl plot TRACE.csv -o FIG.png``: the two-panel figure of a trace file."""
-    ap = argparse.ArgumentParser(prog="frictionctl plot", description="Two-panel figure of a trace CSV.")
+    """``frictionctl plot TRACE.csv -o FIG.png``: the figure of a trace file: output and reference, tracking error, input."""
+    ap = argparse.ArgumentParser(prog="frictionctl plot", description="The figure of a trace CSV: (a) output and "
+                                 "reference, (b) tracking error, (c) control input.")
     ap.add_argument("trace", help="trace CSV written by `frictionctl run --out` (its .json sidecar is read too)")
     ap.add_argument("-o", "--out", required=True, help="output image (png, pdf, svg)")
     ap.add_argument("--title", default=None)
@@ -33,6 +34,9 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
     try:
         plot_trace(tr, tmp, title=args.title, dpi=args.dpi)
         os.replace(tmp, out)
+    except MissingMatplotlib as e:
+        print(f"frictionctl: error: {e}", file=sys.stderr)
+        return 2
     except (OSError, ValueError) as e:
         if os.path.exists(tmp):
             os.remove(tmp)

@@ -1,6 +1,7 @@
 """fc.run and friends: the same core as the CLI, feeling like Python."""
 
 import json
+import sys
 
 import numpy as np
 import pytest
@@ -94,6 +95,39 @@ def test_metrics_function_matches_closed_forms():
     assert m["chattering"] == pytest.approx(4 / (2 * np.pi), rel=1e-6)
 
 
+def test_itae_weights_time_from_the_first_covered_sample():
+    # the default window is (-inf, inf): a weight t - (-inf) made ITAE inf or NaN
+    assert fc.metrics([0, 1, 2], [0, 1, 0], [0, 0, 0])["itae"] == pytest.approx(1.0)
+    # int (t - t_first) |e| dt does not depend on where the time axis starts or on the requested start
+    t = np.linspace(0, 4, 4001)
+    e = np.sin(t)
+    ref = fc.metrics(t, e, 0 * t)["itae"]
+    assert np.isfinite(ref)
+    assert fc.metrics(t + 100, e, 0 * t)["itae"] == pytest.approx(ref, rel=1e-12)
+    assert fc.metrics(t, e, 0 * t, None, -50.0, 10.0)["itae"] == pytest.approx(ref, rel=1e-12)
+    # a window starting inside the run weights from its first sample
+    w = fc.metrics(t, e, 0 * t, None, 2.0, 4.0)
+    assert w["itae"] == pytest.approx(fc.metrics(t[t >= 2] - 2, e[t >= 2], 0 * t[t >= 2])["itae"], rel=1e-12)
+
+
+def test_csv_values_round_trip_exactly(tmp_path):
+    # shortest text that reads back to the same double, through fc.read_trace and through numpy
+    rng = np.random.default_rng(7)
+    x = np.concatenate([rng.standard_normal(2000) * 10.0 ** rng.integers(-300, 300, 2000),
+                        [0.0, -0.0, 0.1 + 0.2, 1 / 3, 5e-324, 2.2250738585072014e-308, 1.7976931348623157e308,
+                         100000.0, 1e-5, np.inf, -np.inf, np.nan]])
+    tr = fc.Trace({"t": np.arange(len(x), dtype=float), "x1": x})
+    path = tr.to_csv(tmp_path / "x.csv", sidecar=False)
+    back = fc.read_trace(path)["x1"]
+    loaded = np.loadtxt(path, delimiter=",", skiprows=1)[:, 1]
+    for y in (back, loaded):
+        np.testing.assert_array_equal(y.view(np.int64)[:-1], x.view(np.int64)[:-1])  # bit for bit, -0.0 too
+        assert np.isnan(y[-1])
+    text = (tmp_path / "x.csv").read_text().splitlines()
+    assert text[-12:-9] == ["2000,0", "2001,-0", "2002,0.30000000000000004"]
+    assert text[-5:] == ["2007,1e+05", "2008,1e-05", "2009,inf", "2010,-inf", "2011,nan"]
+
+
 def test_sampled_data_mode_holds_u_and_converges_to_continuous():
     cont = fc.run("coulomb-mass", t_end=60.0)
     coarse = fc.run("coulomb-mass", t_end=60.0, sample_time=0.05)
@@ -117,5 +151,48 @@ def test_sampled_data_mode_holds_u_and_converges_to_continuous():
 
 def test_to_pandas_when_available():
     pd = pytest.importorskip("pandas")
-    df = fc.run("maglev", t_end=1.0).to_pandas()
-    assert isinstance(df, pd.DataFrame) and list(df.columns)[:2] == ["t", "x1"]
+    tr = fc.run("maglev", t_end=1.0)
+    df = tr.to_pandas()  # a time series: indexed by t
+    assert isinstance(df, pd.DataFrame) and df.index.name == "t" and list(df.columns)[:2] == ["x1", "x2"]
+    np.testing.assert_array_equal(df.index.to_numpy(), tr.t)
+    np.testing.assert_array_equal(df["u"].to_numpy(), tr.u)
+    assert df.attrs["scenario"] == "maglev"
+    flat = tr.to_pandas(index=None)
+    assert list(flat.columns) == tr.names and isinstance(flat.index, pd.RangeIndex)
+    with pytest.raises(KeyError, match="index: no column 'time'"):
+        tr.to_pandas(index="time")
+
+
+def test_to_xarray_when_available():
+    xr = pytest.importorskip("xarray")
+    tr = fc.run("induction-motor", t_end=1.0)
+    ds = tr.to_xarray()
+    assert isinstance(ds, xr.Dataset) and list(ds.coords) == ["t"]
+    assert set(ds.data_vars) == set(tr.names) - {"t"}
+    np.testing.assert_array_equal(ds["x1"].sel(t=tr.t[10]).item(), tr.x1[10])
+    assert ds.attrs["scenario"] == "induction-motor"
+    assert json.loads(ds.attrs["sidecar"])["parameters"] == tr.params
+
+
+@pytest.mark.parametrize("method, module", [("to_pandas", "pandas"), ("to_xarray", "xarray")])
+def test_optional_table_libraries_missing_give_the_install_command(monkeypatch, method, module):
+    tr = fc.run("maglev", t_end=0.1)
+    monkeypatch.setitem(sys.modules, module, None)  # import now fails as if not installed
+    with pytest.raises(ImportError, match=f"needs {module}, which is not installed: pip install {module}$"):
+        getattr(tr, method)()
+
+
+def test_trace_has_python_control_names():
+    tr = fc.run("pendulum", t_end=2.0)
+    assert tr.time is tr.t and tr.outputs is tr.x1 and tr.inputs is tr.u
+    assert tr.time.shape == tr.outputs.shape == tr.inputs.shape == (len(tr),)
+
+
+def test_trace_names_still_reachable_from_the_scenarios_module():
+    import importlib
+
+    sc = importlib.import_module("frictionctl.scenarios")
+    tr = importlib.import_module("frictionctl.trace")
+    assert sc.Trace is tr.Trace is fc.Trace
+    assert sc.read_trace is tr.read_trace is fc.read_trace
+    assert sc._sidecar_path("a/b.csv") == "a/b.json"
