@@ -453,7 +453,22 @@ const json* find_path(const json& desc, const std::vector<std::string>& parts) {
   return v;
 }
 
-/// Sets one value; a new "type"/"model" replaces its section by that type's defaults.
+/// The defaults of a typed section after a type change (the section's table chosen by its place).
+json section_defaults(const json& desc, const std::vector<std::string>& parts, const std::string& type) {
+  const std::string& sec = parts[0];
+  const std::string key = type_key(sec);
+  json d;
+  if (sec == "plant") d = find_plant(type).params.defaults();
+  else if (sec == "friction") d = find_type(friction_types(), type, "friction.model").defaults();
+  else if (sec == "reference" || sec == "disturbance") d = find_type(signal_types(), type, sec + ".type").defaults();
+  else d = find_type(controller_types_for(plant_of(desc).n_chain), type, sec + ".type").defaults();
+  d[key] = type;
+  return d;
+}
+
+/// Sets one value without validating the whole (several sets may pass through invalid states, as
+/// delta1 before delta2): the path must exist (or append to a list); a new "type"/"model" replaces
+/// its section by that type's defaults. normalize() checks the result.
 json with_value(const json& desc, const std::string& dotted, const json& value) {
   const auto parts = split_dots(dotted);
   json out = desc;
@@ -462,7 +477,7 @@ json with_value(const json& desc, const std::string& dotted, const json& value) 
     const bool new_controller = value.is_object() && value.contains("type") && !desc.contains(sec);
     if (sec == "name" || sec == "summary" || reserved_keys().count(sec) || desc.contains(sec) || new_controller) {
       out[sec] = value;  // a whole section (or a new controller section)
-      return normalize(out);
+      return out;
     }
     if (value.is_object() && value.begin() != value.end()) unknown_key(desc, dotted + "." + value.begin().key());
     unknown_key(desc, dotted);
@@ -490,20 +505,20 @@ json with_value(const json& desc, const std::string& dotted, const json& value) 
     if (k > p->size()) unknown_key(desc, dotted);
     if (k == p->size()) p->push_back(value);  // append a stage or a signal term
     else (*p)[k] = value;
-    return normalize(out);
+    return out;
   }
   if (type_change) {
     if (!value.is_string()) fail(dotted + ": expected a string, got " + io::detail::short_dump(value));
-    *p = json{{leaf, value}};
+    *p = section_defaults(desc, parts, value.get<std::string>());
     if (parts.size() == 2 && parts[0] == "plant") {
       const PlantType& np = find_plant(value.get<std::string>());
       if (!np.default_friction) out.erase("friction");
-      else if (!out.contains("friction")) out["friction"] = {{"model", np.default_friction}};
+      else if (!out.contains("friction")) out["friction"] = section_defaults(out, {"friction"}, np.default_friction);
     }
   } else {
     (*p)[leaf] = value;
   }
-  return normalize(out);
+  return out;
 }
 
 /// Command-line text as the JSON type of the value it replaces ("25,10" for an array...).
@@ -612,14 +627,14 @@ class LoopScenario final : public Scenario {
   std::string name() const override { return desc_.value("name", "loop"); }
   std::string summary() const override { return desc_.value("summary", ""); }
   json params() const override {
-    json p = desc_;
+    json p = normalize(desc_);
     p.erase("name");
     p.erase("summary");
     p.erase("options");
     return p;
   }
-  json description() const { return desc_; }
-  json describe() const override { return describe_description(desc_, defaults()); }
+  json description() const { return normalize(desc_); }
+  json describe() const override { return describe_description(normalize(desc_), defaults()); }
   void set(const std::string& dotted, const std::string& text) override {
     desc_ = with_value(desc_, dotted, text_value(desc_, dotted, text));
   }
@@ -645,13 +660,17 @@ class LoopScenario final : public Scenario {
     if (desc_.contains("options")) o.merge(options_from_json(desc_["options"], true));
     return o;
   }
-  RunResult run(const RunSettings& opt) const override { return runner_for(desc_).run(desc_, opt); }
+  RunResult run(const RunSettings& opt) const override {
+    const json d = normalize(desc_);
+    return runner_for(d).run(d, opt);
+  }
   double rhs_seconds(long n, const RunOptions& opt) const override {
-    return runner_for(desc_).rhs_seconds(desc_, n, resolve_options(opt, defaults()));
+    const json d = normalize(desc_);
+    return runner_for(d).rhs_seconds(d, n, resolve_options(opt, defaults()));
   }
 
  private:
-  json desc_;
+  json desc_;  ///< normalised at construction; set()/update() may leave it to be checked by validate()
 };
 
 }  // namespace

@@ -398,10 +398,14 @@ class Loop:
     def set(self, key: str, value: Any) -> "Loop":
         """Changes one parameter by its dotted name (``"friction.model"``, ``"controller.delta1"``,
         ``"schedule.1.t"``, ``"reference.0.height"``) and returns the loop. A new ``type``/``model``
-        resets that section to the new type's defaults."""
-        self._desc = json.loads(_core._normalize(json.dumps(self._desc)))
-        d = json.loads(_core._with_value(json.dumps(self._desc), key, json.dumps(_plain(value))))
-        self._desc = d
+        resets that section to the new type's defaults. The loop is checked afterwards."""
+        return self.update({key: value})
+
+    def update(self, changes: Dict[str, Any]) -> "Loop":
+        """Changes several parameters at once (``{"controller.delta1": [...], "controller.delta2": [...]}``,
+        or a section with a dict), then checks the loop: intermediate states may be invalid."""
+        from .scenarios import _overrides
+        self._desc = json.loads(_core._with_values(json.dumps(self._desc), _overrides(dict(changes))))
         return self
 
     def describe(self) -> dict:

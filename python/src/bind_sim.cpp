@@ -92,13 +92,9 @@ void bind_sim(py::module_& m) {
   m.def("_normalize", [](const std::string& desc) {
     return fc::loop_description(*fc::make_loop(parse_json(desc))).dump();
   });
-  m.def("_with_value", [](const std::string& desc, const std::string& key, const std::string& value) {
+  m.def("_with_values", [](const std::string& desc, const std::string& overrides) {
     auto s = fc::make_loop(parse_json(desc));
-    try {
-      s->update(nlohmann::json{{key, parse_json(value)}});
-    } catch (const fc::io::UnknownKey& e) {
-      throw py::key_error(e.what());
-    }
+    apply_overrides(*s, overrides);
     return fc::loop_description(*s).dump();
   });
   m.def("_describe", [](const std::string& name_or_desc, bool is_desc) {

@@ -47,7 +47,7 @@ def settled_after(tr, tol):
 def runs():
     r = {name: fc.run(name) for name in fc.scenarios()}
     r["coulomb-mass events"] = fc.run("coulomb-mass", stick_slip="events")
-    r["pendulum bumpless"] = fc.run("pendulum", **{"schedule.bumpless": True})
+    r["pendulum bumpless"] = fc.run("pendulum", **{"schedule.1.bumpless": True})
     r["pendulum lambda 2,2"] = fc.run("pendulum", **{"controller.lambda": [2.0, 2.0]})
     r["pendulum every step"] = fc.run("pendulum", t_end=15.0, dt_out=1e-4)  # a row per RK4 step (dt = 1e-4)
     r["induction-motor chapter gains"] = fc.run(
@@ -114,8 +114,9 @@ def test_pendulum_readme(runs):
 
 
 def test_pendulum_docs(runs):
-    says("docs/scenarios.md", "matching the cascade to twisting's momentary input (`schedule.bumpless = true`) "
-                              "injects a 0.28 rad transient (max |e| on [15, 20]), while the cascade's observers, "
+    says("docs/scenarios.md", "matching the cascade to twisting's momentary input (`schedule.1.bumpless = true`) "
+                              "injects a 0.71 rad transient (max |e| on [15, 20]; twisting's input at t = 15 is one of +-15, +-45, so "
+                              "this figure jumps with rounding), while the cascade's observers, "
                               "which track the plant from t = 0, let it take over within 0.017 rad on [15, 20]")
     says("docs/scenarios.md", "(with [2, 2] the max error on [15, 30] is 2.5 times larger)")
     says("docs/scenarios.md", "the twisting controller tracks more precisely (max |e| below 1e-6 on [5, 15]) at the "
@@ -125,7 +126,7 @@ def test_pendulum_docs(runs):
                               "IHOSMC) both keep |e| below 5 % of the amplitude, and the IHOSMC's chattering index "
                               "(total variation of u per second) is below 1 % of the twisting controller's.")
     tr = runs["pendulum"]
-    assert figure(max_e(runs["pendulum bumpless"], 15, 20), "0.28")
+    assert figure(max_e(runs["pendulum bumpless"], 15, 20), "0.71")
     assert max_e(tr, 15, 20) < 0.017
     assert figure(max_e(runs["pendulum lambda 2,2"], 15, 30) / max_e(tr, 15, 30), "2.5")
     assert max_e(tr, 5, 15) < 1e-6 and max_e(tr, 15, 30) < 0.02
@@ -148,7 +149,7 @@ def test_induction_motor_readme(runs):
     says("README.md", "the three-loop cascade makes the rotor angle follow eq. (24) within 0.045 rad (0.8 % of the "
                       "amplitude) on [0, 100] against a 0.8 N m load")
     tr = runs["induction-motor"]
-    assert tr.params["disturbance"]["offset"] == 0.8
+    assert tr.params["disturbance"] == {"type": "constant", "value": 0.8}
     assert max_e(tr, 0, 100) < 0.045 and max_e(tr, 0, 100) < 0.008 * 5.6
 
 
