@@ -109,6 +109,26 @@ class Trace:
     def scenario(self) -> Optional[str]:
         return self.meta.get("scenario")
 
+    @property
+    def description(self) -> dict:
+        """The whole loop description that produced the trace (plant, friction, controllers, schedule,
+        signals, run defaults); ``fc.Loop.from_description(tr.description)`` rebuilds the loop."""
+        if "description" in self.meta:
+            return self.meta["description"]
+        d = dict(self.params)
+        if self.scenario:
+            d["name"] = self.scenario
+        return d
+
+    @property
+    def loop(self):
+        """The :class:`fc.Loop` that produced the trace, with the run options it used as its defaults."""
+        from .loop import Loop
+        d = dict(self.description)
+        if self.options:
+            d["options"] = {k: v for k, v in self.options.items() if k != "window_note"}
+        return Loop.from_description(d)
+
     def metrics_over(self, t0: float, t1: float) -> dict:
         """Metrics of the error column ``e`` and input ``u`` over [t0, t1] (same definitions as ``metrics``)."""
         sat = self["u"] != self["u_unsat"] if "u_unsat" in self else None

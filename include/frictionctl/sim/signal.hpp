@@ -206,9 +206,7 @@ struct Table {
     if (y.size() != t.size())
       return {"y", "must have as many samples as t:", static_cast<double>(y.size()), static_cast<double>(t.size())};
     for (std::size_t k = 1; k < t.size(); ++k)
-      if (!(t[k] > t[k - 1]))
-        return {"t", "must be strictly increasing; entry", static_cast<double>(k), std::nan(""),
-                static_cast<int>(k)};
+      if (!(t[k] > t[k - 1])) return {"t", "must be > the previous entry", t[k], t[k - 1], static_cast<int>(k)};
     return {};
   }
   void eval(double tt, double& v, double& dv) const noexcept {
