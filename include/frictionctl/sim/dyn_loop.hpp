@@ -183,17 +183,23 @@ class Schedule {
   }
   int active() const noexcept { return active_; }
 
-  Output evaluate(double t, const CState& xc, const Measurement& y, double r, double dr,
-                  CState& dxc) const noexcept {
+  /// Continuous form on raw state pointers (nc() doubles each): the active stage's law, the later
+  /// stages tracking where they can, the others still.
+  Output evaluate(double t, const double* xc, const Measurement& y, double r, double dr,
+                  double* dxc) const noexcept {
     Output out;
-    dxc.setZero(nc_);
     const int k = active_;
-    stages_[k].controller->evaluate(t, xc.data() + offset_[k], y, r, dr, dxc.data() + offset_[k], out);
+    for (int i = 0; i < offset_[k]; ++i) dxc[i] = 0.0;
+    stages_[k].controller->evaluate(t, xc + offset_[k], y, r, dr, dxc + offset_[k], out);
     out.stage = k;
     for (std::size_t j = static_cast<std::size_t>(k) + 1; j < stages_.size(); ++j)
-      if (stages_[j].controller->can_track())
-        stages_[j].controller->track(xc.data() + offset_[j], y, out.u, dxc.data() + offset_[j]);
+      stages_[j].controller->track(xc + offset_[j], y, out.u, dxc + offset_[j]);  // zeros if it cannot
     return out;
+  }
+  Output evaluate(double t, const CState& xc, const Measurement& y, double r, double dr,
+                  CState& dxc) const noexcept {
+    dxc.resize(nc_);
+    return evaluate(t, xc.data(), y, r, dr, dxc.data());
   }
 
   CState initial_state(const Measurement& y0, double r0) const noexcept {
@@ -304,14 +310,11 @@ class DynLoop {
     ref_.eval(t, r, dr);
     const double d = dist_.value(t);
     const PlantState x = X.template head<nx>();
-    const CState xc = X.tail(nc());
-    CState dxc;
-    const Output out = ctrl_.evaluate(t, xc, measure(x), r, dr, dxc);
+    dX.resize(n());  // X and dX are distinct vectors (the integrators' stage buffers)
+    const Output out = ctrl_.evaluate(t, X.data() + nx, measure(x), r, dr, dX.data() + nx);
     PlantState dx;
     plant_.deriv(x, out.u, d, dx);
-    dX.resize(n());
     dX.template head<nx>() = dx;
-    dX.tail(nc()) = dxc;
   }
 
   Probe probe(double t, const State& X) const noexcept {

@@ -60,7 +60,7 @@ struct Sines {
     return {};
   }
   // The same operations, in the same order, as core/signals.hpp's Signal::eval.
-  void eval(double t, double& v, double& dv) const noexcept {
+  [[gnu::always_inline]] inline void eval(double t, double& v, double& dv) const noexcept {
     double base = offset, dbase = 0.0;
     for (std::size_t i = 0; i < amplitude.size(); ++i) {
       const double arg = omega[i] * t + phase[i];
@@ -239,23 +239,22 @@ class SignalSum {
   const std::vector<Term>& terms() const noexcept { return terms_; }
 
   /// Value and time derivative at t (steps contribute no derivative).
-  void eval(double t, double& v, double& dv) const noexcept {
-    v = dv = 0.0;
-    bool first = true;
-    for (const Term& term : terms_) {
+  // Inlined into the right-hand sides: a call per signal and evaluation costs more than a one-sine sum.
+  [[gnu::always_inline]] inline void eval(double t, double& v, double& dv) const noexcept {
+    const std::size_t n = terms_.size();
+    if (n == 0) {
+      v = dv = 0.0;
+      return;
+    }
+    eval_term(terms_[0], t, v, dv);
+    for (std::size_t i = 1; i < n; ++i) {
       double a, da;
-      std::visit([&](const auto& x) { x.eval(t, a, da); }, term);
-      if (first) {
-        v = a;
-        dv = da;
-        first = false;
-      } else {
-        v += a;
-        dv += da;
-      }
+      eval_term(terms_[i], t, a, da);
+      v += a;
+      dv += da;
     }
   }
-  double value(double t) const noexcept {
+  [[gnu::always_inline]] inline double value(double t) const noexcept {
     double v, dv;
     eval(t, v, dv);
     return v;
@@ -268,6 +267,19 @@ class SignalSum {
   }
 
  private:
+  // A chain of get_if (an index compare each) instead of std::visit: this runs twice per
+  // right-hand side, and visit's dispatch table costs more than the usual one-term sum itself.
+  [[gnu::always_inline]] static inline void eval_term(const Term& term, double t, double& v, double& dv) noexcept {
+    using namespace signal_terms;
+    if (const auto* s = std::get_if<Sines>(&term)) s->eval(t, v, dv);
+    else if (const auto* c = std::get_if<Constant>(&term)) c->eval(t, v, dv);
+    else if (const auto* st = std::get_if<Step>(&term)) st->eval(t, v, dv);
+    else if (const auto* r = std::get_if<Ramp>(&term)) r->eval(t, v, dv);
+    else if (const auto* ch = std::get_if<Chirp>(&term)) ch->eval(t, v, dv);
+    else if (const auto* tb = std::get_if<Table>(&term)) tb->eval(t, v, dv);
+    else v = dv = 0.0;
+  }
+
   std::vector<Term> terms_;
 };
 
