@@ -180,6 +180,28 @@ def bench_step(lines):
     lines.append("")
 
 
+def bench_loop_rhs(lines):
+    """The closed-loop right-hand side of a loop description against the compile-time loop."""
+    exe = ROOT / "build" / "bench" / "bench_loop_rhs"
+    lines += ["### Runtime composition: one right-hand side (Google Benchmark)", "",
+              "The same loop (equations, parameters, states) as a loop description (`DynLoop`: controllers behind a "
+              "virtual call, runtime-sized state, signal sums) and composed at compile time (the embedded "
+              "`ClosedLoop`). The pendulum in its twisting phase (the cascade tracking), the motor's 3-loop cascade.", ""]
+    if not exe.exists():
+        lines += ["(bench_loop_rhs not built: run `make bench`)", ""]
+        return
+    out = subprocess.run([str(exe), "--benchmark_format=json", "--benchmark_repetitions=5",
+                          "--benchmark_report_aggregates_only=true"], capture_output=True, text=True, check=True)
+    med = {b["run_name"]: b["cpu_time"] for b in json.loads(out.stdout)["benchmarks"]
+           if b.get("aggregate_name") == "median"}
+    lines += ["| loop | compile-time [ns] | description [ns] | ratio |", "|---|---|---|---|"]
+    for name in ("Pendulum", "Motor"):
+        ct, de = med[f"BM_{name}Rhs_CompileTime"], med[f"BM_{name}Rhs_Description"]
+        lines.append(f"| {name.lower()} | {ct:.1f} | {de:.1f} | {de / ct:.2f} |")
+        print(lines[-1], flush=True)
+    lines.append("")
+
+
 def bench_memory(lines):
     exe = cli_exe()
     lines += ["### Memory with decimated output", "",
@@ -202,6 +224,7 @@ def main():
     ours = bench_scenarios(args.repeat, lines)
     bench_motor_peer(args.repeat, lines, ours)
     bench_step(lines)
+    bench_loop_rhs(lines)
     bench_memory(lines)
     text = "\n".join(lines)
     print("\n" + text)
