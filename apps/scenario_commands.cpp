@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <iostream>
 
@@ -289,6 +290,13 @@ int run_scenario_command(const ScenarioCommands& cmd) {
     resolved = resolve_options(opt, *s);
   } catch (const std::invalid_argument& e) {
     throw InputError(e.what());
+  }
+  if (!cmd.out.empty() && names_a_file(cmd.name)) {
+    // `run my.json -o my.csv` would write its sidecar over the description being run.
+    std::error_code ec;
+    if (std::filesystem::equivalent(cmd.name, sidecar_path(cmd.out), ec))
+      throw InputError("-o " + cmd.out + ": its sidecar " + sidecar_path(cmd.out) +
+                       " is the loop description being run; choose another output name");
   }
   if (!cmd.out.empty()) {
     try {  // fail on an unwritable path before computing anything

@@ -232,6 +232,10 @@ json normalize_term(const json& in, const std::string& prefix) {
     term["t"] = tr.column(it);
     term["y"] = tr.column(iy);
   }
+  // A sines term without phases has them all zero (the docs' default), as many as amplitudes.
+  if (term.is_object() && term.value("type", "") == "sines" && !term.contains("phase") && term.contains("amplitude") &&
+      term["amplitude"].is_array())
+    term["phase"] = std::vector<double>(term["amplitude"].size(), 0.0);
   const std::string sec = prefix.substr(0, prefix.size() - 1);
   return normalize_typed(term, sec, signal_types(), "signal term");
 }

@@ -27,3 +27,10 @@ def test_python_tutorial_runs(tmp_path, capsys):
     assert (tmp_path / "maglev.png").exists() and (tmp_path / "lugre.png").exists()
     # the closed loop of one's own tracks
     assert "max |e| over the last 5 s:" in out
+    # the compiled loop of one's own: the sentence after the example states these bounds
+    m = re.search(r"max \|e\| on \[65, 100\]: super-twisting ([0-9.]+), IHOSMC ([0-9.]+)", out)
+    assert m, out
+    assert float(m.group(1)) < 0.03 and float(m.group(2)) < 0.01
+    assert "IHOSMC's error on [65, 100] is below 0.01 and super-twisting's\nbelow 0.03" in DOC.read_text()
+    assert "<Loop mass-lugre: plant coulomb-mass, friction lugre, controller(super-twisting)@0>" in out
+    assert (tmp_path / "mass-lugre.json").exists()

@@ -335,3 +335,28 @@ def test_describe_works_on_any_loop_with_units_of_the_plant():
                                               "range": "coulomb|dahl|stribeck|lugre|stick-slip"}
     assert {p["name"] for p in fc.describe("coulomb-mass")["parameters"]["friction"]} >= {"Fc", "Fs"}
     assert fc.describe("coulomb-mass")["parameters"]["friction"][1]["unit"] == "N"
+
+
+def test_the_worked_example_of_docs_scenarios_runs_as_stated(cli, tmp_path):
+    import re
+    from pathlib import Path
+    doc = (Path(__file__).resolve().parents[2] / "docs" / "scenarios.md").read_text()
+    block = next(b for b in re.findall(r"```json\n(.*?)```", doc, flags=re.S) if "mass-lugre-super-twisting" in b)
+    path = tmp_path / "mass-lugre.json"
+    path.write_text(block)
+    assert "frictionctl run mass-lugre.json -o run.csv    # max |e| on [65, 100] below 0.03" in doc
+    assert "it keeps the error on [65, 100] below 0.01" in doc
+    code, out, err = cli("run", path, "-o", tmp_path / "mass-lugre.csv")  # the sidecar would be the input
+    assert code == 2 and "is the loop description being run" in err and path.read_text() == block
+    code, out, err = cli("run", path, "-o", tmp_path / "run.csv")
+    assert code == 0, err
+    side = json.loads((tmp_path / "run.json").read_text())["parameters"]
+    tr = fc.read_trace(tmp_path / "run.csv")
+    assert tr.metrics["window"] == [65.0, 100.0] and tr.metrics["max_abs_error"] < 0.03
+    assert tr.description["controller"]["type"] == "super-twisting" and side["plant"]["type"] == "coulomb-mass"
+    code, out, err = cli("run", path, "--set", "controller.type=ihosmc", "--set", "controller.u_min=-10",
+                         "--set", "controller.u_max=10", "-o", tmp_path / "ihosmc.csv")
+    assert code == 0, err
+    casc = fc.read_trace(tmp_path / "ihosmc.csv")
+    assert casc.params["controller"]["lambda"] == [5.0, 5.0] and casc.params["controller"]["delta1"] == [25.0, 10.0]
+    assert casc.metrics["max_abs_error"] < 0.01
