@@ -22,7 +22,7 @@
 #include "frictionctl/plants/maglev.hpp"
 #include "frictionctl/plants/pendulum.hpp"
 #include "frictionctl/sim/loop.hpp"
-#include "loop_run.hpp"
+#include "frictionctl/sim/loop_run.hpp"
 #include "presets.hpp"
 
 namespace frictionctl {
@@ -56,57 +56,32 @@ std::string join(const std::vector<std::string>& v, const char* sep = ", ") {
   return s;
 }
 
-// ---- parameter types: a name, and the three things done with its Params struct ---------------
+// ---- parameter types and the registries -------------------------------------------------------
 
-struct ParamType {
-  std::string name;
-  std::string summary;
-  json (*defaults)();
-  json (*normalize)(const json& values, const std::string& prefix);
-  json (*describe)(const json& values);
-};
+using loop_detail::ModelRunner;
+using loop_detail::ParamType;
+using loop_detail::param_type;
 
-template <typename P>
-json defaults_of() {
-  return io::to_json(P{});
-}
-template <typename P>
-json normalize_as(const json& values, const std::string& prefix) {
-  P p{};
-  io::update_from_json(p, values, prefix);
-  io::throw_if_invalid(p, prefix);
-  return io::to_json(p);
-}
-template <typename P>
-json describe_as(const json& values) {
-  P p{};
-  io::update_from_json(p, values, "");
-  return io::describe(p);
-}
-template <typename P>
-ParamType ptype(std::string name, std::string summary) {
-  return {std::move(name), std::move(summary), &defaults_of<P>, &normalize_as<P>, &describe_as<P>};
-}
-
-const std::vector<ParamType>& friction_types() {
-  static const std::vector<ParamType> t{
-      ptype<CoulombParams<double>>("coulomb", "Coulomb with viscous term and stiction (Karnopp band or exact events)"),
-      ptype<DahlParams<double>>("dahl", "Dahl's first-order bristle model, eq. (2)"),
-      ptype<StribeckParams<double>>("stribeck", "static Stribeck curve with viscous term, eq. (3)"),
-      ptype<LuGreParams<double>>("lugre", "LuGre bristle model, eq. (4)/(22)-(23)"),
-      ptype<StickSlipParams<double>>("stick-slip", "the composite stick-slip law, eq. (5)-(6)"),
+std::vector<ParamType>& friction_registry() {
+  static std::vector<ParamType> t{
+      param_type<CoulombParams<double>>("coulomb", "Coulomb with viscous term and stiction (Karnopp band or exact events)"),
+      param_type<DahlParams<double>>("dahl", "Dahl's first-order bristle model, eq. (2)"),
+      param_type<StribeckParams<double>>("stribeck", "static Stribeck curve with viscous term, eq. (3)"),
+      param_type<LuGreParams<double>>("lugre", "LuGre bristle model, eq. (4)/(22)-(23)"),
+      param_type<StickSlipParams<double>>("stick-slip", "the composite stick-slip law, eq. (5)-(6)"),
   };
   return t;
 }
+const std::vector<ParamType>& friction_types() { return friction_registry(); }
 
 template <int N>
 const std::vector<ParamType>& controller_types_n() {
   static const std::vector<ParamType> t{
-      ptype<CascadeParams<double, N>>("ihosmc", "recursive IHOSMC cascade with uncertainty observers, one loop per chain state"),
-      ptype<TwistingParams<double>>("twisting", "twisting law u = -r1 sign(e) - r2 sign(e')"),
-      ptype<SuperTwistingParams<double>>("super-twisting", "super-twisting on s = e' + c e"),
-      ptype<PidParams<double>>("pid", "PID with anti-windup"),
-      ptype<NullParams<double>>("none", "u = 0 (control off)"),
+      param_type<CascadeParams<double, N>>("ihosmc", "recursive IHOSMC cascade with uncertainty observers, one loop per chain state"),
+      param_type<TwistingParams<double>>("twisting", "twisting law u = -r1 sign(e) - r2 sign(e')"),
+      param_type<SuperTwistingParams<double>>("super-twisting", "super-twisting on s = e' + c e"),
+      param_type<PidParams<double>>("pid", "PID with anti-windup"),
+      param_type<NullParams<double>>("none", "u = 0 (control off)"),
   };
   return t;
 }
@@ -117,38 +92,30 @@ const std::vector<ParamType>& controller_types_for(int n_chain) {
 const std::vector<ParamType>& signal_types() {
   using namespace signal_terms;
   static const std::vector<ParamType> t{
-      ptype<Sines>(Sines::type, Sines::summary),          ptype<Constant>(Constant::type, Constant::summary),
-      ptype<Step>(Step::type, Step::summary),             ptype<Ramp>(Ramp::type, Ramp::summary),
-      ptype<Chirp>(Chirp::type, Chirp::summary),          ptype<Table>(Table::type, Table::summary),
+      param_type<Sines>(Sines::type, Sines::summary),          param_type<Constant>(Constant::type, Constant::summary),
+      param_type<Step>(Step::type, Step::summary),             param_type<Ramp>(Ramp::type, Ramp::summary),
+      param_type<Chirp>(Chirp::type, Chirp::summary),          param_type<Table>(Table::type, Table::summary),
   };
   return t;
 }
 
-struct PlantType {
-  ParamType params;
-  int n_chain;
-  bool rotary;                   ///< friction in N m against rad/s
-  const char* default_friction;  ///< nullptr: the friction is part of the plant's equations
-  const char* builtin_friction;  ///< what that built-in friction is
-  const std::vector<loop_detail::ModelRunner>* (*runners)();
-  Runner (*builtin_runner)();
-};
+using PlantType = PlantInfo;
 
-const std::vector<PlantType>& plant_types_table() {
-  static const std::vector<PlantType> t{
-      {ptype<CoulombMassParams<double>>("coulomb-mass", "mass on a spring with friction, eq. (18)"), 2, false,
-       "coulomb", nullptr, [] { return &loop_detail::coulomb_mass_runners(); }, nullptr},
-      {ptype<PendulumParams<double>>("pendulum", "pendulum with viscous and Coulomb friction, eq. (20)"), 2, true,
-       nullptr, "viscous v_s x2 + Coulomb p_s sign(x2) torque, part of eq. (20) (plant.v_s, plant.p_s)", nullptr,
-       &loop_detail::pendulum_runner},
-      {ptype<InductionMotorParams<double>>("induction-motor", "field-oriented induction motor, eq. (21)"), 3, true,
-       "lugre", nullptr, [] { return &loop_detail::induction_motor_runners(); }, nullptr},
-      {ptype<MaglevParams<double>>("maglev", "superconducting levitation with hysteresis, eq. (25)-(26)"), 2, false,
-       nullptr, "the hysteretic levitation force of eq. (26) (plant.F0, mu1, mu2, eps)", nullptr,
-       &loop_detail::maglev_runner},
+std::vector<PlantInfo>& plant_registry() {
+  static std::vector<PlantInfo> t{
+      {param_type<CoulombMassParams<double>>("coulomb-mass", "mass on a spring with friction, eq. (18)"), 2, false,
+       "coulomb", "", loop_detail::coulomb_mass_runners(), {}},
+      {param_type<PendulumParams<double>>("pendulum", "pendulum with viscous and Coulomb friction, eq. (20)"), 2, true,
+       "", "viscous v_s x2 + Coulomb p_s sign(x2) torque, part of eq. (20) (plant.v_s, plant.p_s)", {},
+       loop_detail::pendulum_runner()},
+      {param_type<InductionMotorParams<double>>("induction-motor", "field-oriented induction motor, eq. (21)"), 3, true,
+       "lugre", "", loop_detail::induction_motor_runners(), {}},
+      {param_type<MaglevParams<double>>("maglev", "superconducting levitation with hysteresis, eq. (25)-(26)"), 2, false,
+       "", "the hysteretic levitation force of eq. (26) (plant.F0, mu1, mu2, eps)", {}, loop_detail::maglev_runner()},
   };
   return t;
 }
+const std::vector<PlantInfo>& plant_types_table() { return plant_registry(); }
 
 template <typename T>
 std::vector<std::string> names_of(const std::vector<T>& table) {
@@ -270,9 +237,9 @@ json normalize(const json& in) {
   const PlantType& plant = find_plant(in["plant"]["type"].get<std::string>());
   out["plant"] = normalize_typed(in["plant"], "plant", {plant.params}, "plant type");
   // friction
-  if (plant.default_friction) {
+  if (!plant.default_friction.empty()) {
     out["friction"] = normalize_typed(in.contains("friction") ? in["friction"] : json::object(), "friction",
-                                      friction_types(), "friction model", plant.default_friction);
+                                      friction_types(), "friction model", plant.default_friction.c_str());
   } else if (in.contains("friction")) {
     const json& f = in["friction"];
     const std::string model = f.is_object() && f.contains("model") && f["model"].is_string() ? f["model"].get<std::string>() : "";
@@ -388,9 +355,9 @@ const PlantType& plant_of(const json& desc) { return find_plant(desc.at("plant")
 
 Runner runner_for(const json& desc) {
   const PlantType& p = plant_of(desc);
-  if (!p.default_friction) return p.builtin_runner();
+  if (p.default_friction.empty()) return p.builtin_runner;
   const std::string model = desc.at("friction").at("model").get<std::string>();
-  for (const auto& r : *p.runners())
+  for (const auto& r : p.runners)
     if (model == r.model) return r.runner;
   fail("friction.model = '" + model + "': not compiled for plant '" + p.params.name + "'");
 }
@@ -492,7 +459,7 @@ json with_value(const json& desc, const std::string& dotted, const json& value) 
   if (type_change && (*parent)[leaf] == value) return desc;  // the same type: nothing to reset
   if (!parent && parts[0] == "friction" && desc.contains("plant")) {
     const PlantType& pt = plant_of(desc);
-    if (!pt.default_friction)
+    if (pt.default_friction.empty())
       fail(dotted + ": plant '" + pt.params.name + "' has its friction in its own equations (" + pt.builtin_friction +
            "); no friction model applies");
   }
@@ -516,7 +483,7 @@ json with_value(const json& desc, const std::string& dotted, const json& value) 
     *p = section_defaults(desc, parts, value.get<std::string>());
     if (parts.size() == 2 && parts[0] == "plant") {
       const PlantType& np = find_plant(value.get<std::string>());
-      if (!np.default_friction) out.erase("friction");
+      if (np.default_friction.empty()) out.erase("friction");
       else if (!out.contains("friction")) out["friction"] = section_defaults(out, {"friction"}, np.default_friction);
     }
   } else {
@@ -711,6 +678,50 @@ std::unique_ptr<Scenario> make_loop(const nlohmann::json& description) {
 nlohmann::json loop_description(const Scenario& s) {
   if (const auto* l = dynamic_cast<const LoopScenario*>(&s)) return l->description();
   throw std::invalid_argument("not a loop description");
+}
+
+void add_plant_type(PlantInfo info) {
+  const std::string& name = info.params.name;
+  if (name.empty()) fail("add_plant_type: a plant type needs a name");
+  for (const auto& p : plant_registry())
+    if (p.params.name == name) fail("add_plant_type: a plant type '" + name + "' exists already");
+  if (info.n_chain != 2 && info.n_chain != 3)
+    fail("add_plant_type: plant '" + name + "' has a chain of " + std::to_string(info.n_chain) +
+         " states; loops are compiled for chains of 2 or 3");
+  if (info.default_friction.empty() ? !info.builtin_runner.run : info.runners.empty())
+    fail("add_plant_type: plant '" + name + "' has no compiled runner");
+  plant_registry().push_back(std::move(info));
+}
+
+void add_friction_model(ParamType params, const std::vector<ModelRunner>& per_plant) {
+  for (const auto& f : friction_registry())
+    if (f.name == params.name) fail("add_friction_model: a friction model '" + params.name + "' exists already");
+  for (const auto& r : per_plant) {
+    bool found = false;
+    for (auto& p : plant_registry())
+      if (p.params.name == r.model && !p.default_friction.empty()) {
+        p.runners.push_back({params.name, r.runner});
+        found = true;
+      }
+    if (!found) fail("add_friction_model: no friction-template plant '" + r.model + "'");
+  }
+  friction_registry().push_back(std::move(params));
+}
+
+void add_model_runner(const std::string& plant_type, ModelRunner runner) {
+  bool known = false;
+  for (const auto& f : friction_registry()) known = known || f.name == runner.model;
+  if (!known) fail("add_model_runner: no friction model '" + runner.model + "' (register it first)");
+  for (auto& p : plant_registry()) {
+    if (p.params.name != plant_type) continue;
+    if (p.default_friction.empty()) fail("add_model_runner: plant '" + plant_type + "' has built-in friction");
+    for (const auto& r : p.runners)
+      if (r.model == runner.model)
+        fail("add_model_runner: model '" + runner.model + "' is compiled for plant '" + plant_type + "' already");
+    p.runners.push_back(std::move(runner));
+    return;
+  }
+  fail("add_model_runner: no plant type '" + plant_type + "'");
 }
 
 std::vector<std::string> plant_types() { return names_of(plant_types_table()); }

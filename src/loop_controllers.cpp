@@ -7,7 +7,7 @@
 #include "frictionctl/control/pid.hpp"
 #include "frictionctl/control/super_twisting.hpp"
 #include "frictionctl/control/twisting.hpp"
-#include "loop_run.hpp"
+#include "frictionctl/sim/loop_run.hpp"
 
 namespace frictionctl::loop_detail {
 

@@ -2,7 +2,7 @@
 // levitated magnet (eq. 25-26), compiled for loops.
 #include "frictionctl/plants/maglev.hpp"
 #include "frictionctl/plants/pendulum.hpp"
-#include "loop_run.hpp"
+#include "frictionctl/sim/loop_run.hpp"
 
 namespace frictionctl::loop_detail {
 

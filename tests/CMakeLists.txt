@@ -33,6 +33,18 @@ add_test(NAME package.find_package_consumer
            -DCXX=${CMAKE_CXX_COMPILER}
            -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/consumer.cmake)
 
+# A plant and a friction model of one's own, registered for loop descriptions
+# (examples/custom_parts), built against a fresh install.
+add_test(NAME package.custom_parts
+         COMMAND ${CMAKE_COMMAND}
+           -DBUILD_DIR=${PROJECT_BINARY_DIR}
+           -DSOURCE_DIR=${PROJECT_SOURCE_DIR}/examples/custom_parts
+           -DWORK_DIR=${PROJECT_BINARY_DIR}/custom-parts-check
+           -DGENERATOR=${CMAKE_GENERATOR}
+           -DCXX=${CMAKE_CXX_COMPILER}
+           -DEXE=custom_parts
+           -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/consumer.cmake)
+
 # The header-only core outside CMake: the umbrella header compiles with only the include
 # directory and Eigen's on the command line (nothing generated, nothing linked).
 add_test(NAME header_only.umbrella_without_cmake

@@ -1,5 +1,6 @@
 # Run with cmake -P: installs frictionctl's dev component into WORK_DIR/prefix, then builds and
-# runs the consumer project in SOURCE_DIR against it. Fails (non-zero) at the first error.
+# runs the project in SOURCE_DIR against it (its program EXE, default consumer). Fails (non-zero)
+# at the first error.
 file(REMOVE_RECURSE "${WORK_DIR}")
 foreach(step IN ITEMS install configure build run)
   if(step STREQUAL "install")
@@ -10,7 +11,10 @@ foreach(step IN ITEMS install configure build run)
   elseif(step STREQUAL "build")
     set(cmd "${CMAKE_COMMAND}" --build "${WORK_DIR}/build")
   else()
-    set(cmd "${WORK_DIR}/build/consumer")
+    if(NOT EXE)
+      set(EXE consumer)
+    endif()
+    set(cmd "${WORK_DIR}/build/${EXE}")
   endif()
   execute_process(COMMAND ${cmd} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
   message("${out}")

@@ -1,6 +1,9 @@
-// Private to src/: from a normalised loop description (JSON, see loop.cpp) to a compiled DynLoop
-// and its run. One PlantRunner<Plant> is instantiated per plant type and friction model, in the
-// loop_run_*.cpp files; loop.cpp picks one by name.
+// From a normalised loop description (JSON, sim/loop.hpp) to a compiled DynLoop and its run, and the
+// registry that makes plant types and friction models available to descriptions. One
+// PlantRunner<Plant> is instantiated per plant type and friction model: the library's in
+// src/loop_run_*.cpp, a user's own by register_plant / register_friction_plant /
+// register_friction_model below, called once before the first loop is built (not thread-safe).
+// Not embedded.
 #pragma once
 
 #include <chrono>
@@ -11,7 +14,10 @@
 
 #include <nlohmann/json.hpp>
 
+#include "frictionctl/friction.hpp"
 #include "frictionctl/io/params_io.hpp"
+#include "frictionctl/plants/coulomb_mass.hpp"
+#include "frictionctl/plants/induction_motor.hpp"
 #include "frictionctl/sim/dyn_loop.hpp"
 #include "frictionctl/sim/scenario.hpp"
 #include "frictionctl/sim/signal.hpp"
@@ -154,25 +160,127 @@ struct PlantRunner {
   }
 };
 
-/// What loop.cpp needs of a plant type with a given friction model.
+/// What the description layer needs of a plant type with a given friction model.
 struct Runner {
-  RunResult (*run)(const json& desc, const RunSettings& opt);
-  double (*rhs_seconds)(const json& desc, long n, RunSettings opt);
+  RunResult (*run)(const json& desc, const RunSettings& opt) = nullptr;
+  double (*rhs_seconds)(const json& desc, long n, RunSettings opt) = nullptr;
 };
 
 template <typename Plant>
-constexpr Runner runner_of() {
+Runner runner_of() {
   return Runner{&PlantRunner<Plant>::run, &PlantRunner<Plant>::rhs_seconds};
 }
 
-/// Runners by friction model name, per plant (loop_run_*.cpp).
+/// A runner per friction model name, for a plant with a friction template.
 struct ModelRunner {
-  const char* model;
+  std::string model;
   Runner runner;
 };
+
+/// A parameter struct as the description layer handles it: a name, defaults, and normalising and
+/// describing a section's values.
+struct ParamType {
+  std::string name;
+  std::string summary;
+  json (*defaults)();
+  json (*normalize)(const json& values, const std::string& prefix);
+  json (*describe)(const json& values);
+};
+
+template <typename P>
+json defaults_of() {
+  return io::to_json(P{});
+}
+template <typename P>
+json normalize_as(const json& values, const std::string& prefix) {
+  P p{};
+  io::update_from_json(p, values, prefix);
+  io::throw_if_invalid(p, prefix);
+  return io::to_json(p);
+}
+template <typename P>
+json describe_as(const json& values) {
+  P p{};
+  io::update_from_json(p, values, "");
+  return io::describe(p);
+}
+template <typename P>
+ParamType param_type(std::string name, std::string summary) {
+  return {std::move(name), std::move(summary), &defaults_of<P>, &normalize_as<P>, &describe_as<P>};
+}
+
+template <template <typename, typename> class PlantT>
+std::vector<ModelRunner> library_model_runners() {
+  return {{Coulomb<double>::name, runner_of<PlantT<double, Coulomb<double>>>()},
+          {Dahl<double>::name, runner_of<PlantT<double, Dahl<double>>>()},
+          {Stribeck<double>::name, runner_of<PlantT<double, Stribeck<double>>>()},
+          {LuGre<double>::name, runner_of<PlantT<double, LuGre<double>>>()},
+          {StickSlip<double>::name, runner_of<PlantT<double, StickSlip<double>>>()}};
+}
+
 const std::vector<ModelRunner>& coulomb_mass_runners();
 const std::vector<ModelRunner>& induction_motor_runners();
 Runner pendulum_runner();
 Runner maglev_runner();
 
 }  // namespace frictionctl::loop_detail
+
+namespace frictionctl {
+
+/// A plant type as loop descriptions know it.
+struct PlantInfo {
+  loop_detail::ParamType params;   ///< params.name is the description's "type"
+  int n_chain = 2;                 ///< chained states the controllers measure: 2 or 3
+  bool rotary = false;             ///< friction parameters in N m and rad/s (describe's units)
+  std::string default_friction;    ///< the default friction model; empty: friction is part of the equations
+  std::string builtin_friction;    ///< what that built-in friction is (for the message refusing a model)
+  std::vector<loop_detail::ModelRunner> runners;  ///< per friction model, for a plant with a friction template
+  loop_detail::Runner builtin_runner;             ///< for a plant with built-in friction
+};
+
+/// Adds a plant type; throws std::invalid_argument if the name is taken or the chain is not 2 or 3.
+void add_plant_type(PlantInfo info);
+/// Adds a friction model; per_plant: {plant type, the runner of that plant with this model}.
+void add_friction_model(loop_detail::ParamType params, const std::vector<loop_detail::ModelRunner>& per_plant);
+/// Adds the runner of a registered friction model on a registered friction-template plant.
+void add_model_runner(const std::string& plant_type, loop_detail::ModelRunner runner);
+
+/// A plant whose friction is written into its own equations (like the pendulum's eq. 20): one
+/// class with Params (reflected fields), n_chain, nx, State, deriv, jacobian, friction_force,
+/// nominal_gains and initial_state.
+template <typename Plant>
+void register_plant(const std::string& type, const std::string& summary, const std::string& builtin_friction,
+                    bool rotary = false) {
+  PlantInfo info{loop_detail::param_type<typename Plant::Params>(type, summary), Plant::n_chain, rotary, "",
+                 builtin_friction, {}, loop_detail::runner_of<Plant>()};
+  add_plant_type(std::move(info));
+}
+
+/// A plant template PlantT<Scalar, Friction> (like CoulombMass): compiled with every library
+/// friction model, `default_model` when a description names none.
+template <template <typename, typename> class PlantT>
+void register_friction_plant(const std::string& type, const std::string& summary, const std::string& default_model,
+                             bool rotary = false) {
+  using Params = typename PlantT<double, Coulomb<double>>::Params;
+  PlantInfo info{loop_detail::param_type<Params>(type, summary), PlantT<double, Coulomb<double>>::n_chain, rotary,
+                 default_model, "", loop_detail::library_model_runners<PlantT>(), {}};
+  add_plant_type(std::move(info));
+}
+
+/// A friction model class (like friction/dahl.hpp: Params, nz, State, dz, force, partials,
+/// steady_force) on the library's friction-template plants, coulomb-mass and induction-motor.
+template <typename Model>
+void register_friction_model(const std::string& name, const std::string& summary) {
+  add_friction_model(loop_detail::param_type<typename Model::Params>(name, summary),
+                     {{"coulomb-mass", loop_detail::runner_of<CoulombMass<double, Model>>()},
+                      {"induction-motor", loop_detail::runner_of<InductionMotor<double, Model>>()}});
+}
+
+/// Compiles friction model Model on the friction-template plant PlantT, both registered already
+/// under the names given (a model of one's own on a plant of one's own).
+template <template <typename, typename> class PlantT, typename Model>
+void register_friction_pair(const std::string& plant_type, const std::string& model) {
+  add_model_runner(plant_type, {model, loop_detail::runner_of<PlantT<double, Model>>()});
+}
+
+}  // namespace frictionctl
