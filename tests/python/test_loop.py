@@ -360,3 +360,29 @@ def test_the_worked_example_of_docs_scenarios_runs_as_stated(cli, tmp_path):
     casc = fc.read_trace(tmp_path / "ihosmc.csv")
     assert casc.params["controller"]["lambda"] == [5.0, 5.0] and casc.params["controller"]["delta1"] == [25.0, 10.0]
     assert casc.metrics["max_abs_error"] < 0.01
+
+
+def test_exact_stick_slip_on_the_motor_with_coulomb_friction():
+    # Open loop (u = 0): the load torque 1.2 sin(t) against Coulomb friction with Fs = 0.8, Fc = 0.5.
+    # Stuck from rest until |1.2 sin t| = Fs (t = asin(2/3)), then sliding backwards until the speed
+    # is 0 again: the slide phase against scipy on the same equations (J x2' = K_T x3 - d + Fc,
+    # x3' = a1 x2 + a2 x3), with the stop located by scipy's event finder.
+    from scipy.integrate import solve_ivp
+    d = {"plant": {"type": "induction-motor"}, "friction": {"model": "coulomb", "Fc": 0.5, "Fs": 0.8},
+         "controller": {"type": "none"}, "disturbance": {"type": "sines", "amplitude": [1.2], "omega": [1.0]}}
+    tr = fc.simulate(fc.Loop.from_description(d), t_end=8.0, stick_slip="events", rtol=1e-10, atol=1e-12)
+    log = tr.solver["stick_slip"]["log"]
+    assert [m for _, m in log[:4]] == ["stick", "slide-", "stick", "slide+"]
+    t_break, t_stop = float(log[1][0]), float(log[2][0])
+    assert t_break == pytest.approx(math.asin(0.8 / 1.2), abs=1e-9)
+    p = fc.InductionMotor().params
+    rhs = lambda t, y: [(p["K_T"] * y[1] - 1.2 * math.sin(t) + 0.5) / p["J"], p["a1"] * y[0] + p["a2"] * y[1]]
+    stop = lambda t, y: y[0]
+    stop.terminal, stop.direction = True, 1
+    ref = solve_ivp(rhs, (t_break, 8.0), [0.0, 0.0], events=stop, rtol=1e-12, atol=1e-14, method="Radau",
+                    first_step=1e-6)
+    assert t_stop == pytest.approx(ref.t_events[0][0], abs=1e-7)
+    stuck = (tr.t > t_stop + 1e-3) & (tr.t < float(log[3][0]) - 1e-3)
+    # stuck: the speed is zero to far below atol (CVODE's Newton iterations with a Jacobian kept from
+    # the slide phase leave rounding-level residues where the current x3 still moves)
+    assert stuck.any() and np.max(np.abs(tr.x2[stuck])) < 1e-20

@@ -59,8 +59,12 @@ class InductionMotor {
 
   explicit InductionMotor(const Params& p = {}, const Friction& fr = {}) noexcept : p_(p), fr_(fr) {}
 
+  /// The state component friction acts on (stick/slip events watch it).
+  static constexpr int velocity_index = 1;
+
   const Params& params() const noexcept { return p_; }
   const Friction& friction() const noexcept { return fr_; }
+  Friction& friction() noexcept { return fr_; }
 
   /// Plant parameters first, then the friction model's (whose field names are unprefixed).
   ParamError validate() const noexcept {
@@ -70,6 +74,9 @@ class InductionMotor {
 
   /// Electromagnetic torque minus load: the torque stiction has to balance.
   Scalar applied_torque(const State& x, Scalar d) const noexcept { return p_.K_T * x(2) - d; }
+
+  /// The torque stiction has to balance, under the name the stick/slip events use.
+  Scalar applied_force(const State& x, Scalar /*u*/, Scalar d) const noexcept { return applied_torque(x, d); }
 
   Scalar friction_force(const State& x, Scalar /*u*/, Scalar d) const noexcept {
     return fr_.force(z_of(x), x(1), x(0), applied_torque(x, d));
