@@ -386,3 +386,16 @@ def test_exact_stick_slip_on_the_motor_with_coulomb_friction():
     # stuck: the speed is zero to far below atol (CVODE's Newton iterations with a Jacobian kept from
     # the slide phase leave rounding-level residues where the current x3 still moves)
     assert stuck.any() and np.max(np.abs(tr.x2[stuck])) < 1e-20
+
+
+def test_friction_states_get_an_absolute_tolerance_scaled_to_their_range():
+    # LuGre's z spans Fs/sigma0 = 1.5e-5; with the plain atol = 1e-9 its error reached 5e-10, which
+    # sigma1 dz/dt amplified into 0.08 N m in the trace's F column. Scaled, the F column follows a
+    # tight reference run to 0.011 on the motor preset's first 20 s (and the steps drop by 6 %).
+    ref = fc.run("induction-motor", t_end=20.0, rtol=1e-11, atol=1e-15)
+    tr = fc.run("induction-motor", t_end=20.0)
+    atol = tr.solver["atol_per_state"]
+    assert atol[:3] == [1e-9] * 3 and atol[3] == pytest.approx(1e-9 * 1.5 / 1e5) and atol[4:] == [1e-9] * 6
+    assert np.max(np.abs(tr.F - ref.F)) < 0.02
+    assert np.max(np.abs(tr.z - ref.z)) < 3e-10
+    assert np.max(np.abs(tr.x1 - ref.x1)) < 2e-6

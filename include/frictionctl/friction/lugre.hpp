@@ -99,6 +99,15 @@ class LuGre {
   /// At constant v, z settles at g(v) sign(v) / sigma0, so F = g(v) sign(v) + sigma2 v.
   Scalar steady_force(Scalar v) const noexcept { return g(v) * sign(v) + p_.sigma2 * v; }
 
+  /// The size of z's range, Fs / sigma0 (the largest steady deflection): the simulator scales
+  /// z's absolute tolerance by it, so that sigma0 z and sigma1 dz/dt, hence F, are as accurate as
+  /// the mechanical states (a z error of atol would be a force error of sigma0 atol and more).
+  State state_scale() const noexcept {
+    State s;
+    s(0) = p_.Fs / p_.sigma0;
+    return s;
+  }
+
   /// Steady bristle deflection at constant v.
   State steady_state(Scalar v) const noexcept {
     State z;

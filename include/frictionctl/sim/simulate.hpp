@@ -276,6 +276,32 @@ inline nlohmann::json stats_json(const CvodeStats& s) {
           {"last_order", s.last_order}};
 }
 
+template <typename Fr, typename = void>
+struct has_state_scale : std::false_type {};
+template <typename Fr>
+struct has_state_scale<Fr, std::void_t<decltype(std::declval<const Fr&>().state_scale())>> : std::true_type {};
+template <typename P, typename = void>
+struct has_friction_states : std::false_type {};
+template <typename P>
+struct has_friction_states<P, std::void_t<decltype(std::declval<const P&>().friction()), decltype(P::nz)>>
+    : std::true_type {};
+
+/// CVODE's absolute tolerance per state: atol for every state, times the friction model's
+/// state_scale() (at most 1) for its internal states, which sit last in the plant state.
+template <typename Plant>
+std::vector<double> atol_vector(const Plant& plant, double atol, int n) {
+  std::vector<double> a(static_cast<std::size_t>(n), atol);
+  if constexpr (has_friction_states<Plant>::value) {
+    using Fr = std::decay_t<decltype(plant.friction())>;
+    if constexpr (has_state_scale<Fr>::value && Fr::nz > 0) {
+      const auto scale = plant.friction().state_scale();
+      for (int k = 0; k < Fr::nz; ++k)
+        a[static_cast<std::size_t>(Plant::nx - Fr::nz + k)] = atol * std::min(1.0, static_cast<double>(scale(k)));
+    }
+  }
+  return a;
+}
+
 inline CvodeOptions cvode_options(const RunSettings& opt) {
   CvodeOptions co;
   co.rtol = opt.rtol;
@@ -426,7 +452,9 @@ RunResult simulate(const Loop& loop, const typename Loop::PlantState& x0, const 
       solver["dt"] = opt.dt;
       solver["dt_max_used"] = h_max;
     } else {
-      CvodeOde<sim_detail::LoopRhs<Loop>> ode(sim_detail::LoopRhs<Loop>{&live}, 0.0, X0, sim_detail::cvode_options(opt));
+      CvodeOptions co = sim_detail::cvode_options(opt);
+      co.atol_vec = sim_detail::atol_vector(loop.plant(), opt.atol, static_cast<int>(X0.size()));
+      CvodeOde<sim_detail::LoopRhs<Loop>> ode(sim_detail::LoopRhs<Loop>{&live}, 0.0, X0, co);
       auto& cv = ode.solver();
       // Output times are interpolated (CV_NORMAL); only discontinuities stop the solver: the stop
       // time is always the next event (or t_end), so no step ever straddles a switch.
@@ -472,6 +500,7 @@ RunResult simulate(const Loop& loop, const typename Loop::PlantState& x0, const 
       solver["rhs_evals"] = st.total_rhs_evals();
       solver["rtol"] = opt.rtol;
       solver["atol"] = opt.atol;
+      solver["atol_per_state"] = co.atol_vec;  // friction states scaled to their range
     }
     if (!switches.empty()) solver["switches"] = switches;
   } else {
@@ -505,7 +534,9 @@ RunResult simulate(const Loop& loop, const typename Loop::PlantState& x0, const 
     std::optional<CvodeOde<sim_detail::HeldRhs<Loop>>> ode;
     long rk_steps = 0;
     if (opt.integrator == "cvode") {
-      ode.emplace(sim_detail::HeldRhs<Loop>{&loop, &u}, 0.0, x, sim_detail::cvode_options(opt));
+      CvodeOptions co = sim_detail::cvode_options(opt);
+      co.atol_vec = sim_detail::atol_vector(loop.plant(), opt.atol, static_cast<int>(x.size()));
+      ode.emplace(sim_detail::HeldRhs<Loop>{&loop, &u}, 0.0, x, co);
     }
     double t = 0.0;
     // tb: where to go now (an output, sample or event time); t_break: the next sample or event,
