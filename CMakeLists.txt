@@ -27,6 +27,7 @@ include(cmake/frictionctl_require.cmake)
 frictionctl_require(Eigen3 libeigen3-dev 3.4 NO_MODULE)
 frictionctl_require(SUNDIALS libsundials-dev COMPONENTS cvode nvecserial sunmatrixdense sunlinsoldense)
 frictionctl_require(nlohmann_json nlohmann-json3-dev 3.9)
+find_package(Threads REQUIRED)  # sweeps run in worker threads
 
 set(FRICTIONCTL_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
 
@@ -59,7 +60,7 @@ add_library(frictionctl::sim ALIAS frictionctl_sim)
 set_target_properties(frictionctl_sim PROPERTIES EXPORT_NAME sim OUTPUT_NAME frictionctl_sim)
 target_link_libraries(frictionctl_sim
   PUBLIC frictionctl::frictionctl SUNDIALS::cvode SUNDIALS::nvecserial
-         SUNDIALS::sunmatrixdense SUNDIALS::sunlinsoldense nlohmann_json::nlohmann_json)
+         SUNDIALS::sunmatrixdense SUNDIALS::sunlinsoldense nlohmann_json::nlohmann_json Threads::Threads)
 target_compile_options(frictionctl_sim PRIVATE ${FRICTIONCTL_WARNINGS})
 
 # ---- command-line program ------------------------------------------------------------------

@@ -11,7 +11,7 @@ export PATH := $(CURDIR)/$(VENV)/bin:$(PATH)
 # The Python packages the build and the tests need (the build runs without isolation so that
 # build/ is reused between runs instead of being rebuilt from scratch).
 PY_BUILD_DEPS := "scikit-build-core>=0.10" "pybind11>=2.12" "cmake>=3.20" ninja "numpy>=1.22"
-PY_TEST_DEPS  := "pytest>=7" "scipy>=1.9" "matplotlib>=3.5"
+PY_TEST_DEPS  := "pytest>=7" "scipy>=1.9" "matplotlib>=3.5" "pandas>=1.5" "tqdm>=4.60" "dask[distributed]>=2023.1"
 
 PIP_BUILD_FLAGS := --no-build-isolation --no-deps \
   -C build-dir=$(BUILD) \

@@ -15,6 +15,12 @@
 #include "frictionctl/io/trace.hpp"
 #include "frictionctl/sim/loop.hpp"
 #include "frictionctl/sim/scenario.hpp"
+#include "frictionctl/sim/sweep.hpp"
+#include "frictionctl/io/build_info.hpp"
+
+#include <atomic>
+#include <future>
+#include <thread>
 
 namespace frictionctl::cli {
 
@@ -134,9 +140,8 @@ void parse_window(const std::string& text, RunOptions& o) {
   }
 }
 
-RunOptions options_given(const ScenarioCommands& cmd) {
+RunOptions options_given(const ScenarioCommands& cmd, const CLI::App& r) {
   const auto& a = cmd.args;
-  const CLI::App& r = *cmd.run;
   RunOptions o;
   auto given = [&r](const char* flag) { return r.count(flag) > 0; };
   if (given("--t-end")) o.t_end = a.t_end;
@@ -205,7 +210,157 @@ void print_describe(const nlohmann::json& d) {
   std::fflush(stdout);
 }
 
+std::vector<SweepResult> fc_run_sweep(const nlohmann::json& d, const std::vector<SweepRow>& rows, const RunOptions& o,
+                                      int jobs, std::atomic<long>* done) {
+  return frictionctl::run_sweep(d, rows, o, jobs, done);
+}
+
+std::pair<std::string, std::string> key_value(const std::string& a, const char* flag) {
+  const auto eq = a.find('=');
+  if (eq == std::string::npos || eq == 0) throw InputError(std::string(flag) + " expects key=spec, got '" + a + "'");
+  return {a.substr(0, eq), a.substr(eq + 1)};
+}
+
+/// `frictionctl sweep`: the rows of fc.sweep as a numeric CSV (status 0 ok, 1 solver failed,
+/// 2 invalid; the failures' reasons and the sweep's definition in the sidecar).
+int run_sweep_command(const ScenarioCommands& cmd, Scenario& s) {
+  RunOptions opt;
+  if (!cmd.config.empty()) {
+    opt = apply_config(read_json_file(cmd.config, "--config"), s);
+    apply_sets(s, cmd.sets);
+  }
+  opt.merge(options_given(cmd, *cmd.sweep));
+  SweepSpec spec;
+  SweepCondition cond;
+  std::vector<SweepRow> rows;
+  nlohmann::json desc;
+  const int jobs =
+      cmd.sweep->count("--jobs") ? cmd.jobs : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  try {
+    s.validate();
+    (void)resolve_options(opt, s);
+    desc = loop_description(s);
+    for (const auto& g : cmd.grids) {
+      const auto [k, v] = key_value(g, "--grid");
+      spec.grid.emplace_back(k, parse_grid(k, v));
+    }
+    for (const auto& d : cmd.draws) {
+      const auto [k, v] = key_value(d, "--draw");
+      spec.draws.push_back(parse_draw(k, v));
+    }
+    spec.n = cmd.n;
+    spec.seed = cmd.seed;
+    if (!cmd.spec.empty()) cond = parse_condition(cmd.spec);
+    if (jobs < 1) throw std::invalid_argument("jobs = " + std::to_string(jobs) + ": must be >= 1");
+    rows = expand_sweep(desc, spec);
+  } catch (const std::invalid_argument& e) {
+    throw InputError(e.what());
+  }
+  try {
+    io::check_writable(cmd.out);
+    io::check_writable(sidecar_path(cmd.out));
+  } catch (const std::runtime_error& e) {
+    throw InputError(e.what());
+  }
+  std::atomic<long> done{0};
+  const auto t0 = std::chrono::steady_clock::now();
+  auto fut = std::async(std::launch::async, [&] { return fc_run_sweep(desc, rows, opt, jobs, &done); });
+  bool shown = false;
+  while (fut.wait_for(std::chrono::seconds(1)) != std::future_status::ready) {
+    if (cmd.quiet) continue;
+    const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const long k = done.load();
+    const double rate = static_cast<double>(k) / std::max(el, 1e-9);
+    std::fprintf(stderr, "\rsweep: %ld/%zu runs, %.1f runs/s, %.0f s to go   ", k, rows.size(), rate,
+                 rate > 0 ? (static_cast<double>(rows.size()) - static_cast<double>(k)) / rate : 0.0);
+    shown = true;
+  }
+  const std::vector<SweepResult> res = fut.get();
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (shown) std::fprintf(stderr, "\n");
+
+  static const char* metrics[] = {"iae", "ise", "itae", "rms_error", "max_abs_error", "chattering", "control_energy",
+                                  "saturated_fraction"};
+  std::vector<std::string> names{"index", "seed"};
+  if (!rows.empty())
+    for (const auto& kv : rows[0].values) names.push_back(kv.first);
+  for (const char* c : {"status", "steps", "wall_seconds"}) names.emplace_back(c);
+  for (const char* m : metrics) names.emplace_back(m);
+  if (!cmd.spec.empty()) names.emplace_back("passed");
+  io::Trace table(names);
+  nlohmann::json failures = nlohmann::json::array();
+  long failed = 0, passed = 0;
+  std::vector<double> row(names.size());
+  for (const auto& r : res) {
+    std::size_t j = 0;
+    row[j++] = static_cast<double>(r.index);
+    row[j++] = static_cast<double>(r.seed);
+    for (const auto& kv : r.values) row[j++] = kv.second;
+    row[j++] = r.status == "ok" ? 0.0 : r.status == "solver failed" ? 1.0 : 2.0;
+    row[j++] = static_cast<double>(r.steps);
+    row[j++] = r.wall_seconds;
+    for (const char* m : metrics)
+      row[j++] = r.metrics.contains(m) && r.metrics[m].is_number() ? r.metrics[m].get<double>() : std::nan("");
+    if (!cmd.spec.empty()) {
+      const bool ok = r.status == "ok" && cond.holds(r.metrics);
+      passed += ok ? 1 : 0;
+      row[j++] = ok ? 1.0 : 0.0;
+    }
+    table.add_row(row.data());
+    if (r.status != "ok") {
+      ++failed;
+      failures.push_back({{"index", r.index}, {"status", r.status}, {"error", r.error}});
+    }
+  }
+  nlohmann::json grid = nlohmann::json::object(), draws = nlohmann::json::object();
+  for (const auto& g : spec.grid) grid[g.first] = g.second;
+  for (const auto& d : spec.draws) draws[d.key] = {{"kind", d.kind}, {"a", d.a}, {"b", d.b}};
+  const nlohmann::json side = {{"sweep", {{"grid", grid}, {"draws", draws}, {"n", spec.n}, {"seed", spec.seed},
+                                          {"jobs", jobs}, {"spec", cmd.spec}, {"runs", rows.size()}}},
+                               {"description", desc},
+                               {"options", options_to_json(opt)},
+                               {"status_codes", {{"0", "ok"}, {"1", "solver failed"}, {"2", "invalid"}}},
+                               {"failures", failures},
+                               {"wall_seconds", wall},
+                               {"frictionctl_version", io::version()},
+                               {"sundials_version", io::sundials_version()},
+                               {"columns", names}};
+  io::write_csv(cmd.out, table);
+  io::write_text(sidecar_path(cmd.out), side.dump(2) + "\n");
+  if (!cmd.quiet) {
+    std::printf("%s: %zu runs in %.2f s on %d threads, %ld failed", s.name().c_str(), res.size(), wall, jobs, failed);
+    if (!cmd.spec.empty()) std::printf(", %ld of %zu pass '%s'", passed, res.size(), cmd.spec.c_str());
+    std::printf("\n  wrote %s and %s\n", cmd.out.c_str(), sidecar_path(cmd.out).c_str());
+  }
+  return 0;
+}
+
 }  // namespace
+
+/// The loop and run options that `run` and `sweep` share.
+void add_loop_options(CLI::App& r, ScenarioCommands& cmd, const char* what) {
+  auto& a = cmd.args;
+  r.add_option("name", cmd.name, what)->required();
+  r.add_option("--t-end", a.t_end, "End time [s] (default: the loop's)");
+  r.add_option("--set", cmd.sets,
+               "Parameter override section.key=value (repeatable), e.g. controller.delta1=25,10 or friction.model=lugre")
+      ->allow_extra_args(false);
+  r.add_option("--config", cmd.config, "JSON file with parameters and options (a sidecar of an earlier run works)");
+  r.add_option("--integrator", a.integrator, "cvode or rk4");
+  r.add_option("--rtol", a.rtol, "CVODE relative tolerance");
+  r.add_option("--atol", a.atol, "CVODE absolute tolerance");
+  r.add_option("--dt", a.dt, "RK4 step [s] (at most dt_out)");
+  r.add_option("--dt-out", a.dt_out, "Trace output spacing [s]");
+  r.add_option("--sample-time", a.sample_time, "Controller sample time Ts [s]; 0 = continuous controller");
+  r.add_option("--max-step", a.max_step, "CVODE largest step [s]; 0 = unlimited");
+  r.add_option("--max-steps", a.max_steps, "CVODE internal steps allowed per output interval");
+  r.add_option("--kernels", a.kernels,
+               "CVODE vector and dense-LU code: eigen (default) or sundials (the linked library's own)");
+  r.add_option("--stick-slip", a.stick_slip,
+               "Stiction: band (Karnopp band, default) or events (exact stick/slip by root finding; CVODE)");
+  r.add_option("--window", a.window, "Metrics window T0:T1 [s] (either end may be left out), e.g. 55:100");
+  r.add_flag("--quiet,-q", cmd.quiet, "Print nothing on success");
+}
 
 void add_scenario_commands(CLI::App& app, ScenarioCommands& cmd) {
   cmd.list = app.add_subcommand("list", "List the presets (the chapter's section 4) and the parts a loop can use");
@@ -221,29 +376,23 @@ void add_scenario_commands(CLI::App& app, ScenarioCommands& cmd) {
   cmd.make_new->add_option("--set", cmd.sets, "Parameter override section.key=value (repeatable)")->allow_extra_args(false);
 
   cmd.run = app.add_subcommand("run", "Simulate a loop; write the trace as CSV with a JSON sidecar");
+  add_loop_options(*cmd.run, cmd, what);
   auto* r = cmd.run;
-  auto& a = cmd.args;
-  r->add_option("name", cmd.name, what)->required();
-  r->add_option("--t-end", a.t_end, "End time [s] (default: the loop's)");
-  r->add_option("--set", cmd.sets,
-                "Parameter override section.key=value (repeatable), e.g. controller.delta1=25,10 or friction.model=lugre")
-      ->allow_extra_args(false);
-  r->add_option("--config", cmd.config, "JSON file with parameters and options (a sidecar of an earlier run works)");
-  r->add_option("--integrator", a.integrator, "cvode or rk4");
-  r->add_option("--rtol", a.rtol, "CVODE relative tolerance");
-  r->add_option("--atol", a.atol, "CVODE absolute tolerance");
-  r->add_option("--dt", a.dt, "RK4 step [s] (at most dt_out)");
-  r->add_option("--dt-out", a.dt_out, "Trace output spacing [s]");
-  r->add_option("--sample-time", a.sample_time, "Controller sample time Ts [s]; 0 = continuous controller");
-  r->add_option("--max-step", a.max_step, "CVODE largest step [s]; 0 = unlimited");
-  r->add_option("--max-steps", a.max_steps, "CVODE internal steps allowed per output interval");
-  r->add_option("--kernels", a.kernels,
-                "CVODE vector and dense-LU code: eigen (default) or sundials (the linked library's own)");
-  r->add_option("--stick-slip", a.stick_slip,
-                "Stiction: band (Karnopp band, default) or events (exact stick/slip by root finding; CVODE)");
-  r->add_option("--window", a.window, "Metrics window T0:T1 [s] (either end may be left out), e.g. 55:100");
   r->add_option("--out,-o", cmd.out, "Trace CSV file; the sidecar goes beside it as .json");
-  r->add_flag("--quiet,-q", cmd.quiet, "Print nothing on success");
+
+  cmd.sweep = app.add_subcommand("sweep", "Run a loop over grids and random draws of its parameters; one CSV row per run");
+  auto* w = cmd.sweep;
+  add_loop_options(*w, cmd, what);
+  w->add_option("--grid", cmd.grids, "Grid axis key=FROM:TO:N, key=log:FROM:TO:N or key=a,b,c (repeatable; their product)")
+      ->allow_extra_args(false);
+  w->add_option("--draw", cmd.draws,
+                "Random parameter key=uniform:A:B | normal:MEAN:SD | lognormal:MEAN:SD | rel:F | relnormal:F (repeatable)")
+      ->allow_extra_args(false);
+  w->add_option("-n", cmd.n, "Runs per grid point (a Monte Carlo of n runs without --grid)");
+  w->add_option("--seed", cmd.seed, "Seed of the draws (row i draws from the stream (seed, i))");
+  w->add_option("--jobs,-j", cmd.jobs, "Worker threads (default: all cores)");
+  w->add_option("--spec", cmd.spec, "Pass/fail condition on a metric, e.g. 'max_abs_error < 0.01' (adds a column passed)");
+  w->add_option("--out,-o", cmd.out, "Sweep CSV file (one row per run); the sidecar goes beside it as .json")->required();
 }
 
 int run_scenario_command(const ScenarioCommands& cmd) {
@@ -277,13 +426,15 @@ int run_scenario_command(const ScenarioCommands& cmd) {
     return 0;
   }
 
+  if (cmd.sweep->parsed()) return run_sweep_command(cmd, *s);
+
   // run. Precedence: the loop's defaults < config file < --set and the command-line options.
   RunOptions opt;
   if (!cmd.config.empty()) {
     opt = apply_config(read_json_file(cmd.config, "--config"), *s);
     apply_sets(*s, cmd.sets);  // --set wins over the config's parameters
   }
-  opt.merge(options_given(cmd));
+  opt.merge(options_given(cmd, *cmd.run));
   RunSettings resolved;
   try {
     s->validate();

@@ -24,6 +24,12 @@ struct OptionArgs {
 };
 
 struct ScenarioCommands {
+  CLI::App* sweep = nullptr;
+  std::vector<std::string> grids, draws;
+  long n = 1;
+  unsigned long long seed = 0;
+  int jobs = 0;
+  std::string spec;
   CLI::App* list = nullptr;
   CLI::App* describe = nullptr;
   CLI::App* make_new = nullptr;

@@ -724,6 +724,12 @@ void add_model_runner(const std::string& plant_type, ModelRunner runner) {
   fail("add_model_runner: no plant type '" + plant_type + "'");
 }
 
+nlohmann::json description_value(const nlohmann::json& description, const std::string& dotted) {
+  const json* v = find_path(description, split_dots(dotted));
+  if (!v) unknown_key(description, dotted);
+  return *v;
+}
+
 std::vector<std::string> plant_types() { return names_of(plant_types_table()); }
 std::vector<std::string> friction_models() { return names_of(friction_types()); }
 std::vector<std::string> controller_types() { return names_of(controller_types_n<2>()); }

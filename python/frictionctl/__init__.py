@@ -17,6 +17,7 @@ del _name
 from .scenarios import SolverError, describe, run, scenarios, simulate  # noqa: E402
 from .trace import Trace, read_trace  # noqa: E402
 from .loop import Chirp, Constant, Loop, Ramp, Schedule, Signal, SignalSum, Sines, Step, Table, parts  # noqa: E402
+from .sweep import sweep, sweep_rows  # noqa: E402
 
 from .integrate import IntegrationResult, integrate  # noqa: E402  (wraps _core.integrate)
 from .plot import plot_friction, plot_trace  # noqa: E402
@@ -25,5 +26,5 @@ plot = plot_trace
 
 __all__ += [n for n in ("SolverError", "Trace", "describe", "read_trace", "run", "scenarios", "simulate", "plot",
                         "plot_trace", "plot_friction", "integrate", "IntegrationResult", "Loop", "Schedule", "Signal",
-                        "SignalSum", "Sines", "Constant", "Step", "Ramp", "Chirp", "Table", "parts")
+                        "SignalSum", "Sines", "Constant", "Step", "Ramp", "Chirp", "Table", "parts", "sweep", "sweep_rows")
             if n not in __all__]

@@ -13,6 +13,12 @@
 #include "frictionctl/sim/loop.hpp"
 #include "frictionctl/sim/scenario.hpp"
 #include "frictionctl/sim/signal.hpp"
+#include "frictionctl/sim/sweep.hpp"
+
+#include <atomic>
+#include <chrono>
+#include <future>
+#include <thread>
 #include "params_binding.hpp"
 
 namespace py = pybind11;
@@ -131,6 +137,69 @@ void bind_sim(py::module_& m) {
         return py::make_tuple(v, dv, sig.events());
       },
       py::arg("section"), py::arg("t"));
+
+  m.def("_parse_grid", &fc::parse_grid, py::arg("key"), py::arg("text"));
+  m.def("_parse_spec", [](const std::string& text) { (void)fc::parse_condition(text); });
+  m.def("_spec_holds", [](const std::string& text, const std::string& metrics) {
+    return fc::parse_condition(text).holds(parse_json(metrics));
+  });
+  m.def(
+      "_sweep_expand",
+      [](const std::string& desc, const std::string& spec_json) {
+        const nlohmann::json j = parse_json(spec_json);
+        fc::SweepSpec spec;
+        for (const auto& g : j.at("grid")) spec.grid.emplace_back(g.at(0).get<std::string>(), g.at(1).get<std::vector<double>>());
+        for (const auto& d : j.at("draws")) spec.draws.push_back(fc::parse_draw(d.at(0).get<std::string>(), d.at(1).get<std::string>()));
+        spec.n = j.at("n").get<long>();
+        spec.seed = j.at("seed").get<std::uint64_t>();
+        nlohmann::json rows = nlohmann::json::array();
+        for (const auto& r : fc::expand_sweep(parse_json(desc), spec)) rows.push_back(fc::to_json(r));
+        return rows.dump();
+      },
+      py::arg("description"), py::arg("spec"));
+  m.def(
+      "_sweep_run",
+      [](const std::string& desc, const std::string& rows_json, const std::string& options_json, int jobs,
+         py::object progress) {
+        const nlohmann::json d = parse_json(desc);
+        std::vector<fc::SweepRow> rows;
+        for (const auto& r : parse_json(rows_json)) rows.push_back(fc::sweep_row_from_json(r));
+        const fc::RunOptions opt = fc::options_from_json(parse_json(options_json), true);
+        std::atomic<long> done{0};
+        std::atomic<bool> stop{false};
+        bool interrupted = false;
+        std::vector<fc::SweepResult> results;
+        // The runs go on worker threads without the GIL; this thread wakes every 0.1 s to report
+        // progress and to see a Ctrl-C, which stops the workers after their current run.
+        auto fut = std::async(std::launch::async, [&] { return fc::run_sweep(d, rows, opt, jobs, &done, &stop); });
+        long reported = 0;
+        while (true) {
+          std::future_status st;
+          {
+            py::gil_scoped_release release;
+            st = fut.wait_for(std::chrono::milliseconds(100));
+          }
+          if (!stop && PyErr_CheckSignals() != 0) {
+            PyErr_Clear();
+            stop = true;
+            interrupted = true;
+          }
+          const long now = done.load();
+          if (!progress.is_none() && now != reported) {
+            progress(now - reported);
+            reported = now;
+          }
+          if (st == std::future_status::ready) break;
+        }
+        {
+          py::gil_scoped_release release;
+          results = fut.get();
+        }
+        nlohmann::json out = nlohmann::json::array();
+        for (const auto& r : results) out.push_back(fc::to_json(r));
+        return py::make_tuple(out.dump(), interrupted);
+      },
+      py::arg("description"), py::arg("rows"), py::arg("options"), py::arg("jobs"), py::arg("progress") = py::none());
 
   m.def(
       "_rhs_seconds",

@@ -47,6 +47,10 @@ nlohmann::json loop_description(const Scenario& s);
 /// `name` prefixes error messages.
 SignalSum make_signal(const nlohmann::json& section, const std::string& name);
 
+/// The value at a dotted name ("plant.m", "controller.lambda.1") of a normalised description;
+/// throws io::UnknownKey (with a suggestion) if there is none.
+nlohmann::json description_value(const nlohmann::json& description, const std::string& dotted);
+
 std::vector<std::string> plant_types();
 std::vector<std::string> friction_models();
 std::vector<std::string> controller_types();

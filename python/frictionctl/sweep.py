@@ -1,0 +1,203 @@
+"""Sweeps and Monte Carlo over a loop: grids and random draws over any parameter, all cores or Dask.
+
+``fc.sweep`` runs every variation of a loop in C++ worker threads (the GIL released) and returns
+one row per run: the varied parameters, the run's seed, its status and, for a failed run, its
+one-line reason, every metric, and whether it meets an optional spec. Traces are not kept, so
+memory stays flat in the number of runs. The same expansion (``frictionctl sweep``) gives the same
+rows whatever the job count or executor.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import warnings
+from typing import Any, Callable, Dict, List, Optional, Sequence, Union
+
+import numpy as np
+
+from . import _core
+
+__all__ = ["sweep", "sweep_rows"]
+
+_METRICS = ("iae", "ise", "itae", "rms_error", "max_abs_error", "chattering", "control_energy", "saturated_fraction")
+
+
+def _grid_values(key: str, v: Any) -> List[float]:
+    if isinstance(v, str):
+        return list(_core._parse_grid(key, v))
+    arr = np.atleast_1d(np.asarray(v, dtype=float))
+    if arr.ndim != 1 or arr.size == 0 or not np.all(np.isfinite(arr)):
+        raise ValueError(f"grid {key}: expected finite numbers, a range 'FROM:TO:N', or 'log:FROM:TO:N', got {v!r}")
+    return arr.tolist()
+
+
+def _draw_text(key: str, v: Any) -> str:
+    if isinstance(v, str):
+        return v
+    if isinstance(v, (tuple, list)) and v and isinstance(v[0], str):
+        return ":".join([v[0]] + [repr(float(x)) for x in v[1:]])
+    raise ValueError(f"draw {key}: expected 'uniform:A:B', 'normal:MEAN:SD', 'lognormal:MEAN:SD', 'rel:F' or "
+                     f"'relnormal:F' (or a tuple like ('normal', 1.0, 0.1)), got {v!r}")
+
+
+def sweep_rows(loop: Any, grid: Optional[Dict[str, Any]] = None, draws: Optional[Dict[str, Any]] = None,
+               n: int = 1, seed: int = 0) -> List[dict]:
+    """The runs of a sweep, each ``{"index", "seed", "values": [[key, value], ...]}`` (no run made)."""
+    from .scenarios import _loop_arg
+    text, is_desc = _loop_arg(loop)
+    desc = json.loads(_core._preset(text)) if not is_desc else json.loads(text)
+    if isinstance(n, bool) or not isinstance(n, (int, np.integer)) or n < 1:
+        raise ValueError(f"n = {n!r}: must be an integer >= 1")
+    if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or not 0 <= seed < 2 ** 64:
+        raise ValueError(f"seed = {seed!r}: must be an integer in [0, 2**64)")
+    spec = {"grid": [[k, _grid_values(k, v)] for k, v in (grid or {}).items()],
+            "draws": [[k, _draw_text(k, v)] for k, v in (draws or {}).items()],
+            "n": int(n), "seed": int(seed)}
+    return json.loads(_core._sweep_expand(json.dumps(desc), json.dumps(spec)))
+
+
+def _run_batch(desc: str, rows: str, options: str, jobs: int) -> str:
+    """One batch on a (Dask) worker: the rows' results as JSON."""
+    out, _ = _core._sweep_run(desc, rows, options, jobs, None)
+    return out
+
+
+def sweep(loop: Any, *, grid: Optional[Dict[str, Any]] = None, draws: Optional[Dict[str, Any]] = None,
+          n: int = 1, seed: int = 0, jobs: Optional[int] = None, spec: Union[str, Callable, None] = None,
+          window: Optional[Sequence[Optional[float]]] = None, executor: Any = None, batch_size: int = 64,
+          progress: bool = False, **options: Any):
+    """Runs a loop over a grid and/or random draws of its parameters; one row per run.
+
+    Parameters
+    ----------
+    loop : str, fc.Loop or dict
+        A preset name, a loop, or a description.
+    grid : dict, optional
+        ``{"friction.Fs": [0.3, 0.45, 0.6], "plant.m": "0.6:1.4:9", "friction.sigma0": "log:1e3:1e5:3"}``:
+        their cartesian product (the last axis fastest).
+    draws : dict, optional
+        ``{"plant.m": "normal:1:0.1", "friction.Fc": "rel:0.3", "friction.Fs": ("uniform", 0.4, 0.5)}``;
+        ``rel:F`` is uniform within +-F of the loop's own value, ``relnormal:F`` normal with sd F times it.
+    n : int
+        Runs per grid point, each with its own draws (a Monte Carlo of n runs without a grid).
+    seed : int
+        Row i draws from the stream (seed, i): the rows are the same for any ``jobs`` or executor,
+        and a row reruns alone with ``fc.run(loop, **row_values)``.
+    jobs : int, optional
+        Worker threads (default: all cores).
+    spec : str or callable, optional
+        ``"max_abs_error < 0.01"`` (<, <=, >, >=) or a function of the row: adds a ``passed`` column.
+    window : (t0, t1), optional
+        Metrics window (as :func:`fc.run`).
+    executor : dask.distributed.Client, optional
+        Runs the sweep as Dask tasks of ``batch_size`` rows (each task on one worker's threads).
+    progress : bool
+        A tqdm progress bar.
+    **options
+        Run options of :func:`fc.run` (``t_end``, ``integrator``, ``sample_time``...).
+
+    Returns
+    -------
+    pandas.DataFrame
+        Columns ``index``, ``seed``, the varied parameters, ``status`` ("ok", "solver failed",
+        "invalid"), ``error``, ``steps``, ``wall_seconds``, the metrics, and ``passed`` with a spec.
+        ``df.attrs`` holds the sweep's definition and whether it was interrupted (Ctrl-C returns the
+        runs that finished).
+    """
+    try:
+        import pandas as pd
+    except ImportError:
+        raise ImportError("fc.sweep returns a pandas DataFrame: pip install pandas (or \"frictionctl[sweep]\")") from None
+    from .scenarios import _loop_arg, _options
+    text, is_desc = _loop_arg(loop)
+    desc = text if is_desc else _core._preset(text)
+    rows = sweep_rows(loop, grid=grid, draws=draws, n=n, seed=seed)
+    opts = _options(dict(options, window=window))
+    if jobs is None:
+        jobs = os.cpu_count() or 1
+    if isinstance(jobs, bool) or not isinstance(jobs, (int, np.integer)) or jobs < 1:
+        raise ValueError(f"jobs = {jobs!r}: must be an integer >= 1")
+    cond = None
+    if isinstance(spec, str):
+        cond = _parse_spec(spec)
+    elif spec is not None and not callable(spec):
+        raise ValueError(f"spec: expected 'METRIC < VALUE' or a function of the row, got {spec!r}")
+
+    bar = None
+    if progress:
+        try:
+            from tqdm.auto import tqdm
+        except ImportError:
+            raise ImportError("progress=True needs tqdm: pip install tqdm") from None
+        bar = tqdm(total=len(rows), unit="run")
+    interrupted = False
+    try:
+        if executor is None:
+            out, interrupted = _core._sweep_run(desc, json.dumps(rows), opts, int(jobs),
+                                                bar.update if bar is not None else None)
+            results = json.loads(out)
+        else:
+            results = _run_on(executor, desc, rows, opts, batch_size, bar)
+    finally:
+        if bar is not None:
+            bar.close()
+    if interrupted:
+        warnings.warn(f"sweep interrupted: {len(results)} of {len(rows)} runs finished", RuntimeWarning, stacklevel=2)
+    df = _frame(pd, results, rows)
+    if cond is not None:
+        df["passed"] = [cond(r) for r in df.to_dict("records")]
+    elif callable(spec):
+        df["passed"] = [bool(spec(r)) for r in df.to_dict("records")]
+    df.attrs.update({"grid": grid or {}, "draws": {k: _draw_text(k, v) for k, v in (draws or {}).items()},
+                     "n": n, "seed": seed, "options": json.loads(opts), "interrupted": bool(interrupted),
+                     "runs": len(rows), "description": json.loads(desc)})
+    return df
+
+
+def _run_on(client: Any, desc: str, rows: List[dict], opts: str, batch_size: int, bar: Any) -> List[dict]:
+    try:
+        from distributed import as_completed
+    except ImportError:
+        raise ImportError("executor= needs dask.distributed: pip install \"dask[distributed]\"") from None
+    if isinstance(batch_size, bool) or not isinstance(batch_size, (int, np.integer)) or batch_size < 1:
+        raise ValueError(f"batch_size = {batch_size!r}: must be an integer >= 1")
+    batches = [rows[i:i + batch_size] for i in range(0, len(rows), batch_size)]
+    futures = [client.submit(_run_batch, desc, json.dumps(b), opts, 1, pure=False) for b in batches]
+    results: List[dict] = []
+    for fut in as_completed(futures):
+        part = json.loads(fut.result())
+        results.extend(part)
+        if bar is not None:
+            bar.update(len(part))
+    return sorted(results, key=lambda r: r["index"])
+
+
+def _frame(pd: Any, results: List[dict], rows: List[dict]):
+    keys = [k for k, _ in rows[0]["values"]] if rows else []
+    recs = []
+    for r in results:
+        rec: Dict[str, Any] = {"index": r["index"], "seed": r["seed"]}
+        rec.update({k: r["values"].get(k) for k in keys})
+        rec.update({"status": r["status"], "error": r["error"], "steps": r["steps"], "wall_seconds": r["wall_seconds"]})
+        m = r["metrics"]
+        for name in _METRICS:
+            rec[name] = m.get(name, np.nan)
+        w = m.get("window", [np.nan, np.nan])
+        rec["window_t0"], rec["window_t1"] = w[0], w[1]
+        recs.append(rec)
+    cols = ["index", "seed", *keys, "status", "error", "steps", "wall_seconds", *_METRICS, "window_t0", "window_t1"]
+    return pd.DataFrame.from_records(recs, columns=cols)
+
+
+def _parse_spec(text: str) -> Callable[[dict], bool]:
+    """The CLI's rule (one parser for both): METRIC OP VALUE, true only for a run that finished."""
+    _core._parse_spec(text)
+    metric = text
+    for op in ("<=", ">=", "<", ">"):
+        if op in text:
+            metric = text.split(op, 1)[0].strip()
+            break
+    if metric not in _METRICS:
+        raise ValueError(f"spec: unknown metric '{metric}'; known: {', '.join(_METRICS)}")
+    return lambda row: row["status"] == "ok" and _core._spec_holds(text, json.dumps({metric: row[metric]}))

@@ -1,0 +1,136 @@
+"""Sweeps and Monte Carlo: the rows are reproducible per seed and per row, whoever runs them."""
+
+import json
+import math
+import signal
+import subprocess
+import sys
+import textwrap
+
+import numpy as np
+import pytest
+
+import frictionctl as fc
+
+pd = pytest.importorskip("pandas")
+
+
+def test_a_monte_carlo_is_reproducible_per_seed_and_independent_of_the_job_count():
+    kw = dict(draws={"plant.m": "rel:0.3", "friction.Fs": ("uniform", 0.4, 0.5)}, n=12, seed=7, window=(60, 100),
+              t_end=100.0)
+    a = fc.sweep("coulomb-mass", jobs=2, **kw)
+    b = fc.sweep("coulomb-mass", jobs=1, **kw)
+    assert len(a) == 12 and list(a["index"]) == list(range(12))
+    for col in ("plant.m", "friction.Fs", "max_abs_error", "steps"):
+        assert np.array_equal(a[col].values, b[col].values), col
+    c = fc.sweep("coulomb-mass", **dict(kw, seed=8))
+    assert not np.array_equal(a["plant.m"].values, c["plant.m"].values)
+    # row i draws from the stream (seed, i): a longer sweep starts with the same rows
+    d = fc.sweep("coulomb-mass", **dict(kw, n=20))
+    assert np.array_equal(d["plant.m"].values[:12], a["plant.m"].values)
+    # one row reruns alone with fc.run and the row's values
+    row = a.iloc[5]
+    tr = fc.run("coulomb-mass", window=(60, 100), **{"plant.m": row["plant.m"], "friction.Fs": row["friction.Fs"]})
+    assert tr.metrics["max_abs_error"] == row["max_abs_error"]
+
+
+def test_grids_are_the_product_of_their_axes_the_last_fastest():
+    df = fc.sweep("coulomb-mass", grid={"plant.m": "0.8:1.2:3", "friction.Fs": [0.35, 0.45]},
+                  t_end=2.0)
+    assert list(zip(df["plant.m"].round(12), df["friction.Fs"])) == [
+        (0.8, 0.35), (0.8, 0.45), (1.0, 0.35), (1.0, 0.45), (1.2, 0.35), (1.2, 0.45)]
+    rows = fc.sweep_rows("induction-motor", grid={"friction.sigma0": "log:1e3:1e5:3"})
+    assert [r["values"][0][1] for r in rows] == pytest.approx([1e3, 1e4, 1e5], rel=1e-12)
+
+
+def test_draws_follow_their_distributions():
+    rows = fc.sweep_rows("coulomb-mass", draws={"plant.m": "normal:1.0:0.1", "plant.alpha": "rel:0.2",
+                                                "friction.Fc": "lognormal:-1.2:0.1"}, n=4000, seed=3)
+    v = {k: np.array([dict(r["values"])[k] for r in rows]) for k in ("plant.m", "plant.alpha", "friction.Fc")}
+    assert abs(v["plant.m"].mean() - 1.0) < 4 * 0.1 / math.sqrt(4000) and abs(v["plant.m"].std() - 0.1) < 0.005
+    assert v["plant.alpha"].min() >= 0.8 and v["plant.alpha"].max() <= 1.2  # the preset's alpha = 1, +-20 %
+    assert abs(np.log(v["friction.Fc"]).mean() + 1.2) < 0.01
+
+
+def test_a_failing_run_is_a_row_with_its_reason_never_the_end_of_the_sweep():
+    df = fc.sweep("coulomb-mass", grid={"plant.m": [1.0, -1.0, 0.9]}, t_end=2.0, spec="max_abs_error < 10")
+    assert list(df["status"]) == ["ok", "invalid", "ok"]
+    assert df["error"][1] == "plant.m = -1: must be > 0" and np.isnan(df["max_abs_error"][1])
+    assert list(df["passed"]) == [True, False, True]
+    motor = fc.sweep("induction-motor", grid={"plant.J": [0.01]}, t_end=1.0, max_steps=5)
+    assert motor["status"][0] == "solver failed" and "t=" in motor["error"][0].replace(" = ", "=")
+
+
+def test_bad_sweep_definitions_are_refused_naming_the_field():
+    with pytest.raises(ValueError, match=r"unknown parameter 'plant.mm' \(did you mean 'plant.m'\?\)"):
+        fc.sweep("coulomb-mass", grid={"plant.mm": [1, 2]})
+    with pytest.raises(ValueError, match=r"draw plant.m: unknown distribution 'gauss'"):
+        fc.sweep("coulomb-mass", draws={"plant.m": "gauss:1:2"})
+    with pytest.raises(ValueError, match=r"grid plant.m: expected FROM:TO:N"):
+        fc.sweep("coulomb-mass", grid={"plant.m": "1:2"})
+    with pytest.raises(ValueError, match=r"plant.type: a sweep varies numbers"):
+        fc.sweep("coulomb-mass", grid={"plant.type": [1, 2]})
+    with pytest.raises(ValueError, match=r"spec: unknown metric 'max_error'"):
+        fc.sweep("coulomb-mass", n=1, spec="max_error < 1")
+    with pytest.raises(ValueError, match=r"jobs = 0: must be an integer >= 1"):
+        fc.sweep("coulomb-mass", jobs=0)
+
+
+def test_the_cli_sweep_writes_the_same_rows(cli, tmp_path):
+    out = tmp_path / "sw.csv"
+    code, text, err = cli("sweep", "coulomb-mass", "--draw", "plant.m=rel:0.3", "-n", "10", "--seed", "4",
+                          "--window", "60:100", "--spec", "max_abs_error < 0.01", "-o", out)
+    assert code == 0, err
+    tr = fc.read_trace(out)
+    df = fc.sweep("coulomb-mass", draws={"plant.m": "rel:0.3"}, n=10, seed=4, window=(60, 100),
+                  spec="max_abs_error < 0.01")
+    assert np.array_equal(tr["plant.m"], df["plant.m"].values)
+    assert np.array_equal(tr["max_abs_error"], df["max_abs_error"].values)
+    assert list(tr["passed"].astype(bool)) == list(df["passed"])
+    side = json.loads((tmp_path / "sw.json").read_text())
+    assert side["sweep"]["seed"] == 4 and side["sweep"]["runs"] == 10 and side["description"]["name"] == "coulomb-mass"
+    assert f"{int(tr['passed'].sum())} of 10 pass 'max_abs_error < 0.01'" in text
+    code, _, err = cli("sweep", "coulomb-mass", "--grid", "plant.mm=1:2:3", "-o", tmp_path / "bad.csv")
+    assert code == 2 and "did you mean 'plant.m'" in err and len(err.strip().splitlines()) == 1
+    assert not (tmp_path / "bad.csv").exists()
+
+
+def test_a_lighter_mass_breaks_the_chapters_tuning():
+    # The robustness question the sweep exists for: the coulomb-mass preset's gains, the mass
+    # varied by +-30 %: from m = 0.8 down the error on [60, 100] grows by orders of magnitude.
+    df = fc.sweep("coulomb-mass", grid={"plant.m": [0.7, 0.8, 1.0, 1.3]}, window=(60, 100))
+    e = dict(zip(df["plant.m"], df["max_abs_error"]))
+    assert e[1.0] < 0.01 and e[1.3] < 0.01
+    assert e[0.7] > 0.1 and e[0.8] > 0.01
+
+
+def test_ctrl_c_stops_the_sweep_and_returns_what_finished(tmp_path):
+    script = textwrap.dedent("""
+        import sys, warnings
+        import frictionctl as fc
+        with warnings.catch_warnings(record=True) as w:
+            warnings.simplefilter("always")
+            print("started", flush=True)
+            df = fc.sweep("induction-motor", draws={"plant.J": "rel:0.1"}, n=400, jobs=2)
+        print("rows", len(df), "warned", any("interrupted" in str(x.message) for x in w), flush=True)
+    """)
+    p = subprocess.Popen([sys.executable, "-c", script], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    assert p.stdout.readline().strip() == "started"
+    import time
+    time.sleep(1.0)
+    p.send_signal(signal.SIGINT)
+    out, err = p.communicate(timeout=60)
+    assert p.returncode == 0, err
+    rows = int(out.split()[1])
+    assert 0 < rows < 400 and "warned True" in out
+
+
+def test_a_dask_local_cluster_gives_the_local_rows():
+    distributed = pytest.importorskip("distributed")
+    kw = dict(draws={"plant.m": "rel:0.3"}, n=10, seed=2, window=(60, 100))
+    local = fc.sweep("coulomb-mass", **kw)
+    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None) as cl, \
+            distributed.Client(cl) as client:
+        remote = fc.sweep("coulomb-mass", executor=client, batch_size=3, **kw)
+    for col in ("index", "plant.m", "max_abs_error", "steps", "status"):
+        assert list(remote[col]) == list(local[col]), col
