@@ -30,6 +30,7 @@ struct Signal {
   const Grid* t = nullptr;
   std::vector<double> table;
   py::object fn;
+  const char* name = "u";  // for error messages
   mutable std::size_t hint = 0;
 
   bool depends_on_state() const { return kind == Kind::callable; }
@@ -45,7 +46,16 @@ struct Signal {
       default: {
         py::array_t<double> xa(static_cast<py::ssize_t>(x.size()));
         std::copy(x.data(), x.data() + x.size(), xa.mutable_data());
-        return fn(tt, xa).template cast<double>();
+        const py::object out = fn(tt, xa);  // a Python exception propagates as it is
+        // a float, int or numpy scalar; not None, a str or a sequence
+        if (!out.is_none() && !py::isinstance<py::str>(out) && !py::isinstance<py::list>(out) &&
+            !py::isinstance<py::tuple>(out)) {
+          const double v = PyFloat_AsDouble(out.ptr());
+          if (!(v == -1.0 && PyErr_Occurred())) return v;
+          PyErr_Clear();
+        }
+        throw py::type_error(std::string(name) + "(t, x) must return a number, got " +
+                             std::string(py::str(py::type::of(out).attr("__name__"))));
       }
     }
   }
@@ -65,6 +75,7 @@ struct Signal {
 Signal make_signal(const py::object& obj, const Grid& t, const char* name) {
   Signal s;
   s.t = &t;
+  s.name = name;
   if (obj.is_none()) return s;
   if (PyCallable_Check(obj.ptr())) {
     s.kind = Signal::Kind::callable;
@@ -106,6 +117,11 @@ struct SignalRef {  // the system keeps references: Signals hold Python objects 
   double operator()(double t, const State& x) const { return (*s)(t, x); }
 };
 
+/// Ctrl-C between output times: a run on C++-only inputs calls no Python code that would see it.
+void check_signals() {
+  if (PyErr_CheckSignals() != 0) throw py::error_already_set();
+}
+
 template <typename Plant>
 py::tuple run(const Plant& plant, const Request& r) {
   using State = typename Plant::State;
@@ -138,6 +154,7 @@ py::tuple run(const Plant& plant, const Request& r) {
     for (std::size_t k = 1; k < nt; ++k) {
       ode.advance(r.t[k]);
       put(k, ode.state());
+      check_signals();
     }
     const fc::CvodeStats s = ode.stats();
     stats["method"] = r.opt.method == fc::CvodeMethod::bdf ? "cvode-bdf" : "cvode-adams";
@@ -168,6 +185,7 @@ py::tuple run(const Plant& plant, const Request& r) {
                                  " too long for this system? lower max_step or use method='cvode')",
                              r.t[k - 1], 0, "RK4_NONFINITE");
       put(k, x);
+      check_signals();
     }
     stats["method"] = "rk4";
     stats["steps"] = steps;

@@ -42,6 +42,7 @@ float run(C& c, float t_end) {
     const float r = 0.3f * std::sin(0.5f * t), dr = 0.15f * std::cos(0.5f * t);
     plant.u = c.step(x, r, dr, dt);
     fc::rk4_step(plant, t, x, dt);
+    static_assert(noexcept(fc::rk4_step(plant, t, x, dt)), "a no-throw right-hand side keeps the RK4 step no-throw");
     if (!std::isfinite(x(0))) return 1e9f;
     if (k > n * 4 / 5) worst = std::fmax(worst, std::fabs(x(0) - r));
   }

@@ -45,19 +45,21 @@ int main() {
   fc::Pendulum<double> pd;
   fc::Pendulum<float>::State xf(1.0f, 0.0f);
   fc::Pendulum<double>::State xd(1.0, 0.0);
-  auto ff = [&pf](float, const fc::Pendulum<float>::State& x, fc::Pendulum<float>::State& dx) { pf.deriv(x, 0.0f, 0.0f, dx); };
-  auto fd = [&pd](double, const fc::Pendulum<double>::State& x, fc::Pendulum<double>::State& dx) { pd.deriv(x, 0.0, 0.0, dx); };
+  auto ff = [&pf](float, const fc::Pendulum<float>::State& x, fc::Pendulum<float>::State& dx) noexcept { pf.deriv(x, 0.0f, 0.0f, dx); };
+  auto fd = [&pd](double, const fc::Pendulum<double>::State& x, fc::Pendulum<double>::State& dx) noexcept { pd.deriv(x, 0.0, 0.0, dx); };
   fc::rk4_integrate(ff, 0.0f, 5.0f, xf, 5000);
   fc::rk4_integrate(fd, 0.0, 5.0, xd, 5000);
+  static_assert(noexcept(fc::rk4_integrate(ff, 0.0f, 5.0f, xf, 5000)), "no-throw plant: no-throw RK4");
   if ((xf.cast<double>() - xd).cwiseAbs().maxCoeff() > 1e-3) return 50;
 
   // The chained form reproduces the pendulum from its f and g.
   using V2f = fc::Vec<float, 2>;
   auto chain = fc::make_chained<float, 2>(
-      [&pf](const V2f& x, float d) { return V2f(0.0f, -pf.params().g * std::sin(x(0)) / pf.params().l - pf.friction_force(x) / pf.inertia() + d); },
-      [&pf](const V2f&) { return V2f(1.0f, 1.0f / pf.inertia()); });
+      [&pf](const V2f& x, float d) noexcept { return V2f(0.0f, -pf.params().g * std::sin(x(0)) / pf.params().l - pf.friction_force(x) / pf.inertia() + d); },
+      [&pf](const V2f&) noexcept { return V2f(1.0f, 1.0f / pf.inertia()); });
   V2f x(0.2f, 0.7f), a, b;
   chain.deriv(x, 0.3f, 0.1f, a);
+  static_assert(noexcept(chain.deriv(x, 0.3f, 0.1f, a)), "no-throw f and g: no-throw chained plant");
   pf.deriv(x, 0.3f, 0.1f, b);
   if ((a - b).cwiseAbs().maxCoeff() > 1e-6f) return 60;
   return 0;

@@ -12,6 +12,8 @@
 
 #include <cmath>
 #include <limits>
+#include <type_traits>
+#include <utility>
 
 #include "frictionctl/core/params.hpp"
 #include "frictionctl/core/types.hpp"
@@ -46,7 +48,15 @@ class Chained {
   using Gains = Vec<Scalar, n_chain>;
   static constexpr const char* name = "chained";
 
-  Chained(F f, G g, const Params& p = {}) noexcept : f_(f), g_(g), p_(p) {}
+  /// f and g are user code: the step functions are noexcept only when both are, so a throwing
+  /// f or g propagates its exception instead of terminating the program.
+  static constexpr bool nothrow =
+      noexcept(std::declval<const F&>()(std::declval<const State&>(), std::declval<Scalar>())) &&
+      noexcept(std::declval<const G&>()(std::declval<const State&>()));
+
+  Chained(F f, G g, const Params& p = {}) noexcept(std::is_nothrow_copy_constructible_v<F> &&
+                                                   std::is_nothrow_copy_constructible_v<G>)
+      : f_(f), g_(g), p_(p) {}
 
   const Params& params() const noexcept { return p_; }
   ParamError validate() const noexcept { return p_.validate(); }
@@ -54,7 +64,7 @@ class Chained {
   /// The chain has no separate friction channel; 0.
   Scalar friction_force(const State&, Scalar, Scalar) const noexcept { return Scalar(0); }
 
-  void deriv(const State& x, Scalar u, Scalar d, State& dx) const noexcept {
+  void deriv(const State& x, Scalar u, Scalar d, State& dx) const noexcept(nothrow) {
     dx = f_(x, d);
     const Gains gx = g_(x);
     for (int i = 0; i + 1 < J; ++i) dx(i) += gx(i) * x(i + 1);
@@ -62,7 +72,7 @@ class Chained {
   }
 
   /// Central differences (f and g are opaque), step cbrt(eps) scaled by |x_k|.
-  void jacobian(const State& x, Scalar u, Scalar d, Mat<Scalar, nx>& Jm) const noexcept {
+  void jacobian(const State& x, Scalar u, Scalar d, Mat<Scalar, nx>& Jm) const noexcept(nothrow) {
     using std::abs;
     using std::cbrt;
     const Scalar base = cbrt(std::numeric_limits<Scalar>::epsilon());
@@ -79,7 +89,7 @@ class Chained {
   }
 
   /// g(x) at the initial state: the g_i of eq. (7) a controller designs with.
-  Gains nominal_gains() const noexcept { return g_(p_.x0); }
+  Gains nominal_gains() const noexcept(nothrow) { return g_(p_.x0); }
 
   State initial_state() const noexcept { return p_.x0; }
 
@@ -91,7 +101,8 @@ class Chained {
 
 /// Deduces F and G: `auto plant = make_chained<double, 2>(f, g);` (J defaults to N).
 template <typename Scalar, int N, int J = N, typename F, typename G>
-Chained<Scalar, N, J, F, G> make_chained(F f, G g, const Vec<Scalar, N>& x0 = Vec<Scalar, N>::Zero()) noexcept {
+Chained<Scalar, N, J, F, G> make_chained(F f, G g, const Vec<Scalar, N>& x0 = Vec<Scalar, N>::Zero()) noexcept(
+    std::is_nothrow_copy_constructible_v<F> && std::is_nothrow_copy_constructible_v<G>) {
   ChainedParams<Scalar, N> p;
   p.x0 = x0;
   return Chained<Scalar, N, J, F, G>(f, g, p);
