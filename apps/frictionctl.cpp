@@ -32,6 +32,7 @@ struct CurveOptions {
   int points = 201;
   std::vector<std::string> sets;
   std::string out;
+  bool out_given = false;
 };
 
 template <typename Model>
@@ -55,7 +56,7 @@ typename Model::Params params_from_sets(const std::vector<std::string>& sets) {
 }
 
 template <typename Model>
-void write_curve(const CurveOptions& o) {
+void write_curve(const CurveOptions& o, const fc::io::OutputTarget& target) {
   const Model model(params_from_sets<Model>(o.sets));
   std::vector<double> v(static_cast<std::size_t>(o.points)), f(v.size());
   for (std::size_t i = 0; i < v.size(); ++i) {
@@ -63,18 +64,12 @@ void write_curve(const CurveOptions& o) {
     v[i] = o.v_min + s * (o.v_max - o.v_min);
     f[i] = model.steady_force(v[i]);
   }
-  if (o.out.empty()) {
-    std::cout << "v,F\n";
-    for (std::size_t i = 0; i < v.size(); ++i)
-      std::cout << fc::io::format_double(v[i]) << ',' << fc::io::format_double(f[i]) << '\n';
-  } else {
-    try {
-      fc::io::write_csv(o.out, {"v", "F"}, {v, f});
-    } catch (const std::runtime_error& e) {
-      throw InputError(e.what());
-    }
-    std::cerr << "wrote " << o.out << " (" << v.size() << " rows)\n";
+  if (target.kind == fc::io::OutputTarget::Kind::none) {
+    fc::io::write_csv(stdout, {"v", "F"}, {v, f});
+    return;
   }
+  fc::io::write_output(target, {"v", "F"}, {v, f});
+  if (target.kind == fc::io::OutputTarget::Kind::file) std::cerr << "wrote " << o.out << " (" << v.size() << " rows)\n";
 }
 
 /// Every friction model the CLI knows, in the order `--help` lists them.
@@ -97,8 +92,14 @@ using FrictionModels = ModelList<fc::Coulomb<double>, fc::Dahl<double>, fc::LuGr
 void run_curve(const CurveOptions& o) {
   if (!(o.v_max > o.v_min)) throw InputError("--v-max must be greater than --v-min");
   if (o.points < 1 || o.points > 10000000) throw InputError("--points must be in [1, 10000000]");
-  const bool found = FrictionModels::dispatch(o.model, [&o](auto* tag) {
-    write_curve<std::remove_pointer_t<decltype(tag)>>(o);
+  fc::io::OutputTarget target;
+  try {
+    target = fc::io::output_target(o.out, o.out_given, /*with_sidecar=*/false);
+  } catch (const std::invalid_argument& e) {
+    throw InputError(e.what());
+  }
+  const bool found = FrictionModels::dispatch(o.model, [&o, &target](auto* tag) {
+    write_curve<std::remove_pointer_t<decltype(tag)>>(o, target);
   });
   if (!found) throw InputError("unknown friction model '" + o.model + "'; known: " + FrictionModels::names());
 }
@@ -119,7 +120,7 @@ int main(int argc, char** argv) {
   c->add_option("--v-max", curve.v_max, "Highest velocity [m/s]")->capture_default_str();
   c->add_option("--points", curve.points, "Number of velocities")->capture_default_str();
   c->add_option("--set", curve.sets, "Parameter override key=value (repeatable)");
-  c->add_option("--out,-o", curve.out, "Output CSV file (default: standard output)");
+  auto* curve_out = c->add_option("--out,-o", curve.out, "Output CSV file (default or '-': standard output; /dev/null: discard)");
 
   fc::cli::ScenarioCommands scenario_cmd;
   fc::cli::add_scenario_commands(app, scenario_cmd);
@@ -131,6 +132,7 @@ int main(int argc, char** argv) {
     return app.exit(e);
   }
 
+  curve.out_given = curve_out->count() > 0;
   try {
     if (app.got_subcommand(c)) run_curve(curve);
     else if (app.got_subcommand(plot_cmd)) return fc::cli::run_plot_command(*plot_cmd);

@@ -73,13 +73,6 @@ void apply_config(const nlohmann::json& cfg, const std::string& scenario, Scenar
   }
 }
 
-std::string sidecar_path(const std::string& csv) {
-  const auto slash = csv.find_last_of('/');
-  const auto dot = csv.find_last_of('.');
-  if (dot != std::string::npos && (slash == std::string::npos || dot > slash)) return csv.substr(0, dot) + ".json";
-  return csv + ".json";
-}
-
 void print_summary(const Scenario& s, const RunResult& r, std::ostream& os) {
   const auto& m = r.metrics;
   char buf[512];
@@ -123,7 +116,9 @@ void add_scenario_commands(CLI::App& app, ScenarioCommands& cmd) {
                 "CVODE vector and dense-LU code: eigen (default) or sundials (the linked library's own)");
   r->add_option("--stick-slip", cmd.opt.stick_slip,
                 "Stiction: band (Karnopp band, default) or events (exact stick/slip by root finding; CVODE)");
-  r->add_option("--out,-o", cmd.out, "Trace CSV file; the sidecar goes beside it as .json");
+  r->add_option("--out,-o", cmd.out,
+                "Trace CSV file; the sidecar goes beside it as .json. '-': CSV to standard output, /dev/null: "
+                "discard (neither writes a sidecar)");
   r->add_flag("--quiet,-q", cmd.quiet, "Print nothing on success");
 }
 
@@ -191,13 +186,11 @@ int run_scenario_command(const ScenarioCommands& cmd) {
   } catch (const std::invalid_argument& e) {
     throw InputError(e.what());
   }
-  if (!cmd.out.empty()) {
-    try {  // fail on an unwritable path before computing anything
-      io::check_writable(cmd.out);
-      io::check_writable(sidecar_path(cmd.out));
-    } catch (const std::runtime_error& e) {
-      throw InputError(e.what());
-    }
+  io::OutputTarget target;
+  try {  // every output target is checked before computing anything
+    target = io::output_target(cmd.out, cmd.run->count("--out") > 0, /*with_sidecar=*/true);
+  } catch (const std::invalid_argument& e) {
+    throw InputError(e.what());
   }
   RunResult res;
   try {
@@ -205,14 +198,13 @@ int run_scenario_command(const ScenarioCommands& cmd) {
   } catch (const std::invalid_argument& e) {
     throw InputError(e.what());  // an option this scenario cannot honour
   }
-  if (!cmd.out.empty()) {
-    io::write_csv(cmd.out, res.trace);
-    io::write_text(sidecar_path(cmd.out), sidecar(*s, res).dump(2) + "\n");
-  }
+  // CSV and sidecar are committed together: a failure leaves the previous pair as it was
+  io::write_output(target, res.trace, target.sidecar.empty() ? std::string() : sidecar(*s, res).dump(2) + "\n");
   if (!cmd.quiet) {
-    print_summary(*s, res, std::cout);
-    if (!cmd.out.empty())
-      std::cout << "  wrote " << cmd.out << " (" << res.trace.rows() << " rows) and " << sidecar_path(cmd.out) << '\n';
+    std::ostream& os = target.to_stdout() ? std::cerr : std::cout;  // -o -: standard output is the CSV
+    print_summary(*s, res, os);
+    if (target.kind == io::OutputTarget::Kind::file)
+      os << "  wrote " << target.csv << " (" << res.trace.rows() << " rows) and " << target.sidecar << '\n';
   }
   return 0;
 }

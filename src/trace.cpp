@@ -33,11 +33,21 @@ bool Trace::has(const std::string& name) const noexcept {
   return false;
 }
 
-void write_csv(const std::string& path, const Trace& trace) {
+namespace {
+std::vector<std::vector<double>> columns_of(const Trace& trace) {
   std::vector<std::vector<double>> cols;
   cols.reserve(trace.cols());
   for (std::size_t j = 0; j < trace.cols(); ++j) cols.push_back(trace.column(j));
-  frictionctl::io::write_csv(path, trace.names(), cols);
+  return cols;
+}
+}  // namespace
+
+void write_csv(const std::string& path, const Trace& trace) {
+  frictionctl::io::write_csv(path, trace.names(), columns_of(trace));
+}
+
+void write_output(const OutputTarget& target, const Trace& trace, const std::string& sidecar_text) {
+  frictionctl::io::write_output(target, trace.names(), columns_of(trace), sidecar_text);
 }
 
 Trace read_csv(const std::string& path) {

@@ -4,6 +4,8 @@
 #include <string>
 #include <vector>
 
+#include "frictionctl/io/output.hpp"
+
 namespace frictionctl::io {
 
 class Trace {
@@ -30,6 +32,8 @@ class Trace {
 
 /// Writes the trace as CSV (header row, plain numbers that read back exactly), atomically.
 void write_csv(const std::string& path, const Trace& trace);
+/// Writes the trace (and its sidecar text) where an -o target says: files, stdout or nowhere.
+void write_output(const OutputTarget& target, const Trace& trace, const std::string& sidecar_text);
 /// Reads a CSV written by write_csv (or any header + numeric rows); throws std::runtime_error
 /// naming the file and line on malformed input.
 Trace read_csv(const std::string& path);
