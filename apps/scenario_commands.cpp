@@ -3,8 +3,10 @@
 
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <iterator>
 
 #include "frictionctl/io/output.hpp"
 #include "frictionctl/io/params_io.hpp"
@@ -26,10 +28,14 @@ bool is_option_key(const std::string& k) {
 
 nlohmann::json read_config(const std::string& path) {
   std::ifstream in(path);
-  if (!in) throw InputError("--config: cannot read '" + path + "'");
+  if (!in || std::filesystem::is_directory(path)) throw InputError("--config: cannot read '" + path + "'");
+  const std::string text{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+  if (in.bad()) throw InputError("--config: cannot read '" + path + "'");
   try {
-    return nlohmann::json::parse(in);
-  } catch (const nlohmann::json::parse_error& e) {
+    return io::parse_json(text);  // depth-bounded: later copies and dumps recurse
+  } catch (const io::JsonTooDeep& e) {
+    throw InputError("--config: '" + path + "': " + e.what());
+  } catch (const nlohmann::json::exception& e) {
     std::string what = e.what();
     const auto colon = what.find("] ");
     throw InputError("--config: '" + path + "' is not valid JSON: " +

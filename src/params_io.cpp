@@ -98,6 +98,44 @@ void throw_unknown_key(const std::string& key, const std::string& prefix, const 
   throw UnknownKey(msg, known);
 }
 
+namespace {
+/// Only counts nesting: a first pass over the text that stops at the first level too deep.
+struct DepthCheck : nlohmann::json_sax<nlohmann::json> {
+  int max_depth, depth = 0;
+  bool too_deep = false;
+  explicit DepthCheck(int max) : max_depth(max) {}
+  bool open() {
+    too_deep = ++depth > max_depth;
+    return !too_deep;
+  }
+  bool close() {
+    --depth;
+    return true;
+  }
+  bool null() override { return true; }
+  bool boolean(bool) override { return true; }
+  bool number_integer(number_integer_t) override { return true; }
+  bool number_unsigned(number_unsigned_t) override { return true; }
+  bool number_float(number_float_t, const string_t&) override { return true; }
+  bool string(string_t&) override { return true; }
+  bool binary(binary_t&) override { return true; }
+  bool start_object(std::size_t) override { return open(); }
+  bool key(string_t&) override { return true; }
+  bool end_object() override { return close(); }
+  bool start_array(std::size_t) override { return open(); }
+  bool end_array() override { return close(); }
+  bool parse_error(std::size_t, const std::string&, const nlohmann::detail::exception&) override { return false; }
+};
+}  // namespace
+
+nlohmann::json parse_json(const std::string& text, int max_depth) {
+  DepthCheck check(max_depth);
+  nlohmann::json::sax_parse(text, &check);
+  if (check.too_deep)
+    throw JsonTooDeep("JSON nested deeper than " + std::to_string(max_depth) + " levels");
+  return nlohmann::json::parse(text);  // malformed text: the parser's own error
+}
+
 namespace detail {
 void throw_unknown_section(const std::string& key, const std::vector<std::string>& sections,
                            const std::vector<std::string>& dotted) {

@@ -16,7 +16,7 @@ namespace fc = frictionctl;
 
 namespace {
 
-nlohmann::json parse_json(const std::string& s) { return nlohmann::json::parse(s); }
+nlohmann::json parse_json(const std::string& s) { return fc::io::parse_json(s); }
 
 /// The same column order, names and numbers as the CLI's CSV, as a dict of float64 arrays.
 py::dict trace_columns(const fc::io::Trace& tr) {

@@ -28,6 +28,20 @@ double parse_number(const std::string& text, const std::string& what);
 /// Parses "true/false/1/0/on/off/yes/no"; throws std::invalid_argument naming `what`.
 bool parse_bool(const std::string& text, const std::string& what);
 
+/// The deepest nesting accepted in a JSON config or a Python parameter value. Parameters are at
+/// most sections of arrays (depth 3-4); the bound keeps recursive copies and dumps of a hostile
+/// document from overflowing the stack.
+inline constexpr int kMaxJsonDepth = 64;
+
+/// Thrown by parse_json for a document nested deeper than the limit.
+struct JsonTooDeep : std::invalid_argument {
+  using std::invalid_argument::invalid_argument;
+};
+
+/// Parses JSON text, refusing (JsonTooDeep, before any DOM is built) nesting deeper than
+/// max_depth; malformed text throws nlohmann::json::parse_error as json::parse does.
+nlohmann::json parse_json(const std::string& text, int max_depth = kMaxJsonDepth);
+
 /// "(0, inf)", "[0, inf)", "[1, 2]"...: the allowed range of a field, as text.
 std::string range_text(const Field& f);
 
