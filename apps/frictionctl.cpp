@@ -3,6 +3,7 @@
 // Exit codes: 0 success; 2 bad input (unknown name, bad value, unwritable output);
 // 1 a failure while computing (e.g. the solver gave up). Errors are one line on stderr.
 
+#include <cmath>
 #include <cstdio>
 #include <iostream>
 #include <stdexcept>
@@ -90,6 +91,8 @@ using FrictionModels = ModelList<fc::Coulomb<double>, fc::Dahl<double>, fc::LuGr
                                  fc::Stribeck<double>>;
 
 void run_curve(const CurveOptions& o) {
+  if (!std::isfinite(o.v_min)) throw InputError("--v-min = " + fc::io::format_number(o.v_min) + ": must be finite");
+  if (!std::isfinite(o.v_max)) throw InputError("--v-max = " + fc::io::format_number(o.v_max) + ": must be finite");
   if (!(o.v_max > o.v_min)) throw InputError("--v-max must be greater than --v-min");
   if (o.points < 1 || o.points > 10000000) throw InputError("--points must be in [1, 10000000]");
   fc::io::OutputTarget target;
@@ -102,6 +105,52 @@ void run_curve(const CurveOptions& o) {
     write_curve<std::remove_pointer_t<decltype(tag)>>(o, target);
   });
   if (!found) throw InputError("unknown friction model '" + o.model + "'; known: " + FrictionModels::names());
+}
+
+std::vector<std::string> command_names(const CLI::App& app) {
+  std::vector<std::string> names;
+  for (const CLI::App* sub : app.get_subcommands([](const CLI::App*) { return true; })) names.push_back(sub->get_name());
+  return names;
+}
+
+std::string joined(const std::vector<std::string>& names) {
+  std::string out;
+  for (const auto& n : names) out += (out.empty() ? "" : ", ") + n;
+  return out;
+}
+
+/// The first word that is not an option must be a command; CLI11 would only say "A subcommand
+/// is required" without naming it.
+void check_command_name(const CLI::App& app, int argc, char** argv) {
+  for (int i = 1; i < argc; ++i) {
+    const std::string word = argv[i];
+    if (word == "-h" || word == "--help" || word == "--help-all" || word == "--version") return;
+    if (!word.empty() && word[0] == '-')  // the top level has no other options
+      throw InputError("unknown option '" + word + "' (options go after the command; see frictionctl --help)");
+    const auto names = command_names(app);
+    for (const auto& n : names)
+      if (word == n) return;
+    const std::string guess = fc::io::closest_match(word, names);
+    throw InputError("unknown command '" + word + "'" + (guess.empty() ? "" : " (did you mean '" + guess + "'?)") +
+                     "; commands: " + joined(names));
+  }
+}
+
+/// A CLI11 parse error as one line: the command it happened in, CLI11's reason, where to look.
+std::string parse_error_line(const CLI::App& app, const CLI::ParseError& e) {
+  std::string where = "frictionctl";
+  std::string command;
+  for (const CLI::App* sub : app.get_subcommands([](const CLI::App*) { return true; }))
+    if (sub->parsed()) command = sub->get_name();
+  if (!command.empty()) where += " " + command;
+  std::string msg = e.what();
+  if (command.empty() && dynamic_cast<const CLI::RequiredError*>(&e) != nullptr &&
+      msg.find("subcommand") != std::string::npos)
+    msg = "a command is required: " + joined(command_names(app));
+  for (char& ch : msg)
+    if (ch == '\n' || ch == '\r') ch = ' ';
+  while (!msg.empty() && msg.back() == ' ') msg.pop_back();
+  return (command.empty() ? "" : command + ": ") + msg + " (see " + where + " --help)";
 }
 
 }  // namespace
@@ -127,9 +176,20 @@ int main(int argc, char** argv) {
   CLI::App* plot_cmd = fc::cli::add_plot_command(app);
 
   try {
+    check_command_name(app, argc, argv);
     app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);  // --help, --version: CLI11 prints them, exit 0
+  } catch (const CLI::CallForAllHelp& e) {
     return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    std::cerr << "frictionctl: error: " << parse_error_line(app, e) << '\n';
+    return 2;
+  } catch (const InputError& e) {
+    std::cerr << "frictionctl: error: " << e.what() << '\n';
+    return 2;
   }
 
   curve.out_given = curve_out->count() > 0;

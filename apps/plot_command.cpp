@@ -25,6 +25,7 @@ CLI::App* add_plot_command(CLI::App& app) {
   auto* p = app.add_subcommand("plot", "Draw the two-panel figure of a trace CSV: frictionctl plot TRACE.csv -o FIG.png");
   p->allow_extras();
   p->prefix_command();  // everything after `plot` goes to the Python side untouched
+  p->set_help_flag();   // --help too: the options are Python's (argparse prints them, exit 0)
   return p;
 }
 

@@ -11,9 +11,17 @@ from .plot import plot_trace
 from .scenarios import read_trace
 
 
+class _Parser(argparse.ArgumentParser):
+    """Usage errors in one line with exit 2, like the rest of the frictionctl program."""
+
+    def error(self, message: str):  # type: ignore[override]
+        print(f"frictionctl: error: plot: {message} (see frictionctl plot --help)", file=sys.stderr)
+        sys.exit(2)
+
+
 def main(argv: Optional[Sequence[str]] = None) -> int:
     """``frictionctl plot TRACE.csv -o FIG.png``: the two-panel figure of a trace file."""
-    ap = argparse.ArgumentParser(prog="frictionctl plot", description="Two-panel figure of a trace CSV.")
+    ap = _Parser(prog="frictionctl plot", description="Two-panel figure of a trace CSV.")
     ap.add_argument("trace", help="trace CSV written by `frictionctl run --out` (its .json sidecar is read too)")
     ap.add_argument("-o", "--out", required=True, help="output image (png, pdf, svg)")
     ap.add_argument("--title", default=None)
