@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstddef>
 #include <string>
+#include <tuple>
 #include <utility>
 #include <vector>
 
@@ -11,6 +12,7 @@
 #include <pybind11/pybind11.h>
 
 #include "frictionctl/friction.hpp"
+#include "frictionctl/io/params_io.hpp"
 #include "params_binding.hpp"
 
 namespace py = pybind11;
@@ -26,6 +28,35 @@ using DArray = py::array_t<double, py::array::c_style | py::array::forcecast>;
 
 bool is_number(const py::handle& x) { return py::isinstance<py::float_>(x) || py::isinstance<py::int_>(x); }
 
+/// An argument of a vectorised method, with the name its errors give.
+struct In {
+  const char* name;
+  const py::object& obj;
+};
+
+/// A NaN or infinite input would come back as NaN silently: refused by name.
+void require_finite(const char* name, double x) {
+  if (!std::isfinite(x)) throw py::value_error(std::string(name) + " = " + fc::io::format_number(x) + ": must be finite");
+}
+
+void require_finite(const char* name, const DArray& a) {
+  const double* p = a.data();
+  for (py::ssize_t j = 0; j < a.size(); ++j)
+    if (!std::isfinite(p[j]))
+      throw py::value_error(std::string(name) + " must be finite: element " + std::to_string(j) + " (flat index) is " +
+                            fc::io::format_number(p[j]));
+}
+
+/// A Python int or float as a double; an int beyond double range is a ValueError naming it.
+double number(const In& a) {
+  const double x = PyFloat_AsDouble(a.obj.ptr());
+  if (x == -1.0 && PyErr_Occurred()) {
+    PyErr_Clear();
+    throw py::value_error(std::string(a.name) + ": a number too large for a float");
+  }
+  return x;
+}
+
 template <typename Fn, std::size_t N, std::size_t... I>
 auto call_at(Fn& fn, const std::array<const double*, N>& src, py::ssize_t j, std::index_sequence<I...>) {
   return fn(src[I][j]...);
@@ -38,17 +69,24 @@ template <std::size_t K, typename Fn, typename... Args>
 std::array<py::object, K> broadcast(Fn&& fn, const Args&... args) {
   constexpr std::size_t N = sizeof...(Args);
   std::array<py::object, K> result;
-  if ((is_number(args) && ...)) {
-    const std::array<double, K> r = fn(py::cast<double>(args)...);
+  if ((is_number(args.obj) && ...)) {
+    std::array<double, N> x{};
+    {
+      std::size_t i = 0;
+      ((x[i] = number(args), require_finite(args.name, x[i]), ++i), ...);
+    }
+    const std::array<double, K> r = std::apply(fn, x);
     for (std::size_t k = 0; k < K; ++k) result[k] = py::float_(r[k]);
     return result;
   }
   std::array<DArray, N> in;
   {
     std::size_t i = 0;
-    ((in[i++] = DArray::ensure(args)), ...);
-    for (const auto& a : in)
-      if (!a) throw py::type_error("expected numbers or arrays of numbers");
+    ((in[i] = DArray::ensure(args.obj),
+      in[i] ? require_finite(args.name, in[i])
+            : throw py::type_error(std::string(args.name) + ": expected a number or an array of numbers"),
+      ++i),
+     ...);
   }
   py::tuple pack(N);
   for (std::size_t i = 0; i < N; ++i) pack[i] = in[i];
@@ -114,7 +152,7 @@ py::class_<M> bind_model(py::module_& m, const char* py_name, const std::string&
       .def_property_readonly_static("name", [](py::object) { return std::string(M::name); },
                                     "Model name as used by the command line (``frictionctl curve NAME``).")
       .def("steady_force",
-           [](const M& s, const py::object& v) { return broadcast1([&s](double x) { return s.steady_force(x); }, v); },
+           [](const M& s, const py::object& v) { return broadcast1([&s](double x) { return s.steady_force(x); }, In{"v", v}); },
            py::arg("v"),
            "Friction in steady sliding at constant velocity.\n\n"
            "Parameters\n----------\nv : float or array_like\n    Velocity [m/s].\n\n"
@@ -131,7 +169,7 @@ py::class_<M> bind_static(py::module_& m, const char* py_name, const std::string
   const typename M::State z0;
   cls.def("force",
           [z0](const M& s, const py::object& v, const py::object& q, const py::object& f) {
-            return broadcast1([&](double vv, double qq, double ff) { return s.force(z0, vv, qq, ff); }, v, q, f);
+            return broadcast1([&](double vv, double qq, double ff) { return s.force(z0, vv, qq, ff); }, In{"v", v}, In{"q", q}, In{"f_applied", f});
           },
           py::arg("v"), py::arg("q") = 0.0, py::arg("f_applied") = 0.0,
           "Friction force; all arguments broadcast against each other.\n\n"
@@ -143,7 +181,7 @@ py::class_<M> bind_static(py::module_& m, const char* py_name, const std::string
       .def("partials",
            [z0](const M& s, const py::object& v) {
              py::dict d;
-             d["dF_dv"] = broadcast1([&](double vv) { return s.partials(z0, vv).dF_dv; }, v);
+             d["dF_dv"] = broadcast1([&](double vv) { return s.partials(z0, vv).dF_dv; }, In{"v", v});
              return d;
            },
            py::arg("v"),
@@ -166,7 +204,7 @@ py::class_<M> bind_dynamic(py::module_& m, const char* py_name, const std::strin
   const std::string zdoc = std::string("z : float or array_like\n    Internal state: ") + z_meaning + ".\n";
   cls.def("force",
           [st](const M& s, const py::object& z, const py::object& v) {
-            return broadcast1([&](double zz, double vv) { return s.force(st(zz), vv); }, z, v);
+            return broadcast1([&](double zz, double vv) { return s.force(st(zz), vv); }, In{"z", z}, In{"v", v});
           },
           py::arg("z"), py::arg("v"),
           ("Friction force for internal state z at velocity v (broadcast).\n\nParameters\n----------\n" + zdoc +
@@ -174,7 +212,7 @@ py::class_<M> bind_dynamic(py::module_& m, const char* py_name, const std::strin
               .c_str())
       .def("dz",
            [st](const M& s, const py::object& z, const py::object& v) {
-             return broadcast1([&](double zz, double vv) { return s.dz(st(zz), vv)(0); }, z, v);
+             return broadcast1([&](double zz, double vv) { return s.dz(st(zz), vv)(0); }, In{"z", z}, In{"v", v});
            },
            py::arg("z"), py::arg("v"),
            ("Time derivative of the internal state, for use with any ODE solver (e.g. scipy's solve_ivp).\n\n"
@@ -188,7 +226,7 @@ py::class_<M> bind_dynamic(py::module_& m, const char* py_name, const std::strin
                    const auto P = s.partials(st(zz), vv);
                    return std::array<double, 4>{P.ddz_dz(0, 0), P.ddz_dv(0), P.dF_dz(0, 0), P.dF_dv};
                  },
-                 z, v);
+                 In{"z", z}, In{"v", v});
              py::dict d;
              d["ddz_dz"] = r[0];
              d["ddz_dv"] = r[1];
@@ -200,7 +238,7 @@ py::class_<M> bind_dynamic(py::module_& m, const char* py_name, const std::strin
            "Partial derivatives of dz/dt and F (a Jacobian for implicit solvers; 0 across sign jumps).\n\n"
            "Returns\n-------\ndict\n    Keys ``ddz_dz``, ``ddz_dv``, ``dF_dz``, ``dF_dv``, each float or ndarray.")
       .def("steady_state",
-           [](const M& s, const py::object& v) { return broadcast1([&](double vv) { return s.steady_state(vv)(0); }, v); },
+           [](const M& s, const py::object& v) { return broadcast1([&](double vv) { return s.steady_state(vv)(0); }, In{"v", v}); },
            py::arg("v"), "Internal state reached in steady sliding at constant velocity v.")
       .def("response",
            [](const M& s, const py::object& t_obj, const py::object& v_obj, double z0, int substeps) {
@@ -210,8 +248,10 @@ py::class_<M> bind_dynamic(py::module_& m, const char* py_name, const std::strin
              if (substeps < 1) throw py::value_error("substeps must be >= 1");
              const double* tp = t.data();
              const double* vp = v.data();
+             require_finite("z0", z0);
+             require_finite("t", t);
+             require_finite("v", v);
              for (py::ssize_t k = 0; k < t.size(); ++k) {
-               if (!std::isfinite(tp[k]) || !std::isfinite(vp[k])) throw py::value_error("t and v must be finite");
                if (k > 0 && !(tp[k] > tp[k - 1])) throw py::value_error("t must be strictly increasing");
              }
              const py::ssize_t n = t.size();
@@ -266,7 +306,7 @@ void bind_friction(py::module_& m) {
                         "    F(v) = [Fc + (Fs - Fc) exp(-(|v|/vs)^ds)] sign(v) + Fv v")
       .def("stribeck_level",
            [](const Stribeck& s, const py::object& v) {
-             return broadcast1([&](double x) { return s.stribeck_level(x); }, v);
+             return broadcast1([&](double x) { return s.stribeck_level(x); }, In{"v", v});
            },
            py::arg("v"), "Rate-independent magnitude Fc + (Fs - Fc) exp(-(|v|/vs)^ds) [N].");
 
@@ -276,7 +316,7 @@ void bind_friction(py::module_& m) {
                        "    F = clamp(f_applied, -Fs, Fs)   at rest (|v| <= dv, Karnopp band)")
       .def("sticks",
            [](const Coulomb& s, const py::object& v, const py::object& f) {
-             return as_bool(broadcast1([&](double vv, double ff) { return s.sticks(vv, ff) ? 1.0 : 0.0; }, v, f));
+             return as_bool(broadcast1([&](double vv, double ff) { return s.sticks(vv, ff) ? 1.0 : 0.0; }, In{"v", v}, In{"f_applied", f}));
            },
            py::arg("v"), py::arg("f_applied"),
            "Whether a body at velocity v (within the rest band) under force f_applied stays stuck (|f| <= Fs).");
@@ -288,21 +328,22 @@ void bind_friction(py::module_& m) {
                          "    tau_pm(q) = beta1 sin(beta2 q + beta3)\n\n"
                          "steady_force(v) averages tau_pm over position (its mean is zero).")
       .def("tau_pm",
-           [](const StickSlip& s, const py::object& q) { return broadcast1([&](double x) { return s.tau_pm(x); }, q); },
+           [](const StickSlip& s, const py::object& q) { return broadcast1([&](double x) { return s.tau_pm(x); }, In{"q", q}); },
            py::arg("q"), "Position-dependent friction of eq. (6) [N].")
       .def("breakaway",
-           [](const StickSlip& s, const py::object& q) { return broadcast1([&](double x) { return s.breakaway(x); }, q); },
+           [](const StickSlip& s, const py::object& q) { return broadcast1([&](double x) { return s.breakaway(x); }, In{"q", q}); },
            py::arg("q"), "Breakaway level at position q, tau_st + tau_pm(q) [N].")
       .def("sticks",
            [](const StickSlip& s, const py::object& v, const py::object& q, const py::object& f) {
              return as_bool(broadcast1(
-                 [&](double vv, double qq, double ff) { return s.sticks(vv, qq, ff) ? 1.0 : 0.0; }, v, q, f));
+                 [&](double vv, double qq, double ff) { return s.sticks(vv, qq, ff) ? 1.0 : 0.0; }, In{"v", v}, In{"q", q},
+                 In{"f_applied", f}));
            },
            py::arg("v"), py::arg("q"), py::arg("f_applied"),
            "Whether a body at rest at position q under force f_applied stays stuck.")
       .def("dforce_dq",
            [](const StickSlip& s, const py::object& v, const py::object& q) {
-             return broadcast1([&](double vv, double qq) { return s.dforce_dq(vv, qq); }, v, q);
+             return broadcast1([&](double vv, double qq) { return s.dforce_dq(vv, qq); }, In{"v", v}, In{"q", q});
            },
            py::arg("v"), py::arg("q"), "Derivative of the sliding friction force with respect to position.");
 
@@ -316,9 +357,9 @@ void bind_friction(py::module_& m) {
                       "    dz/dt = v - sigma0 |v| z / g(v),   g(v) = Fc + (Fs - Fc) exp(-(v/vs)^2)\n"
                       "    F = sigma0 z + sigma1(v) dz/dt + sigma2 v,   sigma1(v) = sigma1 exp(-(v/vd)^2) (vd > 0)",
                       "the mean bristle deflection z [m]")
-      .def("g", [](const LuGre& s, const py::object& v) { return broadcast1([&](double x) { return s.g(x); }, v); },
+      .def("g", [](const LuGre& s, const py::object& v) { return broadcast1([&](double x) { return s.g(x); }, In{"v", v}); },
            py::arg("v"), "Stribeck level g(v) of eq. (23) [N].")
       .def("damping",
-           [](const LuGre& s, const py::object& v) { return broadcast1([&](double x) { return s.sigma1(x); }, v); },
+           [](const LuGre& s, const py::object& v) { return broadcast1([&](double x) { return s.sigma1(x); }, In{"v", v}); },
            py::arg("v"), "Velocity-dependent bristle damping sigma1(v) [N s/m] (constant sigma1 when vd = 0).");
 }
