@@ -23,7 +23,8 @@ int main() {
   const frictionctl::ClosedLoop<Plant, Ctrl> loop{plant, Ctrl(cp), frictionctl::Signal<S, 2>(rp),
                                                   frictionctl::Signal<S, 2>(dp)};
   auto X = loop.initial_state(plant.initial_state());
-  auto f = [&loop](S t, const decltype(X)& x, decltype(X)& dx) { loop.deriv(t, x, dx); };
+  auto f = [&loop](S t, const decltype(X)& x, decltype(X)& dx) noexcept { loop.deriv(t, x, dx); };
+  static_assert(noexcept(frictionctl::rk4_integrate(f, S(0), S(1), X, 1)), "the embedded closed loop stays no-throw");
   frictionctl::MetricsAccumulator<S> acc(2.0f, 4.0f);
   const S h = 2e-6f;  // explicit RK4 needs small steps on the stiff bristles
   S t = 0;
