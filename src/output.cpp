@@ -271,7 +271,7 @@ OutputTarget output_target(const std::string& out, bool given, bool with_sidecar
   if (!given) return t;
   if (out.empty())
     throw std::invalid_argument("--out: empty path (-o - writes the CSV to standard output, -o /dev/null discards it)");
-  if (out == "-") {
+  if (out == "-" || out == "/dev/stdout") {  // /dev/stdout is a symlink: written through, not replaced
     t.kind = OutputTarget::Kind::stdout_;
     return t;
   }

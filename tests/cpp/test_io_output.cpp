@@ -114,6 +114,7 @@ TEST_CASE("io.output: targets other than regular files are refused before anythi
   using Kind = io::OutputTarget::Kind;
   CHECK(io::output_target("", false, true).kind == Kind::none);
   CHECK(io::output_target("-", true, true).kind == Kind::stdout_);
+  CHECK(io::output_target("/dev/stdout", true, true).kind == Kind::stdout_);
   CHECK(io::output_target("/dev/null", true, true).kind == Kind::discard);
   const io::OutputTarget t = io::output_target((s.dir / "run.csv").string(), true, true);
   CHECK(t.kind == Kind::file);

@@ -79,7 +79,7 @@ struct OutputTarget {
   bool to_stdout() const noexcept { return kind == Kind::stdout_; }
 };
 
-/// Resolves and checks an `-o` value before anything is computed: "-" is standard output,
+/// Resolves and checks an `-o` value before anything is computed: "-" (or "/dev/stdout") is standard output,
 /// "/dev/null" discards, anything else is a CSV path checked by check_output_path, and so is its
 /// sidecar (when `with_sidecar`), which must not be the CSV itself. `given` is false when the
 /// option was absent (Kind::none). Throws std::invalid_argument naming the option and the path.
