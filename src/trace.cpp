@@ -85,7 +85,7 @@ bool valid_utf8(const std::string& s) {
 }
 
 /// The header row as column names: CRLF and a UTF-8 byte-order mark tolerated; names must be
-/// UTF-8, non-empty and distinct, since columns are looked up by name.
+/// UTF-8 without control characters, non-empty and distinct, since columns are looked up by name.
 std::vector<std::string> header_names(std::string line, const std::string& path) {
   if (!line.empty() && line.back() == '\r') line.pop_back();
   if (line.compare(0, 3, "\xEF\xBB\xBF") == 0) line.erase(0, 3);
@@ -101,6 +101,10 @@ std::vector<std::string> header_names(std::string line, const std::string& path)
   for (std::size_t j = 0; j < names.size(); ++j) {
     if (names[j].empty())
       throw std::runtime_error("'" + path + "' line 1: column " + std::to_string(j + 1) + " has no name");
+    for (const char c : names[j])
+      if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f)
+        throw std::runtime_error("'" + path + "' line 1: the name of column " + std::to_string(j + 1) +
+                                 " holds a control character");
     for (std::size_t k = 0; k < j; ++k)
       if (names[k] == names[j])
         throw std::runtime_error("'" + path + "' line 1: column name '" + names[j] + "' appears twice (columns " +

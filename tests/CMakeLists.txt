@@ -10,6 +10,13 @@ target_include_directories(frictionctl_tests PRIVATE "${PROJECT_SOURCE_DIR}/src"
 target_compile_options(frictionctl_tests PRIVATE ${FRICTIONCTL_WARNINGS})
 doctest_discover_tests(frictionctl_tests)
 
+# A bounded random-input run over the config/--set parsers and the CSV reader (tests/fuzz): a few
+# seconds here; run build/tests/fuzz_inputs --iterations N --seed S for longer.
+add_executable(fuzz_inputs "${CMAKE_CURRENT_SOURCE_DIR}/fuzz/fuzz_inputs.cpp")
+target_link_libraries(fuzz_inputs PRIVATE frictionctl::sim)
+target_compile_options(fuzz_inputs PRIVATE ${FRICTIONCTL_WARNINGS})
+add_test(NAME fuzz.inputs COMMAND fuzz_inputs --iterations 3000 --seed 1)
+
 # The embedded build: every core header in one translation unit, compiled for float with
 # exceptions and RTTI off. Building it is the first half of the test; running it the second.
 # One program per file in embedded/ (embedded_<layer>.cpp).

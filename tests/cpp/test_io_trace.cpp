@@ -65,6 +65,11 @@ TEST_CASE("io.trace: duplicate, empty and non-UTF-8 column names are errors nami
     CHECK_THROWS_WITH_AS(io::read_csv(path), "'test_io_trace_names.csv' line 1: the header is not UTF-8 text",
                          std::runtime_error);
   }
+  write_file(path, std::string("t,a\rb\n0,1\n"));
+  CHECK_THROWS_WITH_AS(io::read_csv(path), doctest::Contains("the name of column 2 holds a control character"),
+                       std::runtime_error);
+  write_file(path, std::string("t,a\0\n0,1\n", 9));
+  CHECK_THROWS_WITH_AS(io::read_csv(path), doctest::Contains("control character"), std::runtime_error);
   write_file(path, "t,\xce\xb8,\xf0\x9f\x99\x82\n0,1,2\n");  // theta and an emoji are fine
   CHECK(io::read_csv(path).names().at(1) == "\xce\xb8");
   std::remove(path.c_str());
