@@ -7,6 +7,7 @@
 #include <fstream>
 #include <iostream>
 #include <iterator>
+#include <system_error>
 
 #include "frictionctl/io/output.hpp"
 #include "frictionctl/io/params_io.hpp"
@@ -28,7 +29,8 @@ bool is_option_key(const std::string& k) {
 
 nlohmann::json read_config(const std::string& path) {
   std::ifstream in(path);
-  if (!in || std::filesystem::is_directory(path)) throw InputError("--config: cannot read '" + path + "'");
+  std::error_code ec;
+  if (!in || std::filesystem::is_directory(path, ec)) throw InputError("--config: cannot read '" + path + "'");
   const std::string text{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
   if (in.bad()) throw InputError("--config: cannot read '" + path + "'");
   try {
