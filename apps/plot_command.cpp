@@ -5,6 +5,7 @@
 #include <cerrno>
 #include <cstring>
 #include <string>
+#include <sys/stat.h>
 #include <unistd.h>
 #include <vector>
 
@@ -38,13 +39,17 @@ int run_plot_command(const CLI::App& plot) {
   const std::string dir = self_dir();
   for (const char* name : {"python3", "python"}) {
     const std::string candidate = dir + "/" + name;
-    if (!dir.empty() && ::access(candidate.c_str(), X_OK) == 0) {
+    struct stat st {};
+    // a regular executable only: a build tree has a python/ directory beside the program
+    if (!dir.empty() && ::stat(candidate.c_str(), &st) == 0 && S_ISREG(st.st_mode) &&
+        ::access(candidate.c_str(), X_OK) == 0) {
       // argv[0] must be the full path: Python finds its virtual environment from it.
-      args[0] = candidate;
-      argv[0] = args[0].data();
+      std::string full = candidate;
+      argv[0] = full.data();
       ::execv(candidate.c_str(), argv.data());
     }
   }
+  argv[0] = args[0].data();  // "python3": found on PATH, and Python then finds its environment from PATH
   ::execvp("python3", argv.data());
   throw std::runtime_error(std::string("plot needs Python with the frictionctl package: cannot start python3: ") +
                            std::strerror(errno));

@@ -43,3 +43,27 @@ def test_plot_help_shows_the_plot_options(cli):
     assert code == 0, err
     for option in ("-o OUT, --out OUT", "--title", "--dpi", "trace"):
         assert option in out
+
+
+def test_plot_finds_python_when_a_python_directory_sits_beside_the_program(cli, tmp_path):
+    # A build tree has build/python/ (the importable package) beside build/frictionctl. The plot
+    # command took that directory for an interpreter and left argv[0] pointing at it, so the
+    # Python found on PATH could not locate its environment (no matplotlib).
+    import os
+    import shutil
+    import subprocess
+    import sys
+
+    exe = shutil.which("frictionctl", path=os.environ.get("PATH", "") + os.pathsep + os.path.dirname(sys.executable))
+    bindir = tmp_path / "bin"
+    (bindir / "python").mkdir(parents=True)
+    shutil.copy(exe, bindir / "frictionctl")
+    csv = tmp_path / "m.csv"
+    cli("run", "maglev", "--t-end", "120", "-o", csv, check=True)
+    env = dict(os.environ, PATH=os.path.dirname(sys.executable) + os.pathsep + os.environ.get("PATH", ""))
+    p = subprocess.run(
+        [str(bindir / "frictionctl"), "plot", str(csv), "-o", str(tmp_path / "m.png")],
+        capture_output=True, text=True, timeout=300, env=env,
+    )
+    assert p.returncode == 0, p.stderr[-400:]
+    assert (tmp_path / "m.png").read_bytes()[:4] == b"\x89PNG"
