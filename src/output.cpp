@@ -1,5 +1,6 @@
 #include "frictionctl/io/output.hpp"
 
+#include <atomic>
 #include <cerrno>
 #include <csignal>
 #include <cstring>
@@ -45,6 +46,7 @@ int register_temporary(const std::string& path) {
   for (int i = 0; i < kSlots; ++i) {
     if (g_used[i]) continue;
     std::memcpy(g_tmp[i], path.c_str(), path.size() + 1);
+    std::atomic_signal_fence(std::memory_order_seq_cst);  // the path is complete before the handler may read it
     g_used[i] = 1;
     if (g_live++ == 0) {
       for (int s = 0; s < kNumSignals; ++s) {
