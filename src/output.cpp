@@ -127,7 +127,21 @@ void csv_lines(const std::vector<std::string>& names, const std::vector<std::vec
 }
 }  // namespace
 
+namespace {
+/// Why an existing `path` must not be replaced by a rename, or nullptr when it may (absent or a
+/// regular file): a rename would put a regular file in place of a directory, a symbolic link, a
+/// device such as /dev/null, a FIFO or a socket instead of writing through it.
+const char* not_replaceable(const std::string& path) {
+  struct stat st {};
+  if (::lstat(path.c_str(), &st) != 0 || S_ISREG(st.st_mode)) return nullptr;
+  if (S_ISDIR(st.st_mode)) return "is a directory, not a file";
+  if (S_ISLNK(st.st_mode)) return "is a symbolic link: refusing to replace it (give the path it points to)";
+  return "exists and is not a regular file (a device, FIFO or socket): refusing to replace it";
+}
+}  // namespace
+
 AtomicFile::AtomicFile(std::string path) : path_(std::move(path)) {
+  if (const char* why = not_replaceable(path_)) throw std::runtime_error("'" + path_ + "' " + why);
   tmp_ = path_ + ".tmp-" + std::to_string(static_cast<long>(::getpid()));
   slot_ = register_temporary(tmp_);  // before the file exists: no window without cleanup
   f_ = std::fopen(tmp_.c_str(), "wb");
@@ -214,15 +228,7 @@ void check_writable(const std::string& path) {
 void check_output_path(const std::string& path) {
   if (path.empty()) throw std::invalid_argument("empty path");
   if (path.back() == '/') throw std::invalid_argument("'" + path + "' names a directory, not a file");
-  struct stat st {};
-  if (::lstat(path.c_str(), &st) == 0) {
-    if (S_ISDIR(st.st_mode)) throw std::invalid_argument("'" + path + "' is a directory, not a file");
-    if (S_ISLNK(st.st_mode))
-      throw std::invalid_argument("'" + path + "' is a symbolic link: refusing to replace it (give the path it points to)");
-    if (!S_ISREG(st.st_mode))
-      throw std::invalid_argument("'" + path + "' exists and is not a regular file (a device, FIFO or socket): "
-                                  "refusing to replace it");
-  }
+  if (const char* why = not_replaceable(path)) throw std::invalid_argument("'" + path + "' " + why);
   try {
     check_writable(path);
   } catch (const std::runtime_error& e) {

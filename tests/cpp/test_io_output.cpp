@@ -62,10 +62,14 @@ TEST_CASE("io.output: a pair is committed together; a failed second rename resto
   CHECK(fs::is_directory(side));
   CHECK(s.entries() == 2);
 
+  fs::remove(side);
+  put(side, "old json\n");
   {  // a CSV that did not exist before is removed again
     io::AtomicFile a(fresh.string()), b(side.string());
     a.write("x\n");
     b.write("y\n");
+    fs::remove(side);
+    fs::create_directory(side);
     CHECK_THROWS_AS(io::commit_together({&a, &b}), std::runtime_error);
   }
   CHECK_FALSE(fs::exists(fresh));
@@ -110,6 +114,12 @@ TEST_CASE("io.output: targets other than regular files are refused before anythi
   CHECK_THROWS_WITH_AS(io::check_output_path("/dev/null"), doctest::Contains("not a regular file"),
                        std::invalid_argument);
   CHECK_NOTHROW(io::check_output_path((s.dir / "new.csv").string()));
+  // every writer refuses them too (Trace.to_csv, curve, write_text), not only the -o pre-check
+  for (const char* name : {"adir", "link.csv", "fifo"})
+    CHECK_THROWS_WITH_AS(io::write_text((s.dir / name).string(), "x"), doctest::Contains(name), std::runtime_error);
+  CHECK_THROWS_WITH_AS(io::AtomicFile("/dev/null"), doctest::Contains("not a regular file"), std::runtime_error);
+  CHECK(fs::is_symlink(s.dir / "link.csv"));
+  CHECK(fs::is_fifo(s.dir / "fifo"));
 
   using Kind = io::OutputTarget::Kind;
   CHECK(io::output_target("", false, true).kind == Kind::none);

@@ -131,3 +131,23 @@ def test_curve_output_targets(cli, tmp_path, monkeypatch, target, text):
         assert sorted(p.name for p in tmp_path.iterdir()) == ["d"]
     else:
         one_line_error(code, err, text)
+
+
+def test_python_writers_refuse_special_files_too(tmp_path):
+    import frictionctl as fc
+
+    tr = fc.run("pendulum", t_end=0.05)
+    fifo, link, real = tmp_path / "pipe.csv", tmp_path / "link.csv", tmp_path / "real.csv"
+    os.mkfifo(fifo)
+    real.write_text("kept\n")
+    link.symlink_to(real)
+    for target, text in [(fifo, "not a regular file"), (link, "symbolic link"), (tmp_path, "directory")]:
+        with pytest.raises(RuntimeError, match=text):
+            tr.to_csv(target, sidecar=False)
+    assert stat.S_ISFIFO(os.lstat(fifo).st_mode) and link.is_symlink() and real.read_text() == "kept\n"
+    dev = private_null_device(tmp_path)
+    if dev is not None:
+        with pytest.raises(RuntimeError, match="not a regular file"):
+            tr.to_csv(dev, sidecar=False)
+        assert stat.S_ISCHR(os.lstat(dev).st_mode)
+    assert sorted(p.name for p in tmp_path.iterdir()) == sorted(["pipe.csv", "link.csv", "real.csv"] + (["nulldev"] if dev else []))

@@ -10,7 +10,9 @@ namespace frictionctl::io {
 
 class AtomicFile {
  public:
-  /// Opens "<path>.tmp-<pid>" for writing; throws std::runtime_error naming the path and reason.
+  /// Opens "<path>.tmp-<pid>" for writing; throws std::runtime_error naming the path and reason,
+  /// also when `path` exists and is not a regular file (directory, symlink, device, FIFO, socket),
+  /// which the rename would replace instead of writing through.
   /// While it exists, SIGINT/SIGTERM/SIGHUP (if their disposition is the default) remove it before
   /// the process dies, so an interrupted write leaves nothing behind.
   explicit AtomicFile(std::string path);
