@@ -70,7 +70,8 @@ void write_curve(const CurveOptions& o, const fc::io::OutputTarget& target) {
     return;
   }
   fc::io::write_output(target, {"v", "F"}, {v, f});
-  if (target.kind == fc::io::OutputTarget::Kind::file) std::cerr << "wrote " << o.out << " (" << v.size() << " rows)\n";
+  if (target.kind == fc::io::OutputTarget::Kind::file)
+    std::cerr << "wrote " << o.out << " (" << v.size() << " rows)\n";
 }
 
 /// Every friction model the CLI knows, in the order `--help` lists them.
@@ -169,7 +170,8 @@ int main(int argc, char** argv) {
   c->add_option("--v-max", curve.v_max, "Highest velocity [m/s]")->capture_default_str();
   c->add_option("--points", curve.points, "Number of velocities")->capture_default_str();
   c->add_option("--set", curve.sets, "Parameter override key=value (repeatable)");
-  auto* curve_out = c->add_option("--out,-o", curve.out, "Output CSV file (default or '-': standard output; /dev/null: discard)");
+  auto* curve_out =
+      c->add_option("--out,-o", curve.out, "Output CSV file (default or '-': standard output; /dev/null: discard)");
 
   fc::cli::ScenarioCommands scenario_cmd;
   fc::cli::add_scenario_commands(app, scenario_cmd);

@@ -52,7 +52,9 @@ struct Signal {
             !py::isinstance<py::tuple>(out)) {
           const double v = PyFloat_AsDouble(out.ptr());
           if (!(v == -1.0 && PyErr_Occurred())) return v;
+          const bool overflow = PyErr_ExceptionMatches(PyExc_OverflowError) != 0;
           PyErr_Clear();
+          if (overflow) throw py::value_error(std::string(name) + "(t, x) returned a number too large for a float");
         }
         throw py::type_error(std::string(name) + "(t, x) must return a number, got " +
                              std::string(py::str(py::type::of(out).attr("__name__"))));

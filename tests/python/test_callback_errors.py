@@ -44,6 +44,7 @@ CASES = [
     ("fc.CoulombMass()", "d=lambda t, x: None", "TypeError", "d(t, x) must return a number, got NoneType"),
     ("fc.CoulombMass()", "d=lambda t, x: [1.0]", "TypeError", "d(t, x) must return a number, got list"),
     ("fc.Maglev()", "u=lambda t, x: 'one'", "TypeError", "u(t, x) must return a number, got str"),
+    ("fc.Pendulum()", "u=lambda t, x: 10**400", "ValueError", "u(t, x) returned a number too large for a float"),
     (chained(f="lambda x, d: 1 / 0"), "", "ZeroDivisionError", "division by zero"),
     (chained(g="lambda x: [1.0, float('x')]"), "", "ValueError", "could not convert string to float"),
     (chained(f="lambda x, d: [0.0]"), "", "ValueError", "f(x, d) must return a sequence of 2 numbers"),
