@@ -3,6 +3,7 @@
 #include "plot_command.hpp"
 
 #include <cerrno>
+#include <cstdlib>
 #include <cstring>
 #include <string>
 #include <sys/stat.h>
@@ -23,7 +24,7 @@ std::string self_dir() {
 }  // namespace
 
 CLI::App* add_plot_command(CLI::App& app) {
-  auto* p = app.add_subcommand("plot", "Draw the two-panel figure of a trace CSV: frictionctl plot TRACE.csv -o FIG.png");
+  auto* p = app.add_subcommand("plot", "Draw the figure of a trace CSV (output and reference, tracking error, input): frictionctl plot TRACE.csv -o FIG.png");
   p->allow_extras();
   p->prefix_command();  // everything after `plot` goes to the Python side untouched
   p->set_help_flag();   // --help too: the options are Python's (argparse prints them, exit 0)
@@ -44,15 +45,29 @@ int run_plot_command(const CLI::App& plot) {
     if (!dir.empty() && ::stat(candidate.c_str(), &st) == 0 && S_ISREG(st.st_mode) &&
         ::access(candidate.c_str(), X_OK) == 0) {
       // argv[0] must be the full path: Python finds its virtual environment from it.
-      std::string full = candidate;
-      argv[0] = full.data();
+      args[0] = candidate;
+      argv[0] = args[0].data();
       ::execv(candidate.c_str(), argv.data());
     }
   }
-  argv[0] = args[0].data();  // "python3": found on PATH, and Python then finds its environment from PATH
-  ::execvp("python3", argv.data());
+  // Not installed beside a Python (a CMake install): the first python3 on PATH, started by its full
+  // path for the same reason, so that a virtual environment's python3 finds its packages.
+  const char* path = std::getenv("PATH");
+  std::string dirs = path ? path : "";
+  for (std::size_t begin = 0; begin <= dirs.size();) {
+    std::size_t end = dirs.find(':', begin);
+    if (end == std::string::npos) end = dirs.size();
+    const std::string d = end > begin ? dirs.substr(begin, end - begin) : std::string(".");
+    const std::string candidate = d + "/python3";
+    if (::access(candidate.c_str(), X_OK) == 0) {
+      args[0] = candidate;
+      argv[0] = args[0].data();
+      ::execv(candidate.c_str(), argv.data());
+    }
+    begin = end + 1;
+  }
   throw std::runtime_error(std::string("plot needs Python with the frictionctl package: cannot start python3: ") +
-                           std::strerror(errno));
+                           std::strerror(errno ? errno : ENOENT));
 }
 
 }  // namespace frictionctl::cli

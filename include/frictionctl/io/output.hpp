@@ -51,7 +51,7 @@ void check_writable(const std::string& path);
 /// check_writable(path), whose std::runtime_error is rethrown as std::invalid_argument.
 void check_output_path(const std::string& path);
 
-/// Shortest text that reads back to the same double ("%.17g" trimmed).
+/// Shortest text that reads back to the same double (std::to_chars; "nan", "inf", "-inf" otherwise).
 std::string format_double(double x);
 
 /// Writes CSV to an open stream (standard output); throws std::runtime_error if it cannot.
