@@ -138,7 +138,9 @@ nlohmann::json parse_json(const std::string& text, int max_depth) {
 
 namespace detail {
 std::string short_dump(const nlohmann::json& v) {
-  std::string s = v.dump();
+  // text from the command line may not be UTF-8: dump() would throw type_error 316 from inside an
+  // error message; bad bytes become U+FFFD instead
+  std::string s = v.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
   return s.size() > 80 ? s.substr(0, 77) + "..." : s;
 }
 

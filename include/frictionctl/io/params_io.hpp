@@ -86,12 +86,12 @@ std::string short_dump(const nlohmann::json& v);
 template <typename T>
 void assign_json(T& member, const nlohmann::json& v, const std::string& what) {
   if constexpr (std::is_same_v<T, bool>) {
-    if (!v.is_boolean()) throw std::invalid_argument(what + ": expected true or false, got " + v.dump());
+    if (!v.is_boolean()) throw std::invalid_argument(what + ": expected true or false, got " + short_dump(v));
     member = v.get<bool>();
   } else if constexpr (std::is_arithmetic_v<T>) {
-    if (!v.is_number()) throw std::invalid_argument(what + ": expected a number, got " + v.dump());
+    if (!v.is_number()) throw std::invalid_argument(what + ": expected a number, got " + short_dump(v));
     if constexpr (std::is_integral_v<T>) {
-      if (!v.is_number_integer()) throw std::invalid_argument(what + ": expected an integer, got " + v.dump());
+      if (!v.is_number_integer()) throw std::invalid_argument(what + ": expected an integer, got " + short_dump(v));
     }
     member = static_cast<T>(v.get<double>());
   } else if constexpr (is_std_vector<T>::value) {  // runtime length: any JSON array of numbers
@@ -106,9 +106,9 @@ void assign_json(T& member, const nlohmann::json& v, const std::string& what) {
   } else {  // Eigen fixed-size vector: a JSON array of the same length
     const auto n = static_cast<std::size_t>(member.size());
     if (!v.is_array() || v.size() != n)
-      throw std::invalid_argument(what + ": expected an array of " + std::to_string(n) + " numbers, got " + v.dump());
+      throw std::invalid_argument(what + ": expected an array of " + std::to_string(n) + " numbers, got " + short_dump(v));
     for (std::size_t i = 0; i < n; ++i) {
-      if (!v[i].is_number()) throw std::invalid_argument(what + ": expected numbers, got " + v.dump());
+      if (!v[i].is_number()) throw std::invalid_argument(what + ": expected numbers, got " + short_dump(v));
       member(static_cast<Eigen::Index>(i)) = static_cast<typename T::Scalar>(v[i].get<double>());
     }
   }
@@ -181,7 +181,7 @@ void set_field_text(P& p, const std::string& key, const std::string& text, const
 template <typename P>
 void update_from_json(P& p, const nlohmann::json& obj, const std::string& prefix = "") {
   if (!obj.is_object()) throw std::invalid_argument((prefix.empty() ? std::string("parameters") : prefix) +
-                                                    ": expected a JSON object, got " + obj.dump());
+                                                    ": expected a JSON object, got " + detail::short_dump(obj));
   for (auto it = obj.begin(); it != obj.end(); ++it) set_field(p, it.key(), it.value(), prefix);
 }
 

@@ -79,7 +79,7 @@ void set_dotted(Tree& tree, const std::string& dotted, const nlohmann::json& val
 /// Applies a nested object {"plant": {"m": 2}, "controller.delta1": [25, 10]} (both forms accepted).
 template <typename Tree>
 void update_tree(Tree& tree, const nlohmann::json& obj) {
-  if (!obj.is_object()) throw std::invalid_argument("parameters: expected a JSON object, got " + obj.dump());
+  if (!obj.is_object()) throw std::invalid_argument("parameters: expected a JSON object, got " + detail::short_dump(obj));
   for (auto it = obj.begin(); it != obj.end(); ++it) {
     if (it.value().is_object()) {
       for (auto jt = it.value().begin(); jt != it.value().end(); ++jt)
