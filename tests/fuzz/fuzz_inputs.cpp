@@ -25,7 +25,8 @@ namespace {
 
 std::mt19937_64 rng;
 std::uint64_t seed = 1;
-std::string current;  // the case being run, for the failure report
+std::string current;      // the case being run, for the failure report
+std::string last_config;  // the config applied before a --set case (same scenario object)
 
 [[noreturn]] void fail(const std::string& what) {
   std::cerr << "fuzz_inputs: FAILED (seed " << seed << "): " << what << "\n  case: "
@@ -123,6 +124,7 @@ void fuzz_config(fc::Scenario& s) {
   const bool mutated = chance(0.3);
   if (mutated) text = mutate(text);
   current = text;
+  last_config = "(not applied)";
   nlohmann::json j;
   try {
     j = io::parse_json(text);
@@ -137,6 +139,7 @@ void fuzz_config(fc::Scenario& s) {
   if (!mutated && generated > io::kMaxJsonDepth) fail("a document deeper than the limit was accepted");
   (void)j.dump();  // what error messages do with a value
   if (!j.is_object()) return;
+  last_config = text;
   try {
     s.update(j.contains("parameters") ? j["parameters"] : j);
     s.validate();
@@ -152,7 +155,7 @@ void fuzz_set(fc::Scenario& s) {
   for (std::size_t i = 0; i < parts; ++i) value += (i ? "," : "") + std::string(kNumbers[pick(std::size(kNumbers))]);
   if (chance(0.2)) value = "[" + value + "]";
   if (chance(0.2)) value = mutate(value);
-  current = key + "=" + value;
+  current = s.name() + ": --set " + key + "=" + value + " after the config " + last_config;
   try {
     s.set(key, value);
     s.validate();
@@ -206,7 +209,9 @@ int main(int argc, char** argv) {
   try {
     const auto names = fc::scenario_names();
     for (long k = 0; k < iterations; ++k) {
-      auto s = fc::make_scenario(names[pick(names.size())]);
+      const std::string name = names[pick(names.size())];
+      auto s = fc::make_scenario(name);
+      current = name;
       fuzz_config(*s);
       fuzz_set(*s);
       fuzz_csv(csv);
