@@ -299,6 +299,13 @@ int run_scenario_command(const ScenarioCommands& cmd) {
   } catch (const std::invalid_argument& e) {
     throw InputError(e.what());
   }
+  if (!target.sidecar.empty() && names_a_file(cmd.name)) {
+    // `run my.json -o my.csv` would write its sidecar over the description being run.
+    std::error_code ec;
+    if (std::filesystem::equivalent(cmd.name, target.sidecar, ec))
+      throw InputError("-o " + cmd.out + ": its sidecar " + target.sidecar +
+                       " is the loop description being run; choose another output name");
+  }
   RunResult res;
   try {
     res = s->run(resolved);  // SolverFailure propagates: exit 1, nothing final written
