@@ -3,6 +3,7 @@
 // Exit codes: 0 success; 2 bad input (unknown name, bad value, unwritable output);
 // 1 a failure while computing (e.g. the solver gave up). Errors are one line on stderr.
 
+#include <cmath>
 #include <cstdio>
 #include <iostream>
 #include <stdexcept>
@@ -32,6 +33,7 @@ struct CurveOptions {
   int points = 201;
   std::vector<std::string> sets;
   std::string out;
+  bool out_given = false;
 };
 
 template <typename Model>
@@ -55,7 +57,7 @@ typename Model::Params params_from_sets(const std::vector<std::string>& sets) {
 }
 
 template <typename Model>
-void write_curve(const CurveOptions& o) {
+void write_curve(const CurveOptions& o, const fc::io::OutputTarget& target) {
   const Model model(params_from_sets<Model>(o.sets));
   std::vector<double> v(static_cast<std::size_t>(o.points)), f(v.size());
   for (std::size_t i = 0; i < v.size(); ++i) {
@@ -63,18 +65,13 @@ void write_curve(const CurveOptions& o) {
     v[i] = o.v_min + s * (o.v_max - o.v_min);
     f[i] = model.steady_force(v[i]);
   }
-  if (o.out.empty()) {
-    std::cout << "v,F\n";
-    for (std::size_t i = 0; i < v.size(); ++i)
-      std::cout << fc::io::format_double(v[i]) << ',' << fc::io::format_double(f[i]) << '\n';
-  } else {
-    try {
-      fc::io::write_csv(o.out, {"v", "F"}, {v, f});
-    } catch (const std::runtime_error& e) {
-      throw InputError(e.what());
-    }
-    std::cerr << "wrote " << o.out << " (" << v.size() << " rows)\n";
+  if (target.kind == fc::io::OutputTarget::Kind::none) {
+    fc::io::write_csv(stdout, {"v", "F"}, {v, f});
+    return;
   }
+  fc::io::write_output(target, {"v", "F"}, {v, f});
+  if (target.kind == fc::io::OutputTarget::Kind::file)
+    std::cerr << "wrote " << o.out << " (" << v.size() << " rows)\n";
 }
 
 /// Every friction model the CLI knows, in the order `--help` lists them.
@@ -95,12 +92,66 @@ using FrictionModels = ModelList<fc::Coulomb<double>, fc::Dahl<double>, fc::LuGr
                                  fc::Stribeck<double>>;
 
 void run_curve(const CurveOptions& o) {
+  if (!std::isfinite(o.v_min)) throw InputError("--v-min = " + fc::io::format_number(o.v_min) + ": must be finite");
+  if (!std::isfinite(o.v_max)) throw InputError("--v-max = " + fc::io::format_number(o.v_max) + ": must be finite");
   if (!(o.v_max > o.v_min)) throw InputError("--v-max must be greater than --v-min");
   if (o.points < 1 || o.points > 10000000) throw InputError("--points must be in [1, 10000000]");
-  const bool found = FrictionModels::dispatch(o.model, [&o](auto* tag) {
-    write_curve<std::remove_pointer_t<decltype(tag)>>(o);
+  fc::io::OutputTarget target;
+  try {
+    target = fc::io::output_target(o.out, o.out_given, /*with_sidecar=*/false);
+  } catch (const std::invalid_argument& e) {
+    throw InputError(e.what());
+  }
+  const bool found = FrictionModels::dispatch(o.model, [&o, &target](auto* tag) {
+    write_curve<std::remove_pointer_t<decltype(tag)>>(o, target);
   });
   if (!found) throw InputError("unknown friction model '" + o.model + "'; known: " + FrictionModels::names());
+}
+
+std::vector<std::string> command_names(const CLI::App& app) {
+  std::vector<std::string> names;
+  for (const CLI::App* sub : app.get_subcommands([](const CLI::App*) { return true; })) names.push_back(sub->get_name());
+  return names;
+}
+
+std::string joined(const std::vector<std::string>& names) {
+  std::string out;
+  for (const auto& n : names) out += (out.empty() ? "" : ", ") + n;
+  return out;
+}
+
+/// The first word that is not an option must be a command; CLI11 would only say "A subcommand
+/// is required" without naming it.
+void check_command_name(const CLI::App& app, int argc, char** argv) {
+  for (int i = 1; i < argc; ++i) {
+    const std::string word = argv[i];
+    if (word == "-h" || word == "--help" || word == "--help-all" || word == "--version") return;
+    if (!word.empty() && word[0] == '-')  // the top level has no other options
+      throw InputError("unknown option '" + word + "' (options go after the command; see frictionctl --help)");
+    const auto names = command_names(app);
+    for (const auto& n : names)
+      if (word == n) return;
+    const std::string guess = fc::io::closest_match(word, names);
+    throw InputError("unknown command '" + word + "'" + (guess.empty() ? "" : " (did you mean '" + guess + "'?)") +
+                     "; commands: " + joined(names));
+  }
+}
+
+/// A CLI11 parse error as one line: the command it happened in, CLI11's reason, where to look.
+std::string parse_error_line(const CLI::App& app, const CLI::ParseError& e) {
+  std::string where = "frictionctl";
+  std::string command;
+  for (const CLI::App* sub : app.get_subcommands([](const CLI::App*) { return true; }))
+    if (sub->parsed()) command = sub->get_name();
+  if (!command.empty()) where += " " + command;
+  std::string msg = e.what();
+  if (command.empty() && dynamic_cast<const CLI::RequiredError*>(&e) != nullptr &&
+      msg.find("subcommand") != std::string::npos)
+    msg = "a command is required: " + joined(command_names(app));
+  for (char& ch : msg)
+    if (ch == '\n' || ch == '\r') ch = ' ';
+  while (!msg.empty() && msg.back() == ' ') msg.pop_back();
+  return (command.empty() ? "" : command + ": ") + msg + " (see " + where + " --help)";
 }
 
 }  // namespace
@@ -119,18 +170,31 @@ int main(int argc, char** argv) {
   c->add_option("--v-max", curve.v_max, "Highest velocity [m/s]")->capture_default_str();
   c->add_option("--points", curve.points, "Number of velocities")->capture_default_str();
   c->add_option("--set", curve.sets, "Parameter override key=value (repeatable)");
-  c->add_option("--out,-o", curve.out, "Output CSV file (default: standard output)");
+  auto* curve_out =
+      c->add_option("--out,-o", curve.out, "Output CSV file (default or '-': standard output; /dev/null: discard)");
 
   fc::cli::ScenarioCommands scenario_cmd;
   fc::cli::add_scenario_commands(app, scenario_cmd);
   CLI::App* plot_cmd = fc::cli::add_plot_command(app);
 
   try {
+    check_command_name(app, argc, argv);
     app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);  // --help, --version: CLI11 prints them, exit 0
+  } catch (const CLI::CallForAllHelp& e) {
     return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    std::cerr << "frictionctl: error: " << parse_error_line(app, e) << '\n';
+    return 2;
+  } catch (const InputError& e) {
+    std::cerr << "frictionctl: error: " << e.what() << '\n';
+    return 2;
   }
 
+  curve.out_given = curve_out->count() > 0;
   try {
     if (app.got_subcommand(c)) run_curve(curve);
     else if (app.got_subcommand(plot_cmd)) return fc::cli::run_plot_command(*plot_cmd);

@@ -6,6 +6,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <string>
+#include <sys/stat.h>
 #include <unistd.h>
 #include <vector>
 
@@ -26,6 +27,7 @@ CLI::App* add_plot_command(CLI::App& app) {
   auto* p = app.add_subcommand("plot", "Draw the figure of a trace CSV (output and reference, tracking error, input): frictionctl plot TRACE.csv -o FIG.png");
   p->allow_extras();
   p->prefix_command();  // everything after `plot` goes to the Python side untouched
+  p->set_help_flag();   // --help too: the options are Python's (argparse prints them, exit 0)
   return p;
 }
 
@@ -38,7 +40,10 @@ int run_plot_command(const CLI::App& plot) {
   const std::string dir = self_dir();
   for (const char* name : {"python3", "python"}) {
     const std::string candidate = dir + "/" + name;
-    if (!dir.empty() && ::access(candidate.c_str(), X_OK) == 0) {
+    struct stat st {};
+    // a regular executable only: a build tree has a python/ directory beside the program
+    if (!dir.empty() && ::stat(candidate.c_str(), &st) == 0 && S_ISREG(st.st_mode) &&
+        ::access(candidate.c_str(), X_OK) == 0) {
       // argv[0] must be the full path: Python finds its virtual environment from it.
       args[0] = candidate;
       argv[0] = args[0].data();

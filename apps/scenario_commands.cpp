@@ -9,6 +9,8 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <iterator>
+#include <system_error>
 
 #include "frictionctl/io/output.hpp"
 #include "frictionctl/io/params_io.hpp"
@@ -33,10 +35,15 @@ bool is_option_key(const std::string& k) {
 
 nlohmann::json read_json_file(const std::string& path, const char* what) {
   std::ifstream in(path);
-  if (!in) throw InputError(std::string(what) + ": cannot read '" + path + "'");
+  std::error_code ec;
+  if (!in || std::filesystem::is_directory(path, ec)) throw InputError(std::string(what) + ": cannot read '" + path + "'");
+  const std::string text{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+  if (in.bad()) throw InputError(std::string(what) + ": cannot read '" + path + "'");
   try {
-    return nlohmann::json::parse(in);
-  } catch (const nlohmann::json::parse_error& e) {
+    return io::parse_json(text);  // depth-bounded: later copies and dumps recurse
+  } catch (const io::JsonTooDeep& e) {
+    throw InputError(std::string(what) + ": '" + path + "': " + e.what());
+  } catch (const nlohmann::json::exception& e) {
     std::string msg = e.what();
     const auto colon = msg.find("] ");
     throw InputError(std::string(what) + ": '" + path + "' is not valid JSON: " +
@@ -159,13 +166,6 @@ RunOptions options_given(const ScenarioCommands& cmd, const CLI::App& r) {
   return o;
 }
 
-std::string sidecar_path(const std::string& csv) {
-  const auto slash = csv.find_last_of('/');
-  const auto dot = csv.find_last_of('.');
-  if (dot != std::string::npos && (slash == std::string::npos || dot > slash)) return csv.substr(0, dot) + ".json";
-  return csv + ".json";
-}
-
 void print_summary(const Scenario& s, const RunResult& r, double write_seconds, std::ostream& os) {
   const auto& m = r.metrics;
   char buf[768];
@@ -256,12 +256,16 @@ int run_sweep_command(const ScenarioCommands& cmd, Scenario& s) {
   } catch (const std::invalid_argument& e) {
     throw InputError(e.what());
   }
-  try {
-    io::check_writable(cmd.out);
-    io::check_writable(sidecar_path(cmd.out));
-  } catch (const std::runtime_error& e) {
+  io::OutputTarget target;
+  try {  // every output target is checked before computing anything
+    target = io::output_target(cmd.out, true, /*with_sidecar=*/true);
+  } catch (const std::invalid_argument& e) {
     throw InputError(e.what());
   }
+  std::error_code ec;
+  if (!target.sidecar.empty() && names_a_file(cmd.name) && std::filesystem::equivalent(cmd.name, target.sidecar, ec))
+    throw InputError("-o " + cmd.out + ": its sidecar " + target.sidecar +
+                     " is the loop description being swept; choose another output name");
   std::atomic<long> done{0};
   const auto t0 = std::chrono::steady_clock::now();
   auto fut = std::async(std::launch::async, [&] { return fc_run_sweep(desc, rows, opt, jobs, &done); });
@@ -325,12 +329,15 @@ int run_sweep_command(const ScenarioCommands& cmd, Scenario& s) {
                                {"frictionctl_version", io::version()},
                                {"sundials_version", io::sundials_version()},
                                {"columns", names}};
-  io::write_csv(cmd.out, table);
-  io::write_text(sidecar_path(cmd.out), side.dump(2) + "\n");
+  io::write_output(target, table, target.sidecar.empty() ? std::string() : side.dump(2) + "\n");
   if (!cmd.quiet) {
-    std::printf("%s: %zu runs in %.2f s on %d threads, %ld failed", s.name().c_str(), res.size(), wall, jobs, failed);
-    if (!cmd.spec.empty()) std::printf(", %ld of %zu pass '%s'", passed, res.size(), cmd.spec.c_str());
-    std::printf("\n  wrote %s and %s\n", cmd.out.c_str(), sidecar_path(cmd.out).c_str());
+    std::FILE* os = target.to_stdout() ? stderr : stdout;  // -o -: standard output is the CSV
+    std::fprintf(os, "%s: %zu runs in %.2f s on %d threads, %ld failed", s.name().c_str(), res.size(), wall, jobs,
+                 failed);
+    if (!cmd.spec.empty()) std::fprintf(os, ", %ld of %zu pass '%s'", passed, res.size(), cmd.spec.c_str());
+    std::fprintf(os, "\n");
+    if (target.kind == io::OutputTarget::Kind::file)
+      std::fprintf(os, "  wrote %s and %s\n", target.csv.c_str(), target.sidecar.c_str());
   }
   return 0;
 }
@@ -378,7 +385,9 @@ void add_scenario_commands(CLI::App& app, ScenarioCommands& cmd) {
   cmd.run = app.add_subcommand("run", "Simulate a loop; write the trace as CSV with a JSON sidecar");
   add_loop_options(*cmd.run, cmd, what);
   auto* r = cmd.run;
-  r->add_option("--out,-o", cmd.out, "Trace CSV file; the sidecar goes beside it as .json");
+  r->add_option("--out,-o", cmd.out,
+                "Trace CSV file; the sidecar goes beside it as .json. '-': CSV to standard output, /dev/null: "
+                "discard (neither writes a sidecar)");
 
   cmd.sweep = app.add_subcommand("sweep", "Run a loop over grids and random draws of its parameters; one CSV row per run");
   auto* w = cmd.sweep;
@@ -442,20 +451,18 @@ int run_scenario_command(const ScenarioCommands& cmd) {
   } catch (const std::invalid_argument& e) {
     throw InputError(e.what());
   }
-  if (!cmd.out.empty() && names_a_file(cmd.name)) {
+  io::OutputTarget target;
+  try {  // every output target is checked before computing anything
+    target = io::output_target(cmd.out, cmd.run->count("--out") > 0, /*with_sidecar=*/true);
+  } catch (const std::invalid_argument& e) {
+    throw InputError(e.what());
+  }
+  if (!target.sidecar.empty() && names_a_file(cmd.name)) {
     // `run my.json -o my.csv` would write its sidecar over the description being run.
     std::error_code ec;
-    if (std::filesystem::equivalent(cmd.name, sidecar_path(cmd.out), ec))
-      throw InputError("-o " + cmd.out + ": its sidecar " + sidecar_path(cmd.out) +
+    if (std::filesystem::equivalent(cmd.name, target.sidecar, ec))
+      throw InputError("-o " + cmd.out + ": its sidecar " + target.sidecar +
                        " is the loop description being run; choose another output name");
-  }
-  if (!cmd.out.empty()) {
-    try {  // fail on an unwritable path before computing anything
-      io::check_writable(cmd.out);
-      io::check_writable(sidecar_path(cmd.out));
-    } catch (const std::runtime_error& e) {
-      throw InputError(e.what());
-    }
   }
   RunResult res;
   try {
@@ -464,15 +471,14 @@ int run_scenario_command(const ScenarioCommands& cmd) {
     throw InputError(e.what());  // an option this loop cannot honour
   }
   const auto w0 = std::chrono::steady_clock::now();
-  if (!cmd.out.empty()) {
-    io::write_csv(cmd.out, res.trace);
-    io::write_text(sidecar_path(cmd.out), sidecar(*s, res).dump(2) + "\n");
-  }
+  // CSV and sidecar are committed together: a failure leaves the previous pair as it was
+  io::write_output(target, res.trace, target.sidecar.empty() ? std::string() : sidecar(*s, res).dump(2) + "\n");
   const double write_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - w0).count();
   if (!cmd.quiet) {
-    print_summary(*s, res, write_seconds, std::cout);
-    if (!cmd.out.empty())
-      std::cout << "  wrote " << cmd.out << " (" << res.trace.rows() << " rows) and " << sidecar_path(cmd.out) << '\n';
+    std::ostream& os = target.to_stdout() ? std::cerr : std::cout;  // -o -: standard output is the CSV
+    print_summary(*s, res, write_seconds, os);
+    if (target.kind == io::OutputTarget::Kind::file)
+      os << "  wrote " << target.csv << " (" << res.trace.rows() << " rows) and " << target.sidecar << '\n';
   }
   return 0;
 }

@@ -11,10 +11,18 @@ from .plot import MissingMatplotlib, plot_trace
 from .trace import read_trace
 
 
+class _Parser(argparse.ArgumentParser):
+    """Usage errors in one line with exit 2, like the rest of the frictionctl program."""
+
+    def error(self, message: str):  # type: ignore[override]
+        print(f"frictionctl: error: plot: {message} (see frictionctl plot --help)", file=sys.stderr)
+        sys.exit(2)
+
+
 def main(argv: Optional[Sequence[str]] = None) -> int:
     """``frictionctl plot TRACE.csv -o FIG.png``: the figure of a trace file: output and reference, tracking error, input."""
-    ap = argparse.ArgumentParser(prog="frictionctl plot", description="The figure of a trace CSV: (a) output and "
-                                 "reference, (b) tracking error, (c) control input.")
+    ap = _Parser(prog="frictionctl plot", description="The figure of a trace CSV: (a) output and "
+                 "reference, (b) tracking error, (c) control input.")
     ap.add_argument("trace", help="trace CSV written by `frictionctl run --out` (its .json sidecar is read too)")
     ap.add_argument("-o", "--out", required=True, help="output image (png, pdf, svg)")
     ap.add_argument("--title", default=None)
