@@ -447,7 +447,20 @@ json with_value(const json& desc, const std::string& dotted, const json& value) 
     const std::string& sec = parts[0];
     const bool new_controller = value.is_object() && value.contains("type") && !desc.contains(sec);
     if (sec == "name" || sec == "summary" || reserved_keys().count(sec) || desc.contains(sec) || new_controller) {
-      out[sec] = value;  // a whole section (or a new controller section)
+      // A whole section (or a new controller section), of the JSON kind its place needs, so that a
+      // later dotted set can walk it.
+      const bool ok = (sec == "name" || sec == "summary")       ? value.is_string()
+                      : sec == "schedule"                       ? value.is_array()
+                      : (sec == "reference" || sec == "disturbance") ? (value.is_object() || value.is_array())
+                                                                : value.is_object();
+      if (!ok)
+        fail(sec + ": expected " +
+             std::string(sec == "name" || sec == "summary" ? "a string"
+                         : sec == "schedule"               ? "a list of stages"
+                         : sec == "reference" || sec == "disturbance" ? "a signal term or a list of terms"
+                                                                      : "an object") +
+             ", got " + io::detail::short_dump(value));
+      out[sec] = value;
       return out;
     }
     if (value.is_object() && value.begin() != value.end()) unknown_key(desc, dotted + "." + value.begin().key());
@@ -607,9 +620,20 @@ class LoopScenario final : public Scenario {
   json description() const { return normalize(desc_); }
   json describe() const override { return describe_description(normalize(desc_), defaults()); }
   void set(const std::string& dotted, const std::string& text) override {
-    desc_ = with_value(desc_, dotted, text_value(desc_, dotted, text));
+    try {
+      desc_ = with_value(desc_, dotted, text_value(desc_, dotted, text));
+    } catch (const json::exception& e) {  // a section of the wrong JSON kind left by an earlier update
+      fail(dotted + ": " + e.what());
+    }
   }
   void update(const json& obj) override {
+    try {
+      update_values(obj);
+    } catch (const json::exception& e) {
+      fail(std::string("parameters: ") + e.what());
+    }
+  }
+  void update_values(const json& obj) {
     if (!obj.is_object()) fail("parameters: expected a JSON object, got " + io::detail::short_dump(obj));
     for (auto it = obj.begin(); it != obj.end(); ++it) {
       const json& v = it.value();

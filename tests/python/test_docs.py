@@ -34,3 +34,9 @@ def test_python_tutorial_runs(tmp_path, capsys):
     assert "IHOSMC's error on [65, 100] is below 0.01 and super-twisting's\nbelow 0.03" in DOC.read_text()
     assert "<Loop mass-lugre: plant coulomb-mass, friction lugre, controller(super-twisting)@0>" in out
     assert (tmp_path / "mass-lugre.json").exists()
+    # the sweep: the lighter masses fail the chapter's tuning
+    m = re.search(r"(\d+) of 40 runs within 0.01 on \[60, 100\]: (\d+) of (\d+) with m >= 0.9, (\d+) of (\d+) below",
+                  out)
+    assert m, out
+    assert m.group(2) == m.group(3) and int(m.group(3)) > 0          # every m >= 0.9 passes
+    assert int(m.group(4)) < 0.5 * int(m.group(5))                    # most below fail

@@ -399,3 +399,14 @@ def test_friction_states_get_an_absolute_tolerance_scaled_to_their_range():
     assert np.max(np.abs(tr.F - ref.F)) < 0.02
     assert np.max(np.abs(tr.z - ref.z)) < 3e-10
     assert np.max(np.abs(tr.x1 - ref.x1)) < 2e-6
+
+
+def test_a_section_of_the_wrong_json_kind_is_refused_where_it_is_set():
+    # Found by the fuzz target: a plant set to a non-object left the description unwalkable, and the
+    # next dotted set raised a JSON library error instead of naming the field.
+    with pytest.raises(ValueError, match=r"plant: expected an object, got false"):
+        fc.run("pendulum", plant=False)
+    with pytest.raises(ValueError, match=r"schedule: expected a list of stages"):
+        fc.Loop.preset("maglev").set("schedule", {"t": 0})
+    with pytest.raises(ValueError, match=r"reference: expected a signal term or a list of terms"):
+        fc.Loop.preset("maglev").set("reference", 3)

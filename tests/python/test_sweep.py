@@ -95,13 +95,16 @@ def test_the_cli_sweep_writes_the_same_rows(cli, tmp_path):
     assert not (tmp_path / "bad.csv").exists()
 
 
-def test_a_lighter_mass_breaks_the_chapters_tuning():
+def test_a_lighter_mass_catches_up_later_but_tracks():
     # The robustness question the sweep exists for: the coulomb-mass preset's gains, the mass
-    # varied by +-30 %: from m = 0.8 down the error on [60, 100] grows by orders of magnitude.
-    df = fc.sweep("coulomb-mass", grid={"plant.m": [0.7, 0.8, 1.0, 1.3]}, window=(60, 100))
+    # varied by +-30 %. On [60, 100] the lighter masses are still catching up after the hand-over
+    # at 50 (error orders of magnitude larger); by [100, 120] every one tracks (docs/python.md).
+    df = fc.sweep("coulomb-mass", grid={"plant.m": [0.7, 0.8, 0.85, 1.0, 1.3]}, window=(60, 100))
     e = dict(zip(df["plant.m"], df["max_abs_error"]))
     assert e[1.0] < 0.01 and e[1.3] < 0.01
-    assert e[0.7] > 0.1 and e[0.8] > 0.01
+    assert e[0.7] > 0.1 and e[0.8] > 0.01 and e[0.85] > 0.01
+    late = fc.sweep("coulomb-mass", grid={"plant.m": [0.7, 0.8, 0.85]}, t_end=300.0, window=(100, 120))
+    assert late["max_abs_error"].max() < 0.004
 
 
 def test_ctrl_c_stops_the_sweep_and_returns_what_finished(tmp_path):

@@ -305,7 +305,10 @@ class DynLoop {
 
   static Measurement measure(const PlantState& x) noexcept { return x.template head<ny>(); }
 
-  void deriv(double t, const State& X, State& dX) const noexcept {
+  /// noexcept exactly when the plant's right-hand side is (a plant calling user code may throw).
+  void deriv(double t, const State& X, State& dX) const
+      noexcept(noexcept(std::declval<const Plant&>().deriv(std::declval<const PlantState&>(), 0.0, 0.0,
+                                                             std::declval<PlantState&>()))) {
     double r, dr;
     ref_.eval(t, r, dr);
     const double d = dist_.value(t);
@@ -338,7 +341,8 @@ class DynLoop {
     return X;
   }
 
-  void held_deriv(double t, const PlantState& x, double u, PlantState& dx) const noexcept {
+  void held_deriv(double t, const PlantState& x, double u, PlantState& dx) const
+      noexcept(noexcept(std::declval<const Plant&>().deriv(x, u, 0.0, dx))) {
     plant_.deriv(x, u, dist_.value(t), dx);
   }
 
