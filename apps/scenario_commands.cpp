@@ -466,7 +466,22 @@ int run_scenario_command(const ScenarioCommands& cmd) {
   }
   RunResult res;
   try {
-    res = s->run(resolved);  // SolverFailure propagates: exit 1, nothing final written
+    // The run goes on a worker thread; this one reports progress on stderr once it takes more
+    // than 2 s (simulated time, rate, expected end), unless -q.
+    RunControl control;
+    const auto t0 = std::chrono::steady_clock::now();
+    auto fut = std::async(std::launch::async, [&] { return s->run(resolved, &control); });
+    bool shown = false;
+    while (fut.wait_for(std::chrono::milliseconds(250)) != std::future_status::ready) {
+      const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      if (cmd.quiet || el < 2.0) continue;
+      const double t = control.t.load(), rate = t / el;
+      std::fprintf(stderr, "\r%s: t = %.4g of %.4g s, %.3g s/s, about %.0f s to go   ", s->name().c_str(), t,
+                   resolved.t_end, rate, rate > 0 ? (resolved.t_end - t) / rate : 0.0);
+      shown = true;
+    }
+    if (shown) std::fprintf(stderr, "\n");
+    res = fut.get();  // SolverFailure propagates: exit 1, nothing final written
   } catch (const std::invalid_argument& e) {
     throw InputError(e.what());  // an option this loop cannot honour
   }

@@ -655,9 +655,9 @@ class LoopScenario final : public Scenario {
     if (desc_.contains("options")) o.merge(options_from_json(desc_["options"], true));
     return o;
   }
-  RunResult run(const RunSettings& opt) const override {
+  RunResult run(const RunSettings& opt, RunControl* control) const override {
     const json d = normalize(desc_);
-    return runner_for(d).run(d, opt);
+    return runner_for(d).run(d, opt, control);
   }
   double rhs_seconds(long n, const RunOptions& opt) const override {
     const json d = normalize(desc_);

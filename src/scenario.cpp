@@ -71,7 +71,8 @@ RunSettings resolve_options(const RunOptions& request, const RunOptions& default
   require_range(r.dt_out <= r.t_end, "dt_out", r.dt_out, "in (0, t_end]");
   require_range(r.t_end / r.dt_out <= 1e8, "dt_out", r.dt_out, ">= t_end / 1e8 (at most 1e8 trace rows)");
   require_range(std::isfinite(r.dt) && r.dt > 0.0, "dt", r.dt, "> 0");
-  require_range(r.t_end / r.dt <= 1e10, "dt", r.dt, ">= t_end / 1e10");
+  if (r.integrator == "rk4")  // the step count matters only where the step is taken
+    require_range(r.t_end / r.dt <= 1e10, "dt", r.dt, ">= t_end / 1e10 (at most 1e10 RK4 steps)");
   if (r.integrator == "rk4" && r.dt > r.dt_out * (1.0 + 1e-12))
     throw std::invalid_argument("dt = " + num(r.dt) + ": must be <= dt_out = " + num(r.dt_out) +
                                 " (every output time ends an RK4 step; raise dt_out or lower dt)");

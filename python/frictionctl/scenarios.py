@@ -127,7 +127,7 @@ def run(name: Any, *, t_end: Optional[float] = None, integrator: Optional[str] =
         dt_out: Optional[float] = None, sample_time: Optional[float] = None,
         max_step: Optional[float] = None, max_steps: Optional[int] = None, kernels: Optional[str] = None,
         stick_slip: Optional[str] = None, window: Optional[Tuple[Optional[float], Optional[float]]] = None,
-        **overrides: Any) -> Trace:
+        progress: bool = False, **overrides: Any) -> Trace:
     """Runs a preset or a loop and returns its trace.
 
     Parameters
@@ -144,6 +144,9 @@ def run(name: Any, *, t_end: Optional[float] = None, integrator: Optional[str] =
         tracked exactly by CVODE root finding; continuous controller, Coulomb stiction only).
     window : (t0, t1), optional
         Metrics window [s]; either end may be None (the loop's default, or t_end).
+    progress : bool
+        A tqdm bar over the simulated time. Ctrl-C stops a run at its next output row (with or
+        without the bar) and raises KeyboardInterrupt.
     **overrides
         Parameters: a section with a dict, ``controller={"delta1": [25, 10]}``,
         ``friction={"model": "lugre"}``, or the CLI's dotted keys, ``**{"controller.delta1": [25, 10]}``.
@@ -165,7 +168,22 @@ def run(name: Any, *, t_end: Optional[float] = None, integrator: Optional[str] =
     options = _options(dict(t_end=t_end, integrator=integrator, rtol=rtol, atol=atol, dt=dt, dt_out=dt_out,
                             sample_time=sample_time, max_step=max_step, max_steps=max_steps, kernels=kernels,
                             stick_slip=stick_slip, window=window))
-    cols, meta, wall = _core._run(text, is_desc, _overrides(overrides), options)
+    bar, update = None, None
+    if progress:
+        try:
+            from tqdm.auto import tqdm
+        except ImportError:
+            raise ImportError("progress=True needs tqdm: pip install tqdm") from None
+        total = json.loads(options).get("t_end") or describe(name)["run_defaults"]["t_end"]
+        bar = tqdm(total=float(total), unit="s", bar_format="{l_bar}{bar}| {n:.4g}/{total:.4g} s [{elapsed}<{remaining}]")
+
+        def update(t: float) -> None:
+            bar.update(t - bar.n)
+    try:
+        cols, meta, wall = _core._run(text, is_desc, _overrides(overrides), options, update)
+    finally:
+        if bar is not None:
+            bar.close()
     tr = Trace(cols, json.loads(meta))
     tr.meta["wall_seconds"] = wall
     return tr

@@ -109,22 +109,58 @@ void bind_sim(py::module_& m) {
   m.def(
       "_run",
       [](const std::string& name_or_desc, bool is_desc, const std::string& overrides,
-         const std::string& options_json) {
+         const std::string& options_json, py::object progress) {
         auto s = load(name_or_desc, is_desc);
         apply_overrides(*s, overrides);
         const fc::RunOptions opt = fc::options_from_json(parse_json(options_json), true);
         s->validate();
         const fc::RunSettings resolved = fc::resolve_options(opt, *s);
+        // The run goes on a worker thread without the GIL; this thread wakes every 0.1 s to report
+        // the simulated time and to see a Ctrl-C, which stops the run at its next output row and
+        // raises KeyboardInterrupt here.
+        fc::RunControl control;
+        auto fut = std::async(std::launch::async, [&] { return s->run(resolved, &control); });
+        bool interrupted = false;
+        while (true) {
+          std::future_status st;
+          {
+            py::gil_scoped_release release;
+            st = fut.wait_for(std::chrono::milliseconds(100));
+          }
+          if (!interrupted && PyErr_CheckSignals() != 0) {
+            PyErr_Clear();
+            interrupted = true;
+            control.cancel = true;
+          }
+          if (!progress.is_none() && !interrupted) {
+            try {
+              progress(control.t.load());
+            } catch (...) {
+              control.cancel = true;  // the callback's error wins, after the run has stopped
+              py::gil_scoped_release release;
+              try { fut.get(); } catch (...) {}
+              throw;
+            }
+          }
+          if (st == std::future_status::ready) break;
+        }
         fc::RunResult res;
-        {
+        try {
           py::gil_scoped_release release;
-          res = s->run(resolved);
+          res = fut.get();
+        } catch (const fc::RunInterrupted&) {
+          if (!interrupted) throw;
+        }
+        if (interrupted) {
+          PyErr_SetNone(PyExc_KeyboardInterrupt);
+          throw py::error_already_set();
         }
         nlohmann::json side = fc::sidecar(*s, res);
         side["description"] = fc::loop_description(*s);
         return py::make_tuple(trace_columns(res.trace), side.dump(), res.wall_seconds);
       },
-      py::arg("name_or_desc"), py::arg("is_desc"), py::arg("overrides"), py::arg("options_json"));
+      py::arg("name_or_desc"), py::arg("is_desc"), py::arg("overrides"), py::arg("options_json"),
+      py::arg("progress") = py::none());
   m.def(
       "_signal",
       [](const std::string& section, py::array_t<double, py::array::c_style | py::array::forcecast> t) {

@@ -196,3 +196,39 @@ def test_trace_names_still_reachable_from_the_scenarios_module():
     assert sc.Trace is tr.Trace is fc.Trace
     assert sc.read_trace is tr.read_trace is fc.read_trace
     assert sc._sidecar_path("a/b.csv") == "a/b.json"
+
+
+def test_ctrl_c_stops_a_long_run_at_once_and_progress_reports_simulated_time(tmp_path):
+    import signal
+    import subprocess
+    import sys
+    import textwrap
+    import time
+    script = textwrap.dedent("""
+        import time, frictionctl as fc
+        print("started", flush=True)
+        t0 = time.monotonic()
+        try:
+            fc.run("induction-motor", t_end=50000.0, dt_out=1.0, progress=True)
+            print("finished")
+        except KeyboardInterrupt:
+            print("interrupted after", time.monotonic() - t0, flush=True)
+    """)
+    p = subprocess.Popen([sys.executable, "-c", script], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    assert p.stdout.readline().strip() == "started"
+    time.sleep(1.5)
+    sent = time.monotonic()
+    p.send_signal(signal.SIGINT)
+    out, err = p.communicate(timeout=60)
+    assert time.monotonic() - sent < 5.0  # not the ~20 s the run would take
+    assert "interrupted after" in out, (out, err)
+    assert " s [" in err  # the tqdm bar over simulated seconds
+
+
+def test_the_cli_shows_progress_for_a_long_run(cli, tmp_path):
+    # about 4 s on this machine: progress shows after 2 s; -q silences it
+    code, out, err = cli("run", "induction-motor", "--t-end", "16000", "--dt-out", "1", "-o", tmp_path / "m.csv")
+    assert code == 0, err
+    assert "induction-motor: t = " in err and " s to go" in err
+    code, out, err = cli("run", "induction-motor", "--t-end", "16000", "--dt-out", "1", "-q", "-o", tmp_path / "m.csv")
+    assert code == 0 and err == "" and out == ""

@@ -133,14 +133,14 @@ struct PlantRunner {
                           build_signal(desc.at("disturbance"), "disturbance"));
   }
 
-  static SimSpec spec() {
+  static SimSpec spec(RunControl* control = nullptr) {
     constexpr int nz = has_friction_model<Plant>::value ? Plant::friction_type::nz : 0;
-    return SimSpec{state_names(Plant::nx, Plant::n_chain, Plant::nx - nz, nz), {}};
+    return SimSpec{state_names(Plant::nx, Plant::n_chain, Plant::nx - nz, nz), {}, control};
   }
 
-  static RunResult run(const json& desc, const RunSettings& opt) {
+  static RunResult run(const json& desc, const RunSettings& opt, RunControl* control) {
     const auto loop = make_loop(desc);
-    return simulate(loop, loop.plant().initial_state(), opt, spec());
+    return simulate(loop, loop.plant().initial_state(), opt, spec(control));
   }
 
   // Replays the right-hand-side calls of a run with `opt` (continuous controller), in their
@@ -162,7 +162,7 @@ struct PlantRunner {
 
 /// What the description layer needs of a plant type with a given friction model.
 struct Runner {
-  RunResult (*run)(const json& desc, const RunSettings& opt) = nullptr;
+  RunResult (*run)(const json& desc, const RunSettings& opt, RunControl* control) = nullptr;
   double (*rhs_seconds)(const json& desc, long n, RunSettings opt) = nullptr;
 };
 

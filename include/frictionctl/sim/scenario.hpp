@@ -2,6 +2,7 @@
 // work). Not embedded: uses std::string, JSON and exceptions.
 #pragma once
 
+#include <atomic>
 #include <memory>
 #include <optional>
 #include <string>
@@ -53,6 +54,19 @@ struct RunResult {
   double wall_seconds = 0.0;
 };
 
+/// Watches and stops a run from another thread: the simulated time reached (updated at every
+/// output row) and a request to stop, seen at the next output row.
+struct RunControl {
+  std::atomic<double> t{0.0};
+  std::atomic<bool> cancel{false};
+};
+
+/// Raised by a run stopped through RunControl::cancel.
+class RunInterrupted : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
 /// Raised when the integrator fails; says when and why. Maps to exit code 1 in the CLI.
 class SolverFailure : public std::runtime_error {
  public:
@@ -77,7 +91,7 @@ class Scenario {
   /// The loop's default run options (every member set).
   virtual RunOptions defaults() const = 0;
   /// Runs with settings from resolve_options(); throws SolverFailure or std::invalid_argument.
-  virtual RunResult run(const RunSettings& opt) const = 0;
+  virtual RunResult run(const RunSettings& opt, RunControl* control = nullptr) const = 0;
   /// Wall time of one closed-loop right-hand-side evaluation [s], averaged over n calls that
   /// replay, in order, the RHS calls of a run with `opt` (unset members: the defaults; always with
   /// the continuous controller; up to 128 Ki calls in blocks spread over the run): the unit by

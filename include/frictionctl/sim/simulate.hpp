@@ -322,6 +322,7 @@ inline CvodeOptions cvode_options(const RunSettings& opt) {
 struct SimSpec {
   std::vector<std::string> state_names;  ///< one per plant state (friction states included)
   std::vector<double> events;            ///< further known discontinuity times
+  RunControl* control = nullptr;         ///< progress and stop requests (optional)
 };
 
 template <typename Loop>
@@ -368,6 +369,11 @@ RunResult simulate(const Loop& loop, const typename Loop::PlantState& x0, const 
       for (int i = 0; i < nl; ++i) row[j++] = etas[i];
     }
     res.trace.add_row(row.data());
+    if (spec.control) {
+      spec.control->t.store(t, std::memory_order_relaxed);
+      if (spec.control->cancel.load(std::memory_order_relaxed))
+        throw RunInterrupted("interrupted at t = " + std::to_string(t));
+    }
     if (!std::isfinite(e) || !std::isfinite(p.out.u))
       throw SolverFailure("state became non-finite at t = " + std::to_string(t));
     acc.add(t, e, p.out.u, p.out.u != p.out.u_unsat);
