@@ -59,6 +59,7 @@ bool names_a_file(const std::string& name) {
 
 /// A sidecar written by `run` ({"scenario", "parameters", "options", ...}) as a description.
 nlohmann::json description_of_sidecar(const nlohmann::json& side) {
+  if (!side["parameters"].is_object()) throw std::invalid_argument("parameters: expected the loop description (an object)");
   nlohmann::json d = side["parameters"];
   if (side.contains("scenario") && side["scenario"].is_string()) d["name"] = side["scenario"];
   if (side.contains("summary") && side["summary"].is_string()) d["summary"] = side["summary"];
@@ -95,7 +96,10 @@ void apply_sets(Scenario& s, const std::vector<std::string>& sets) {
     const std::string leaf = dot == std::string::npos ? k : k.substr(dot + 1);
     return leaf == "type" || leaf == "model";
   };
-  std::stable_partition(kv.begin(), kv.end(), [&](const auto& p) { return is_type(p.first); });
+  // plant.type first (it decides the chain the other sections' defaults are made for), then the
+  // other type and model changes, then the values, each group in the order given.
+  auto rank = [&](const std::string& k) { return k == "plant.type" ? 0 : is_type(k) ? 1 : 2; };
+  std::stable_sort(kv.begin(), kv.end(), [&](const auto& a, const auto& b) { return rank(a.first) < rank(b.first); });
   for (const auto& [key, value] : kv) {
     try {
       s.set(key, value);
@@ -421,6 +425,13 @@ int run_scenario_command(const ScenarioCommands& cmd) {
   }
   std::unique_ptr<Scenario> s = load(cmd.name);
   apply_sets(*s, cmd.sets);
+  if (cmd.describe->parsed() || cmd.make_new->parsed()) {
+    try {  // a bad description is bad input here as in `run`
+      s->validate();
+    } catch (const std::invalid_argument& e) {
+      throw InputError(e.what());
+    }
+  }
   if (cmd.describe->parsed()) {
     const nlohmann::json d = s->describe();
     if (cmd.json) {

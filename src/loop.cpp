@@ -155,6 +155,19 @@ const std::set<std::string>& reserved_keys() {
 
 std::string type_key(const std::string& section) { return section == "friction" ? "model" : "type"; }
 
+/// The string at obj[key], or "" when absent or not a string (normalize_typed reports that).
+std::string string_at(const json& obj, const char* key) {
+  return obj.is_object() && obj.contains(key) && obj[key].is_string() ? obj[key].get<std::string>() : std::string();
+}
+
+/// A list index of a dotted name ("schedule.1.t"): digits only, at most 9 of them.
+bool parse_index(const std::string& p, std::size_t& k) {
+  if (p.empty() || p.size() > 9 || !std::all_of(p.begin(), p.end(), [](unsigned char c) { return std::isdigit(c); }))
+    return false;
+  k = static_cast<std::size_t>(std::stoul(p));
+  return true;
+}
+
 /// A typed section {"type": T, ...fields}: the type checked, the fields completed and validated.
 json normalize_typed(const json& in, const std::string& section, const std::vector<ParamType>& table,
                      const std::string& what, const char* default_type = nullptr) {
@@ -181,7 +194,7 @@ json normalize_typed(const json& in, const std::string& section, const std::vect
 /// (`"file": "path.csv"`, columns t and a second one), read here: the description keeps the data.
 json normalize_term(const json& in, const std::string& prefix) {
   json term = in;
-  if (term.is_object() && term.value("type", "") == "table" && term.contains("file")) {
+  if (string_at(term, "type") == "table" && term.contains("file")) {
     if (!term["file"].is_string()) fail(prefix + "file: expected a path, got " + io::detail::short_dump(term["file"]));
     const std::string path = term["file"].get<std::string>();
     io::Trace tr;
@@ -200,7 +213,7 @@ json normalize_term(const json& in, const std::string& prefix) {
     term["y"] = tr.column(iy);
   }
   // A sines term without phases has them all zero (the docs' default), as many as amplitudes.
-  if (term.is_object() && term.value("type", "") == "sines" && !term.contains("phase") && term.contains("amplitude") &&
+  if (string_at(term, "type") == "sines" && !term.contains("phase") && term.contains("amplitude") &&
       term["amplitude"].is_array())
     term["phase"] = std::vector<double>(term["amplitude"].size(), 0.0);
   const std::string sec = prefix.substr(0, prefix.size() - 1);
@@ -217,8 +230,21 @@ json normalize_signal(const json& in, const std::string& section) {
   return normalize_term(in, section + ".");
 }
 
-/// Checks and completes a description; throws std::invalid_argument naming the field.
+json normalize_unchecked(const json& in);
+
+/// Checks and completes a description; throws std::invalid_argument naming the field (a JSON
+/// library error on a value of an unexpected kind is reported as one too).
 json normalize(const json& in) {
+  try {
+    return normalize_unchecked(in);
+  } catch (const json::exception& e) {
+    std::string what = e.what();
+    const auto k = what.find("] ");
+    fail("loop description: " + (k == std::string::npos ? what : what.substr(k + 2)));
+  }
+}
+
+json normalize_unchecked(const json& in) {
   if (!in.is_object()) fail("loop description: expected a JSON object, got " + io::detail::short_dump(in));
   json out = json::object();
   for (const char* k : {"name", "summary"}) {
@@ -263,7 +289,7 @@ json normalize(const json& in) {
       out[name] = normalize_typed(it.value(), name, ctypes, "controller type");
     } catch (const std::invalid_argument& e) {
       const std::string msg = e.what();
-      if (it.value().value("type", "") == "ihosmc" && msg.find("expected an array of") != std::string::npos)
+      if (string_at(it.value(), "type") == "ihosmc" && msg.find("expected an array of") != std::string::npos)
         fail(msg + " (plant '" + plant.params.name + "' has a chain of " + std::to_string(plant.n_chain) +
              " states: an ihosmc cascade has one loop per state)");
       throw;
@@ -413,8 +439,8 @@ const json* find_path(const json& desc, const std::vector<std::string>& parts) {
       if (!v->contains(p)) return nullptr;
       v = &(*v)[p];
     } else if (v->is_array()) {
-      if (p.empty() || !std::all_of(p.begin(), p.end(), [](unsigned char c) { return std::isdigit(c); })) return nullptr;
-      const std::size_t k = std::stoul(p);
+      std::size_t k = 0;
+      if (!parse_index(p, k)) return nullptr;
       if (k >= v->size()) return nullptr;
       v = &(*v)[k];
     } else {
@@ -476,16 +502,30 @@ json with_value(const json& desc, const std::string& dotted, const json& value) 
       fail(dotted + ": plant '" + pt.params.name + "' has its friction in its own equations (" + pt.builtin_friction +
            "); no friction model applies");
   }
+  if (parts.size() == 2 && parts[0] == "options") {  // a run option the loop does not set yet
+    const auto& keys = option_keys();
+    if (std::find(keys.begin(), keys.end(), leaf) == keys.end() || leaf == "window_note") {
+      const std::string guess = io::closest_match(leaf, keys);
+      throw io::UnknownKey("unknown run option '" + dotted + "'" + (guess.empty() ? "" : " (did you mean 'options." + guess + "'?)"),
+                           keys);
+    }
+    json out2 = desc;
+    out2["options"][leaf] = value;
+    return out2;
+  }
   if (!parent || !(parent->is_object() && parent->contains(leaf)) ) {
     if (!(parent && parent->is_array())) unknown_key(desc, dotted);
   }
   // Walk to the parent in the copy.
   json* p = &out;
-  for (std::size_t i = 0; i + 1 < parts.size(); ++i) p = p->is_array() ? &(*p)[std::stoul(parts[i])] : &(*p)[parts[i]];
+  for (std::size_t i = 0; i + 1 < parts.size(); ++i) {
+    std::size_t k = 0;
+    p = p->is_array() ? (parse_index(parts[i], k) ? &(*p)[k] : nullptr) : &(*p)[parts[i]];
+    if (!p) unknown_key(desc, dotted);
+  }
   if (p->is_array()) {
-    if (!std::all_of(leaf.begin(), leaf.end(), [](unsigned char c) { return std::isdigit(c); }) || leaf.empty())
-      unknown_key(desc, dotted);
-    const std::size_t k = std::stoul(leaf);
+    std::size_t k = 0;
+    if (!parse_index(leaf, k)) unknown_key(desc, dotted);
     if (k > p->size()) unknown_key(desc, dotted);
     if (k == p->size()) p->push_back(value);  // append a stage or a signal term
     else (*p)[k] = value;

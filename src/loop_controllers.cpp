@@ -44,11 +44,7 @@ Schedule<N> build_schedule(const json& desc) {
                                   : make_controller<N>(desc.at(name), name);
     stages.push_back(std::move(s));
   }
-  Schedule<N> sched(std::move(stages));
-  if (sched.nc() > Schedule<N>::max_nc)
-    throw std::invalid_argument("schedule: its controllers have " + std::to_string(sched.nc()) +
-                                " states together; at most " + std::to_string(Schedule<N>::max_nc) + " fit");
-  return sched;
+  return Schedule<N>(std::move(stages));  // checks the capacity
 }
 
 template Schedule<2> build_schedule<2>(const json&);

@@ -7,6 +7,7 @@
 #include <mutex>
 #include <random>
 #include <stdexcept>
+#include <system_error>
 #include <thread>
 
 #include "frictionctl/io/params_io.hpp"
@@ -92,7 +93,16 @@ std::vector<SweepRow> expand_sweep(const nlohmann::json& base_description, const
     return v.get<double>();
   };
   std::vector<double> base;
-  for (const auto& [key, values] : spec.grid) (void)base_value(key);
+  std::vector<std::string> seen;
+  auto once = [&seen](const std::string& key) {
+    if (std::find(seen.begin(), seen.end(), key) != seen.end()) fail(key + ": varied twice (in the grid or the draws)");
+    seen.push_back(key);
+  };
+  for (const auto& [key, values] : spec.grid) {
+    once(key);
+    (void)base_value(key);
+  }
+  for (const auto& d : spec.draws) once(d.key);
   for (const auto& d : spec.draws) base.push_back(base_value(d.key));
   long points = 1;
   for (const auto& [key, values] : spec.grid) {
@@ -168,7 +178,7 @@ bool SweepCondition::holds(const nlohmann::json& metrics) const {
 std::vector<SweepResult> run_sweep(const nlohmann::json& base_description, const std::vector<SweepRow>& rows,
                                    const RunOptions& options, int jobs, std::atomic<long>* done,
                                    const std::atomic<bool>* stop) {
-  if (jobs < 1) fail("jobs = " + std::to_string(jobs) + ": must be >= 1");
+  if (jobs < 1 || jobs > 1024) fail("jobs = " + std::to_string(jobs) + ": must be in [1, 1024]");
   std::vector<SweepResult> out(rows.size());
   std::vector<char> finished(rows.size(), 0);
   std::atomic<std::size_t> next{0};
@@ -204,7 +214,11 @@ std::vector<SweepResult> run_sweep(const nlohmann::json& base_description, const
   };
   const int n = std::max(1, std::min<int>(jobs, static_cast<int>(rows.size())));
   std::vector<std::thread> pool;
-  for (int k = 1; k < n; ++k) pool.emplace_back(worker);
+  try {
+    for (int k = 1; k < n; ++k) pool.emplace_back(worker);
+  } catch (const std::system_error& e) {  // no more threads: finish with the ones there are
+    if (pool.empty()) throw std::runtime_error(std::string("sweep: cannot start worker threads: ") + e.what());
+  }
   worker();
   for (auto& t : pool) t.join();
   std::vector<SweepResult> kept;

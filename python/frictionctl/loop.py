@@ -287,6 +287,9 @@ def _controller_sections(controller: Any) -> Tuple[Dict[str, dict], Optional[lis
                 sched.append({"t": float(t), "controller": "none", "bumpless": b})
                 continue
             sec = _typed(c, _CONTROLLERS, "type", f"schedule.{k}.controller")
+            if sec["type"] == "none":  # the built-in off controller needs no section
+                sched.append({"t": float(t), "controller": "none", "bumpless": b})
+                continue
             name = "controller" if c is named[-1] else sec["type"].replace("-", "_")
             base, i = name, 2
             while name in sections:

@@ -55,7 +55,10 @@ void apply_overrides(fc::Scenario& s, const std::string& overrides_json) {
     const std::string leaf = dot == std::string::npos ? k : k.substr(dot + 1);
     return leaf == "type" || leaf == "model";
   };
-  std::stable_partition(kv.begin(), kv.end(), [&](const auto& p) { return is_type(p.first); });
+  // plant.type first (it decides the chain the other sections' defaults are made for), then the
+  // other type and model changes, then the values, each group in the order given.
+  auto rank = [&](const std::string& k) { return k == "plant.type" ? 0 : is_type(k) ? 1 : 2; };
+  std::stable_sort(kv.begin(), kv.end(), [&](const auto& a, const auto& b) { return rank(a.first) < rank(b.first); });
   for (const auto& [key, value] : kv) {
     try {
       s.update(nlohmann::json{{key, value}});
@@ -127,20 +130,17 @@ void bind_sim(py::module_& m) {
             py::gil_scoped_release release;
             st = fut.wait_for(std::chrono::milliseconds(100));
           }
-          if (!interrupted && PyErr_CheckSignals() != 0) {
-            PyErr_Clear();
-            interrupted = true;
+          try {
+            if (PyErr_CheckSignals() != 0) throw py::error_already_set();
+            if (!progress.is_none() && !interrupted) progress(control.t.load());
+          } catch (py::error_already_set& e) {
             control.cancel = true;
-          }
-          if (!progress.is_none() && !interrupted) {
-            try {
-              progress(control.t.load());
-            } catch (...) {
-              control.cancel = true;  // the callback's error wins, after the run has stopped
-              py::gil_scoped_release release;
-              try { fut.get(); } catch (...) {}
+            if (!e.matches(PyExc_KeyboardInterrupt)) {  // another error (a signal handler's, the callback's)
+              py::gil_scoped_release release;           // wins once the run has stopped
+              fut.wait();
               throw;
             }
+            interrupted = true;
           }
           if (st == std::future_status::ready) break;
         }
@@ -215,15 +215,21 @@ void bind_sim(py::module_& m) {
             py::gil_scoped_release release;
             st = fut.wait_for(std::chrono::milliseconds(100));
           }
-          if (!stop && PyErr_CheckSignals() != 0) {
-            PyErr_Clear();
-            stop = true;
-            interrupted = true;
-          }
-          const long now = done.load();
-          if (!progress.is_none() && now != reported) {
-            progress(now - reported);
-            reported = now;
+          try {
+            if (PyErr_CheckSignals() != 0) throw py::error_already_set();
+            const long now = done.load();
+            if (!progress.is_none() && now != reported && !interrupted) {
+              progress(now - reported);
+              reported = now;
+            }
+          } catch (py::error_already_set& e) {
+            stop = true;  // the workers finish their current run
+            if (!e.matches(PyExc_KeyboardInterrupt)) {  // another error (a signal handler's, the callback's)
+              py::gil_scoped_release release;           // wins once they have
+              fut.wait();
+              throw;
+            }
+            interrupted = true;  // Ctrl-C (also inside the callback): return what finished
           }
           if (st == std::future_status::ready) break;
         }

@@ -410,3 +410,76 @@ def test_a_section_of_the_wrong_json_kind_is_refused_where_it_is_set():
         fc.Loop.preset("maglev").set("schedule", {"t": 0})
     with pytest.raises(ValueError, match=r"reference: expected a signal term or a list of terms"):
         fc.Loop.preset("maglev").set("reference", 3)
+
+
+def test_review_findings_stay_fixed(cli, tmp_path):
+    # A non-string type names the field instead of a JSON library error.
+    with pytest.raises(ValueError, match=r"reference.type: expected a string, got 5"):
+        fc.Loop(plant=fc.CoulombMass(), reference={"type": 5})
+    bad = tmp_path / "b.json"
+    bad.write_text(json.dumps({"plant": {"type": "coulomb-mass"}, "controller": {"type": 5}}))
+    code, _, err = cli("describe", bad)
+    assert code == 2 and "controller.type: expected a string, got 5" in err
+    # A huge list index is an unknown parameter, not an internal error.
+    with pytest.raises(KeyError, match=r"unknown parameter 'schedule.99999999999999999999.t'"):
+        fc.Loop.preset("pendulum").set("schedule.99999999999999999999.t", 1.0)
+    # new and describe report a bad value as bad input, like run.
+    code, _, err = cli("new", "coulomb-mass", "--set", "controller.delta1=1,0.5")
+    assert code == 2 and "controller.delta1[0] = 1: must be > delta2" in err
+    # plant.type goes first whatever the order of the --set options.
+    (tmp_path / "pid.json").write_text(json.dumps({"plant": {"type": "coulomb-mass"}, "controller": {"type": "pid"}}))
+    code, out, err = cli("new", tmp_path / "pid.json", "--set", "controller.type=ihosmc", "--set",
+                         "plant.type=induction-motor")
+    assert code == 0, err
+    assert len(json.loads(out)["controller"]["delta1"]) == 3
+    # A run option the description leaves out can be set by its dotted name.
+    lp = fc.Loop(plant=fc.CoulombMass(), controller=fc.Pid()).set("options.t_end", 5.0)
+    assert lp.description["options"]["t_end"] == 5.0 and len(fc.simulate(lp)) == 501
+    with pytest.raises(KeyError, match=r"unknown run option 'options.t_ned' \(did you mean 'options.t_end'\?\)"):
+        lp.set("options.t_ned", 5.0)
+    # fc.NullController in a schedule is the built-in off stage.
+    lp = fc.Loop(plant=fc.CoulombMass(), controller=fc.Schedule((0, fc.NullController(2)), (10, fc.Pid())))
+    assert [s["controller"] for s in lp.description["schedule"]] == ["none", "controller"]
+    with pytest.raises(ValueError, match=r"jobs = 5000: must be in \[1, 1024\]"):
+        fc.sweep("coulomb-mass", jobs=5000)
+
+
+def test_hand_overs_in_one_sample_match_the_input_the_plant_had():
+    # Two hand-overs closer than half a sample time happen at one sample: the bumpless stage must
+    # match the input the plant was held at (0, control off), not the output of the twisting stage
+    # that never drove. Sampled runs log their hand-overs like continuous ones.
+    d = fc.Loop.preset("coulomb-mass").description
+    d["twisting"] = {"type": "twisting", "r1": 6, "r2": 3, "u_min": -10, "u_max": 10}
+    d["schedule"] = [{"t": 0, "controller": "none"}, {"t": 50, "controller": "twisting"},
+                     {"t": 50.0002, "controller": "controller", "bumpless": True}]
+    tr = fc.run(d, t_end=50.05, sample_time=1e-3, dt_out=1e-3)
+    i = np.searchsorted(tr.t, 50.0)
+    assert tr.active[i] == 2 and abs(tr.u[i]) < 1e-9 and tr.u[i - 1] == 0.0
+    assert [s["stage"] for s in tr.solver["switches"]] == [1, 2] and tr.solver["switch_bumpless"] is True
+    cont = fc.run(d, t_end=50.05, dt_out=1e-3)
+    assert cont.solver["switches"][-1]["bumpless"] is True
+
+
+def test_a_progress_callback_that_raises_stops_the_sweep_at_once():
+    import time
+    from frictionctl import _core
+    desc = json.dumps(fc.Loop.preset("coulomb-mass").description)
+    rows = json.dumps(fc.sweep_rows("coulomb-mass", draws={"plant.m": "rel:0.1"}, n=12))
+    opts = json.dumps({"t_end": 5.0, "integrator": "rk4", "dt": 2e-5, "dt_out": 0.01})
+
+    def boom(k):
+        raise RuntimeError("callback failed")
+
+    t0 = time.monotonic()
+    with pytest.raises(RuntimeError, match="callback failed"):
+        _core._sweep_run(desc, rows, opts, 1, boom)
+    one = time.monotonic() - t0
+
+    def interrupt(k):
+        raise KeyboardInterrupt
+
+    out, interrupted = _core._sweep_run(desc, rows, opts, 1, interrupt)
+    assert interrupted and 0 < len(json.loads(out)) < 12
+    t0 = time.monotonic()
+    _core._sweep_run(desc, rows, opts, 1, None)
+    assert one < 0.5 * (time.monotonic() - t0)  # it stopped after the run in flight, not after all 12

@@ -72,6 +72,8 @@ def test_bad_sweep_definitions_are_refused_naming_the_field():
         fc.sweep("coulomb-mass", grid={"plant.type": [1, 2]})
     with pytest.raises(ValueError, match=r"spec: unknown metric 'max_error'"):
         fc.sweep("coulomb-mass", n=1, spec="max_error < 1")
+    with pytest.raises(ValueError, match=r"plant.m: varied twice"):
+        fc.sweep("coulomb-mass", grid={"plant.m": [1, 2]}, draws={"plant.m": "rel:0.1"})
     with pytest.raises(ValueError, match=r"jobs = 0: must be an integer >= 1"):
         fc.sweep("coulomb-mass", jobs=0)
 

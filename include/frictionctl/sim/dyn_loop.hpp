@@ -20,6 +20,8 @@
 
 #include <algorithm>
 #include <memory>
+#include <stdexcept>
+#include <string>
 #include <type_traits>
 #include <utility>
 #include <vector>
@@ -160,14 +162,20 @@ class Schedule {
 
   Schedule() = default;
   /// Stages in order of t_on, the first at t_on = 0 (checked by the description layer).
+  /// Throws std::invalid_argument for no stages, a missing controller, or more states than fit.
   explicit Schedule(std::vector<Stage> stages) : stages_(std::move(stages)) {
+    if (stages_.empty()) throw std::invalid_argument("schedule: no stages");
     int off = 0;
     for (const Stage& s : stages_) {
+      if (!s.controller) throw std::invalid_argument("schedule: a stage without a controller");
       offset_.push_back(off);
       off += s.controller->nc();
       loops_ = std::max(loops_, s.controller->loops());
     }
     nc_ = off;
+    if (nc_ > max_nc)
+      throw std::invalid_argument("schedule: its controllers have " + std::to_string(nc_) + " states together; at most " +
+                                  std::to_string(max_nc) + " fit");
   }
 
   int nc() const noexcept { return nc_; }
@@ -208,22 +216,37 @@ class Schedule {
     return xc;
   }
 
-  /// The hand-over to stage active() + 1 at time t: starts it (its tracked observers kept; the
-  /// other states from their initial values) and, if bumpless, matches the outgoing output.
-  /// Returns whether the incoming stage's first output equals the outgoing one's last.
-  bool on_switch(double t, CState& xc, const Measurement& y, double r, double dr) noexcept {
-    const int k = active_;
-    if (k + 1 >= stages()) return false;
+  /// The output of the stage in control at (t, xc): what a hand-over at t matches.
+  double output(double t, const CState& xc, const Measurement& y, double r, double dr) const noexcept {
     Output prev;
     CState scratch(nc_);
+    const int k = active_;
     stages_[k].controller->evaluate(t, xc.data() + offset_[k], y, r, dr, scratch.data() + offset_[k], prev);
+    return prev.u;
+  }
+
+  /// The hand-over to stage active() + 1 at time t: starts it (its tracked observers kept; the
+  /// other states from their initial values) and, if bumpless, matches u_applied, the input the
+  /// plant had from the outgoing stage (for several hand-overs at one instant, the same u for
+  /// each: a stage that never drove is not matched). Returns whether the match succeeded.
+  bool on_switch(double t, CState& xc, const Measurement& y, double r, double dr, double u_applied) noexcept {
+    (void)t;
+    const int k = active_;
+    if (k + 1 >= stages()) return false;
     const Stage& in = stages_[k + 1];
     double* xb = xc.data() + offset_[k + 1];
     if (!in.controller->can_track()) in.controller->initial_state(y, r, xb);
-    const bool matched = in.bumpless && in.controller->match_output(xb, y, r, dr, prev.u);
+    const bool matched = in.bumpless && in.controller->match_output(xb, y, r, dr, u_applied);
     active_ = k + 1;
     return matched;
   }
+
+  /// A hand-over record of the sampled form.
+  struct Switch {
+    double t;
+    int stage;
+    bool bumpless;
+  };
 
   // ---- sampled form: the controller of a firmware loop, run every Ts with its states advanced by
   // one explicit Euler step (as SampledForm); a hand-over happens at the first sample within half a
@@ -234,10 +257,14 @@ class Schedule {
     ts_ = 0.0;
     last_ = Output{};
     last_bumpless_ = false;
+    log_.clear();
   }
-  double step(const Measurement& y, double r, double dr, double dt) noexcept {
-    while (active_ + 1 < stages() && ts_ + dt / 2.0 >= stages_[active_ + 1].t_on)
-      last_bumpless_ = on_switch(ts_, xs_, y, r, dr);
+  double step(const Measurement& y, double r, double dr, double dt) {
+    // Every hand-over due at this sample matches the input the plant was held at (last_.u).
+    while (active_ + 1 < stages() && ts_ + dt / 2.0 >= stages_[active_ + 1].t_on) {
+      last_bumpless_ = on_switch(ts_, xs_, y, r, dr, last_.u);
+      log_.push_back({ts_, active_, last_bumpless_});  // at a hand-over only: not a per-sample allocation
+    }
     CState dxc(nc_);
     last_ = evaluate(ts_, xs_, y, r, dr, dxc);
     xs_ += dt * dxc;
@@ -246,6 +273,7 @@ class Schedule {
   }
   const Output& last_output() const noexcept { return last_; }
   bool last_switch_bumpless() const noexcept { return last_bumpless_; }
+  const std::vector<Switch>& switch_log() const noexcept { return log_; }
 
  private:
   std::vector<Stage> stages_;
@@ -258,6 +286,7 @@ class Schedule {
   double ts_ = 0.0;
   Output last_{};
   bool last_bumpless_ = false;
+  std::vector<Switch> log_;
 };
 
 /// Plant + schedule + reference + disturbance as one ODE (continuous form) or as the plant under
@@ -320,7 +349,8 @@ class DynLoop {
     dX.template head<nx>() = dx;
   }
 
-  Probe probe(double t, const State& X) const noexcept {
+  Probe probe(double t, const State& X) const
+      noexcept(noexcept(std::declval<const Plant&>().friction_force(std::declval<const PlantState&>(), 0.0, 0.0))) {
     Probe p;
     ref_.eval(t, p.r, p.dr);
     p.d = dist_.value(t);

@@ -404,12 +404,18 @@ RunResult simulate(const Loop& loop, const typename Loop::PlantState& x0, const 
     std::size_t next_switch = 0;
     nlohmann::json switches = nlohmann::json::array();
     auto handle_event = [&](double te, X& Xs) {
-      // Hand-overs due at te (several stages may share a time: each runs in turn).
+      // Hand-overs due at te (several stages may share an instant: each starts in turn, and every
+      // bumpless one matches the input the plant had before te).
+      bool first = true;
+      double u_applied = 0.0;
       while (next_switch < switch_times.size() && !before(te, switch_times[next_switch])) {
         typename Loop::CState xc = Xs.tail(nc);
         double r, dr;
         live.reference().eval(te, r, dr);
-        const bool bumpless = live.controller().on_switch(te, xc, Loop::measure(Xs.template head<nx>()), r, dr);
+        const auto y = Loop::measure(Xs.template head<nx>());
+        if (first) u_applied = live.controller().output(te, xc, y, r, dr);
+        first = false;
+        const bool bumpless = live.controller().on_switch(te, xc, y, r, dr, u_applied);
         Xs.tail(nc) = xc;
         switches.push_back({{"t", te}, {"stage", live.controller().active()}, {"bumpless", bumpless}});
         solver["switch_time"] = te;  // the last hand-over (what a figure marks)
@@ -597,6 +603,13 @@ RunResult simulate(const Loop& loop, const typename Loop::PlantState& x0, const 
       solver["rhs_evals"] = 4 * rk_steps;
     }
     solver["sample_time"] = Ts;
+    nlohmann::json switches = nlohmann::json::array();
+    for (const auto& sw : ctrl.switch_log()) {
+      switches.push_back({{"t", sw.t}, {"stage", sw.stage}, {"bumpless", sw.bumpless}});
+      solver["switch_time"] = sw.t;
+      solver["switch_bumpless"] = sw.bumpless;
+    }
+    if (!switches.empty()) solver["switches"] = switches;
   }
 
   const Metrics<double> m = acc.result();
