@@ -89,7 +89,7 @@ def test_recursive_python_values_are_a_value_error(code):
         (dict(plant={"m": -(10**400)}), "plant.m"),
         (dict(plant={"m": np.array([2.0])}), "plant.m: expected a number, got [2.0]"),
         (dict(plant={"m": np.array(-1.0)}), "plant.m = -1: must be > 0"),
-        (dict(controller={"delta1": np.array(25.0)}), "controller.delta1: expected an array of 2 numbers"),
+        (dict(controller={"delta1": np.array(0.5)}), "controller.delta1[0] = 0.5: must be > delta2 1"),  # one number: every loop
         (dict(controller={"delta1": np.zeros((1, 2))}), "controller.delta1: expected an array of 2 numbers"),
         (dict(plant={"m": b"1"}), "plant.m: expected a number"),
     ],

@@ -483,3 +483,19 @@ def test_a_progress_callback_that_raises_stops_the_sweep_at_once():
     t0 = time.monotonic()
     _core._sweep_run(desc, rows, opts, 1, None)
     assert one < 0.5 * (time.monotonic() - t0)  # it stopped after the run in flight, not after all 12
+
+
+def test_one_rule_for_switches_and_per_loop_values_on_the_cli_and_in_python(cli, tmp_path):
+    # `--set controller.observer=off` and observer="off" / 0 / False mean the same; one number for a
+    # per-loop array sets every loop, as in fc.Cascade.
+    py = [fc.run("coulomb-mass", t_end=55.0, controller={"observer": v}) for v in ("off", 0, False)]
+    assert all(np.array_equal(p.x1, py[0].x1) for p in py) and py[0].params["controller"]["observer"] is False
+    code, _, err = cli("run", "coulomb-mass", "--t-end", "55", "--set", "controller.observer=off", "-q",
+                       "-o", tmp_path / "a.csv")
+    assert code == 0, err
+    assert np.array_equal(fc.read_trace(tmp_path / "a.csv").x1, py[0].x1)
+    lam = fc.run("coulomb-mass", t_end=55.0, controller={"lambda": 2.0})
+    assert lam.params["controller"]["lambda"] == [2.0, 2.0]
+    assert list(fc.Cascade(**{"lambda": 2.0}).params["lambda"]) == [2.0, 2.0]
+    with pytest.raises(ValueError, match=r"controller.observer: expected true or false, got 2"):
+        fc.run("coulomb-mass", controller={"observer": 2})

@@ -86,8 +86,11 @@ std::string short_dump(const nlohmann::json& v);
 template <typename T>
 void assign_json(T& member, const nlohmann::json& v, const std::string& what) {
   if constexpr (std::is_same_v<T, bool>) {
-    if (!v.is_boolean()) throw std::invalid_argument(what + ": expected true or false, got " + short_dump(v));
-    member = v.get<bool>();
+    // The command line's rule everywhere: true/false, 1/0, and the words parse_bool takes.
+    if (v.is_boolean()) member = v.get<bool>();
+    else if (v.is_number_integer() && (v.get<long long>() == 0 || v.get<long long>() == 1)) member = v.get<long long>() == 1;
+    else if (v.is_string()) member = parse_bool(v.get<std::string>(), what);
+    else throw std::invalid_argument(what + ": expected true or false, got " + short_dump(v));
   } else if constexpr (std::is_arithmetic_v<T>) {
     if (!v.is_number()) throw std::invalid_argument(what + ": expected a number, got " + short_dump(v));
     if constexpr (std::is_integral_v<T>) {
@@ -103,8 +106,12 @@ void assign_json(T& member, const nlohmann::json& v, const std::string& what) {
       out.push_back(static_cast<typename T::value_type>(x.get<double>()));
     }
     member = std::move(out);
-  } else {  // Eigen fixed-size vector: a JSON array of the same length
+  } else {  // Eigen fixed-size vector: a JSON array of the same length, or one number for every entry
     const auto n = static_cast<std::size_t>(member.size());
+    if (v.is_number()) {
+      for (std::size_t i = 0; i < n; ++i) member(static_cast<Eigen::Index>(i)) = static_cast<typename T::Scalar>(v.get<double>());
+      return;
+    }
     if (!v.is_array() || v.size() != n)
       throw std::invalid_argument(what + ": expected an array of " + std::to_string(n) + " numbers, got " + short_dump(v));
     for (std::size_t i = 0; i < n; ++i) {
