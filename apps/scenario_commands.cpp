@@ -91,15 +91,7 @@ void apply_sets(Scenario& s, const std::vector<std::string>& sets) {
     if (eq == std::string::npos || eq == 0) throw InputError("--set expects section.key=value, got '" + a + "'");
     kv.emplace_back(a.substr(0, eq), a.substr(eq + 1));
   }
-  auto is_type = [](const std::string& k) {
-    const auto dot = k.rfind('.');
-    const std::string leaf = dot == std::string::npos ? k : k.substr(dot + 1);
-    return leaf == "type" || leaf == "model";
-  };
-  // plant.type first (it decides the chain the other sections' defaults are made for), then the
-  // other type and model changes, then the values, each group in the order given.
-  auto rank = [&](const std::string& k) { return k == "plant.type" ? 0 : is_type(k) ? 1 : 2; };
-  std::stable_sort(kv.begin(), kv.end(), [&](const auto& a, const auto& b) { return rank(a.first) < rank(b.first); });
+  order_changes(kv);
   for (const auto& [key, value] : kv) {
     try {
       s.set(key, value);

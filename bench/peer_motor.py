@@ -22,7 +22,7 @@ def make_rhs(P: dict):
     umin, umax = c["u_min"], c["u_max"]
     A, w = ref["amplitude"][0], ref["omega"][0]
     we = ref["envelope_omega"]
-    load = dist["offset"]
+    load = dist["value"]  # the preset's constant load term
     assert vs > 0 and fr["vd"] == 0.0 and c["observer"]
 
     def rhs(t, X):

@@ -50,15 +50,7 @@ std::unique_ptr<fc::Scenario> load(const std::string& name_or_desc, bool is_desc
 void apply_overrides(fc::Scenario& s, const std::string& overrides_json) {
   std::vector<std::pair<std::string, nlohmann::json>> kv;
   for (const auto& item : parse_json(overrides_json)) kv.emplace_back(item[0].get<std::string>(), item[1]);
-  auto is_type = [](const std::string& k) {
-    const auto dot = k.rfind('.');
-    const std::string leaf = dot == std::string::npos ? k : k.substr(dot + 1);
-    return leaf == "type" || leaf == "model";
-  };
-  // plant.type first (it decides the chain the other sections' defaults are made for), then the
-  // other type and model changes, then the values, each group in the order given.
-  auto rank = [&](const std::string& k) { return k == "plant.type" ? 0 : is_type(k) ? 1 : 2; };
-  std::stable_sort(kv.begin(), kv.end(), [&](const auto& a, const auto& b) { return rank(a.first) < rank(b.first); });
+  fc::order_changes(kv);
   for (const auto& [key, value] : kv) {
     try {
       s.update(nlohmann::json{{key, value}});

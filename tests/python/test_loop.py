@@ -499,3 +499,10 @@ def test_one_rule_for_switches_and_per_loop_values_on_the_cli_and_in_python(cli,
     assert list(fc.Cascade(**{"lambda": 2.0}).params["lambda"]) == [2.0, 2.0]
     with pytest.raises(ValueError, match=r"controller.observer: expected true or false, got 2"):
         fc.run("coulomb-mass", controller={"observer": 2})
+
+
+def test_a_trace_too_large_for_memory_is_refused_before_the_run(cli, tmp_path):
+    # 1e8 rows of 13 columns would be about 10 GiB, reserved up front: refused by name, exit 2.
+    code, _, err = cli("run", "coulomb-mass", "--t-end", "1e6", "--dt-out", "0.01", "-o", tmp_path / "x.csv")
+    assert code == 2 and "dt_out = 0.01: the trace would hold 100000001 rows of 13 columns" in err
+    assert "more than the 4 GiB limit" in err and not (tmp_path / "x.csv").exists()

@@ -21,8 +21,10 @@
 // scenarios are presets of this description (preset(name)). Not embedded.
 #pragma once
 
+#include <algorithm>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -50,6 +52,20 @@ SignalSum make_signal(const nlohmann::json& section, const std::string& name);
 /// The value at a dotted name ("plant.m", "controller.lambda.1") of a normalised description;
 /// throws io::UnknownKey (with a suggestion) if there is none.
 nlohmann::json description_value(const nlohmann::json& description, const std::string& dotted);
+
+/// Orders dotted changes the way descriptions apply them: `plant.type` first (it decides the chain
+/// the other sections' defaults are made for), then the other type and model changes (each resets
+/// its section), then the values; each group in the order given.
+template <typename V>
+void order_changes(std::vector<std::pair<std::string, V>>& changes) {
+  auto rank = [](const std::string& k) {
+    const auto dot = k.rfind('.');
+    const std::string leaf = dot == std::string::npos ? k : k.substr(dot + 1);
+    return k == "plant.type" ? 0 : (leaf == "type" || leaf == "model") ? 1 : 2;
+  };
+  std::stable_sort(changes.begin(), changes.end(),
+                   [&](const auto& a, const auto& b) { return rank(a.first) < rank(b.first); });
+}
 
 std::vector<std::string> plant_types();
 std::vector<std::string> friction_models();

@@ -29,6 +29,7 @@
 #include "frictionctl/friction/coulomb.hpp"
 #include "frictionctl/integrate/cvode.hpp"
 #include "frictionctl/integrate/rk4.hpp"
+#include "frictionctl/io/params_io.hpp"
 #include "frictionctl/io/trace.hpp"
 #include "frictionctl/sim/closed_loop.hpp"
 #include "frictionctl/sim/metrics.hpp"
@@ -346,6 +347,15 @@ RunResult simulate(const Loop& loop, const typename Loop::PlantState& x0, const 
   RunResult res;
   res.trace = io::Trace(names);
   const auto n_out = static_cast<std::size_t>(std::llround(opt.t_end / opt.dt_out));
+  // The trace is held in memory (and reserved up front): refuse one that would not fit, by name,
+  // before computing, instead of failing on an allocation later.
+  constexpr double kMaxTraceBytes = 4.0 * 1024 * 1024 * 1024;
+  const double bytes = (static_cast<double>(n_out) + 2.0) * static_cast<double>(names.size()) * sizeof(double);
+  if (bytes > kMaxTraceBytes)
+    throw std::invalid_argument("dt_out = " + io::format_number(opt.dt_out) + ": the trace would hold " +
+                                std::to_string(n_out + 1) + " rows of " + std::to_string(names.size()) +
+                                " columns (" + io::format_number(bytes / 1073741824.0) +
+                                " GiB), more than the 4 GiB limit; raise dt_out or shorten t_end");
   res.trace.reserve(n_out + 2);
   std::vector<double> row(names.size());
   MetricsAccumulator<double> acc(opt.window_t0, opt.window_t1);
