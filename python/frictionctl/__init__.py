@@ -20,11 +20,11 @@ from .loop import Chirp, Constant, Loop, Ramp, Schedule, Signal, SignalSum, Sine
 from .sweep import sweep, sweep_rows  # noqa: E402
 
 from .integrate import IntegrationResult, integrate  # noqa: E402  (wraps _core.integrate)
-from .plot import plot_friction, plot_trace  # noqa: E402
+from .plot import plot_friction, plot_sweep, plot_trace  # noqa: E402
 
 plot = plot_trace
 
 __all__ += [n for n in ("SolverError", "Trace", "describe", "read_trace", "run", "scenarios", "simulate", "plot",
-                        "plot_trace", "plot_friction", "integrate", "IntegrationResult", "Loop", "Schedule", "Signal",
+                        "plot_trace", "plot_friction", "plot_sweep", "integrate", "IntegrationResult", "Loop", "Schedule", "Signal",
                         "SignalSum", "Sines", "Constant", "Step", "Ramp", "Chirp", "Table", "parts", "sweep", "sweep_rows")
             if n not in __all__]

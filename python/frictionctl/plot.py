@@ -14,7 +14,7 @@ from typing import Optional, Sequence
 
 import numpy as np
 
-__all__ = ["plot_trace", "plot_friction"]
+__all__ = ["plot_trace", "plot_friction", "plot_sweep"]
 
 # What x1 and u are in each scenario, for axis labels.
 _LABELS = {
@@ -219,6 +219,121 @@ def plot_friction(model, v=None, path: Optional[str | os.PathLike] = None, *, am
         axes[1].set_title("hysteresis under sinusoidal displacement", fontsize=10)
     for ax in axes:
         ax.grid(True, alpha=0.3)
+    if path is not None:
+        fig.savefig(os.fspath(path), dpi=dpi)
+    return fig
+
+
+def _sweep_table(sweep):
+    """A sweep's rows as (columns, grid keys, draw keys, ok mask, spec text): from fc.sweep's DataFrame or a
+    `frictionctl sweep` CSV read with read_trace (numeric: status 0 = ok)."""
+    if hasattr(sweep, "columns") and hasattr(sweep, "attrs"):
+        cols = {c: np.asarray(sweep[c]) for c in sweep.columns}
+        grid, draws = list(sweep.attrs.get("grid", {})), list(sweep.attrs.get("draws", {}))
+        return cols, grid, draws, cols["status"] == "ok", None
+    side = sweep.meta.get("sweep", {})
+    cols = {c: sweep[c] for c in sweep.names}
+    return cols, list(side.get("grid", {})), list(side.get("draws", {})), cols["status"] == 0, side.get("spec") or None
+
+
+def _spec_limit(spec: Optional[str], metric: str) -> Optional[float]:
+    for op in ("<=", ">=", "<", ">"):
+        if spec and op in spec:
+            name, value = (x.strip() for x in spec.split(op, 1))
+            return float(value) if name == metric else None
+    return None
+
+
+def plot_sweep(sweep, path: Optional[str | os.PathLike] = None, *, metric: str = "max_abs_error",
+               spec_limit: Optional[float] = None, title: Optional[str] = None, dpi: int = 120):
+    """The figure of a sweep: the metric against the varied parameter (a 1-D grid), a heat map (a 2-D
+    grid), or, for a Monte Carlo, the metric against the first drawn parameter beside its histogram
+    and empirical CDF.
+
+    Parameters
+    ----------
+    sweep : pandas.DataFrame or Trace
+        From :func:`frictionctl.sweep`, or a `frictionctl sweep` CSV read with :func:`read_trace`.
+    metric : str
+        The metric column to show (log scale when it spans more than two decades).
+    spec_limit : float, optional
+        Drawn as the pass/fail line (taken from the CLI sweep's spec when it names ``metric``).
+    path, title, dpi
+        As :func:`plot_trace`.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        Runs that failed to run (solver failure, invalid parameters) are red crosses at the bottom of
+        a scatter and are counted in the title.
+    """
+    plt = _pyplot()
+    cols, grid, draws, ok, spec = _sweep_table(sweep)
+    if metric not in cols:
+        raise KeyError(f"no metric '{metric}' in the sweep; columns: {' '.join(cols)}")
+    if spec_limit is None:
+        spec_limit = _spec_limit(spec, metric)
+    y = np.asarray(cols[metric], dtype=float)
+    good = ok & np.isfinite(y)
+    failed = int((~ok).sum())
+    logy = bool(good.any() and y[good].min() > 0 and y[good].max() / y[good].min() > 100)
+    heat = not draws and len(grid) == 2
+    panels = 2 if draws or not grid else 1
+    fig, axes = plt.subplots(1, panels, figsize=(8 if panels == 1 else 11, 5), constrained_layout=True, squeeze=False)
+    axes = list(axes[0])
+    if heat:
+        from matplotlib.colors import LogNorm
+        xk, yk = grid
+        xs, ys = np.unique(cols[xk]), np.unique(cols[yk])
+        z = np.full((len(ys), len(xs)), np.nan)  # failed runs stay blank
+        for a, b, v, g in zip(cols[xk], cols[yk], y, good):
+            if g:
+                z[np.searchsorted(ys, b), np.searchsorted(xs, a)] = v
+        im = axes[0].pcolormesh(xs, ys, z, shading="nearest", norm=LogNorm() if logy else None, cmap="viridis")
+        fig.colorbar(im, ax=axes[0], label=metric)
+        axes[0].set_xlabel(xk)
+        axes[0].set_ylabel(yk)
+        if spec_limit is not None and np.isfinite(z).sum() > 3:
+            axes[0].contour(xs, ys, z, levels=[spec_limit], colors="w", linewidths=1.2)
+    elif grid or draws:
+        ax = axes[0]
+        xk = (grid or draws)[0]
+        x = np.asarray(cols[xk], dtype=float)
+        if "passed" in cols:
+            passed = np.asarray(cols["passed"]).astype(bool)
+            ax.scatter(x[good & passed], y[good & passed], s=14, color="C2", label="passed the spec")
+            ax.scatter(x[good & ~passed], y[good & ~passed], s=14, color="C1", label="failed the spec")
+        else:
+            ax.scatter(x[good], y[good], s=14, color="C0", label="runs")
+        if failed:
+            ax.scatter(x[~ok], np.full(failed, y[good].min() if good.any() else 0.0), marker="x", color="red",
+                       label="failed to run")
+        ax.set_xlabel(xk)
+        ax.set_ylabel(metric)
+        if logy:
+            ax.set_yscale("log")
+        if spec_limit is not None:
+            ax.axhline(spec_limit, color="0.3", ls="--", lw=1.0, label=f"spec {spec_limit:g}")
+        ax.legend(fontsize=8, loc="best")
+        ax.grid(True, alpha=0.3)
+    if panels == 2 and not heat:
+        hx = axes[-1]
+        cx = hx.twinx()
+        v = np.sort(y[good])
+        if v.size:
+            bins = np.logspace(np.log10(v[0]), np.log10(v[-1]), 30) if logy else 30
+            hx.hist(v, bins=bins, color="C0", alpha=0.6)
+            cx.step(v, np.arange(1, v.size + 1) / v.size, where="post", color="C3")
+            if logy:
+                hx.set_xscale("log")
+        hx.set_xlabel(metric)
+        hx.set_ylabel("runs (histogram)")
+        cx.set_ylabel("fraction of runs at or below (CDF)", color="C3")
+        cx.set_ylim(0, 1.02)
+        if spec_limit is not None:
+            hx.axvline(spec_limit, color="0.3", ls="--", lw=1.0)
+        hx.grid(True, alpha=0.3)
+    fig.suptitle(title or (f"sweep of {len(y)} runs" + (f", {failed} failed to run" if failed else "")))
     if path is not None:
         fig.savefig(os.fspath(path), dpi=dpi)
     return fig

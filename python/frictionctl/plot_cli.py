@@ -7,7 +7,7 @@ import os
 import sys
 from typing import Optional, Sequence
 
-from .plot import MissingMatplotlib, plot_trace
+from .plot import MissingMatplotlib, plot_sweep, plot_trace
 from .trace import read_trace
 
 
@@ -23,7 +23,8 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
     """``frictionctl plot TRACE.csv -o FIG.png``: the figure of a trace file: output and reference, tracking error, input."""
     ap = _Parser(prog="frictionctl plot", description="The figure of a trace CSV: (a) output and "
                  "reference, (b) tracking error, (c) control input.")
-    ap.add_argument("trace", help="trace CSV written by `frictionctl run --out` (its .json sidecar is read too)")
+    ap.add_argument("trace", help="trace CSV written by `frictionctl run --out` (its .json sidecar is read too), "
+                    "or a sweep CSV of `frictionctl sweep` (metric against the varied parameter, heat map, or histogram)")
     ap.add_argument("-o", "--out", required=True, help="output image (png, pdf, svg)")
     ap.add_argument("--title", default=None)
     ap.add_argument("--dpi", type=int, default=120)
@@ -33,14 +34,18 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
     except (OSError, RuntimeError, ValueError) as e:
         print(f"frictionctl: error: {e}", file=sys.stderr)
         return 2
-    for col in ("t", "x1", "r", "u"):
+    is_sweep = "sweep" in tr.meta  # a `frictionctl sweep` table: the sweep's figure
+    for col in (("index", "status") if is_sweep else ("t", "x1", "r", "u")):
         if col not in tr:
             print(f"frictionctl: error: '{args.trace}' has no column '{col}'", file=sys.stderr)
             return 2
     out = os.fspath(args.out)
     tmp = out + ".tmp-%d" % os.getpid() + os.path.splitext(out)[1]
     try:
-        plot_trace(tr, tmp, title=args.title, dpi=args.dpi)
+        if is_sweep:
+            plot_sweep(tr, tmp, title=args.title, dpi=args.dpi)
+        else:
+            plot_trace(tr, tmp, title=args.title, dpi=args.dpi)
         os.replace(tmp, out)
     except MissingMatplotlib as e:
         print(f"frictionctl: error: {e}", file=sys.stderr)
