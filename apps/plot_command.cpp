@@ -32,7 +32,19 @@ CLI::App* add_plot_command(CLI::App& app) {
 }
 
 int run_plot_command(const CLI::App& plot) {
-  std::vector<std::string> args{"python3", "-m", "frictionctl.plot_cli"};
+  // -c rather than -m: a Python without the frictionctl package (the program installed by CMake,
+  // not by pip) gets a one-line message saying so instead of a traceback.
+  static const char* const kLauncher =
+      "import sys\n"
+      "try:\n"
+      "    import frictionctl.plot_cli as m\n"
+      "except ModuleNotFoundError as e:\n"
+      "    if (e.name or '').split('.')[0] != 'frictionctl': raise\n"
+      "    print('frictionctl: error: plot needs the frictionctl Python package, which ' + sys.executable + "
+      "' does not have: pip install frictionctl from this source (its frictionctl program finds it)', file=sys.stderr)\n"
+      "    sys.exit(2)\n"
+      "sys.exit(m.main(sys.argv[1:]))\n";
+  std::vector<std::string> args{"python3", "-c", kLauncher};
   for (const auto& a : plot.remaining()) args.push_back(a);
   std::vector<char*> argv;
   for (auto& a : args) argv.push_back(a.data());

@@ -99,6 +99,27 @@ def _input_panel(ax, t, u, lims, ulab):
     ax.set_title("(c) control input", loc="left", fontsize=10)
 
 
+def _twisting_inset(bx, trace, ts):
+    """A zoom of a sign-switching first stage's input (twisting, super-twisting), whose switching at
+    every few steps fills the panel as a solid band: 30 samples just before the hand-over."""
+    desc = trace.description if hasattr(trace, "description") else {}
+    sched = desc.get("schedule") or []
+    first = desc.get(sched[0]["controller"], {}) if sched else {}
+    if first.get("type") not in ("twisting", "super-twisting") or ts is None:
+        return False
+    t, u = trace["t"], trace["u"]
+    k = int(np.searchsorted(t, ts))
+    lo = max(0, k - 31)
+    if k - lo < 5:
+        return False
+    ins = bx.inset_axes([0.58, 0.62, 0.4, 0.33])
+    ins.step(t[lo:k], u[lo:k], where="post", lw=0.9, color="C2")
+    ins.set_title(f"{first['type']}: u over the last {k - lo} rows before t = {ts:g}", fontsize=7)
+    ins.tick_params(labelsize=6)
+    ins.grid(True, alpha=0.3)
+    return True
+
+
 def plot_trace(trace, path: Optional[str | os.PathLike] = None, *, title: Optional[str] = None, dpi: int = 120):
     """The chapter's figure for a trace, with the tracking error between its two panels:
     (a) output and reference, (b) the error, (c) control input.
@@ -119,8 +140,10 @@ def plot_trace(trace, path: Optional[str | os.PathLike] = None, *, title: Option
     matplotlib.figure.Figure
         With three axes: ``fig.axes[0]`` output vs reference, ``fig.axes[1]`` the error ``e``
         (``|e|`` on a log scale when it spans more than two decades), ``fig.axes[2]`` the input,
-        scaled to ``u``, with the saturation limits dotted where they fall in that range. The
-        switch-on time is dashed on every panel and named above panel (a), outside the curves.
+        scaled to ``u``, with the saturation limits dotted where they fall in that range, and, when
+        a twisting or super-twisting stage hands over, an inset of its switching input just before
+        the hand-over. The switch-on time is dashed on every panel and named above panel (a),
+        outside the curves.
     """
     plt = _pyplot()
     ylab, ulab = _LABELS.get(trace.scenario or "", ("output $x_1$", "input $u$"))
@@ -136,6 +159,7 @@ def plot_trace(trace, path: Optional[str | os.PathLike] = None, *, title: Option
     _input_panel(bx, t, trace["u"], _limits(trace), ulab)
     bx.set_xlabel("time $t$ [s]")
     ts = trace.solver.get("switch_time")
+    inset = _twisting_inset(bx, trace, ts)
     if ts is not None:
         for a in (ax, ex, bx):
             a.axvline(ts, color="0.4", ls="--", lw=0.8)
@@ -143,7 +167,7 @@ def plot_trace(trace, path: Optional[str | os.PathLike] = None, *, title: Option
         ax.set_title(f"controller switched at t = {ts:g} (dashed)", loc="right", fontsize=8, color="0.3")
     for a in (ax, ex, bx):
         a.grid(True, alpha=0.3)
-        a.legend(loc="best", fontsize=8)
+        a.legend(loc="lower right" if (a is bx and inset) else "best", fontsize=8)
     fig.suptitle(title or (trace.scenario or "trace"))
     if path is not None:
         fig.savefig(os.fspath(path), dpi=dpi)
@@ -159,7 +183,7 @@ def _velocity_unit(vmax: float):
 
 
 def plot_friction(model, v=None, path: Optional[str | os.PathLike] = None, *, amplitude: Optional[float] = None,
-                  period: float = 1.0, dpi: int = 120):
+                  period: float = 1.0, rotary: bool = False, dpi: int = 120):
     """Friction curves of a model: steady force against velocity and, for dynamic models,
     the force-displacement hysteresis loop under a sinusoidal displacement.
 
@@ -175,6 +199,9 @@ def plot_friction(model, v=None, path: Optional[str | os.PathLike] = None, *, am
         Displacement amplitude of the hysteresis loop; default a few pre-sliding lengths.
     period : float
         Period of the displacement [s].
+    rotary : bool
+        The model acts on a rotation (the pendulum's, the motor's): torque in N m against angular
+        velocity in rad/s and angle in rad, instead of N, m/s and m.
 
     Returns
     -------
@@ -194,12 +221,15 @@ def plot_friction(model, v=None, path: Optional[str | os.PathLike] = None, *, am
     # Velocities of a few Stribeck widths are ~1e-2 m/s: ticks in a unit that makes them short
     # numbers (mm/s, um/s), the data left in m/s.
     scale, unit = _velocity_unit(np.max(np.abs(v)) if v.size else 1.0)
+    if rotary:  # the same prefixes on rad/s
+        unit = unit.replace("m/s", "rad/s")
+    force = "N m" if rotary else "N"
     from matplotlib.ticker import FuncFormatter, MaxNLocator
 
     axes[0].xaxis.set_major_locator(MaxNLocator(nbins=6, symmetric=True))
     axes[0].xaxis.set_major_formatter(FuncFormatter(lambda x, _pos: f"{x * scale:.6g}".replace("-", "\u2212")))
-    axes[0].set_xlabel(f"velocity $v$ [{unit}]")
-    axes[0].set_ylabel("steady friction $F_{ss}$ [N]")
+    axes[0].set_xlabel(f"{'angular velocity' if rotary else 'velocity'} $v$ [{unit}]")
+    axes[0].set_ylabel(f"steady friction {'torque ' if rotary else ''}$F_{{ss}}$ [{force}]")
     axes[0].set_title(f"{type(model).__name__}: steady state", fontsize=10)
     axes[0].axhline(0, color="k", lw=0.5)
     axes[0].axvline(0, color="k", lw=0.5)
@@ -214,8 +244,8 @@ def plot_friction(model, v=None, path: Optional[str | os.PathLike] = None, *, am
         _, F = model.response(t, vel, 0.0, 4)
         last = t >= period  # drop the first cycle (the virgin curve)
         axes[1].plot(x[last] * 1e6, F[last], lw=1.0)
-        axes[1].set_xlabel(r"displacement $x$ [$\mu$m]")
-        axes[1].set_ylabel("friction $F$ [N]")
+        axes[1].set_xlabel(r"angle $x$ [$\mu$rad]" if rotary else r"displacement $x$ [$\mu$m]")
+        axes[1].set_ylabel(f"friction {'torque ' if rotary else ''}$F$ [{force}]")
         axes[1].set_title("hysteresis under sinusoidal displacement", fontsize=10)
     for ax in axes:
         ax.grid(True, alpha=0.3)

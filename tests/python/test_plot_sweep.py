@@ -49,3 +49,35 @@ def test_a_monte_carlo_shows_the_distribution_and_the_cli_draws_its_sweep_table(
     assert (tmp_path / "sw.png").stat().st_size > 10000
     fig = fc.plot_sweep(fc.read_trace(out))
     assert [t.get_text() for t in fig.axes[0].get_legend().get_texts()][-1] == "spec 0.01"  # from the sidecar
+
+
+def test_a_twisting_phase_gets_an_inset_and_rotary_friction_its_units():
+    tr = fc.run("pendulum", t_end=16.0)
+    bx = fc.plot_trace(tr).axes[2]
+    (ins,) = bx.child_axes
+    assert ins.get_title().startswith("twisting: u over the last 31 rows before t = 15")
+    assert set(np.round(ins.lines[0].get_ydata())) <= {-45.0, -15.0, 15.0, 45.0}
+    assert fc.plot_trace(fc.run("coulomb-mass", t_end=55.0)).axes[2].child_axes == []
+    fig = fc.plot_friction(fc.LuGre(), rotary=True)
+    assert "rad/s" in fig.axes[0].get_xlabel() and "[N m]" in fig.axes[0].get_ylabel()
+    assert "rad" in fig.axes[1].get_xlabel() and "[N m]" in fig.axes[1].get_ylabel()
+    lin = fc.plot_friction(fc.LuGre())
+    assert "m/s" in lin.axes[0].get_xlabel() and lin.axes[0].get_ylabel().endswith("[N]")
+
+
+def test_plot_with_a_python_that_lacks_the_package_says_so_in_one_line(cli, tmp_path):
+    import os
+    import shutil
+    import subprocess
+    if not os.path.exists("/usr/bin/python3") or subprocess.run(
+            ["/usr/bin/python3", "-c", "import frictionctl"], capture_output=True).returncode == 0:
+        pytest.skip("needs a system python3 without frictionctl")
+    import sys
+    exe = shutil.which("frictionctl", path=os.environ.get("PATH", "") + os.pathsep + os.path.dirname(sys.executable))
+    lone = tmp_path / "bin"
+    lone.mkdir()
+    shutil.copy(exe, lone / "frictionctl")  # as a CMake install would place it: no Python beside it
+    p = subprocess.run([str(lone / "frictionctl"), "plot", "x.csv", "-o", "x.png"], capture_output=True, text=True,
+                       env={"PATH": "/usr/bin:/bin"})
+    assert p.returncode == 2 and p.stderr.count("\n") == 1
+    assert "plot needs the frictionctl Python package, which /usr/bin/python3 does not have" in p.stderr
