@@ -1,6 +1,8 @@
 #include "frictionctl/io/output.hpp"
 
+#include <array>
 #include <atomic>
+#include <cstdint>
 #include <cerrno>
 #include <charconv>
 #include <cmath>
@@ -309,6 +311,117 @@ OutputTarget output_target(const std::string& out, bool given, bool with_sidecar
   return t;
 }
 
+namespace {
+
+std::uint32_t crc32(const std::string& data) {
+  static const auto table = [] {
+    std::array<std::uint32_t, 256> t{};
+    for (std::uint32_t i = 0; i < 256; ++i) {
+      std::uint32_t c = i;
+      for (int k = 0; k < 8; ++k) c = (c & 1u) ? 0xEDB88320u ^ (c >> 1) : c >> 1;
+      t[i] = c;
+    }
+    return t;
+  }();
+  std::uint32_t c = 0xFFFFFFFFu;
+  for (unsigned char b : data) c = table[(c ^ b) & 0xFFu] ^ (c >> 8);
+  return c ^ 0xFFFFFFFFu;
+}
+
+void put16(std::string& s, std::uint32_t v) {
+  s.push_back(static_cast<char>(v & 0xFF));
+  s.push_back(static_cast<char>((v >> 8) & 0xFF));
+}
+void put32(std::string& s, std::uint32_t v) {
+  put16(s, v & 0xFFFF);
+  put16(s, v >> 16);
+}
+
+/// One column as a NumPy .npy file (format 1.0, little-endian float64, 1-D).
+std::string npy(const std::vector<double>& col) {
+  std::string header = "{'descr': '<f8', 'fortran_order': False, 'shape': (" + std::to_string(col.size()) + ",), }";
+  while ((10 + header.size() + 1) % 64 != 0) header.push_back(' ');
+  header.push_back('\n');
+  std::string out("\x93NUMPY\x01\x00", 8);
+  put16(out, static_cast<std::uint32_t>(header.size()));
+  out += header;
+  const std::size_t at = out.size();
+  out.resize(at + 8 * col.size());
+  const std::uint16_t probe = 1;
+  const bool little = *reinterpret_cast<const unsigned char*>(&probe) == 1;
+  for (std::size_t i = 0; i < col.size(); ++i) {
+    unsigned char b[8];
+    std::memcpy(b, &col[i], 8);
+    for (int k = 0; k < 8; ++k) out[at + 8 * i + static_cast<std::size_t>(k)] = static_cast<char>(little ? b[k] : b[7 - k]);
+  }
+  return out;
+}
+
+/// The columns as a NumPy .npz archive (a zip of "<name>.npy" files, stored uncompressed), which
+/// numpy.load and fc.read_trace read back in column order.
+void write_npz(AtomicFile& f, const std::vector<std::string>& names, const std::vector<std::vector<double>>& columns) {
+  std::string central;
+  std::uint64_t offset = 0;
+  for (std::size_t i = 0; i < names.size(); ++i) {
+    const std::string name = names[i] + ".npy";
+    const std::string data = npy(columns[i]);
+    if (offset + data.size() + 30 + name.size() > 0xFFFFFFFFull)
+      throw std::runtime_error(f.path() + ": an .npz trace over 4 GiB needs zip64, which is not written; use .csv");
+    const std::uint32_t crc = crc32(data), size = static_cast<std::uint32_t>(data.size());
+    std::string local;
+    put32(local, 0x04034b50u);
+    put16(local, 20);  // version needed
+    put16(local, 0);   // flags
+    put16(local, 0);   // stored
+    put16(local, 0);   // time
+    put16(local, 0x21);  // date: 1980-01-01
+    put32(local, crc);
+    put32(local, size);
+    put32(local, size);
+    put16(local, static_cast<std::uint32_t>(name.size()));
+    put16(local, 0);
+    local += name;
+    f.write(local);
+    f.write(data);
+    put32(central, 0x02014b50u);
+    put16(central, 20);
+    put16(central, 20);
+    put16(central, 0);
+    put16(central, 0);
+    put16(central, 0);
+    put16(central, 0x21);
+    put32(central, crc);
+    put32(central, size);
+    put32(central, size);
+    put16(central, static_cast<std::uint32_t>(name.size()));
+    put16(central, 0);
+    put16(central, 0);
+    put16(central, 0);
+    put16(central, 0);
+    put32(central, 0);
+    put32(central, static_cast<std::uint32_t>(offset));
+    central += name;
+    offset += local.size() + data.size();
+  }
+  std::string end;
+  put32(end, 0x06054b50u);
+  put16(end, 0);
+  put16(end, 0);
+  put16(end, static_cast<std::uint32_t>(names.size()));
+  put16(end, static_cast<std::uint32_t>(names.size()));
+  put32(end, static_cast<std::uint32_t>(central.size()));
+  put32(end, static_cast<std::uint32_t>(offset));
+  put16(end, 0);
+  f.write(central);
+  f.write(end);
+}
+
+bool ends_with(const std::string& s, const std::string& suffix) {
+  return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
+}
+
+}  // namespace
+
 void write_output(const OutputTarget& target, const std::vector<std::string>& names,
                   const std::vector<std::vector<double>>& columns, const std::string& sidecar_text) {
   switch (target.kind) {
@@ -322,7 +435,8 @@ void write_output(const OutputTarget& target, const std::vector<std::string>& na
       break;
   }
   AtomicFile csv(target.csv);
-  csv_lines(names, columns, [&csv](const std::string& line) { csv.write(line); });
+  if (ends_with(target.csv, ".npz")) write_npz(csv, names, columns);  // binary, for numpy and pandas
+  else csv_lines(names, columns, [&csv](const std::string& line) { csv.write(line); });
   if (target.sidecar.empty()) {
     csv.commit();
     return;

@@ -138,12 +138,27 @@ class Trace:
     def to_csv(self, path: str | os.PathLike, sidecar: bool = True) -> str:
         """Writes the CSV exactly as ``frictionctl run --out`` does, plus the JSON sidecar.
 
-        Returns the path written. The sidecar goes beside it with the extension ``.json``.
+        Returns the path written. The sidecar goes beside it with the extension ``.json``; the two
+        are committed together (a failure leaves an older pair as it was).
         """
         path = os.fspath(path)
-        _core._write_trace_csv(path, self.names, [self._cols[n] for n in self.names])
-        if sidecar and self.meta:
-            _core._write_text(_sidecar_path(path), json.dumps(self.meta, indent=2) + "\n")
+        if path.endswith(".npz"):
+            raise ValueError(f"{path}: to_csv writes CSV; for an .npz archive use to_npz")
+        return self._write(path, sidecar)
+
+    def to_npz(self, path: str | os.PathLike, sidecar: bool = True) -> str:
+        """Writes the trace as a NumPy archive (one float64 array per column, as ``frictionctl run
+        -o FILE.npz``), plus the JSON sidecar; :func:`read_trace` and ``numpy.load`` read it back.
+        Several times smaller and faster than CSV for long runs."""
+        path = os.fspath(path)
+        if not path.endswith(".npz"):
+            raise ValueError(f"{path}: an .npz archive needs a name ending in .npz")
+        return self._write(path, sidecar)
+
+    def _write(self, path: str, sidecar: bool) -> str:
+        with_side = bool(sidecar and self.meta)
+        _core._write_trace(path, self.names, [self._cols[n] for n in self.names],
+                           json.dumps(self.meta, indent=2) + "\n" if with_side else "", with_side)
         return path
 
     def to_pandas(self, index: Optional[str] = "t"):
@@ -196,9 +211,18 @@ def _sidecar_path(path: str) -> str:
 
 
 def read_trace(path: str | os.PathLike) -> Trace:
-    """Reads a trace written by ``frictionctl run --out`` or :meth:`Trace.to_csv`, with its sidecar if present."""
+    """Reads a trace written by ``frictionctl run --out`` (CSV, or .npz) or :meth:`Trace.to_csv` /
+    :meth:`Trace.to_npz`, with its sidecar if present."""
     path = os.fspath(path)
-    names, cols = _core._read_trace_csv(path)
+    if path.endswith(".npz"):
+        try:
+            with np.load(path) as z:
+                names = [f[:-4] if f.endswith(".npy") else f for f in z.files]
+                cols = {n: z[f] for n, f in zip(names, z.files)}
+        except (OSError, ValueError) as e:
+            raise ValueError(f"{path}: not a trace archive: {e}") from None
+    else:
+        names, cols = _core._read_trace_csv(path)
     meta = {}
     side = _sidecar_path(path)
     if os.path.exists(side):

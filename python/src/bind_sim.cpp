@@ -253,6 +253,14 @@ void bind_sim(py::module_& m) {
         fc::io::write_csv(path, trace_from(names, cols));
       },
       py::arg("path"), py::arg("names"), py::arg("columns"));
+  m.def(
+      "_write_trace",
+      [](const std::string& path, const std::vector<std::string>& names, const std::vector<py::array_t<double>>& cols,
+         const std::string& sidecar_text, bool with_sidecar) {
+        const fc::io::OutputTarget target = fc::io::output_target(path, true, with_sidecar);
+        fc::io::write_output(target, trace_from(names, cols), sidecar_text);
+      },
+      py::arg("path"), py::arg("names"), py::arg("columns"), py::arg("sidecar_text"), py::arg("with_sidecar"));
   m.def("_read_trace_csv", [](const std::string& path) {
     const fc::io::Trace tr = fc::io::read_csv(path);
     return py::make_tuple(tr.names(), trace_columns(tr));

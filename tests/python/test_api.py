@@ -232,3 +232,26 @@ def test_the_cli_shows_progress_for_a_long_run(cli, tmp_path):
     assert "induction-motor: t = " in err and " s to go" in err
     code, out, err = cli("run", "induction-motor", "--t-end", "16000", "--dt-out", "1", "-q", "-o", tmp_path / "m.csv")
     assert code == 0 and err == "" and out == ""
+
+
+def test_binary_npz_traces_read_back_bit_for_bit(cli, tmp_path):
+    import numpy as np
+    code, out, err = cli("run", "induction-motor", "--t-end", "20", "-o", tmp_path / "m.npz")
+    assert code == 0, err
+    assert cli("run", "induction-motor", "--t-end", "20", "-q", "-o", tmp_path / "m.csv")[0] == 0
+    a, b = fc.read_trace(tmp_path / "m.npz"), fc.read_trace(tmp_path / "m.csv")
+    assert a.names == b.names and a.scenario == "induction-motor"
+    assert all(np.array_equal(a[c], b[c]) for c in a.names)
+    with np.load(tmp_path / "m.npz") as z:  # plain numpy (and pandas.DataFrame(dict(z))) read it
+        assert z.files == b.names and z["x1"].dtype == np.float64
+    assert (tmp_path / "m.npz").stat().st_size < 0.7 * (tmp_path / "m.csv").stat().st_size
+    a.to_npz(tmp_path / "again.npz")
+    assert np.array_equal(fc.read_trace(tmp_path / "again.npz").x1, a.x1)
+    with pytest.raises(ValueError, match=r"to_csv writes CSV; for an .npz archive use to_npz"):
+        a.to_csv(tmp_path / "x.npz")
+    (tmp_path / "bad.npz").write_bytes(b"not a zip")
+    with pytest.raises(ValueError, match=r"bad.npz: not a trace archive"):
+        fc.read_trace(tmp_path / "bad.npz")
+    code, _, err = cli("sweep", "coulomb-mass", "-n", "2", "--t-end", "2", "-q", "-o", tmp_path / "sw.npz")
+    assert code == 0, err
+    assert list(fc.read_trace(tmp_path / "sw.npz")["index"]) == [0.0, 1.0]

@@ -87,7 +87,9 @@ struct OutputTarget {
 /// option was absent (Kind::none). Throws std::invalid_argument naming the option and the path.
 OutputTarget output_target(const std::string& out, bool given, bool with_sidecar);
 
-/// Writes the CSV (and sidecar text) where `target` says; files are committed together.
+/// Writes the trace (and sidecar text) where `target` says; files are committed together. A file
+/// ending in .npz gets a NumPy archive (one float64 array per column, in column order), any other
+/// name CSV.
 void write_output(const OutputTarget& target, const std::vector<std::string>& names,
                   const std::vector<std::vector<double>>& columns, const std::string& sidecar_text = {});
 
