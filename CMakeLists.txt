@@ -65,7 +65,12 @@ target_compile_options(frictionctl_sim PRIVATE ${FRICTIONCTL_WARNINGS})
 
 # ---- command-line program ------------------------------------------------------------------
 if(FRICTIONCTL_BUILD_CLI)
-  frictionctl_require(CLI11 libcli11-dev 2.1)
+  # Only the program needs CLI11; the Python module and the libraries build without it
+  # (-DFRICTIONCTL_BUILD_CLI=OFF, or pip install . -C cmake.define.FRICTIONCTL_BUILD_CLI=OFF).
+  find_package(CLI11 2.1 QUIET)
+  if(NOT CLI11_FOUND)
+    message(FATAL_ERROR " frictionctl's command-line program needs CLI11, which CMake did not find: install the Debian package libcli11-dev (apt-get install libcli11-dev, or scripts/install-deps), or build without the program: -DFRICTIONCTL_BUILD_CLI=OFF (pip install . -C cmake.define.FRICTIONCTL_BUILD_CLI=OFF)")
+  endif()
   file(GLOB FRICTIONCTL_CLI_SOURCES CONFIGURE_DEPENDS "${PROJECT_SOURCE_DIR}/apps/*.cpp")
   add_executable(frictionctl_cli ${FRICTIONCTL_CLI_SOURCES})
   set_target_properties(frictionctl_cli PROPERTIES OUTPUT_NAME frictionctl)

@@ -257,7 +257,16 @@ void bind_sim(py::module_& m) {
       "_write_trace",
       [](const std::string& path, const std::vector<std::string>& names, const std::vector<py::array_t<double>>& cols,
          const std::string& sidecar_text, bool with_sidecar) {
-        const fc::io::OutputTarget target = fc::io::output_target(path, true, with_sidecar);
+        fc::io::OutputTarget target;
+        try {  // the same checks as the CLI's -o, reported as the file error they are here
+          target = fc::io::output_target(path, true, with_sidecar);
+        } catch (const std::invalid_argument& e) {
+          std::string msg = e.what();
+          if (msg.rfind("--out: ", 0) == 0) msg = msg.substr(7);
+          throw std::runtime_error(msg);
+        }
+        if (target.kind != fc::io::OutputTarget::Kind::file)
+          throw std::runtime_error(path + ": a trace file needs a regular file name (not '-' or /dev/null)");
         fc::io::write_output(target, trace_from(names, cols), sidecar_text);
       },
       py::arg("path"), py::arg("names"), py::arg("columns"), py::arg("sidecar_text"), py::arg("with_sidecar"));

@@ -48,8 +48,24 @@ def test_missing_system_library_names_its_debian_package(package, debian, tmp_pa
                        capture_output=True, text=True, timeout=300)
     assert p.returncode != 0
     lines = [line.strip() for line in p.stderr.splitlines() if debian in line]
+    if package == "CLI11":  # only the program needs it, and the message says how to build without it
+        assert lines == ["frictionctl's command-line program needs CLI11, which CMake did not find: install the "
+                         "Debian package libcli11-dev (apt-get install libcli11-dev, or scripts/install-deps), or "
+                         "build without the program: -DFRICTIONCTL_BUILD_CLI=OFF (pip install . -C "
+                         "cmake.define.FRICTIONCTL_BUILD_CLI=OFF)"], p.stderr
+        return
     assert lines == [f"frictionctl needs {package}, which CMake did not find: install the Debian package {debian} "
                      f"(apt-get install {debian}, or scripts/install-deps for all of them)"], p.stderr
+
+
+def test_the_libraries_and_module_configure_without_cli11(tmp_path):
+    cmake = shutil.which("cmake")
+    if cmake is None:
+        pytest.skip("needs cmake")
+    p = subprocess.run([cmake, "-S", str(ROOT), "-B", str(tmp_path / "build"), "-DCMAKE_DISABLE_FIND_PACKAGE_CLI11=ON",
+                        "-DFRICTIONCTL_BUILD_CLI=OFF", "-DFRICTIONCTL_BUILD_TESTS=OFF", "-DFRICTIONCTL_BUILD_PYTHON=OFF"],
+                       capture_output=True, text=True, timeout=300)
+    assert p.returncode == 0, p.stderr
 
 
 def test_readme_pip_section_names_what_install_deps_installs():
@@ -63,5 +79,5 @@ def test_readme_pip_section_names_what_install_deps_installs():
     assert named <= installed, named - installed
     # every library the build looks for is named there with its package
     cmake = (ROOT / "CMakeLists.txt").read_text()
-    for deb in re.findall(r"frictionctl_require\(\w+ (\S+)", cmake):
+    for deb in re.findall(r"frictionctl_require\(\w+ (\S+)", cmake) + ["libcli11-dev"]:
         assert deb in named, deb
