@@ -15,6 +15,12 @@ namespace {
 std::atomic<long> g_allocations{0};
 }
 
+// Under AddressSanitizer (scripts/sanitize) the sanitizer owns malloc and new: the counting
+// replacements are left out and the test is skipped there; it runs in every normal build.
+#if defined(__SANITIZE_ADDRESS__)
+#define FC_ALLOC_COUNTING 0
+#else
+#define FC_ALLOC_COUNTING 1
 extern "C" {
 void* __libc_malloc(std::size_t);
 void* __libc_calloc(std::size_t, std::size_t);
@@ -47,6 +53,7 @@ void operator delete(void* p) noexcept { std::free(p); }
 void operator delete[](void* p) noexcept { std::free(p); }
 void operator delete(void* p, std::size_t) noexcept { std::free(p); }
 void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+#endif
 
 namespace fc = frictionctl;
 
@@ -55,7 +62,7 @@ volatile int g_size = 8;
 int volatile_size() { return g_size; }
 }  // namespace
 
-TEST_CASE("control: 10^5 sampled steps of every controller allocate nothing") {
+TEST_CASE("control: 10^5 sampled steps of every controller allocate nothing" * doctest::skip(!FC_ALLOC_COUNTING)) {
   // the counter works: a new-expression and an Eigen dynamic vector are both seen
   const long before_probe = g_allocations.load();
   {
