@@ -226,6 +226,11 @@ def read_trace(path: str | os.PathLike) -> Trace:
     meta = {}
     side = _sidecar_path(path)
     if os.path.exists(side):
-        with open(side) as f:
-            meta = json.load(f)
+        try:
+            with open(side, encoding="utf-8") as f:
+                meta = json.load(f)
+        except (ValueError, UnicodeDecodeError) as e:  # JSONDecodeError is a ValueError
+            raise ValueError(f"{side}: not a valid JSON sidecar of {os.path.basename(path)}: {e}") from None
+        if not isinstance(meta, dict):
+            raise ValueError(f"{side}: not a valid JSON sidecar of {os.path.basename(path)}: expected an object")
     return Trace({n: cols[n] for n in names}, meta)

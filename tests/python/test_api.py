@@ -255,3 +255,14 @@ def test_binary_npz_traces_read_back_bit_for_bit(cli, tmp_path):
     code, _, err = cli("sweep", "coulomb-mass", "-n", "2", "--t-end", "2", "-q", "-o", tmp_path / "sw.npz")
     assert code == 0, err
     assert list(fc.read_trace(tmp_path / "sw.npz")["index"]) == [0.0, 1.0]
+
+
+def test_a_broken_sidecar_is_named_when_a_trace_is_read(tmp_path):
+    tr = fc.run("pendulum", t_end=0.05)
+    tr.to_csv(tmp_path / "p.csv")
+    (tmp_path / "p.json").write_text("{ broken")
+    with pytest.raises(ValueError, match=r"p.json: not a valid JSON sidecar of p.csv"):
+        fc.read_trace(tmp_path / "p.csv")
+    (tmp_path / "p.json").write_bytes(b"\xff\xfe")
+    with pytest.raises(ValueError, match=r"p.json: not a valid JSON sidecar of p.csv"):
+        fc.read_trace(tmp_path / "p.csv")
