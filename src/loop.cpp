@@ -29,10 +29,9 @@ namespace frictionctl {
 
 namespace loop_detail {
 
-std::vector<std::string> state_names(int nx, int n_chain, int n_plant, int nz) {
+std::vector<std::string> state_names(int nx, int n_plant, int nz) {
   std::vector<std::string> names;
   for (int i = 0; i < n_plant; ++i) names.push_back("x" + std::to_string(i + 1));
-  (void)n_chain;
   if (nz == 1) names.emplace_back("z");
   else
     for (int i = 0; i < nz; ++i) names.push_back("z" + std::to_string(i + 1));

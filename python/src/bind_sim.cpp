@@ -248,12 +248,6 @@ void bind_sim(py::module_& m) {
       py::arg("name_or_desc"), py::arg("is_desc"), py::arg("overrides"), py::arg("n") = 1000000,
       py::arg("options_json") = "{}");
   m.def(
-      "_write_trace_csv",
-      [](const std::string& path, const std::vector<std::string>& names, const std::vector<py::array_t<double>>& cols) {
-        fc::io::write_csv(path, trace_from(names, cols));
-      },
-      py::arg("path"), py::arg("names"), py::arg("columns"));
-  m.def(
       "_write_trace",
       [](const std::string& path, const std::vector<std::string>& names, const std::vector<py::array_t<double>>& cols,
          const std::string& sidecar_text, bool with_sidecar) {

@@ -49,7 +49,7 @@ SignalSum build_signal(const json& section, const std::string& prefix);  // loop
 
 /// Trace column names of the plant's states: x1..x_chain, then the states after the chain (x3 of
 /// the maglev), then the friction states (z, or z1..zn).
-std::vector<std::string> state_names(int nx, int n_chain, int n_plant, int nz);
+std::vector<std::string> state_names(int nx, int n_plant, int nz);
 
 /// A closed loop that logs the (t, X) of its deriv() calls, for timing the RHS on a real run.
 /// Calls are kept in blocks of 1024 consecutive ones; when the log is full, every other block is
@@ -135,7 +135,7 @@ struct PlantRunner {
 
   static SimSpec spec(RunControl* control = nullptr) {
     constexpr int nz = has_friction_model<Plant>::value ? Plant::friction_type::nz : 0;
-    return SimSpec{state_names(Plant::nx, Plant::n_chain, Plant::nx - nz, nz), {}, control};
+    return SimSpec{state_names(Plant::nx, Plant::nx - nz, nz), {}, control};
   }
 
   static RunResult run(const json& desc, const RunSettings& opt, RunControl* control) {

@@ -24,14 +24,11 @@
 
 #include <nlohmann/json.hpp>
 
-#include "frictionctl/control/cascade.hpp"
-#include "frictionctl/control/switcher.hpp"
 #include "frictionctl/friction/coulomb.hpp"
 #include "frictionctl/integrate/cvode.hpp"
 #include "frictionctl/integrate/rk4.hpp"
 #include "frictionctl/io/params_io.hpp"
 #include "frictionctl/io/trace.hpp"
-#include "frictionctl/sim/closed_loop.hpp"
 #include "frictionctl/sim/metrics.hpp"
 #include "frictionctl/sim/scenario.hpp"
 
