@@ -17,7 +17,7 @@
 #include "frictionctl/io/build_info.hpp"
 #include "frictionctl/io/output.hpp"
 #include "frictionctl/io/params_io.hpp"
-#include "plot_command.hpp"
+#include "python_command.hpp"
 #include "scenario_commands.hpp"
 
 namespace fc = frictionctl;
@@ -175,7 +175,10 @@ int main(int argc, char** argv) {
 
   fc::cli::ScenarioCommands scenario_cmd;
   fc::cli::add_scenario_commands(app, scenario_cmd);
-  CLI::App* plot_cmd = fc::cli::add_plot_command(app);
+  CLI::App* plot_cmd = fc::cli::add_python_command(
+      app, "plot", "Draw the figure of a trace CSV (output and reference, tracking error, input): frictionctl plot TRACE.csv -o FIG.png");
+  CLI::App* identify_cmd = fc::cli::add_python_command(
+      app, "identify", "Fit a friction model to measured data: frictionctl identify DATA.csv --model lugre --out fit.json");
 
   try {
     check_command_name(app, argc, argv);
@@ -197,7 +200,8 @@ int main(int argc, char** argv) {
   curve.out_given = curve_out->count() > 0;
   try {
     if (app.got_subcommand(c)) run_curve(curve);
-    else if (app.got_subcommand(plot_cmd)) return fc::cli::run_plot_command(*plot_cmd);
+    else if (app.got_subcommand(plot_cmd)) return fc::cli::run_python_command(*plot_cmd, "plot_cli");
+    else if (app.got_subcommand(identify_cmd)) return fc::cli::run_python_command(*identify_cmd, "identify_cli");
     else return fc::cli::run_scenario_command(scenario_cmd);
   } catch (const InputError& e) {
     std::cerr << "frictionctl: error: " << e.what() << '\n';

@@ -1,6 +1,7 @@
-// `frictionctl plot`: figures are drawn by the Python package (matplotlib); this hands over to
-// the Python installed beside the program (pip puts both in the same scripts folder).
-#include "plot_command.hpp"
+// The subcommands written in Python (`plot` draws with matplotlib, `identify` fits with scipy):
+// this hands over to the Python installed beside the program (pip puts both in the same scripts
+// folder), which runs frictionctl.<module>.main(ARGS).
+#include "python_command.hpp"
 
 #include <cerrno>
 #include <cstdlib>
@@ -23,29 +24,30 @@ std::string self_dir() {
 }
 }  // namespace
 
-CLI::App* add_plot_command(CLI::App& app) {
-  auto* p = app.add_subcommand("plot", "Draw the figure of a trace CSV (output and reference, tracking error, input): frictionctl plot TRACE.csv -o FIG.png");
+CLI::App* add_python_command(CLI::App& app, const std::string& name, const std::string& description) {
+  auto* p = app.add_subcommand(name, description);
   p->allow_extras();
-  p->prefix_command();  // everything after `plot` goes to the Python side untouched
+  p->prefix_command();  // everything after the command's name goes to the Python side untouched
   p->set_help_flag();   // --help too: the options are Python's (argparse prints them, exit 0)
   return p;
 }
 
-int run_plot_command(const CLI::App& plot) {
+int run_python_command(const CLI::App& cmd, const std::string& module) {
+  const std::string command = cmd.get_name();
   // -c rather than -m: a Python without the frictionctl package (the program installed by CMake,
   // not by pip) gets a one-line message saying so instead of a traceback.
-  static const char* const kLauncher =
+  const std::string launcher =
       "import sys\n"
       "try:\n"
-      "    import frictionctl.plot_cli as m\n"
+      "    import frictionctl." + module + " as m\n"
       "except ModuleNotFoundError as e:\n"
       "    if (e.name or '').split('.')[0] != 'frictionctl': raise\n"
-      "    print('frictionctl: error: plot needs the frictionctl Python package, which ' + sys.executable + "
+      "    print('frictionctl: error: " + command + " needs the frictionctl Python package, which ' + sys.executable + "
       "' does not have: pip install frictionctl from this source (its frictionctl program finds it)', file=sys.stderr)\n"
       "    sys.exit(2)\n"
       "sys.exit(m.main(sys.argv[1:]))\n";
-  std::vector<std::string> args{"python3", "-c", kLauncher};
-  for (const auto& a : plot.remaining()) args.push_back(a);
+  std::vector<std::string> args{"python3", "-c", launcher};
+  for (const auto& a : cmd.remaining()) args.push_back(a);
   std::vector<char*> argv;
   for (auto& a : args) argv.push_back(a.data());
   argv.push_back(nullptr);
@@ -78,7 +80,7 @@ int run_plot_command(const CLI::App& plot) {
     }
     begin = end + 1;
   }
-  throw std::runtime_error(std::string("plot needs Python with the frictionctl package: cannot start python3: ") +
+  throw std::runtime_error(command + " needs Python with the frictionctl package: cannot start python3: " +
                            std::strerror(errno ? errno : ENOENT));
 }
 
