@@ -2,6 +2,7 @@
 // reference, disturbance, run options), normalised and validated here, run by the compiled
 // PlantRunners of loop_run_*.cpp. The chapter's four scenarios are presets of it (presets.cpp).
 #include <algorithm>
+#include <cmath>
 #include <cctype>
 #include <fstream>
 #include <functional>
@@ -148,7 +149,7 @@ const PlantType& find_plant(const std::string& name) {
 
 const std::set<std::string>& reserved_keys() {
   static const std::set<std::string> k{"name", "summary", "plant", "friction", "schedule",
-                                       "reference", "disturbance", "options"};
+                                       "reference", "disturbance", "sensors", "differentiator", "options"};
   return k;
 }
 
@@ -230,6 +231,62 @@ json normalize_signal(const json& in, const std::string& section) {
 }
 
 json normalize_unchecked(const json& in);
+
+/// The loop's "differentiator" section: the channel and Levant's differentiator's parameters.
+struct DifferentiatorSection {
+  int channel = 1;
+  DifferentiatorParams<double> p{};
+  template <typename Self, typename F>
+  static void fields(Self& s, F&& f) {
+    f(field::closed("channel", "-", "measured channel differentiated (y1 = 1); the next `order` channels get its estimates",
+                    1, kMaxDifferentiatorOrder),
+      s.channel);
+    DifferentiatorParams<double>::fields(s.p, f);
+  }
+  ParamError validate() const noexcept {
+    const ParamError e = check_fields(*this);
+    return e.ok() ? p.validate() : e;
+  }
+};
+
+std::vector<std::string> channel_names(int n_chain) {
+  std::vector<std::string> c;
+  for (int i = 1; i <= n_chain; ++i) c.push_back("y" + std::to_string(i));
+  return c;
+}
+
+/// {"y1": {sensor fields}, ...}: a sensor per measured channel; giving counts_per_unit turns the
+/// quantiser on unless quantize says otherwise.
+json normalize_sensors(const json& in, int n_chain) {
+  const auto chans = channel_names(n_chain);
+  if (!in.is_object() || in.empty())
+    fail("sensors: expected {\"y1\": {\"counts_per_unit\": ..., \"noise_sd\": ..., \"delay\": ...}, ...} for channels " +
+         join(chans) + ", got " + io::detail::short_dump(in));
+  json out = json::object();
+  for (auto it = in.begin(); it != in.end(); ++it) {
+    if (std::find(chans.begin(), chans.end(), it.key()) == chans.end()) {
+      const std::string guess = io::closest_match(it.key(), chans);
+      fail("sensors." + it.key() + ": no such channel" + (guess.empty() ? "" : " (did you mean 'sensors." + guess + "'?)") +
+           "; the plant's measured chain is " + join(chans));
+    }
+    json v = it.value();
+    if (!v.is_object()) fail("sensors." + it.key() + ": expected an object of sensor parameters, got " + io::detail::short_dump(v));
+    if (v.contains("counts_per_unit") && !v.contains("quantize")) v["quantize"] = true;
+    out[it.key()] = loop_detail::normalize_as<SensorParams<double>>(v, "sensors." + it.key() + ".");
+  }
+  return out;
+}
+
+json normalize_differentiator(const json& in, int n_chain) {
+  if (!in.is_object()) fail("differentiator: expected {\"channel\": 1, \"order\": 1, \"L\": ...}, got " + io::detail::short_dump(in));
+  json out = loop_detail::normalize_as<DifferentiatorSection>(in, "differentiator.");
+  const int c = out["channel"].get<int>(), k = out["order"].get<int>();
+  if (c + k > n_chain)
+    fail("differentiator.order = " + std::to_string(k) + ": channel y" + std::to_string(c) + " has " +
+         std::to_string(n_chain - c) + " channel(s) after it in this plant's chain of " + std::to_string(n_chain) +
+         " (order must be <= " + std::to_string(n_chain - c) + ")");
+  return out;
+}
 
 /// Checks and completes a description; throws std::invalid_argument naming the field (a JSON
 /// library error on a value of an unexpected kind is reported as one too).
@@ -348,6 +405,9 @@ json normalize_unchecked(const json& in) {
   // signals
   for (const char* sig : {"reference", "disturbance"})
     out[sig] = normalize_signal(in.contains(sig) ? in[sig] : json{{"type", "constant"}, {"value", 0.0}}, sig);
+  // firmware: sensors per channel, the differentiator
+  if (in.contains("sensors")) out["sensors"] = normalize_sensors(in["sensors"], plant.n_chain);
+  if (in.contains("differentiator")) out["differentiator"] = normalize_differentiator(in["differentiator"], plant.n_chain);
   // options
   if (in.contains("options")) {
     try {
@@ -549,6 +609,11 @@ json text_value(const json& desc, const std::string& dotted, const std::string& 
   const json* cur = find_path(desc, split_dots(dotted));
   if (!cur || cur->is_string()) return text;
   if (cur->is_boolean()) return io::parse_bool(text, dotted);
+  if (cur->is_number_integer()) {  // an integer field (an order, a delay, a seed) stays one
+    const double v = io::parse_number(text, dotted);
+    if (!(v == std::floor(v)) || std::abs(v) > 9.0e15) fail(dotted + " = " + text + ": expected an integer");
+    return static_cast<long long>(v);
+  }
   if (cur->is_number()) return io::parse_number(text, dotted);
   if (cur->is_array()) {
     std::string body = text;
@@ -623,6 +688,10 @@ json describe_description(const json& desc, const RunOptions& defaults) {
                      {"doc", "start from the previous stage's last output where the controller can"}, {"range", "true|false"}});
   }
   params["schedule"] = sched;
+  if (desc.contains("sensors"))
+    for (auto it = desc["sensors"].begin(); it != desc["sensors"].end(); ++it)
+      params["sensors." + it.key()] = loop_detail::describe_as<SensorParams<double>>(it.value());
+  if (desc.contains("differentiator")) params["differentiator"] = loop_detail::describe_as<DifferentiatorSection>(desc["differentiator"]);
   for (const char* sig : {"reference", "disturbance"}) {
     const json& s = desc[sig];
     if (s.is_array()) {

@@ -50,4 +50,29 @@ Schedule<N> build_schedule(const json& desc) {
 template Schedule<2> build_schedule<2>(const json&);
 template Schedule<3> build_schedule<3>(const json&);
 
+template <int N>
+MeasurementParams<double, N> build_measurement(const json& desc) {
+  MeasurementParams<double, N> m;
+  if (desc.contains("sensors"))
+    for (int i = 0; i < N; ++i) {
+      const std::string ch = "y" + std::to_string(i + 1);
+      if (!desc["sensors"].contains(ch)) continue;
+      m.sensed[i] = true;
+      m.sensor[i] = params_from<SensorParams<double>>(desc["sensors"][ch], "sensors." + ch + ".");
+    }
+  if (desc.contains("differentiator")) {
+    json d = desc["differentiator"];
+    m.differentiate = true;
+    m.channel = d.at("channel").get<int>();
+    d.erase("channel");
+    m.differentiator = params_from<DifferentiatorParams<double>>(d, "differentiator.");
+  }
+  const ParamError e = m.validate();
+  if (!e.ok()) throw std::invalid_argument(io::format_error(e, desc.contains("differentiator") ? "differentiator." : "sensors."));
+  return m;
+}
+
+template MeasurementParams<double, 2> build_measurement<2>(const json&);
+template MeasurementParams<double, 3> build_measurement<3>(const json&);
+
 }  // namespace frictionctl::loop_detail

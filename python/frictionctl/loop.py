@@ -329,6 +329,13 @@ class Loop:
         a dict ``{"type": ..., ...}``, a :class:`Schedule` of them, or None (open loop).
     reference, disturbance : signal, number or dict
         ``fc.Sines(...) + fc.Step(...)``, a constant, or the description's JSON.
+    sensors : dict, optional
+        ``{"y1": fc.Sensor(counts_per_unit=4096 / (2 * np.pi)), "y3": fc.Sensor(noise_sd=0.01)}``: what the
+        controller reads of each channel (noise, quantisation, delay); other channels are read exactly.
+        Needs a sampled controller (``sample_time > 0``).
+    differentiator : fc.Differentiator, (channel, fc.Differentiator) or dict, optional
+        Levant's differentiator on a channel (y1 by default), whose next ``order`` channels the
+        controller then reads from its estimates: position-only feedback. Sampled controllers only.
     options : dict, optional
         The loop's default run options (``t_end``, ``integrator``, ``rtol``, ..., ``window``).
     name, summary : str, optional
@@ -338,7 +345,8 @@ class Loop:
     """
 
     def __init__(self, plant: Any = None, *, friction: Any = None, controller: Any = None,
-                 reference: Any = 0.0, disturbance: Any = 0.0, options: Optional[dict] = None,
+                 reference: Any = 0.0, disturbance: Any = 0.0, sensors: Optional[dict] = None,
+                 differentiator: Any = None, options: Optional[dict] = None,
                  name: Optional[str] = None, summary: Optional[str] = None):
         if plant is None:
             raise TypeError("Loop: plant is required (fc.CoulombMass(), fc.Pendulum(), fc.InductionMotor(), fc.Maglev())")
@@ -354,6 +362,10 @@ class Loop:
             d["schedule"] = sched
         d["reference"] = _as_signal(reference, "reference").to_json()
         d["disturbance"] = _as_signal(disturbance, "disturbance").to_json()
+        if sensors is not None:
+            d["sensors"] = _sensors_json(sensors)
+        if differentiator is not None:
+            d["differentiator"] = _differentiator_json(differentiator)
         if options:
             d["options"] = _options_json(options)
         self._desc = _normalize(d)
@@ -434,6 +446,31 @@ class Loop:
             f"{s['controller']}" + (f"({d[s['controller']]['type']})" if s["controller"] in d else "") + f"@{s['t']:g}"
             for s in d["schedule"])
         return f"<Loop {self.name}: plant {d['plant']['type']}{fr}, {stages}>"
+
+
+def _sensors_json(sensors: Any) -> dict:
+    if not isinstance(sensors, dict):
+        raise TypeError(f"sensors: expected a dict {{'y1': fc.Sensor(...) or dict, ...}}, got {sensors!r}")
+    out = {}
+    for ch, s in sensors.items():
+        if isinstance(s, _core.Sensor):
+            out[ch] = dict(s.params)
+        elif isinstance(s, dict):
+            out[ch] = {k: _plain(v) for k, v in s.items()}
+        else:
+            raise TypeError(f"sensors.{ch}: expected fc.Sensor(...) or a dict of its parameters, got {s!r}")
+    return out
+
+
+def _differentiator_json(diff: Any) -> dict:
+    if isinstance(diff, _core.Differentiator):
+        return {"channel": 1, **dict(diff.params)}
+    if isinstance(diff, tuple) and len(diff) == 2 and isinstance(diff[1], _core.Differentiator):
+        return {"channel": diff[0], **dict(diff[1].params)}
+    if isinstance(diff, dict):
+        return {k: _plain(v) for k, v in diff.items()}
+    raise TypeError("differentiator: expected fc.Differentiator(...) (on y1), (channel, fc.Differentiator(...)) or a "
+                    f"dict with 'channel' and its parameters, got {diff!r}")
 
 
 def _normalize(d: dict) -> dict:

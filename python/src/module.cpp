@@ -11,6 +11,7 @@ void bind_plants(py::module_& m);
 void bind_integrate(py::module_& m);
 void bind_control(py::module_& m);
 void bind_sim(py::module_& m);
+void bind_firmware(py::module_& m);
 
 PYBIND11_MODULE(_core, m) {
   m.doc() = "Compiled core of frictionctl (friction models, plants, controllers, integrators).";
@@ -21,4 +22,5 @@ PYBIND11_MODULE(_core, m) {
   bind_integrate(m);
   bind_control(m);
   bind_sim(m);
+  bind_firmware(m);
 }

@@ -23,6 +23,8 @@ template <typename T>
 py::object member_to_py(const T& member) {
   if constexpr (std::is_same_v<T, bool>) {
     return py::bool_(member);
+  } else if constexpr (std::is_integral_v<T>) {
+    return py::int_(member);
   } else if constexpr (std::is_arithmetic_v<T>) {
     return py::float_(static_cast<double>(member));
   } else {
@@ -80,7 +82,10 @@ std::string params_doc() {
   P p{};
   P::fields(p, [&os](const Field& f, const auto& member) {
     using T = std::decay_t<decltype(member)>;
-    const char* type = std::is_same_v<T, bool> ? "bool" : (std::is_arithmetic_v<T> ? "float" : "array_like");
+    const char* type = std::is_same_v<T, bool>    ? "bool"
+                       : std::is_integral_v<T>    ? "int"
+                       : std::is_arithmetic_v<T> ? "float"
+                                                  : "array_like";
     os << f.name << " : " << type << ", default " << frictionctl::io::detail::to_json_value(member).dump();
     if (*f.unit && std::string(f.unit) != "-") os << " [" << f.unit << "]";
     os << "\n    " << f.doc << "; allowed " << frictionctl::io::range_text(f) << ".\n";

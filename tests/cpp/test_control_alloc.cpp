@@ -84,6 +84,28 @@ TEST_CASE("control: 10^5 sampled steps of every controller allocate nothing" * d
   fc::SuperTwisting<double> st;
   fc::Pid<double> pid;
   fc::Switcher<fc::NullController<double, 3>, fc::Cascade3<double>> sw({}, c3, sp);
+  // the implicit discretisations and the firmware measurement chain (issue 19)
+  fc::TwistingParams<double> twp;
+  twp.implicit = true;
+  fc::Twisting<double> twi(twp);
+  fc::SuperTwistingParams<double> stp;
+  stp.implicit = true;
+  fc::SuperTwisting<double> sti(stp);
+  fc::CascadeParams<double, 3> cip;
+  cip.implicit = true;
+  cip.p = fc::Vec<double, 3>::Constant(3.0);
+  fc::Cascade3<double> c3i(cip);
+  fc::MeasurementParams<double, 3> mp;
+  mp.sensed[0] = mp.sensed[2] = true;
+  mp.sensor[0].quantize = true;
+  mp.sensor[0].counts_per_unit = 651.9;
+  mp.sensor[2].noise_sd = 0.01;
+  mp.sensor[2].delay = 2;
+  mp.differentiate = true;
+  mp.differentiator.order = 1;
+  mp.differentiator.filter = 1;
+  mp.differentiator.L = 50.0;
+  fc::MeasurementChain<double, 3> meas(mp);
   const fc::Vec<double, 3> y0(0.1, 0.0, 0.0);
   double sink = 0.0;
 
@@ -94,6 +116,9 @@ TEST_CASE("control: 10^5 sampled steps of every controller allocate nothing" * d
   st.reset(y0.head<2>(), 0.0);
   pid.reset(y0.head<2>(), 0.0);
   sw.reset(y0, 0.0);
+  twi.reset(y0.head<2>(), 0.0);
+  sti.reset(y0.head<2>(), 0.0);
+  c3i.reset(meas.reset(y0), 0.0);
   for (int k = 0; k < 100000; ++k) {
     const double t = 1e-3 * k;
     const fc::Vec<double, 3> y(0.1 * std::cos(t), -0.1 * std::sin(t), 0.05 * std::sin(2.0 * t));
@@ -102,6 +127,8 @@ TEST_CASE("control: 10^5 sampled steps of every controller allocate nothing" * d
     sink += static_cast<double>(c2f.step(y.head<2>().cast<float>(), static_cast<float>(r), static_cast<float>(dr), 1e-3f));
     sink += tw.step(y.head<2>(), r, dr, 1e-3) + st.step(y.head<2>(), r, dr, 1e-3);
     sink += pid.step(y.head<2>(), r, dr, 1e-3) + sw.step(y, r, dr, 1e-3);
+    sink += twi.step(y.head<2>(), r, dr, 1e-3) + sti.step(y.head<2>(), r, dr, 1e-3);
+    sink += c3i.step(meas.sample(y, 1e-3), r, dr, 1e-3);
   }
   const long used = g_allocations.load() - start;
   CHECK(sw.switched());

@@ -49,6 +49,39 @@ float run(C& c, float t_end) {
   return worst;
 }
 
+// The same loop with what firmware measures: the position through a 4096-count-per-unit encoder and
+// the velocity from Levant's differentiator of it (position-only feedback).
+template <typename C>
+float run_encoder(C& c, float t_end) {
+  Plant<2> plant;
+  typename Plant<2>::State x = Plant<2>::State::Zero();
+  x(0) = 0.2f;
+  fc::MeasurementParams<float, 2> mp;
+  mp.sensed[0] = true;
+  mp.sensor[0].quantize = true;
+  mp.sensor[0].counts_per_unit = 4096.0f;
+  mp.differentiate = true;
+  mp.channel = 1;
+  mp.differentiator.order = 1;
+  mp.differentiator.L = 20.0f;  // a differentiator slower than the inner loop (L = 5) destabilises the cascade
+  if (!mp.validate().ok()) return 1e9f;
+  fc::MeasurementChain<float, 2> meas(mp);
+  const float dt = 1e-3f;
+  const int n = static_cast<int>(t_end / dt);
+  c.reset(meas.reset(x), 0.0f);
+  float worst = 0.0f;
+  for (int k = 0; k < n; ++k) {
+    const float t = static_cast<float>(k) * dt;
+    const float r = 0.3f * std::sin(0.5f * t), dr = 0.15f * std::cos(0.5f * t);
+    const auto y = k == 0 ? meas.last() : meas.sample(x, dt);
+    plant.u = c.step(y, r, dr, dt);
+    fc::rk4_step(plant, t, x, dt);
+    if (!std::isfinite(x(0))) return 1e9f;
+    if (k > n * 4 / 5) worst = std::fmax(worst, std::fabs(x(0) - r));
+  }
+  return worst;
+}
+
 }  // namespace
 
 int main() {
@@ -71,5 +104,26 @@ int main() {
   sp.t_switch = 5.0f;
   fc::Switcher<fc::NullController<float, 2>, fc::Cascade2<float>> sw({}, c2, sp);
   if (run(sw, 25.0f) > 0.01f || !sw.switched()) return 7;
+  // implicit discretisations (sampled form)
+  tp.implicit = true;
+  fc::Twisting<float> twi(tp);
+  if (run(twi, 20.0f) > 0.01f) return 8;
+  fc::SuperTwistingParams<float> stp;
+  stp.implicit = true;
+  fc::SuperTwisting<float> sti(stp);
+  if (run(sti, 20.0f) > 0.02f) return 9;
+  fc::CascadeParams<float, 2> cp;
+  cp.implicit = true;
+  fc::Cascade2<float> c2i(cp);
+  if (run(c2i, 20.0f) > 0.01f) return 10;
+  fc::CascadeParams<float, 2> cpp;
+  cpp.implicit = true;
+  cpp.p = fc::Vec<float, 2>::Constant(3.0f);  // the Newton path of the implicit Hoelder step
+  fc::Cascade2<float> c2p(cpp);
+  if (run(c2p, 20.0f) > 0.01f) return 11;
+  // position-only feedback through the encoder and the differentiator
+  fc::Cascade2<float> c2e;
+  if (run_encoder(c2e, 20.0f) > 0.01f) return 12;
+  if (run_encoder(twi, 20.0f) > 0.01f) return 13;
   return 0;
 }

@@ -29,7 +29,7 @@ int main() {
   const S h = 2e-6f;  // explicit RK4 needs small steps on the stiff bristles
   S t = 0;
   for (int k = 0; k < 2000; ++k) {  // 4 s, sampled every 2 ms
-    frictionctl::rk4_integrate(f, t, t + 0.002f, X, 1000);
+    frictionctl::rk4_integrate(f, t, t + 0.002f, X, static_cast<int>(0.002f / h + 0.5f));
     t += 0.002f;
     const auto p = loop.probe(t, X);
     acc.add(t, X(0) - p.r, p.out.u, false);

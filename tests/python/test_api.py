@@ -10,7 +10,7 @@ import frictionctl as fc
 
 
 def test_scenarios_and_describe_match_the_cli(cli):
-    assert fc.scenarios() == ["coulomb-mass", "pendulum", "induction-motor", "maglev"]
+    assert fc.scenarios() == ["coulomb-mass", "pendulum", "induction-motor", "maglev", "induction-motor-encoder"]
     for name in fc.scenarios():
         code, out, _ = cli("describe", name, "--json")
         assert code == 0

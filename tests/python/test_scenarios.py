@@ -28,12 +28,12 @@ def window(d, t0, t1):
     }
 
 
-def test_list_names_the_four_scenarios(cli):
+def test_list_names_the_presets(cli):
     code, out, _ = cli("list")
     assert code == 0
     presets, parts = out.strip().split("\n\n")
     assert [line.split()[0] for line in presets.splitlines()] == [
-        "coulomb-mass", "pendulum", "induction-motor", "maglev"]
+        "coulomb-mass", "pendulum", "induction-motor", "maglev", "induction-motor-encoder"]
     lines = dict(line.split(": ", 1) for line in parts.splitlines())
     assert lines["plant types"].split(", ") == fc.parts()["plants"] == [
         "coulomb-mass", "pendulum", "induction-motor", "maglev"]

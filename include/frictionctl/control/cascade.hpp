@@ -8,6 +8,11 @@
 //
 // Controller state (nc = 2N): [sigma_0 .. sigma_{N-1}, w_0 .. w_{N-1}], the integrals of eq. (12)
 // and the observer states of eq. (16).
+//
+// Sampled with `implicit` set, each integral takes the implicit Euler step of its Hoelder integrand
+// (after Acary and Brogliato 2010): sigma_{k+1} = sigma_k + h sig(e_{k+1})^(1/p), with e_{k+1} the
+// error the nominal loop e' = -delta1 e - delta2 sigma reaches after the sample. The law at the
+// sample is unchanged; the observers keep their Euler step.
 #pragma once
 
 #include "frictionctl/control/ihosmc.hpp"
@@ -50,6 +55,7 @@ struct CascadeParams {
   Scalar u_max = Scalar(1e9);   ///< actuator upper limit
   bool observer = true;         ///< false: eta_hat = 0 (plain IHOSMC, eq. 13 without f)
   bool anti_windup = true;      ///< conditional integration of sigma while saturated
+  bool implicit = false;        ///< sampled form: implicit step of the Hoelder integrals
 
   template <typename Self, typename F>
   static void fields(Self& s, F&& f) {
@@ -64,6 +70,7 @@ struct CascadeParams {
     f(field::real("u_max", "input unit", "actuator upper limit, > u_min"), s.u_max);
     f(field::flag("observer", "use the uncertainty observer of eq. (16)"), s.observer);
     f(field::flag("anti_windup", "freeze integrals that would wind up while saturated"), s.anti_windup);
+    f(field::flag("implicit", "sampled form: implicit Euler step of the integrals' Hoelder term"), s.implicit);
   }
 
   ParamError validate() const noexcept {
@@ -142,6 +149,20 @@ class Cascade : public SampledForm<Cascade<Scalar, N>, Scalar, N, 2 * N, Cascade
       for (int i = 0; i < N; ++i)
         if (winds_up(out.u_unsat, p_.u_min, p_.u_max, du_dsigma_(i) * dxc(i))) dxc(i) = Scalar(0);
     }
+    return out;
+  }
+
+  /// One sample: explicit Euler for every state, or (implicit) the integrals' implicit step.
+  Output discrete_step(Scalar t, CState& xc, const Measurement& y, Scalar r, Scalar dr, Scalar h) const noexcept {
+    if (!p_.implicit) return this->explicit_step(t, xc, y, r, dr, h);
+    CState dxc;
+    const Output out = evaluate(t, xc, y, r, dr, dxc);
+    for (int i = 0; i < N; ++i) {
+      const Scalar rate = loop_[i].sigma_rate(loop_[i].implicit_error(out.err(i), xc(i), h));
+      const bool hold = p_.anti_windup && out.saturated && winds_up(out.u_unsat, p_.u_min, p_.u_max, du_dsigma_(i) * rate);
+      dxc(i) = hold ? Scalar(0) : rate;
+    }
+    xc += h * dxc;
     return out;
   }
 

@@ -8,6 +8,7 @@
 #pragma once
 
 #include <cmath>
+#include <limits>
 
 #include "frictionctl/core/math.hpp"
 
@@ -28,6 +29,37 @@ struct IhosmcLoop {
     using std::sqrt;
     if (inv_p == Scalar(0.5)) return copysign(sqrt(abs(e)), e);
     return sig(e, inv_p);
+  }
+
+  /// The implicit Euler step of the nominal closed loop e' = -delta1 e - delta2 sigma,
+  /// sigma' = sig(e)^(1/p) over h: e_{k+1}, the root of
+  /// (1 + h delta1) x + h^2 delta2 sig(x)^(1/p) = e - h delta2 sigma (one root: the left side
+  /// increases strictly). Closed form for p = 2, safeguarded Newton otherwise.
+  Scalar implicit_error(Scalar e, Scalar sigma, Scalar h) const noexcept {
+    using std::abs;
+    using std::copysign;
+    using std::pow;
+    using std::sqrt;
+    const Scalar a = Scalar(1) + h * delta1, b = h * h * delta2, c = e - h * delta2 * sigma;
+    const Scalar m = abs(c);
+    if (m == Scalar(0)) return Scalar(0);
+    Scalar y;
+    if (inv_p == Scalar(0.5)) {
+      const Scalar q = (-b + sqrt(b * b + Scalar(4) * a * m)) / (Scalar(2) * a);  // sqrt(|x|)
+      y = q * q;
+    } else {
+      y = m / a;  // right of the root; the left side is concave in |x|, so Newton then rises to it
+      for (int it = 0; it < 60; ++it) {
+        const Scalar gy = a * y + b * pow(y, inv_p) - m;
+        const Scalar dg = a + b * inv_p * pow(y, inv_p - Scalar(1));
+        Scalar yn = y - gy / dg;
+        if (!(yn > Scalar(0))) yn = y / Scalar(2);
+        const bool done = abs(yn - y) <= Scalar(8) * std::numeric_limits<Scalar>::epsilon() * y;
+        y = yn;
+        if (done) break;
+      }
+    }
+    return copysign(y, c);
   }
 
   /// Eq. (17) with the inverse of g.

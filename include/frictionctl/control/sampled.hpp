@@ -3,6 +3,8 @@
 // At each sample the controller evaluates its continuous law on the current measurement, holds the
 // returned u for dt, and advances its own states by one explicit Euler step: the discrete-time
 // integrator a firmware loop would run. As dt -> 0 this converges to the continuous form.
+// A controller with an implicit discretisation (twisting, super-twisting, the IHOSMC cascade with
+// `implicit` set) provides its own discrete_step(); explicit_step() is the Euler step above.
 #pragma once
 
 #include "frictionctl/core/types.hpp"
@@ -25,11 +27,21 @@ class SampledForm {
 
   /// One sample: returns the (saturated) u to hold for the next dt.
   Scalar step(const Measurement& y, Scalar r, Scalar dr, Scalar dt) noexcept {
-    CState dxc;
-    last_ = self().evaluate(t_, xc_, y, r, dr, dxc);
-    xc_ += dt * dxc;
+    last_ = self().discrete_step(t_, xc_, y, r, dr, dt);
     t_ += dt;
     return last_.u;
+  }
+
+  /// The law at the sample and the explicit Euler step of the controller states xc.
+  OutputT explicit_step(Scalar t, CState& xc, const Measurement& y, Scalar r, Scalar dr, Scalar dt) const noexcept {
+    CState dxc;
+    const OutputT out = self().evaluate(t, xc, y, r, dr, dxc);
+    xc += dt * dxc;
+    return out;
+  }
+  /// One sample on explicit state xc (the discretisation a controller chooses; Euler by default).
+  OutputT discrete_step(Scalar t, CState& xc, const Measurement& y, Scalar r, Scalar dr, Scalar dt) const noexcept {
+    return explicit_step(t, xc, y, r, dr, dt);
   }
 
   const CState& state() const noexcept { return xc_; }

@@ -2,6 +2,12 @@
 //   u = -k1 |s|^(1/2) sign(s) + v,   v' = -k2 sign(s)
 // A continuous second-order sliding-mode baseline; v is its integral state (nc = 1), protected by the
 // conditional-integration anti-windup of saturation.hpp. Assumes a positive input gain.
+//
+// Sampled, it can be discretised implicitly (Brogliato, Polyakov and Efimov 2020): with the
+// nominal dynamics s' = c e' + g u over one sample h,
+//   s_{k+1} = s_k + h (c e'_k + g u_k),  u_k = -k1 sig(s_{k+1})^(1/2) + v_{k+1},  v_{k+1} in v_k - h k2 Sgn(s_{k+1}),
+// solved in closed form: inside |s_k + h c e'_k + h g v_k| <= h^2 g k2 the sample reaches s = 0 and
+// u = v_{k+1} settles, instead of switching with sign(s) every sample.
 #pragma once
 
 #include <cmath>
@@ -22,6 +28,8 @@ struct SuperTwistingParams {
   Scalar u_min = Scalar(-1e9);  ///< actuator lower limit
   Scalar u_max = Scalar(1e9);   ///< actuator upper limit
   bool anti_windup = true;      ///< conditional integration of v while saturated
+  Scalar g = Scalar(1.0);       ///< nominal input gain of s' (the implicit form's model)
+  bool implicit = false;        ///< sampled form: implicit discretisation of the sign terms
 
   template <typename Self, typename F>
   static void fields(Self& s, F&& f) {
@@ -31,6 +39,9 @@ struct SuperTwistingParams {
     f(field::real("u_min", "input unit", "actuator lower limit"), s.u_min);
     f(field::real("u_max", "input unit", "actuator upper limit, > u_min"), s.u_max);
     f(field::flag("anti_windup", "freeze the integral while saturated and winding up"), s.anti_windup);
+    f(field::positive("g", "1/input unit", "nominal input gain of the sliding variable's derivative (implicit form)"), s.g);
+    f(field::flag("implicit", "sampled form: solve the set-valued sign implicitly each sample (no numerical chattering)"),
+      s.implicit);
   }
 
   ParamError validate() const noexcept {
@@ -76,6 +87,32 @@ class SuperTwisting : public SampledForm<SuperTwisting<Scalar, N>, Scalar, N, 1,
     out.saturated = out.u != out.u_unsat;
     const Scalar rate = -p_.k2 * sign(out.s);
     dxc(0) = p_.anti_windup && winds_up(out.u_unsat, p_.u_min, p_.u_max, rate) ? Scalar(0) : rate;
+    return out;
+  }
+  /// One sample: explicit (the law at the sample, Euler for v) or implicit (see the header comment).
+  Output discrete_step(Scalar t, CState& xc, const Measurement& y, Scalar r, Scalar dr, Scalar h) const noexcept {
+    using std::abs;
+    using std::sqrt;
+    if (!p_.implicit) return this->explicit_step(t, xc, y, r, dr, h);
+    Output out;
+    out.s = surface(y, r, dr);
+    const Scalar gk1 = h * p_.g * p_.k1, gk2 = h * h * p_.g * p_.k2;
+    const Scalar b = out.s + h * p_.c * (y(1) - dr) + h * p_.g * xc(0);
+    Scalar v_next, u;
+    if (abs(b) <= gk2) {  // s_{k+1} = 0 is reached: Sgn(0) takes the value that does it
+      v_next = xc(0) - b / (h * p_.g);
+      u = v_next;
+    } else {
+      const Scalar sg = sign(b);
+      const Scalar q = (-gk1 + sqrt(gk1 * gk1 + Scalar(4) * (abs(b) - gk2))) / Scalar(2);  // |s_{k+1}|^(1/2)
+      v_next = xc(0) - h * p_.k2 * sg;
+      u = -p_.k1 * sg * q + v_next;
+    }
+    out.u_unsat = u;
+    out.u = saturate(u, p_.u_min, p_.u_max);
+    out.saturated = out.u != out.u_unsat;
+    const Scalar rate = (v_next - xc(0)) / h;
+    if (!(p_.anti_windup && winds_up(out.u_unsat, p_.u_min, p_.u_max, rate))) xc(0) = v_next;
     return out;
   }
   CState initial_state(const Measurement&, Scalar) const noexcept { return CState::Zero(); }

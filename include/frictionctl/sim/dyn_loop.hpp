@@ -28,6 +28,7 @@
 
 #include <Eigen/Core>
 
+#include "frictionctl/control/sensor.hpp"
 #include "frictionctl/control/switcher.hpp"
 #include "frictionctl/core/types.hpp"
 #include "frictionctl/sim/signal.hpp"
@@ -65,6 +66,10 @@ class AnyController {
   virtual void track(const double* xc, const Measurement& y, double u_applied, double* dxc) const noexcept = 0;
   virtual void initial_state(const Measurement& y0, double r0, double* xc) const noexcept = 0;
   virtual bool match_output(double* xc, const Measurement& y, double r, double dr, double u_target) const noexcept = 0;
+  /// One sample of the sampled form: the law at the sample and the states advanced in place by
+  /// the controller's discretisation (explicit Euler, or its implicit form when configured).
+  virtual void discrete_step(double t, double* xc, const Measurement& y, double r, double dr, double h,
+                             AnyOutput<N>& out) const noexcept = 0;
 };
 
 namespace dyn_detail {
@@ -101,16 +106,7 @@ class ControllerModel final : public AnyController<C::ny> {
     CS d;
     const auto o = c_.evaluate(t, x, y, r, dr, d);
     store(d, dxc);
-    out.u = o.u;
-    out.u_unsat = o.u_unsat;
-    if constexpr (dyn_detail::has_loops<typename C::Output>::value) {
-      constexpr int L = static_cast<int>(decltype(o.ref)::RowsAtCompileTime);
-      out.loops = L;
-      out.ref.template head<L>() = o.ref;
-      out.eta.template head<L>() = o.eta;
-    } else {
-      out.loops = 0;
-    }
+    copy_output(o, out);
   }
   void track(const double* xc, const Measurement& y, double u_applied, double* dxc) const noexcept override {
     if constexpr (detail::has_track<C>::value) {
@@ -130,8 +126,27 @@ class ControllerModel final : public AnyController<C::ny> {
     store(x, xc);
     return ok;
   }
+  void discrete_step(double t, double* xc, const Measurement& y, double r, double dr, double h,
+                     AnyOutput<N>& out) const noexcept override {
+    CS x = state(xc);
+    const auto o = c_.discrete_step(t, x, y, r, dr, h);
+    store(x, xc);
+    copy_output(o, out);
+  }
 
  private:
+  static void copy_output(const typename C::Output& o, AnyOutput<N>& out) noexcept {
+    out.u = o.u;
+    out.u_unsat = o.u_unsat;
+    if constexpr (dyn_detail::has_loops<typename C::Output>::value) {
+      constexpr int L = static_cast<int>(decltype(o.ref)::RowsAtCompileTime);
+      out.loops = L;
+      out.ref.template head<L>() = o.ref;
+      out.eta.template head<L>() = o.eta;
+    } else {
+      out.loops = 0;
+    }
+  }
   static CS state(const double* p) noexcept {
     CS x;
     for (int i = 0; i < C::nc; ++i) x(i) = p[i];
@@ -265,9 +280,19 @@ class Schedule {
       last_bumpless_ = on_switch(ts_, xs_, y, r, dr, last_.u);
       log_.push_back({ts_, active_, last_bumpless_});  // at a hand-over only: not a per-sample allocation
     }
-    CState dxc(nc_);
-    last_ = evaluate(ts_, xs_, y, r, dr, dxc);
-    xs_ += dt * dxc;
+    // The active stage takes its own discrete step (explicit or implicit); the later stages track
+    // the plant under the input it applies (Euler), the earlier ones hold still.
+    const int k = active_;
+    Output out;
+    stages_[k].controller->discrete_step(ts_, xs_.data() + offset_[k], y, r, dr, dt, out);
+    out.stage = k;
+    double dxc[max_nc];
+    for (std::size_t j = static_cast<std::size_t>(k) + 1; j < stages_.size(); ++j) {
+      const int nj = stages_[j].controller->nc(), oj = offset_[j];
+      stages_[j].controller->track(xs_.data() + oj, y, out.u, dxc);
+      for (int i = 0; i < nj; ++i) xs_(oj + i) += dt * dxc[i];
+    }
+    last_ = out;
     ts_ += dt;
     return last_.u;
   }
@@ -310,7 +335,10 @@ class DynLoop {
   struct Probe {
     double r = 0, dr = 0, d = 0, friction = 0;
     Output out{};
+    Measurement measured = Measurement::Zero();  ///< what the controller saw (sampled form)
   };
+  /// Sensors and differentiator between the plant and the controller (sampled form only).
+  using Sensing = frictionctl::MeasurementChain<double, ny>;
 
   DynLoop(const Plant& plant, Controller ctrl, SignalSum ref, SignalSum dist)
       : plant_(plant), ctrl_(std::move(ctrl)), ref_(std::move(ref)), dist_(std::move(dist)) {}
@@ -323,6 +351,8 @@ class DynLoop {
   const SignalSum& disturbance() const noexcept { return dist_; }
   int nc() const noexcept { return ctrl_.nc(); }
   int n() const noexcept { return nx + ctrl_.nc(); }
+  const Sensing& measurement() const noexcept { return meas_; }
+  void set_measurement(const Sensing& m) noexcept { meas_ = m; }
 
   /// Every known discontinuity: hand-overs and the signals' jumps and kinks (unsorted).
   std::vector<double> event_times() const {
@@ -381,6 +411,7 @@ class DynLoop {
   Controller ctrl_;
   SignalSum ref_;
   SignalSum dist_;
+  Sensing meas_{};
 };
 
 }  // namespace frictionctl

@@ -44,6 +44,10 @@ P params_from(const json& section, const std::string& prefix) {
 template <int N>
 Schedule<N> build_schedule(const json& desc);  // loop_controllers.cpp (N = 2, 3)
 
+/// The description's sensors and differentiator sections (absent: the controller reads the plant).
+template <int N>
+MeasurementParams<double, N> build_measurement(const json& desc);  // loop_controllers.cpp (N = 2, 3)
+
 /// The reference or disturbance section as a signal sum.
 SignalSum build_signal(const json& section, const std::string& prefix);  // loop.cpp
 
@@ -129,8 +133,10 @@ struct PlantRunner {
   }
 
   static DynLoop<Plant> make_loop(const json& desc) {
-    return DynLoop<Plant>(make_plant(desc), build_schedule<N>(desc), build_signal(desc.at("reference"), "reference"),
-                          build_signal(desc.at("disturbance"), "disturbance"));
+    DynLoop<Plant> loop(make_plant(desc), build_schedule<N>(desc), build_signal(desc.at("reference"), "reference"),
+                        build_signal(desc.at("disturbance"), "disturbance"));
+    loop.set_measurement(typename DynLoop<Plant>::Sensing(build_measurement<N>(desc)));
+    return loop;
   }
 
   static SimSpec spec(RunControl* control = nullptr) {

@@ -341,6 +341,13 @@ RunResult simulate(const Loop& loop, const typename Loop::PlantState& x0, const 
   for (const char* c : {"r", "e", "u", "u_unsat", "F", "d", "active"}) names.emplace_back(c);
   for (int i = 1; i < nl; ++i) names.push_back("r" + std::to_string(i + 1));
   for (int i = 0; i < nl; ++i) names.push_back("eta" + std::to_string(i + 1));
+  const bool firmware = loop.measurement().active();
+  if (firmware && !(opt.sample_time > 0.0))
+    throw std::invalid_argument("sample_time = " + io::format_number(opt.sample_time) +
+                                ": sensors and a differentiator need a sampled controller (sample_time > 0); they "
+                                "stand between the plant and a firmware loop");
+  if (firmware)
+    for (int i = 0; i < Loop::ny; ++i) names.push_back("y" + std::to_string(i + 1) + "_meas");
   RunResult res;
   res.trace = io::Trace(names);
   const auto n_out = static_cast<std::size_t>(std::llround(opt.t_end / opt.dt_out));
@@ -375,6 +382,8 @@ RunResult simulate(const Loop& loop, const typename Loop::PlantState& x0, const 
       for (int i = 0; i + 1 < nl; ++i) row[j++] = refs[i];
       for (int i = 0; i < nl; ++i) row[j++] = etas[i];
     }
+    if (firmware)
+      for (int i = 0; i < Loop::ny; ++i) row[j++] = p.measured(i);
     res.trace.add_row(row.data());
     if (spec.control) {
       spec.control->t.store(t, std::memory_order_relaxed);
@@ -529,14 +538,26 @@ RunResult simulate(const Loop& loop, const typename Loop::PlantState& x0, const 
     PX x = x0;
     double r0, dr0;
     loop.reference().eval(0.0, r0, dr0);
-    ctrl.reset(Loop::measure(x), r0);
+    // What the controller sees: the plant's outputs, or (firmware) their sensors and differentiator.
+    typename Loop::Sensing meas = loop.measurement();
+    auto measured = [&](bool first) {
+      const typename Loop::Measurement yt = Loop::measure(x);
+      if (!firmware) return yt;
+      return first ? meas.reset(yt) : meas.sample(yt, Ts);
+    };
+    const typename Loop::Measurement y_first = measured(true);
+    ctrl.reset(y_first, r0);
     double u = 0.0;
     typename Loop::Probe probe;
+    bool first_sample = true;
     auto sample = [&](double t) {
       double r, dr;
       loop.reference().eval(t, r, dr);
-      u = ctrl.step(Loop::measure(x), r, dr, Ts);
+      const typename Loop::Measurement ym = first_sample ? y_first : measured(false);
+      first_sample = false;
+      u = ctrl.step(ym, r, dr, Ts);
       probe.out = ctrl.last_output();
+      probe.measured = ym;
     };
     auto make_probe = [&](double t) {
       typename Loop::Probe p = probe;
