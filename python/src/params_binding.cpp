@@ -14,6 +14,11 @@ nlohmann::json to_json_at(const py::handle& obj, const std::string& what, int de
                                 " levels (a list that contains itself?)");
   if (py::isinstance<py::bool_>(obj)) return obj.cast<bool>();
   if (py::isinstance<py::int_>(obj)) {
+    // An int stays an integer (an order, a delay, a seed); one beyond 64 bits becomes a float.
+    int overflow = 0;
+    const long long i = PyLong_AsLongLongAndOverflow(obj.ptr(), &overflow);
+    if (overflow == 0 && !(i == -1 && PyErr_Occurred())) return i;
+    PyErr_Clear();
     const double v = PyLong_AsDouble(obj.ptr());
     if (v == -1.0 && PyErr_Occurred()) {
       PyErr_Clear();
