@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "frictionctl/control/cascade.hpp"
+#include "frictionctl/control/sensor.hpp"
 
 namespace fc = frictionctl;
 
@@ -68,5 +69,36 @@ static void BM_Cascade3StepPow(benchmark::State& state) {
 }
 BENCHMARK_TEMPLATE(BM_Cascade3StepPow, double);
 BENCHMARK_TEMPLATE(BM_Cascade3StepPow, float);
+
+/// Firmware: the angle through a 4096-count encoder, the speed from Levant's first-order
+/// differentiator of it, the current read directly, then the cascade's step (the
+/// induction-motor-encoder preset's sample).
+template <typename Scalar>
+static void BM_EncoderCascade3Step(benchmark::State& state) {
+  static const Samples<Scalar> s;
+  fc::CascadeParams<Scalar, 3> p;
+  p.u_min = Scalar(-10);
+  p.u_max = Scalar(10);
+  fc::MeasurementParams<Scalar, 3> mp;
+  mp.sensed[0] = true;
+  mp.sensor[0].quantize = true;
+  mp.sensor[0].counts_per_unit = Scalar(651.8986469044033);
+  mp.differentiate = true;
+  mp.differentiator.order = 1;
+  mp.differentiator.L = Scalar(50);
+  fc::MeasurementChain<Scalar, 3> meas(mp);
+  fc::Cascade3<Scalar> c(p);
+  c.reset(meas.reset(s.y[0]), s.r[0]);
+  const Scalar dt = Scalar(1e-3);
+  int k = 0;
+  for (auto _ : state) {
+    Scalar u = c.step(meas.sample(s.y[k], dt), s.r[k], s.dr[k], dt);
+    benchmark::DoNotOptimize(u);
+    k = (k + 1) & (Samples<Scalar>::n - 1);
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK_TEMPLATE(BM_EncoderCascade3Step, double);
+BENCHMARK_TEMPLATE(BM_EncoderCascade3Step, float);
 
 BENCHMARK_MAIN();
