@@ -243,3 +243,35 @@ TEST_CASE("measurement: position-only feedback through the differentiator") {
   bad.channel = 2;
   CHECK(std::string(bad.validate().field) == "channel");
 }
+
+namespace {
+/// Time after which every |z_i| stays below 1e-3 L^(i/(nd+1)), started with z_0 - f = 1 on f = 0
+/// (thresholds homogeneous in L, so that the convergence time scales as L^(-1/(nd+1))).
+double convergence_time(int nd, double L, double tau = 1e-4) {
+  Differentiator<double> d(params(nd, 0, L));
+  Vec<double, kMaxDifferentiatorOrder + 1> c = Vec<double, kMaxDifferentiatorOrder + 1>::Zero();
+  c(0) = 1.0;
+  d.reset_to(c);
+  double last_out = 0.0;
+  const long n = std::lround(50.0 / tau);
+  for (long k = 0; k < n; ++k) {
+    bool inside = true;
+    for (int i = 0; i <= nd; ++i)
+      if (std::abs(d.estimate(i)) > 1e-3 * std::pow(L, i / (nd + 1.0))) inside = false;
+    if (!inside) last_out = static_cast<double>(k) * tau;
+    d.step(0.0, tau);
+  }
+  return last_out;
+}
+}  // namespace
+
+TEST_CASE("differentiator: finite-time convergence, its time scaling as L^(-1/(nd+1))") {
+  // The error dynamics are homogeneous: L -> 16 L shortens the convergence from a given initial
+  // error by 16^(1/(nd+1)) (Levant 2003, 2005).
+  for (int nd = 1; nd <= 3; ++nd) {
+    const double slow = convergence_time(nd, 1.0), fast = convergence_time(nd, 16.0);
+    CHECK(slow > 0.0);
+    CHECK(slow < 10.0);  // it does converge, within the run
+    CHECK(slow / fast == doctest::Approx(std::pow(16.0, 1.0 / (nd + 1))).epsilon(0.02));
+  }
+}
