@@ -89,27 +89,15 @@ const char* const kMaglev = R"json({
               "stick_slip": "band", "window": [100.0, null]}
 })json";
 
-// The motor of section 4.3 as firmware would run it (issue 19): a 4096-count encoder on the angle,
-// the speed from Levant's first-order differentiator of the encoder reading, the current measured,
-// the cascade sampled at 1 kHz.
-const char* const kInductionMotorEncoder = R"json({
+// The motor of section 4.3 as firmware would run it (issue 19), as a JSON merge patch (RFC 7386) of
+// the motor preset: a 4096-count encoder on the angle, the speed from Levant's first-order
+// differentiator of the encoder reading, the current measured, the cascade sampled at 1 kHz.
+const char* const kInductionMotorEncoderPatch = R"json({
   "name": "induction-motor-encoder",
   "summary": "Sec. 4.3 motor with position-only feedback: 4096-count encoder on the angle, speed from Levant's differentiator (L = 50), 3-loop IHOSMC sampled at 1 kHz",
-  "plant": {"type": "induction-motor", "J": 0.01, "K_T": 1.0, "a1": -50.0, "a2": -100.0, "b": 50.0,
-            "x10": 0.0, "x20": 0.0, "x30": 0.0},
-  "friction": {"model": "lugre", "sigma0": 1e5, "sigma1": 316.22776601683796, "sigma2": 0.4, "Fc": 1.0, "Fs": 1.5,
-               "vs": 1e-3, "vd": 0.0},
-  "controller": {"type": "ihosmc", "delta1": [25.0, 100.0, 500.0], "delta2": [2.3, 10.0, 50.0],
-                 "lambda": [5.0, 20.0, 50.0], "g": [1.0, 100.0, 50.0], "p": [2.0, 2.0, 2.0], "ff": [1.0, 0.0, 0.0],
-                 "u_min": -100.0, "u_max": 100.0, "observer": true, "anti_windup": true},
-  "reference": {"type": "sines", "amplitude": [5.6], "omega": [1.2566370614359172], "phase": [0.0],
-                "envelope_omega": 0.06283185307179587},
-  "disturbance": {"type": "constant", "value": 0.8},
   "sensors": {"y1": {"counts_per_unit": 651.8986469044033}},
   "differentiator": {"channel": 1, "order": 1, "filter": 0, "L": 50.0, "taylor": true},
-  "options": {"t_end": 100.0, "integrator": "cvode", "rtol": 1e-6, "atol": 1e-9, "dt": 2e-6, "dt_out": 0.01,
-              "sample_time": 1e-3, "max_step": 0.0, "max_steps": 100000, "kernels": "eigen",
-              "stick_slip": "band", "window": [10.0, null]}
+  "options": {"sample_time": 1e-3, "window": [10.0, null]}
 })json";
 
 const Preset kPresets[] = {
@@ -117,7 +105,16 @@ const Preset kPresets[] = {
     {"pendulum", kPendulum},
     {"induction-motor", kInductionMotor},
     {"maglev", kMaglev},
-    {"induction-motor-encoder", kInductionMotorEncoder},
+};
+
+struct DerivedPreset {
+  const char* name;
+  const char* base;
+  const char* patch;
+};
+
+const DerivedPreset kDerived[] = {
+    {"induction-motor-encoder", "induction-motor", kInductionMotorEncoderPatch},
 };
 
 }  // namespace
@@ -125,14 +122,21 @@ const Preset kPresets[] = {
 std::vector<std::string> names() {
   std::vector<std::string> n;
   for (const auto& p : kPresets) n.emplace_back(p.name);
+  for (const auto& p : kDerived) n.emplace_back(p.name);
   return n;
 }
 
 nlohmann::json description(const std::string& name) {
   for (const auto& p : kPresets)
     if (name == p.name) return nlohmann::json::parse(p.json);
+  for (const auto& p : kDerived)
+    if (name == p.name) {
+      nlohmann::json d = description(p.base);
+      d.merge_patch(nlohmann::json::parse(p.patch));
+      return d;
+    }
   std::string known;
-  for (const auto& p : kPresets) known += std::string(known.empty() ? "" : ", ") + p.name;
+  for (const auto& n : names()) known += std::string(known.empty() ? "" : ", ") + n;
   throw std::invalid_argument("unknown scenario '" + name + "'; known: " + known);
 }
 
