@@ -28,3 +28,9 @@ __all__ += [n for n in ("SolverError", "Trace", "describe", "read_trace", "run",
                         "plot_trace", "plot_friction", "plot_sweep", "integrate", "IntegrationResult", "Loop", "Schedule", "Signal",
                         "SignalSum", "Sines", "Constant", "Step", "Ramp", "Chirp", "Table", "parts", "sweep", "sweep_rows")
             if n not in __all__]
+
+from . import experiments  # noqa: E402
+from .identify import FrictionFit, IdentificationError, UnidentifiableError, identify  # noqa: E402
+
+__all__ += [n for n in ("identify", "FrictionFit", "IdentificationError", "UnidentifiableError", "experiments")
+            if n not in __all__]
