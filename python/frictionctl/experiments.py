@@ -247,28 +247,19 @@ def _open_loop(kind: str, psec: dict, fsec: dict, force: Any, t_end: float, rate
     from .scenarios import simulate
     sig = _as_signal(force, "force")
     drive = _DRIVE[psec["type"]]
-    dist = sig.to_json()
-    terms = dist if isinstance(dist, list) else [dist]
-    scaled = []
-    for term in terms:  # the same signal scaled by the plant's drive sign
-        term = copy.deepcopy(term)
-        if term["type"] == "sines":
-            term["amplitude"] = [drive * a for a in term["amplitude"]]
-            term["offset"] = drive * term.get("offset", 0.0)
-        elif term["type"] == "table":
-            term["y"] = [drive * y for y in term["y"]]
-        elif term["type"] in ("step", "ramp"):
-            term["height"] = drive * term["height"]
-        elif term["type"] == "constant":
-            term["value"] = drive * term["value"]
-        elif term["type"] == "chirp":
-            term["amplitude"] = drive * term["amplitude"]
-        scaled.append(term)
+    # The rig applies the force as a digital actuator does: its samples at the sensor rate,
+    # linear in between; so the u column is exactly the input the plant got.
+    n = int(round(t_end * rate))
+    ts = np.arange(n + 1) / rate
+    ts[-1] = t_end
+    applied = np.asarray(sig(ts), dtype=float)
+    scaled = {"type": "table", "t": ts.tolist(), "y": (drive * applied).tolist()}
     loop = Loop.from_description({"plant": psec, "friction": fsec, "schedule": [{"t": 0.0, "controller": "none"}],
                                   "disturbance": scaled})
     opts = _options(fsec, options)
     tr = simulate(loop, t_end=t_end, dt_out=1.0 / rate, **opts)
-    applied = np.asarray(sig(np.asarray(tr["t"])), dtype=float)
+    if len(tr["t"]) != ts.size or not np.allclose(tr["t"], ts, rtol=0, atol=1e-9 * max(1.0, t_end)):
+        applied = np.interp(tr["t"], ts, applied)
     clean = _sample(tr, psec, applied)
     meta = {"kind": kind, "plant": psec, "friction": fsec, "noise": dict(noise or {}),
             "quantization": dict(quantization or {}), "seed": seed, "rate": rate, "t_end": t_end,

@@ -373,13 +373,19 @@ class FrictionFit:
         Parameters this kind of experiment cannot determine at all (they do not enter its
         equation, e.g. LuGre's sigma0 in steady sliding). They are not in ``params`` nor in fit.json.
     residual_rms : float
-        RMS of the residuals (in the data's unit; for a trajectory the weighted, dimensionless RMS).
+        RMS of the residuals in the data's unit (the force; for a trajectory the position, or the
+        velocity if no position was given).
+    channel_rms : dict
+        The residual RMS of each fitted channel (``F``; or ``x`` and ``v``).
     condition : float
         Condition number of the Jacobian with each column scaled by its parameter's magnitude.
     correlation : ndarray
         Correlation matrix of the estimates, in the order of ``estimates``.
     n, dof : int
         Number of residuals and residual degrees of freedom.
+    initial_state : dict
+        For a trajectory: the initial position ``x10`` and velocity ``x20``, fitted with the
+        parameters (the first samples are as noisy as the others).
     warnings : list of str
     """
 
@@ -417,8 +423,9 @@ class FrictionFit:
     def table(self) -> str:
         """The parameters as a text table: estimate, standard error, 95 % interval."""
         units = {f[0]: f[5] for f in _fields(self.model)}
+        rms = ", ".join(f"{c} {v:.4g}" for c, v in self.channel_rms.items())
         lines = [f"{self.model} from {self.experiment} data ({self.source}): {self.n} residuals, "
-                 f"rms {self.residual_rms:.4g}, condition {self.condition:.3g}",
+                 f"residual rms {rms}, condition {self.condition:.3g}",
                  f"  {'parameter':<10} {'estimate':>13} {'std error':>11}   {'95 % interval':<29} unit"]
         for k, v in self.estimates.items():
             lo, hi = self.intervals[k]
@@ -429,6 +436,9 @@ class FrictionFit:
         for k, v in self.held.items():
             lines.append(f"  {k:<10} {v:>13.6g} {'held':>11}   (a model switch, not fitted)".ljust(68) +
                          f" {units.get(k, '')}")
+        if self.initial_state:
+            lines.append("  initial state, fitted with them: " +
+                         ", ".join(f"{k} = {v:.6g}" for k, v in self.initial_state.items()))
         if self.undetermined:
             lines.append(f"  not determined by {self.experiment} data (left out of fit.json): "
                          f"{', '.join(self.undetermined)}")
@@ -446,7 +456,8 @@ class FrictionFit:
     def summary(self) -> str:
         """One line: what was fitted from what, how well, and what is missing."""
         s = (f"friction identified by frictionctl from {self.source} ({self.model}, {self.experiment} experiment): "
-             f"residual rms {self.residual_rms:.4g} over {self.n} residuals, condition {self.condition:.3g}")
+             f"residual rms {', '.join(f'{c} {v:.4g}' for c, v in self.channel_rms.items())} over {self.n} residuals, "
+             f"condition {self.condition:.3g}")
         if self.undetermined:
             s += f"; not determined (the loop keeps its own): {', '.join(self.undetermined)}"
         return s
@@ -459,7 +470,7 @@ class FrictionFit:
             "estimates": dict(self.estimates), "stderr": dict(self.stderr),
             "intervals": {k: list(v) for k, v in self.intervals.items()},
             "fixed": dict(self.fixed), "held": dict(self.held), "undetermined": list(self.undetermined),
-            "residual_rms": self.residual_rms, "condition": self.condition, "n": self.n, "dof": self.dof,
+            "residual_rms": self.residual_rms, "channel_rms": dict(self.channel_rms), "condition": self.condition, "n": self.n, "dof": self.dof,
             "correlation": np.asarray(self.correlation).tolist(), "nfev": self.nfev, "warnings": list(self.warnings),
         }
 
@@ -482,7 +493,7 @@ class FrictionFit:
         return self._predict(self._theta_full(), **inputs)
 
     def _theta_full(self) -> Dict[str, float]:
-        return dict(self._work, **self.params)
+        return dict(self._work, **self.params, **self._nuisance)
 
     def plot(self, path: Union[str, os.PathLike, None] = None, *, title: Optional[str] = None, dpi: int = 120):
         """Data against the fitted model, and the residuals. Saved to ``path`` if given; returns the figure."""
@@ -583,6 +594,8 @@ class _Problem:
     def __init__(self, model: str, names: List[str], base: Dict[str, float], scale: Dict[str, float]):
         self.model, self.names, self.base = model, names, dict(base)
         fields = {f[0]: f for f in _fields(model)}
+        for n in names:  # nuisance parameters (a trajectory's initial state): unbounded
+            fields.setdefault(n, (n, -math.inf, math.inf, True, True, "", ""))
         self.excess: Dict[str, Tuple[str, ...]] = {}
         upper: Dict[str, float] = {}
         for top, parts in _ORDER[model]:
@@ -823,6 +836,8 @@ def identify(data: Any, model: Any = "lugre", experiment: Optional[str] = None, 
     if exp == "trajectory" and plant is None:
         raise IdentificationError("experiment 'trajectory' needs plant= (fc.CoulombMass(...), fc.InductionMotor(...), "
                                   "a plant dict or a preset name): the plant's own parameters are taken as known")
+    if exp == "trajectory":
+        plant = _plant_description(plant)
     if not isinstance(substeps, (int, np.integer)) or isinstance(substeps, bool) or substeps < 1:
         raise IdentificationError(f"substeps: expected an integer >= 1, got {substeps!r}")
     d = _as_data(data)
@@ -955,14 +970,29 @@ def identify(data: Any, model: Any = "lugre", experiment: Optional[str] = None, 
                     if p in fit_names:
                         start[p] = max(0.0, start[p] - (need - start[top]) - 1e-9 * abs(start[top]))
                         need = sum(start[q] for q in parts)
-    typ = {n: _typical(_KIND.get(n, ""), inputs) for n in fit_names}
+    nuisance: List[str] = []
+    if exp == "trajectory":
+        # the initial position and velocity are measured with noise like every other sample: fitted
+        # with the friction (not reported as friction parameters), so that a noisy first sample
+        # does not bias the fit
+        nuisance = ["x10", "x20"]
+        start["x10"] = float(inputs["x"][0]) if "x" in inputs else float(sim.desc["plant"].get("x10", 0.0))
+        start["x20"] = float(inputs["v"][0]) if "v" in inputs else 0.0
+    friction_names = list(fit_names)
+    fit_names = fit_names + nuisance
+    typ = {n: _typical(_KIND.get(n, ""), inputs) for n in friction_names}
+    if exp == "trajectory":
+        typ["x10"] = float(np.std(inputs["x"])) if "x" in inputs and np.std(inputs["x"]) > 0 else 1.0
+        typ["x20"] = float(np.std(inputs["v"])) if "v" in inputs and np.std(inputs["v"]) > 0 else typ["x10"]
     scale = {n: (abs(start[n]) if start[n] != 0 else typ[n]) for n in fit_names}
+    for n in nuisance:
+        scale[n] = typ[n]
     for n in fit_names:
         if n in _ORDER_TOPS.get(model, ()):
             parts = dict(_ORDER[model])[n]
             exc = start[n] - sum(start[p] for p in parts)
             scale[n] = max(exc, 0.05 * abs(start[n]), 1e-12) if start[n] != 0 else typ[n]
-    prob = _Problem(model, fit_names, {k: start[k] for k in all_names}, scale)
+    prob = _Problem(model, fit_names, {k: start[k] for k in list(all_names) + nuisance}, scale)
 
     def fun(q):
         return residual(prob.theta(q))
@@ -981,9 +1011,9 @@ def identify(data: Any, model: Any = "lugre", experiment: Optional[str] = None, 
             for j, c in enumerate(chans):
                 if c not in (weights or {}):
                     w[c] *= float(np.sqrt(np.mean(r[j * nt:(j + 1) * nt] ** 2))) or 1.0
-            res = optimize.least_squares(fun, res.x, bounds=(prob.lb, prob.ub), x_scale=1.0, diff_step=1e-4,
+            res = optimize.least_squares(fun, res.x, bounds=(prob.lb, prob.ub), x_scale=1.0, diff_step=_TRAJ_DIFF,
                                          method="trf", max_nfev=20 * (len(fit_names) + 1))
-        h = 1e-4
+        h = _TRAJ_DIFF
     else:
         starts = [prob.clip_q(prob.q_of(start))]
         # a few starts across the data's velocity range for the Stribeck velocity (the cost has
@@ -998,7 +1028,8 @@ def identify(data: Any, model: Any = "lugre", experiment: Optional[str] = None, 
         res = None
         for q0 in starts:
             try:
-                r = optimize.least_squares(fun, q0, bounds=(prob.lb, prob.ub), x_scale="jac", method="trf")
+                r = optimize.least_squares(fun, q0, bounds=(prob.lb, prob.ub), x_scale="jac", method="trf",
+                                           max_nfev=30 * (len(fit_names) + 1))
             except ValueError as e:
                 raise IdentificationError(f"the fit failed: {e}") from None
             if res is None or r.cost < res.cost:
@@ -1031,23 +1062,24 @@ def identify(data: Any, model: Any = "lugre", experiment: Optional[str] = None, 
     se = np.sqrt(np.maximum(np.diag(cov), 0.0))
     se[~np.isfinite(se)] = math.inf
     tq = float(stats.t.ppf(0.975, dof)) if dof > 0 else math.inf
-    bad = [k for j, k in enumerate(fit_names) if not (tq * se[j] <= D[j])]
+    bad = [k for j, k in enumerate(fit_names) if not (tq * se[j] <= D[j]) and k not in nuisance]
     if bad:
         def half(k):
             e = tq * se[fit_names.index(k)]
             return f"{k} {theta[k]:.4g} +- {e:.2g}" if math.isfinite(e) else f"{k} unbounded"
         raise UnidentifiableError(
             f"{', '.join(bad)}: not determined by these data (95 % interval wider than the value: "
-            f"{', '.join(half(k) for k in bad)}; condition {cond:.3g}); fix {'it' if len(bad) == 1 else 'them'} "
-            f"(fixed={{...}}) or record " + _hint_text(bad), bad)
+            f"{', '.join(half(k) for k in bad)}; condition {cond:.3g}); hold {'it' if len(bad) == 1 else 'them'} at "
+            f"known values (fixed={{...}}, --fix NAME=VALUE) or record " + _hint_text(bad), bad)
     fields = {f[0]: f for f in _fields(model)}
     intervals = {}
-    for j, k in enumerate(fit_names):
+    for j, k in enumerate(friction_names):
         f = fields[k]
         lo, hi = est[j] - tq * se[j], est[j] + tq * se[j]
         intervals[k] = (float(max(lo, f[1])), float(min(hi, f[2])))
     with np.errstate(invalid="ignore", divide="ignore"):
-        corr = cov / np.outer(se, se)
+        corr = (cov / np.outer(se, se))[:len(friction_names), :len(friction_names)]
+    cov = cov[:len(friction_names), :len(friction_names)]
     warn = []
     if exp != "steady":
         rr = r[:len(inputs["t"])]
@@ -1057,23 +1089,34 @@ def identify(data: Any, model: Any = "lugre", experiment: Optional[str] = None, 
                 warn.append(f"the residuals are strongly correlated in time (lag-1 autocorrelation {ac:.2f}): the "
                             f"model does not follow the data as closely as the noise allows, so the intervals are "
                             f"too narrow; check the figure (fit.plot()) and the start (initial=...)")
-    at_bound = [k for j, k in enumerate(fit_names) if res.active_mask[j] != 0]
+    if not res.success:
+        warn.append(f"the search stopped before converging ({res.message.rstrip('.')}): the estimates may not "
+                    f"be the best fit")
+    at_bound = [k for j, k in enumerate(friction_names) if res.active_mask[j] != 0]
     if at_bound:
         warn.append(f"{', '.join(at_bound)} at the edge of the allowed range: the interval is one-sided")
     for msg in warn:
         warnings.warn(msg, RuntimeWarning, stacklevel=2)
-    resid_rms = float(np.sqrt(np.mean(r ** 2)))
+    if exp == "trajectory":  # in the data's units, per channel (the weighted residuals are ~1 by design)
+        nt = len(inputs["t"])
+        channel_rms = {c: float(np.sqrt(np.mean((r[j * nt:(j + 1) * nt] * w[c]) ** 2))) for j, c in enumerate(chans)}
+    else:
+        channel_rms = {"F": float(np.sqrt(np.mean(r ** 2)))}
+    resid_rms = next(iter(channel_rms.values()))
     fit = FrictionFit(
         model=model, experiment=exp, source=d.source,
-        estimates={k: float(theta[k]) for k in fit_names},
-        stderr={k: float(se[j]) for j, k in enumerate(fit_names)},
+        estimates={k: float(theta[k]) for k in friction_names},
+        stderr={k: float(se[j]) for j, k in enumerate(fit_names) if k in friction_names},
+        initial_state={k: float(theta[k]) for k in nuisance},
         intervals=intervals, fixed=dict(fixed_v), held=dict(held), undetermined=undetermined,
-        residual_rms=resid_rms, condition=cond, correlation=corr, covariance=cov, n=int(n), dof=int(dof),
+        residual_rms=resid_rms, channel_rms=channel_rms, condition=cond, correlation=corr, covariance=cov, n=int(n), dof=int(dof),
         nfev=int(res.nfev), warnings=warn, success=bool(res.success), message=str(res.message),
         jacobian=J,
     )
     fit.params = {k: float(theta[k]) for k in all_names if k in fit.estimates or k in fixed_v or k in held}
-    fit._work = dict(theta)
+    fit.friction_names = friction_names
+    fit._work = {k: v for k, v in theta.items() if k in all_names}
+    fit._nuisance = {k: theta[k] for k in nuisance}
     fit._inputs = inputs
     fit._residuals_full = r if exp == "trajectory" else residual(theta)
     fit._predict = predict
@@ -1102,13 +1145,16 @@ def _hint_text(names: Sequence[str]) -> str:
 # ---- trajectories through the compiled loop --------------------------------------------------
 
 _DRIVE = {"coulomb-mass": 1.0, "induction-motor": -1.0}  # how an applied force enters the disturbance
+# The simulation of a trajectory fit: its tolerance and the relative finite-difference step (the
+# step must be well above the solver's error for the Jacobian to be meaningful).
+_TRAJ_RTOL = 1e-9
+_TRAJ_DIFF = 1e-3
 
 
-class _TrajectorySim:
-    """Runs the plant open loop (controller 'none') with the measured input as a table signal."""
-
-    def __init__(self, plant: Any, model: str, inputs: Dict[str, np.ndarray]):
-        from .loop import Loop, _plant_sections
+def _plant_description(plant: Any) -> dict:
+    """{"plant": section} of a plant object, a dict, a Loop or a preset name; a plant with a friction section."""
+    from .loop import Loop, _plant_sections
+    try:
         if isinstance(plant, str):
             desc = Loop.preset(plant).description
         elif isinstance(plant, Loop):
@@ -1116,14 +1162,22 @@ class _TrajectorySim:
         elif isinstance(plant, dict) and "plant" in plant:
             desc = copy.deepcopy(plant)
         else:
-            try:
-                desc = {"plant": _plant_sections(plant, None)["plant"]}
-            except TypeError as e:
-                raise IdentificationError(f"plant: {e}") from None
+            desc = {"plant": _plant_sections(plant, None)["plant"]}
+    except (TypeError, ValueError, KeyError) as e:
+        raise IdentificationError(f"plant: {str(e).strip(chr(39))}") from None
+    ptype = desc["plant"].get("type")
+    if ptype not in _DRIVE:
+        raise IdentificationError(f"plant: '{ptype}' has its friction in its own equations; a trajectory fit needs a "
+                                  f"plant with a friction section: {', '.join(_DRIVE)}")
+    return {"plant": desc["plant"]}
+
+
+class _TrajectorySim:
+    """Runs the plant open loop (controller 'none') with the measured input as a table signal."""
+
+    def __init__(self, plant: Any, model: str, inputs: Dict[str, np.ndarray]):
+        desc = _plant_description(plant)
         ptype = desc["plant"]["type"]
-        if ptype not in _DRIVE:
-            raise IdentificationError(f"plant: '{ptype}' has its friction in its own equations; a trajectory fit needs a "
-                                      f"plant with a friction section: {', '.join(_DRIVE)}")
         t, u = inputs["t"], inputs["u"]
         if abs(t[0]) > 1e-12 * max(1.0, abs(t[-1])):
             raise IdentificationError(f"t: a trajectory starts at t = 0 (the loop's start), the data at t = {t[0]:.6g}; "
@@ -1141,10 +1195,11 @@ class _TrajectorySim:
                      "reference": {"type": "constant", "value": 0.0},
                      "disturbance": {"type": "table", "t": t.tolist(), "y": (_DRIVE[ptype] * u).tolist()}}
         self.model = model
+        self.names = [f[0] for f in _fields(model)]
         dt = np.diff(t)
         self.uniform = bool(dt.size and np.allclose(dt, dt[0], rtol=1e-9, atol=0))
         self.dt = float(dt[0]) if dt.size else 1.0
-        self.options = dict(rtol=1e-8, atol=1e-12)
+        self.options = dict(rtol=_TRAJ_RTOL, atol=1e-12)
         if model == "coulomb":
             self.options["stick_slip"] = "events"
         elif model in ("stribeck", "stick-slip"):
@@ -1160,7 +1215,11 @@ class _TrajectorySim:
         from .scenarios import run
         n = len(self.t) if n is None else n
         d = dict(self.desc)
-        d["friction"] = {"model": self.model, **{k: float(v) for k, v in theta.items()}}
+        d["plant"] = dict(self.desc["plant"])
+        for k in ("x10", "x20"):
+            if k in theta:
+                d["plant"][k] = float(theta[k])
+        d["friction"] = {"model": self.model, **{k: float(v) for k, v in theta.items() if k in self.names}}
         t_end = float(self.t[n - 1])
         if self.uniform:
             tr = run(d, t_end=t_end, dt_out=self.dt, **self.options)
@@ -1196,7 +1255,7 @@ def _solve_trajectory(optimize, prob: _Problem, res_m, q0: np.ndarray, n: int):
     the record, each warm-started), which a short record does not trap. The better answer is kept."""
     budget = 30 * (len(q0) + 1)
     full = optimize.least_squares(lambda qq: res_m(qq, n), q0, bounds=(prob.lb, prob.ub), x_scale=1.0,
-                                  diff_step=1e-4, method="trf", max_nfev=budget)
+                                  diff_step=_TRAJ_DIFF, method="trf", max_nfev=budget)
     if _lag1(full.fun[:n]) < 0.8:
         return full
     q = q0
@@ -1204,6 +1263,6 @@ def _solve_trajectory(optimize, prob: _Problem, res_m, q0: np.ndarray, n: int):
     for frac in (0.125, 0.25, 0.5, 1.0):
         m = max(min(n, int(frac * (n - 1)) + 1), min(n, 2 * len(q) + 2))
         grown = optimize.least_squares(lambda qq: res_m(qq, m), q, bounds=(prob.lb, prob.ub), x_scale=1.0,
-                                       diff_step=1e-4, method="trf", max_nfev=budget)
+                                       diff_step=_TRAJ_DIFF, method="trf", max_nfev=budget)
         q = grown.x
     return grown if grown.cost < full.cost else full
