@@ -45,7 +45,6 @@ from . import _core
 
 __all__ = ["Experiment", "velocity_steps", "force_ramp", "presliding", "trajectory", "measure"]
 
-_SAMPLE_COLUMNS = ("t", "x", "v", "F", "u")
 _DRIVE = {"coulomb-mass": 1.0, "induction-motor": -1.0}  # applied force -> disturbance
 # A stiff velocity loop for the staircase (the chapter's tracking gains let the body stick and
 # slip at low speeds, which is the hunting a friction experiment must avoid).

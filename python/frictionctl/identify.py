@@ -275,8 +275,9 @@ def _as_data(data: Any) -> _Data:
         for c in data.columns:
             cols[str(c)] = np.asarray(data[c], dtype=float)
         return _Data(cols, "data", None)
-    if hasattr(data, "data") and hasattr(data, "experiment") and isinstance(getattr(data, "data"), Mapping):
-        return _Data({k: np.asarray(v, float) for k, v in data.data.items()}, getattr(data, "name", "experiment"), None)
+    from .experiments import Experiment
+    if isinstance(data, Experiment):
+        return _Data({k: np.asarray(v, float) for k, v in data.data.items()}, data.name, None)
     if isinstance(data, np.ndarray) and data.dtype.names:
         return _Data({n: np.asarray(data[n], float) for n in data.dtype.names}, "data", None)
     if isinstance(data, Mapping):
@@ -336,7 +337,7 @@ def _check_count(d: _Data, n: int, names: Sequence[str]) -> None:
                                   f"({', '.join(names)}) needs at least {need}")
 
 
-def _check_sign_change(d: _Data, v: np.ndarray, vname: str, names: Sequence[str], model: str) -> None:
+def _check_sign_change(d: _Data, v: np.ndarray, vname: str, names: Sequence[str]) -> None:
     asked = [n for n in names if n in ("Fs", "tau_st")]
     if not asked:
         return
@@ -840,6 +841,8 @@ def identify(data: Any, model: Any = "lugre", experiment: Optional[str] = None, 
         plant = _plant_description(plant)
     if not isinstance(substeps, (int, np.integer)) or isinstance(substeps, bool) or substeps < 1:
         raise IdentificationError(f"substeps: expected an integer >= 1, got {substeps!r}")
+    if isinstance(z0, bool) or not isinstance(z0, (int, float, np.integer, np.floating)) or not math.isfinite(z0):
+        raise IdentificationError(f"z0: expected a finite number, got {z0!r}")
     d = _as_data(data)
     alias = dict(columns or {})
     for k in alias:
@@ -899,7 +902,7 @@ def identify(data: Any, model: Any = "lugre", experiment: Optional[str] = None, 
         _check_count(d, t.size, fit_names)
         v = cols["v"] if "v" in cols else np.gradient(cols["x"], t)
         x = cols["x"] if "x" in cols else _cumtrapz(v, t)
-        _check_sign_change(d, v, alias.get("v", "v") if "v" in cols else f"d{alias.get('x', 'x')}/dt", fit_names, model)
+        _check_sign_change(d, v, alias.get("v", "v") if "v" in cols else f"d{alias.get('x', 'x')}/dt", fit_names)
         inputs = {"t": t, "v": v, "x": x, "F": cols["F"]}
     else:
         cols = _columns(d, ["t", "u"], ["x", "v"], alias, "the trajectory experiment needs t, the applied force u and x or v")
@@ -911,10 +914,10 @@ def identify(data: Any, model: Any = "lugre", experiment: Optional[str] = None, 
         _check_time(d, t, alias.get("t", "t"))
         _check_count(d, t.size, fit_names)
         if "v" in cols:
-            _check_sign_change(d, cols["v"], alias.get("v", "v"), fit_names, model)
+            _check_sign_change(d, cols["v"], alias.get("v", "v"), fit_names)
         elif "x" in cols:
             _check_sign_change(d, np.diff(cols["x"]) if cols["x"].size > 1 else cols["x"], f"d{alias.get('x', 'x')}/dt",
-                               fit_names, model)
+                               fit_names)
         inputs = {k: cols[k] for k in ("t", "u", "x", "v") if k in cols}
 
     # -- the model of each experiment: residual function of the full parameter dict

@@ -6,7 +6,6 @@ the integrator it uses itself (the pre-sliding fit integrates with the models' o
 """
 
 import json
-import math
 import os
 import re
 import shlex
@@ -308,6 +307,21 @@ def test_cli_fixes_parameters_from_an_earlier_fit(tmp_path, capsys):
     # the configuration runs (the loop description takes it as a friction section)
     tr = fc.run("induction-motor", friction=fr, t_end=0.5)
     assert tr.params["friction"]["sigma0"] == fr["sigma0"]
+
+
+def test_the_program_hands_identify_to_python(tmp_path, cli):
+    """`frictionctl identify` runs identify_cli.main in the Python beside the program (apps/python_command.cpp)."""
+    code, out, err = cli("identify", "--help")
+    if code != 0 and "identify" in err and "usage" not in out:
+        pytest.skip(f"this frictionctl build has no identify subcommand: {err.strip()}")
+    assert code == 0 and "frictionctl identify" in out
+    data = fc.experiments.velocity_steps(fc.LuGre(), noise={"F": 0.02}, seed=6).to_csv(tmp_path / "c.csv")
+    code, out, err = cli("identify", data, "--model", "lugre", "--out", tmp_path / "fit.json")
+    assert code == 0 and "lugre from steady data" in out, err
+    code, _, err = cli("run", "coulomb-mass", "--config", tmp_path / "fit.json", "--t-end", 5, "-q", "-o", tmp_path / "r.csv")
+    assert code == 0, err
+    code, _, err = cli("identify", data, "--model", "lugre", "--fix", "Fs=-2")
+    assert code == 2 and err == "frictionctl: error: identify: fixed.Fs = -2: outside the allowed range (0, inf)\n"
 
 
 # ---- the experiments -------------------------------------------------------------------------
