@@ -1088,7 +1088,7 @@ def identify(data: Any, model: Any = "lugre", experiment: Optional[str] = None, 
         rr = r[:len(inputs["t"])]
         if rr.size > 3 and np.std(rr) > 0:
             ac = float(np.corrcoef(rr[:-1], rr[1:])[0, 1])
-            if ac > 0.8:
+            if ac > 0.5:
                 warn.append(f"the residuals are strongly correlated in time (lag-1 autocorrelation {ac:.2f}): the "
                             f"model does not follow the data as closely as the noise allows, so the intervals are "
                             f"too narrow; check the figure (fit.plot()) and the start (initial=...)")
@@ -1259,13 +1259,13 @@ def _solve_trajectory(optimize, prob: _Problem, res_m, q0: np.ndarray, n: int):
     budget = 30 * (len(q0) + 1)
     full = optimize.least_squares(lambda qq: res_m(qq, n), q0, bounds=(prob.lb, prob.ub), x_scale=1.0,
                                   diff_step=_TRAJ_DIFF, method="trf", max_nfev=budget)
-    if _lag1(full.fun[:n]) < 0.8:
+    if _lag1(full.fun[:n]) < 0.5:
         return full
     q = q0
     grown = None
     for frac in (0.125, 0.25, 0.5, 1.0):
         m = max(min(n, int(frac * (n - 1)) + 1), min(n, 2 * len(q) + 2))
         grown = optimize.least_squares(lambda qq: res_m(qq, m), q, bounds=(prob.lb, prob.ub), x_scale=1.0,
-                                       diff_step=_TRAJ_DIFF, method="trf", max_nfev=budget)
+                                       diff_step=_TRAJ_DIFF, method="trf", max_nfev=budget if m == n else budget // 3)
         q = grown.x
     return grown if grown.cost < full.cost else full

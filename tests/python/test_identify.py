@@ -380,6 +380,16 @@ def test_the_motor_rig_and_its_load_channel():
     assert np.allclose(steady["F"], truth.steady_force(steady["v"]), atol=1e-3)
 
 
+def test_a_trajectory_fit_that_does_not_follow_the_data_says_so():
+    """Coulomb's law fitted to a LuGre contact: the simulation cannot follow the record (no Stribeck
+    drop), the residuals stay correlated in time, and the fit says so rather than reporting its
+    (too narrow) intervals silently."""
+    ex = fc.experiments.trajectory(fc.LuGre(), duration=10.0, rate=50.0, noise={"x": 1e-3, "v": 1e-2}, seed=0)
+    with pytest.warns(RuntimeWarning, match="the residuals are strongly correlated in time"):
+        fit = fc.identify(ex, "coulomb", plant=fc.CoulombMass(), initial={"Fc": 1.0, "Fs": 1.5, "Fv": 0.4})
+    assert fit.warnings and fit.channel_rms["x"] > 1.3e-3  # the right model reaches the noise, 1e-3 (docs test)
+
+
 def test_trajectory_data_from_a_trace():
     """A trace of the compiled loop is data too (x1, x2 are position and velocity)."""
     truth = fc.Coulomb(Fv=0.3)
@@ -417,6 +427,11 @@ def test_friction_doc_runs_and_says_what_it_shows(tmp_path, capsys, cli):
         assert says("The residual RMS is about 0.002 N") and 0.0017 < steady.residual_rms < 0.0023
         assert steady.undetermined == ["sigma0", "sigma1", "vd"] and says("`sigma0`, `sigma1` and `vd` are listed as not determined")
         assert len(ns["curve"]) == 16 and np.all(ns["curve"]["n"] == 100)
+        assert says("`steady.friction()` refuses to build a model until they are given")
+        with pytest.raises(UnidentifiableError, match="sigma0, sigma1, vd: not determined by steady data"):
+            steady.friction()
+        assert says("The contact deflects by a few tens of micro-metres and never slides")
+        assert 1e-5 < np.ptp(ns["pre"].clean["x"]) < 1e-4 and np.max(np.abs(ns["pre"].clean["F"])) < truth["Fs"]
 
         assert says("`sigma0` and `sigma1` come back within 0.2 % of the truth, with standard errors of about 0.03 % and 0.13 %")
         rel = {k: dyn.estimates[k] / truth[k] - 1 for k in ("sigma0", "sigma1")}
