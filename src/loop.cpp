@@ -149,11 +149,14 @@ const PlantType& find_plant(const std::string& name) {
 
 const std::set<std::string>& reserved_keys() {
   static const std::set<std::string> k{"name", "summary", "plant", "friction", "schedule",
-                                       "reference", "disturbance", "sensors", "differentiator", "options"};
+                                       "reference", "disturbance", "sensors", "differentiator", "compensation",
+                                       "options"};
   return k;
 }
 
-std::string type_key(const std::string& section) { return section == "friction" ? "model" : "type"; }
+std::string type_key(const std::string& section) {
+  return section == "friction" || section == "compensation" ? "model" : "type";
+}
 
 /// The string at obj[key], or "" when absent or not a string (normalize_typed reports that).
 std::string string_at(const json& obj, const char* key) {
@@ -288,6 +291,41 @@ json normalize_differentiator(const json& in, int n_chain) {
   return out;
 }
 
+/// The feed-forward's own fields besides the friction model's.
+struct CompensationFields {
+  double inertia = 1.0;
+  double band = 0.0;
+  template <typename Self, typename F>
+  static void fields(Self& s, F&& f) {
+    f(field::positive("inertia", "kg | kg m^2", "nominal mass or inertia the friction force acts on"), s.inertia);
+    f(field::nonneg("band", "velocity unit", "the feed-forward is linear through 0 inside |v| < band (0: the model's own jump)"),
+      s.band);
+  }
+  ParamError validate() const noexcept { return check_fields(*this); }
+};
+
+/// {"model": NAME, model parameters, "inertia", "band"}: a friction model's steady force at the
+/// measured velocity, fed forward through the cascade (docs/control.md).
+json normalize_compensation(const json& in) {
+  if (!in.is_object() || !in.contains("model") || !in["model"].is_string())
+    fail("compensation: expected {\"model\": one of " + join(names_of(friction_types())) +
+         ", its parameters, \"inertia\": ..., \"band\": ...}, got " + io::detail::short_dump(in));
+  const std::string model = in["model"].get<std::string>();
+  const ParamType& t = find_type(friction_types(), model, "compensation.model");
+  json own = json::object(), values = in;
+  values.erase("model");
+  for (const char* k : {"inertia", "band"})
+    if (values.contains(k)) {
+      own[k] = values[k];
+      values.erase(k);
+    }
+  json out = t.normalize(values, "compensation.");
+  const json fields = loop_detail::normalize_as<CompensationFields>(own, "compensation.");
+  for (auto it = fields.begin(); it != fields.end(); ++it) out[it.key()] = it.value();
+  out["model"] = model;
+  return out;
+}
+
 /// Checks and completes a description; throws std::invalid_argument naming the field (a JSON
 /// library error on a value of an unexpected kind is reported as one too).
 json normalize(const json& in) {
@@ -408,6 +446,15 @@ json normalize_unchecked(const json& in) {
   // firmware: sensors per channel, the differentiator
   if (in.contains("sensors")) out["sensors"] = normalize_sensors(in["sensors"], plant.n_chain);
   if (in.contains("differentiator")) out["differentiator"] = normalize_differentiator(in["differentiator"], plant.n_chain);
+  if (in.contains("compensation")) {
+    out["compensation"] = normalize_compensation(in["compensation"]);
+    for (std::size_t k = 0; k < out["schedule"].size(); ++k) {
+      const std::string c = out["schedule"][k]["controller"].get<std::string>();
+      if (c != "none" && out[c]["type"] != "ihosmc")
+        fail("compensation: the friction feed-forward acts through the IHOSMC cascade's loops; schedule." +
+             std::to_string(k) + " runs '" + c + "' (type " + out[c]["type"].get<std::string>() + ")");
+    }
+  }
   // options
   if (in.contains("options")) {
     try {
@@ -517,6 +564,11 @@ json section_defaults(const json& desc, const std::vector<std::string>& parts, c
   if (sec == "plant") d = find_plant(type).params.defaults();
   else if (sec == "friction") d = find_type(friction_types(), type, "friction.model").defaults();
   else if (sec == "reference" || sec == "disturbance") d = find_type(signal_types(), type, sec + ".type").defaults();
+  else if (sec == "compensation") {  // a new model: its defaults, the feed-forward's own fields kept
+    d = find_type(friction_types(), type, "compensation.model").defaults();
+    for (const char* k : {"inertia", "band"})
+      if (desc.contains(sec) && desc[sec].contains(k)) d[k] = desc[sec][k];
+  }
   else d = find_type(controller_types_for(plant_of(desc).n_chain), type, sec + ".type").defaults();
   d[key] = type;
   return d;
@@ -692,6 +744,15 @@ json describe_description(const json& desc, const RunOptions& defaults) {
     for (auto it = desc["sensors"].begin(); it != desc["sensors"].end(); ++it)
       params["sensors." + it.key()] = loop_detail::describe_as<SensorParams<double>>(it.value());
   if (desc.contains("differentiator")) params["differentiator"] = loop_detail::describe_as<DifferentiatorSection>(desc["differentiator"]);
+  if (desc.contains("compensation")) {
+    json c = desc["compensation"];
+    json own = {{"inertia", c["inertia"]}, {"band", c["band"]}};
+    c.erase("inertia");
+    c.erase("band");
+    json d = describe_typed(c, "compensation", friction_types(), "friction model of the feed-forward");
+    for (const auto& e : loop_detail::describe_as<CompensationFields>(own)) d.push_back(e);
+    params["compensation"] = d;
+  }
   for (const char* sig : {"reference", "disturbance"}) {
     const json& s = desc[sig];
     if (s.is_array()) {

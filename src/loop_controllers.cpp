@@ -30,6 +30,26 @@ std::shared_ptr<const AnyController<N>> make_controller(const json& section, con
   throw std::invalid_argument(prefix + "type = '" + type + "': unknown controller");
 }
 
+template <typename M>
+std::shared_ptr<const FrictionCurve> curve(const json& section) {
+  return std::make_shared<FrictionCurveModel<M>>(M(params_from<typename M::Params>(section, "compensation.")));
+}
+
+/// The friction model of a compensation section, as a steady curve.
+std::shared_ptr<const FrictionCurve> make_curve(const json& section) {
+  json values = section;
+  const std::string model = values.at("model").get<std::string>();
+  values.erase("inertia");
+  values.erase("band");
+  if (model == Coulomb<double>::name) return curve<Coulomb<double>>(values);
+  if (model == Dahl<double>::name) return curve<Dahl<double>>(values);
+  if (model == Stribeck<double>::name) return curve<Stribeck<double>>(values);
+  if (model == LuGre<double>::name) return curve<LuGre<double>>(values);
+  if (model == StickSlip<double>::name) return curve<StickSlip<double>>(values);
+  throw std::invalid_argument("compensation.model = '" + model +
+                              "': a registered model without a library steady curve cannot be fed forward");
+}
+
 }  // namespace
 
 template <int N>
@@ -44,7 +64,17 @@ Schedule<N> build_schedule(const json& desc) {
                                   : make_controller<N>(desc.at(name), name);
     stages.push_back(std::move(s));
   }
-  return Schedule<N>(std::move(stages));  // checks the capacity
+  Schedule<N> sched(std::move(stages));  // checks the capacity
+  if (desc.contains("compensation")) {
+    const json& c = desc["compensation"];
+    FrictionFeedforward ff;
+    ff.curve = make_curve(c);
+    ff.inertia = c.at("inertia").get<double>();
+    ff.band = c.at("band").get<double>();
+    ff.channel = 1;  // the velocity y2 of every plant's chain
+    sched.set_feedforward(std::move(ff));
+  }
+  return sched;
 }
 
 template Schedule<2> build_schedule<2>(const json&);

@@ -132,3 +132,43 @@ TEST_CASE("implicit twisting: constant input at steady state, where the explicit
     }
   }
 }
+
+TEST_CASE("cascade with known drifts: the law cancels them and the observer estimates only the rest") {
+  // x1' = x2, x2' = -0.5 sign(x2) + 0.2 + u: the known part is -0.5 sign(x2), the rest the 0.2.
+  Cascade2<double> c;
+  Vec<double, 4> xc_plain = c.initial_state(Vec<double, 2>(0.2, 0.0), 0.0), xc_known = xc_plain;
+  Vec<double, 2> xa(0.2, 0.0), xb(0.2, 0.0);
+  double ua = 0.0, ub = 0.0;
+  auto plant = [](const double& u) {
+    return [u](double, const Vec<double, 2>& s, Vec<double, 2>& ds) { ds << s(1), -0.5 * sign(s(1)) + 0.2 + u; };
+  };
+  double eta_plain = 0.0, eta_known = 0.0, worst_known = 0.0;
+  const double h = 1e-3;
+  for (int k = 0; k < 20000; ++k) {
+    const double t = k * h, r = 0.3 * std::sin(0.5 * t), dr = 0.15 * std::cos(0.5 * t);
+    Vec<double, 4> d;
+    const auto oa = c.evaluate(t, xc_plain, xa, r, dr, d);
+    xc_plain += h * d;
+    Vec<double, 2> known(0.0, -0.5 * sign(xb(1)));
+    const auto ob = c.evaluate(t, xc_known, xb, r, dr, d, known);
+    xc_known += h * d;
+    ua = oa.u;
+    ub = ob.u;
+    rk4_integrate(plant(ua), t, t + h, xa, 1);
+    rk4_integrate(plant(ub), t, t + h, xb, 1);
+    if (t > 10.0) {
+      worst_known = std::max(worst_known, std::abs(xb(0) - r));
+      eta_plain = oa.eta(1);
+      eta_known = ob.eta(1);
+    }
+  }
+  CHECK(std::abs(eta_known - 0.2) < 0.05);   // the rest only
+  CHECK(std::abs(eta_plain - 0.2) > 0.2);    // without: the friction too (+-0.5 around it)
+  CHECK(worst_known < 0.01);
+  // no known drift: exactly the plain law
+  Vec<double, 4> d1, d2;
+  const auto p1 = c.evaluate(0.3, xc_plain, xa, 0.1, 0.2, d1);
+  const auto p2 = c.evaluate(0.3, xc_plain, xa, 0.1, 0.2, d2, Vec<double, 2>::Zero());
+  CHECK(p1.u == p2.u);
+  CHECK((d1 - d2).cwiseAbs().maxCoeff() == 0.0);
+}

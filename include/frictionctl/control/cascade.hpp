@@ -13,6 +13,11 @@
 // (after Acary and Brogliato 2010): sigma_{k+1} = sigma_k + h sig(e_{k+1})^(1/p), with e_{k+1} the
 // error the nominal loop e' = -delta1 e - delta2 sigma reaches after the sample. The law at the
 // sample is unchanged; the observers keep their Euler step.
+//
+// Model-based compensation: a caller that knows part of each loop's drift, f_i = a_i + (the rest)
+// (an identified friction model's -F(v)/m in the velocity loop), passes `known` = a. The law then
+// cancels a_i through the nominal gain, u_i = -(1/g_i) [a_i + eta_hat_i - ...], and the observer
+// estimates only the rest, w_i' = -g_i u_i - a_i - eta_hat_i: the IHOSMC acts on the residual.
 #pragma once
 
 #include "frictionctl/control/ihosmc.hpp"
@@ -115,28 +120,35 @@ class Cascade : public SampledForm<Cascade<Scalar, N>, Scalar, N, 2 * N, Cascade
   const Params& params() const noexcept { return p_; }
   ParamError validate() const noexcept { return p_.validate(); }
 
+  using Known = Vec<Scalar, N>;
+
   /// Continuous form: the applied input and the controller-state derivative dxc.
-  Output evaluate(Scalar /*t*/, const CState& xc, const Measurement& y, Scalar r, Scalar dr,
-                  CState& dxc) const noexcept {
+  Output evaluate(Scalar t, const CState& xc, const Measurement& y, Scalar r, Scalar dr, CState& dxc) const noexcept {
+    return evaluate(t, xc, y, r, dr, dxc, Known::Zero());
+  }
+  /// The same with known parts `known` of the loops' drifts (model-based compensation).
+  Output evaluate(Scalar /*t*/, const CState& xc, const Measurement& y, Scalar r, Scalar dr, CState& dxc,
+                  const Known& known) const noexcept {
     Output out;
     Scalar ri = r, dri = dr;
     for (int i = 0; i < N; ++i) {
       const IhosmcLoop<Scalar>& L = loop_[i];
       const Scalar e = y(i) - ri;
       const Scalar eta = p_.observer ? obs_[i].estimate(xc(N + i), y(i)) : Scalar(0);
+      const Scalar drift = eta + known(i);
       dxc(i) = L.sigma_rate(e);
-      const Scalar v = L.control(eta, e, xc(i), dri);
+      const Scalar v = L.control(drift, e, xc(i), dri);
       out.ref(i) = ri;
       out.err(i) = e;
       out.eta(i) = eta;
       if (i + 1 < N) {
         // Only formed when used: it would chain each loop's sqrt/pow onto the next one's.
         if (loop_[i + 1].ff != Scalar(0)) {
-          const Scalar ydot_hat = eta + p_.g(i) * y(i + 1);
+          const Scalar ydot_hat = drift + p_.g(i) * y(i + 1);
           dri = -L.inv_g * (L.delta1 * (ydot_hat - dri) + L.delta2 * dxc(i));
         }
         // a virtual loop's applied input is the measured next state
-        dxc(N + i) = p_.observer ? obs_[i].dw(xc(N + i), y(i), y(i + 1)) : Scalar(0);
+        dxc(N + i) = p_.observer ? obs_[i].dw(xc(N + i), y(i), y(i + 1)) - known(i) : Scalar(0);
         ri = v;
       } else {
         out.u_unsat = v;
@@ -144,7 +156,7 @@ class Cascade : public SampledForm<Cascade<Scalar, N>, Scalar, N, 2 * N, Cascade
     }
     out.u = saturate(out.u_unsat, p_.u_min, p_.u_max);
     out.saturated = out.u != out.u_unsat;
-    dxc(2 * N - 1) = p_.observer ? obs_[N - 1].dw(xc(2 * N - 1), y(N - 1), out.u) : Scalar(0);
+    dxc(2 * N - 1) = p_.observer ? obs_[N - 1].dw(xc(2 * N - 1), y(N - 1), out.u) - known(N - 1) : Scalar(0);
     if (p_.anti_windup && out.saturated) {
       for (int i = 0; i < N; ++i)
         if (winds_up(out.u_unsat, p_.u_min, p_.u_max, du_dsigma_(i) * dxc(i))) dxc(i) = Scalar(0);
@@ -154,9 +166,16 @@ class Cascade : public SampledForm<Cascade<Scalar, N>, Scalar, N, 2 * N, Cascade
 
   /// One sample: explicit Euler for every state, or (implicit) the integrals' implicit step.
   Output discrete_step(Scalar t, CState& xc, const Measurement& y, Scalar r, Scalar dr, Scalar h) const noexcept {
-    if (!p_.implicit) return this->explicit_step(t, xc, y, r, dr, h);
+    return discrete_step(t, xc, y, r, dr, h, Known::Zero());
+  }
+  Output discrete_step(Scalar t, CState& xc, const Measurement& y, Scalar r, Scalar dr, Scalar h,
+                       const Known& known) const noexcept {
     CState dxc;
-    const Output out = evaluate(t, xc, y, r, dr, dxc);
+    const Output out = evaluate(t, xc, y, r, dr, dxc, known);
+    if (!p_.implicit) {
+      xc += h * dxc;
+      return out;
+    }
     for (int i = 0; i < N; ++i) {
       const Scalar rate = loop_[i].sigma_rate(loop_[i].implicit_error(out.err(i), xc(i), h));
       const bool hold = p_.anti_windup && out.saturated && winds_up(out.u_unsat, p_.u_min, p_.u_max, du_dsigma_(i) * rate);
@@ -170,10 +189,13 @@ class Cascade : public SampledForm<Cascade<Scalar, N>, Scalar, N, 2 * N, Cascade
   /// eta_i from the input the plant really gets (u_applied for the last loop, the measured next state
   /// for the others), so they are warm when this controller takes over; the integrals stay put.
   void track(const CState& xc, const Measurement& y, Scalar u_applied, CState& dxc) const noexcept {
+    track(xc, y, u_applied, dxc, Known::Zero());
+  }
+  void track(const CState& xc, const Measurement& y, Scalar u_applied, CState& dxc, const Known& known) const noexcept {
     for (int i = 0; i < N; ++i) {
       dxc(i) = Scalar(0);
       const Scalar ui = i + 1 < N ? y(i + 1) : u_applied;
-      dxc(N + i) = p_.observer ? obs_[i].dw(xc(N + i), y(i), ui) : Scalar(0);
+      dxc(N + i) = p_.observer ? obs_[i].dw(xc(N + i), y(i), ui) - known(i) : Scalar(0);
     }
   }
 
@@ -189,11 +211,15 @@ class Cascade : public SampledForm<Cascade<Scalar, N>, Scalar, N, 2 * N, Cascade
   /// (inner errors zero) and the last integral so the output equals u_target. Returns true when the
   /// applied output then equals u_target (false if u_target lies outside the limits).
   bool match_output(CState& xc, const Measurement& y, Scalar r, Scalar dr, Scalar u_target) const noexcept {
+    return match_output(xc, y, r, dr, u_target, Known::Zero());
+  }
+  bool match_output(CState& xc, const Measurement& y, Scalar r, Scalar dr, Scalar u_target,
+                    const Known& known) const noexcept {
     Scalar ri = r, dri = dr;
     for (int i = 0; i < N; ++i) {
       const IhosmcLoop<Scalar>& L = loop_[i];
       const Scalar e = y(i) - ri;
-      const Scalar eta = p_.observer ? obs_[i].estimate(xc(N + i), y(i)) : Scalar(0);
+      const Scalar eta = (p_.observer ? obs_[i].estimate(xc(N + i), y(i)) : Scalar(0)) + known(i);
       const Scalar target = i + 1 < N ? y(i + 1) : u_target;
       xc(i) = L.sigma_for(target, eta, e, dri);
       if (i + 1 < N) {

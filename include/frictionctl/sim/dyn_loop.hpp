@@ -19,6 +19,7 @@
 #pragma once
 
 #include <algorithm>
+#include <cmath>
 #include <memory>
 #include <stdexcept>
 #include <string>
@@ -61,15 +62,59 @@ class AnyController {
   virtual int loops() const noexcept = 0;
   /// Has observers that can follow the plant while another controller drives it.
   virtual bool can_track() const noexcept = 0;
+  /// `known`: the known parts of the loops' drifts (model-based compensation; zeros for none),
+  /// used by controllers that can cancel them (the cascade), ignored by the others.
   virtual void evaluate(double t, const double* xc, const Measurement& y, double r, double dr, double* dxc,
-                        AnyOutput<N>& out) const noexcept = 0;
-  virtual void track(const double* xc, const Measurement& y, double u_applied, double* dxc) const noexcept = 0;
+                        AnyOutput<N>& out, const Measurement& known) const noexcept = 0;
+  virtual void track(const double* xc, const Measurement& y, double u_applied, double* dxc,
+                     const Measurement& known) const noexcept = 0;
   virtual void initial_state(const Measurement& y0, double r0, double* xc) const noexcept = 0;
-  virtual bool match_output(double* xc, const Measurement& y, double r, double dr, double u_target) const noexcept = 0;
+  virtual bool match_output(double* xc, const Measurement& y, double r, double dr, double u_target,
+                            const Measurement& known) const noexcept = 0;
   /// One sample of the sampled form: the law at the sample and the states advanced in place by
   /// the controller's discretisation (explicit Euler, or its implicit form when configured).
   virtual void discrete_step(double t, double* xc, const Measurement& y, double r, double dr, double h,
-                             AnyOutput<N>& out) const noexcept = 0;
+                             AnyOutput<N>& out, const Measurement& known) const noexcept = 0;
+  /// Whether evaluate() uses `known`.
+  virtual bool uses_known() const noexcept = 0;
+};
+
+/// A friction curve F(v) behind a virtual boundary: what a model-based feed-forward evaluates.
+class FrictionCurve {
+ public:
+  virtual ~FrictionCurve() = default;
+  virtual double steady_force(double v) const noexcept = 0;
+};
+template <typename M>
+class FrictionCurveModel final : public FrictionCurve {
+ public:
+  explicit FrictionCurveModel(const M& m) : m_(m) {}
+  double steady_force(double v) const noexcept override { return m_.steady_force(v); }
+
+ private:
+  M m_;
+};
+
+/// Model-based friction feed-forward: a friction model's steady force at the measured velocity
+/// y_{channel+1}, as the known drift -F(v)/inertia of that loop. Inside |v| < band the force is
+/// taken linear through 0 (band = 0: the model's own jump at v = 0).
+struct FrictionFeedforward {
+  std::shared_ptr<const FrictionCurve> curve;
+  double inertia = 1.0;  ///< nominal mass or inertia the force acts on
+  double band = 0.0;     ///< smoothing band around v = 0 [velocity unit]
+  int channel = 1;       ///< 0-based index of the velocity in the chain (y2)
+
+  double force(double v) const noexcept {
+    if (!curve) return 0.0;
+    if (band > 0.0 && std::abs(v) < band) return curve->steady_force(band) * v / band;
+    return curve->steady_force(v);
+  }
+  template <int N>
+  Vec<double, N> known(const Vec<double, N>& y) const noexcept {
+    Vec<double, N> k = Vec<double, N>::Zero();
+    if (curve && channel < N) k(channel) = -force(y(channel)) / inertia;
+    return k;
+  }
 };
 
 namespace dyn_detail {
@@ -77,6 +122,14 @@ template <typename O, typename = void>
 struct has_loops : std::false_type {};
 template <typename O>
 struct has_loops<O, std::void_t<decltype(std::declval<const O&>().ref), decltype(std::declval<const O&>().eta)>>
+    : std::true_type {};
+/// Controllers whose evaluate() takes the known drifts (the cascade).
+template <typename C, typename = void>
+struct takes_known : std::false_type {};
+template <typename C>
+struct takes_known<C, std::void_t<decltype(std::declval<const C&>().evaluate(
+                          0.0, std::declval<const typename C::CState&>(), std::declval<const typename C::Measurement&>(),
+                          0.0, 0.0, std::declval<typename C::CState&>(), std::declval<const typename C::Measurement&>()))>>
     : std::true_type {};
 }  // namespace dyn_detail
 
@@ -100,38 +153,48 @@ class ControllerModel final : public AnyController<C::ny> {
   }
   bool can_track() const noexcept override { return detail::has_track<C>::value; }
 
+  bool uses_known() const noexcept override { return dyn_detail::takes_known<C>::value; }
   void evaluate(double t, const double* xc, const Measurement& y, double r, double dr, double* dxc,
-                AnyOutput<N>& out) const noexcept override {
+                AnyOutput<N>& out, const Measurement& known) const noexcept override {
     const CS x = state(xc);
     CS d;
-    const auto o = c_.evaluate(t, x, y, r, dr, d);
+    if constexpr (dyn_detail::takes_known<C>::value) {
+      copy_output(c_.evaluate(t, x, y, r, dr, d, known), out);
+    } else {
+      copy_output(c_.evaluate(t, x, y, r, dr, d), out);
+    }
     store(d, dxc);
-    copy_output(o, out);
   }
-  void track(const double* xc, const Measurement& y, double u_applied, double* dxc) const noexcept override {
+  void track(const double* xc, const Measurement& y, double u_applied, double* dxc,
+             const Measurement& known) const noexcept override {
     if constexpr (detail::has_track<C>::value) {
       CS d;
-      c_.track(state(xc), y, u_applied, d);
+      if constexpr (dyn_detail::takes_known<C>::value) c_.track(state(xc), y, u_applied, d, known);
+      else c_.track(state(xc), y, u_applied, d);
       store(d, dxc);
     } else {
+      (void)known;
       for (int i = 0; i < C::nc; ++i) dxc[i] = 0.0;
     }
   }
   void initial_state(const Measurement& y0, double r0, double* xc) const noexcept override {
     store(c_.initial_state(y0, r0), xc);
   }
-  bool match_output(double* xc, const Measurement& y, double r, double dr, double u_target) const noexcept override {
+  bool match_output(double* xc, const Measurement& y, double r, double dr, double u_target,
+                    const Measurement& known) const noexcept override {
     CS x = state(xc);
-    const bool ok = c_.match_output(x, y, r, dr, u_target);
+    bool ok;
+    if constexpr (dyn_detail::takes_known<C>::value) ok = c_.match_output(x, y, r, dr, u_target, known);
+    else ok = ((void)known, c_.match_output(x, y, r, dr, u_target));
     store(x, xc);
     return ok;
   }
   void discrete_step(double t, double* xc, const Measurement& y, double r, double dr, double h,
-                     AnyOutput<N>& out) const noexcept override {
+                     AnyOutput<N>& out, const Measurement& known) const noexcept override {
     CS x = state(xc);
-    const auto o = c_.discrete_step(t, x, y, r, dr, h);
+    if constexpr (dyn_detail::takes_known<C>::value) copy_output(c_.discrete_step(t, x, y, r, dr, h, known), out);
+    else copy_output(((void)known, c_.discrete_step(t, x, y, r, dr, h)), out);
     store(x, xc);
-    copy_output(o, out);
   }
 
  private:
@@ -205,6 +268,9 @@ class Schedule {
     return t;
   }
   int active() const noexcept { return active_; }
+  /// Model-based friction feed-forward for the stages that can use it (the cascades).
+  void set_feedforward(FrictionFeedforward ff) noexcept { ff_ = std::move(ff); }
+  const FrictionFeedforward& feedforward() const noexcept { return ff_; }
 
   /// Continuous form on raw state pointers (nc() doubles each): the active stage's law, the later
   /// stages tracking where they can, the others still.
@@ -213,10 +279,11 @@ class Schedule {
     Output out;
     const int k = active_;
     for (int i = 0; i < offset_[k]; ++i) dxc[i] = 0.0;
-    stages_[k].controller->evaluate(t, xc + offset_[k], y, r, dr, dxc + offset_[k], out);
+    const Measurement known = ff_.known<N>(y);
+    stages_[k].controller->evaluate(t, xc + offset_[k], y, r, dr, dxc + offset_[k], out, known);
     out.stage = k;
     for (std::size_t j = static_cast<std::size_t>(k) + 1; j < stages_.size(); ++j)
-      stages_[j].controller->track(xc + offset_[j], y, out.u, dxc + offset_[j]);  // zeros if it cannot
+      stages_[j].controller->track(xc + offset_[j], y, out.u, dxc + offset_[j], known);  // zeros if it cannot
     return out;
   }
   Output evaluate(double t, const CState& xc, const Measurement& y, double r, double dr,
@@ -236,7 +303,8 @@ class Schedule {
     Output prev;
     CState scratch(nc_);
     const int k = active_;
-    stages_[k].controller->evaluate(t, xc.data() + offset_[k], y, r, dr, scratch.data() + offset_[k], prev);
+    stages_[k].controller->evaluate(t, xc.data() + offset_[k], y, r, dr, scratch.data() + offset_[k], prev,
+                                    ff_.known<N>(y));
     return prev.u;
   }
 
@@ -251,7 +319,7 @@ class Schedule {
     const Stage& in = stages_[k + 1];
     double* xb = xc.data() + offset_[k + 1];
     if (!in.controller->can_track()) in.controller->initial_state(y, r, xb);
-    const bool matched = in.bumpless && in.controller->match_output(xb, y, r, dr, u_applied);
+    const bool matched = in.bumpless && in.controller->match_output(xb, y, r, dr, u_applied, ff_.known<N>(y));
     active_ = k + 1;
     return matched;
   }
@@ -284,12 +352,13 @@ class Schedule {
     // the plant under the input it applies (Euler), the earlier ones hold still.
     const int k = active_;
     Output out;
-    stages_[k].controller->discrete_step(ts_, xs_.data() + offset_[k], y, r, dr, dt, out);
+    const Measurement known = ff_.known<N>(y);
+    stages_[k].controller->discrete_step(ts_, xs_.data() + offset_[k], y, r, dr, dt, out, known);
     out.stage = k;
     double dxc[max_nc];
     for (std::size_t j = static_cast<std::size_t>(k) + 1; j < stages_.size(); ++j) {
       const int nj = stages_[j].controller->nc(), oj = offset_[j];
-      stages_[j].controller->track(xs_.data() + oj, y, out.u, dxc);
+      stages_[j].controller->track(xs_.data() + oj, y, out.u, dxc, known);
       for (int i = 0; i < nj; ++i) xs_(oj + i) += dt * dxc[i];
     }
     last_ = out;
@@ -306,6 +375,7 @@ class Schedule {
   int nc_ = 0;
   int loops_ = 0;
   int active_ = 0;
+  FrictionFeedforward ff_{};
   // sampled form
   CState xs_;
   double ts_ = 0.0;
