@@ -284,6 +284,9 @@ json normalize_differentiator(const json& in, int n_chain) {
   if (!in.is_object()) fail("differentiator: expected {\"channel\": 1, \"order\": 1, \"L\": ...}, got " + io::detail::short_dump(in));
   json out = loop_detail::normalize_as<DifferentiatorSection>(in, "differentiator.");
   const int c = out["channel"].get<int>(), k = out["order"].get<int>();
+  if (c >= n_chain)
+    fail("differentiator.channel = " + std::to_string(c) + ": must be <= " + std::to_string(n_chain - 1) +
+         " (a channel with a derivative channel after it in this plant's chain y1..y" + std::to_string(n_chain) + ")");
   if (c + k > n_chain)
     fail("differentiator.order = " + std::to_string(k) + ": channel y" + std::to_string(c) + " has " +
          std::to_string(n_chain - c) + " channel(s) after it in this plant's chain of " + std::to_string(n_chain) +
@@ -446,6 +449,13 @@ json normalize_unchecked(const json& in) {
   // firmware: sensors per channel, the differentiator
   if (in.contains("sensors")) out["sensors"] = normalize_sensors(in["sensors"], plant.n_chain);
   if (in.contains("differentiator")) out["differentiator"] = normalize_differentiator(in["differentiator"], plant.n_chain);
+  if (out.contains("sensors") && out.contains("differentiator")) {
+    const int c = out["differentiator"]["channel"].get<int>(), k = out["differentiator"]["order"].get<int>();
+    for (int i = c + 1; i <= c + k; ++i)
+      if (out["sensors"].contains("y" + std::to_string(i)))
+        fail("sensors.y" + std::to_string(i) + ": channel y" + std::to_string(i) + " is supplied by the differentiator on y" +
+             std::to_string(c) + " (differentiator.order = " + std::to_string(k) + "); a sensor there would be unused");
+  }
   if (in.contains("compensation")) {
     out["compensation"] = normalize_compensation(in["compensation"]);
     for (std::size_t k = 0; k < out["schedule"].size(); ++k) {

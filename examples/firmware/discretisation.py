@@ -70,6 +70,19 @@ def steady_state(Ts: float = 1e-3):
     return out
 
 
+def encoder_twisting(Ts: float = 1e-3):
+    """The pendulum's twisting phase with a 4096-count encoder on the angle (the velocity exact):
+    chattering on [5, 15], explicit and implicit."""
+    d = copy.deepcopy(fc.Loop.preset("pendulum").description)
+    d["sensors"] = {"y1": {"counts_per_unit": 4096 / (2 * np.pi)}}
+    out = {}
+    for implicit in (False, True):
+        tr = fc.simulate(fc.Loop.from_description(d), sample_time=Ts, dt_out=Ts, t_end=15.0,
+                         **{"twisting.implicit": implicit})
+        out["implicit" if implicit else "explicit"] = tr.metrics_over(5.0, 15.0)["chattering"]
+    return out
+
+
 def encoder():
     """The induction-motor-encoder preset against the same sampled loop reading the exact states."""
     enc = fc.run("induction-motor-encoder")

@@ -466,7 +466,7 @@ def _differentiator_json(diff: Any) -> dict:
     if isinstance(diff, _core.Differentiator):
         return {"channel": 1, **dict(diff.params)}
     if isinstance(diff, tuple) and len(diff) == 2 and isinstance(diff[1], _core.Differentiator):
-        return {"channel": diff[0], **dict(diff[1].params)}
+        return {"channel": _plain(diff[0]), **dict(diff[1].params)}
     if isinstance(diff, dict):
         return {k: _plain(v) for k, v in diff.items()}
     raise TypeError("differentiator: expected fc.Differentiator(...) (on y1), (channel, fc.Differentiator(...)) or a "

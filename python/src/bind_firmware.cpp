@@ -10,6 +10,7 @@
 
 #include "frictionctl/control/differentiator.hpp"
 #include "frictionctl/control/sensor.hpp"
+#include "frictionctl/io/params_io.hpp"
 #include "params_binding.hpp"
 
 namespace py = pybind11;
@@ -82,7 +83,8 @@ void bind_firmware(py::module_& m) {
           "step",
           [](Diff& d, double f, double tau) {
             if (!std::isfinite(f)) throw py::value_error("f must be finite");
-            if (!(tau > 0.0) || !std::isfinite(tau)) throw py::value_error("tau = " + std::to_string(tau) + ": must be > 0");
+            if (!(tau > 0.0) || !std::isfinite(tau))
+              throw py::value_error("tau = " + fc::io::format_number(tau) + ": must be > 0 and finite");
             d.step(f, tau);
           },
           py::arg("f"), py::arg("tau"),

@@ -172,3 +172,28 @@ TEST_CASE("cascade with known drifts: the law cancels them and the observer esti
   CHECK(p1.u == p2.u);
   CHECK((d1 - d2).cwiseAbs().maxCoeff() == 0.0);
 }
+
+TEST_CASE("implicit twisting: stable near rest while the true gain is below twice the nominal g") {
+  // x'' = kappa u held at r = 0 from a small offset, sampled at 1 ms; the law's nominal g = 1.
+  auto chattering = [](double kappa) {
+    TwistingParams<double> p;
+    p.r1 = 30.0;
+    p.r2 = 15.0;
+    p.implicit = true;
+    Twisting<double> tw(p);
+    Vec<double, 2> x(1e-3, 0.0);
+    double u = 0.0, tv = 0.0, prev = 0.0;
+    auto f = [&u, kappa](double, const Vec<double, 2>& s, Vec<double, 2>& ds) { ds << s(1), kappa * u; };
+    tw.reset(x, 0.0);
+    for (int k = 0; k < 4000; ++k) {
+      u = tw.step(x, 0.0, 0.0, 1e-3);
+      if (k >= 2000) tv += std::abs(u - prev);
+      prev = u;
+      rk4_integrate(f, k * 1e-3, (k + 1) * 1e-3, x, 4);
+    }
+    return tv / 2.0;  // per second
+  };
+  CHECK(chattering(1.0) < 1e-6);
+  CHECK(chattering(1.9) < 1e-6);
+  CHECK(chattering(2.1) > 1e3);
+}

@@ -52,7 +52,7 @@ float run(C& c, float t_end) {
 // The same loop with what firmware measures: the position through a 4096-count-per-unit encoder and
 // the velocity from Levant's differentiator of it (position-only feedback).
 template <typename C>
-float run_encoder(C& c, float t_end) {
+float run_encoder(C& c, float t_end, float L = 20.0f) {
   Plant<2> plant;
   typename Plant<2>::State x = Plant<2>::State::Zero();
   x(0) = 0.2f;
@@ -63,7 +63,7 @@ float run_encoder(C& c, float t_end) {
   mp.differentiate = true;
   mp.channel = 1;
   mp.differentiator.order = 1;
-  mp.differentiator.L = 20.0f;  // a differentiator slower than the inner loop (L = 5) destabilises the cascade
+  mp.differentiator.L = L;
   if (!mp.validate().ok()) return 1e9f;
   fc::MeasurementChain<float, 2> meas(mp);
   const float dt = 1e-3f;
@@ -123,7 +123,10 @@ int main() {
   if (run(c2p, 20.0f) > 0.01f) return 11;
   // position-only feedback through the encoder and the differentiator
   fc::Cascade2<float> c2e;
-  if (run_encoder(c2e, 20.0f) > 0.01f) return 12;
+  if (run_encoder(c2e, 20.0f) > 0.002f) return 12;
+  // a differentiator slower than the inner loop it feeds destabilises the cascade (docs/control.md)
+  fc::Cascade2<float> c2slow;
+  if (!(run_encoder(c2slow, 20.0f, 5.0f) > 1.0f)) return 14;
   if (run_encoder(twi, 20.0f) > 0.01f) return 13;
   return 0;
 }

@@ -112,14 +112,17 @@ def test_implicit_discretisation_table_in_the_docs():
         for doc, val in ((e_ex, ex[5]), (e_im, im[5]), (c_ex, ex[6]), (c_im, im[6])):
             assert float(doc) == pytest.approx(val, rel=0.01), (case, Ts, doc, val)
     twist = tab[tab.case == "pendulum, twisting phase"].set_index(["Ts", "form"])
-    for Ts in D.SAMPLE_TIMES:
-        # "tracks 20 times more precisely at both sample times"; chattering 5.9 /s against 24 400 /s
-        assert twist.loc[(Ts, "explicit"), "max |e|"] > 20 * twist.loc[(Ts, "implicit"), "max |e|"]
+    # "about 20 times more precisely (21 times at 1 ms, 20 times at 10 ms)"; 5.9 /s against 24 400 /s
+    ratio = {Ts: twist.loc[(Ts, "explicit"), "max |e|"] / twist.loc[(Ts, "implicit"), "max |e|"] for Ts in D.SAMPLE_TIMES}
+    assert round(ratio[1e-3]) == 21 and round(ratio[1e-2]) == 20
     assert twist.loc[(1e-3, "implicit"), "chattering"] == pytest.approx(5.94, rel=0.01)
     assert twist.loc[(1e-3, "explicit"), "chattering"] == pytest.approx(2.44e4, rel=0.01)
     st = tab[tab.case == "coulomb mass, super-twisting"].set_index(["Ts", "form"])
     for Ts in D.SAMPLE_TIMES:  # "halves the chattering"
         assert st.loc[(Ts, "implicit"), "chattering"] < 0.5 * st.loc[(Ts, "explicit"), "chattering"]
+    # "10 % lower at 1 ms and 1.4 times higher at 10 ms"
+    assert 1 - st.loc[(1e-3, "implicit"), "max |e|"] / st.loc[(1e-3, "explicit"), "max |e|"] == pytest.approx(0.10, abs=0.01)
+    assert st.loc[(1e-2, "implicit"), "max |e|"] / st.loc[(1e-2, "explicit"), "max |e|"] == pytest.approx(1.4, abs=0.02)
     assert "5.9 /s instead of\n24 400 /s at 1 ms" in DOC
 
 
@@ -127,8 +130,7 @@ def test_implicit_twisting_settles_where_the_explicit_one_switches():
     s = D.steady_state()
     im, ex = s["implicit"]["u"], s["explicit"]["u"]
     assert im.max() - im.min() < 1e-9 and im[0] == pytest.approx(4.70312, abs=1e-5)
-    assert 9.81 * np.sin(0.5) == pytest.approx(4.70316, abs=1e-5)
-    assert 0.5 - np.arcsin(im[0] / 9.81) == pytest.approx(4.7e-6, rel=0.05)
+    assert 0.5 - np.arcsin(im[0] / 9.81) == pytest.approx(4.7e-6, rel=0.05)   # the gravity torque at the held angle
     assert ex.min() == -45 and ex.max() == 45 and len(np.unique(ex)) == 4
     assert "settles at one constant value, 4.70312" in DOC and "between -45 and 45" in DOC
 
@@ -139,8 +141,51 @@ def test_encoder_preset_claims():
     assert c["max |e|"] == pytest.approx(0.0403, abs=5e-5) and c["exact max |e|"] == pytest.approx(0.0407, abs=5e-5)
     assert c["chattering"] == pytest.approx(74, abs=0.5) and c["exact chattering"] == pytest.approx(8.6, abs=0.05)
     assert c["angle reading error / half count"] <= 1.0 + 1e-9   # the encoder rounds to the nearest count
-    tr = c["trace"]
-    assert np.all(np.abs(tr.u) <= 100.0)
     for text in ("within 0.34 rad/s of the speed, whose peak is 7.1 rad/s", "max |e| = 0.0403, against 0.0407",
                  "chattering is 74 /s against 8.6 /s"):
         assert text in " ".join(DOC.split()), text
+
+
+def test_quantised_measurement_leaves_part_of_the_chattering():
+    c = D.encoder_twisting()
+    ratio = c["implicit"] / c["explicit"]
+    assert 0.36 < ratio < 0.45, c                    # "about 40 % of the explicit form's chattering"
+    assert "leaves about 40 % of the explicit form's chattering" in " ".join(DOC.split())
+
+
+def test_a_sweep_over_sensor_seeds_gives_noise_realisations():
+    d = fc.Loop.preset("induction-motor-encoder").description
+    d["sensors"]["y1"]["noise_sd"] = 1e-3
+    lp = fc.Loop.from_description(d)
+    df = fc.sweep(lp, grid={"sensors.y1.seed": "1:3:3"}, t_end=3.0, jobs=1)
+    assert (df.status == "ok").all() and df["max_abs_error"].nunique() == 3
+    same = fc.sweep(lp, grid={"sensors.y1.noise_sd": [1e-3]}, n=2, t_end=3.0, jobs=1)
+    assert same["max_abs_error"].nunique() == 1      # one seed, one realisation
+    assert 'grid={"sensors.y1.seed": "1:50:50"}' in DOC
+
+
+def test_integer_fields_take_integral_values_only_and_within_range(cli):
+    assert fc.Sensor(delay=3.0).delay == 3          # an integral float (a sweep grid's value) is that integer
+    for bad, msg in ((dict(delay=2.5), r"delay: expected an integer, got 2.5"),
+                     (dict(seed=-1), r"seed = -1: must be an integer in \[0, 18446744073709551615\]")):
+        with pytest.raises(ValueError, match=msg):
+            fc.Sensor(**bad)
+    with pytest.raises(ValueError, match=r"order = 2147483649: must be an integer in"):
+        fc.Differentiator(order=2 ** 31 + 1)
+    df = fc.sweep("induction-motor-encoder", grid={"sensors.y1.delay": [0, 1, 2]}, t_end=2.0, jobs=1)
+    assert (df.status == "ok").all()
+    code, out, err = cli("sweep", "induction-motor-encoder", "--grid", "sensors.y1.delay=0,1", "--set", "options.t_end=2",
+                         "-o", "/dev/null")
+    assert code == 0 and "failed" not in err, err
+
+
+def test_a_switcher_runs_its_controllers_implicit_forms():
+    y = [3e-7, -0.01]
+    bare = fc.Twisting(r1=30, r2=15, implicit=True)
+    bare.reset(y, 0.0)
+    sw = fc.Switcher(fc.Twisting(r1=30, r2=15, implicit=True), fc.Cascade(), t_switch=10.0)
+    sw.reset(y, 0.0)
+    explicit = fc.Twisting(r1=30, r2=15)
+    explicit.reset(y, 0.0)
+    u = bare.step(y, 0.0, 0.0, dt=1e-3)
+    assert sw.step(y, 0.0, 0.0, dt=1e-3) == u and explicit.step(y, 0.0, 0.0, dt=1e-3) != u

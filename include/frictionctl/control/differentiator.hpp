@@ -83,8 +83,8 @@ class Differentiator {
 
   const Params& params() const noexcept { return p_; }
   ParamError validate() const noexcept { return p_.validate(); }
-  int order() const noexcept { return p_.order; }
-  int filter() const noexcept { return p_.filter; }
+  int order() const noexcept { return nd_; }
+  int filter() const noexcept { return nf_; }
   /// Number of states, nd + nf + 1.
   int size() const noexcept { return n_ + 1; }
   /// The non-recursive coefficient lt_k (k = 0..n).
@@ -93,17 +93,17 @@ class Differentiator {
   /// Starts on f0 with every derivative estimate 0 and the filter states at rest.
   void reset(Scalar f0) noexcept {
     c_.setZero();
-    c_(p_.filter) = f0;
+    c_(nf_) = f0;
   }
   /// Starts on given estimates f, f', ..., f^(nd) (derivs has nd + 1 entries), filters at rest.
   template <typename V>
   void reset_to(const V& derivs) noexcept {
     c_.setZero();
-    for (int i = 0; i <= p_.order; ++i) c_(p_.filter + i) = derivs(i);
+    for (int i = 0; i <= nd_; ++i) c_(nf_ + i) = derivs(i);
   }
 
   /// z_i, the estimate of f^(i) (i = 0..nd).
-  Scalar estimate(int i) const noexcept { return c_(p_.filter + i); }
+  Scalar estimate(int i) const noexcept { return c_(nf_ + i); }
   const Chain& state() const noexcept { return c_; }
   void set_state(const Chain& c) noexcept { c_ = c; }
 
@@ -113,7 +113,7 @@ class Differentiator {
     dc.setZero();
     for (int j = 0; j <= n_; ++j) {
       Scalar next = Scalar(0);
-      if (j < n_) next = (j == p_.filter - 1) ? c(j + 1) - f : c(j + 1);
+      if (j < n_) next = (j == nf_ - 1) ? c(j + 1) - f : c(j + 1);
       dc(j) = correction(j, phi) + next;
     }
   }
@@ -123,7 +123,7 @@ class Differentiator {
   void step(Scalar f, Scalar tau) noexcept {
     const Scalar phi = error(c_, f);
     Chain nx = c_;
-    const int nf = p_.filter, nd = p_.order;
+    const int nf = nf_, nd = nd_;
     for (int j = 0; j < nf; ++j) {
       const Scalar next = (j == nf - 1) ? c_(j + 1) - f : c_(j + 1);
       nx(j) = c_(j) + tau * (correction(j, phi) + next);
@@ -147,8 +147,10 @@ class Differentiator {
 
  private:
   void configure() noexcept {
-    n_ = p_.order + p_.filter;
-    if (n_ > kMaxDifferentiatorOrder || n_ < 1 || p_.order < 1 || p_.filter < 0) n_ = 1;  // invalid: validate() says why
+    // Invalid orders (validate() names them) are clamped for indexing only: never out of bounds.
+    nf_ = p_.filter < 0 ? 0 : (p_.filter > kMaxDifferentiatorOrder - 1 ? kMaxDifferentiatorOrder - 1 : p_.filter);
+    nd_ = p_.order < 1 ? 1 : (p_.order > kMaxDifferentiatorOrder - nf_ ? kMaxDifferentiatorOrder - nf_ : p_.order);
+    n_ = nd_ + nf_;
     using std::pow;
     lt_.setZero();
     lt_(n_) = differentiator_lambda<Scalar>(n_);
@@ -161,12 +163,13 @@ class Differentiator {
     }
     reset(Scalar(0));
   }
-  Scalar error(const Chain& c, Scalar f) const noexcept { return p_.filter > 0 ? c(0) : c(0) - f; }
+  Scalar error(const Chain& c, Scalar f) const noexcept { return nf_ > 0 ? c(0) : c(0) - f; }
   Scalar correction(int j, Scalar phi) const noexcept {
     return j == n_ ? -gain_(j) * sign(phi) : -gain_(j) * sig(phi, power_(j));
   }
 
   Params p_{};
+  int nd_ = 1, nf_ = 0;
   int n_ = 1;
   Chain lt_ = Chain::Zero();
   Chain gain_ = Chain::Zero();

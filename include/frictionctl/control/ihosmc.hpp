@@ -34,32 +34,34 @@ struct IhosmcLoop {
   /// The implicit Euler step of the nominal closed loop e' = -delta1 e - delta2 sigma,
   /// sigma' = sig(e)^(1/p) over h: e_{k+1}, the root of
   /// (1 + h delta1) x + h^2 delta2 sig(x)^(1/p) = e - h delta2 sigma (one root: the left side
-  /// increases strictly). Closed form for p = 2, safeguarded Newton otherwise.
+  /// increases strictly). Solved for q = |x|^(1/p): A q^p + B q = |rhs| is convex and increasing in
+  /// q, so Newton from an upper bound falls monotonically to the root (closed form for p = 2).
   Scalar implicit_error(Scalar e, Scalar sigma, Scalar h) const noexcept {
     using std::abs;
     using std::copysign;
     using std::pow;
     using std::sqrt;
-    const Scalar a = Scalar(1) + h * delta1, b = h * h * delta2, c = e - h * delta2 * sigma;
+    const Scalar A = Scalar(1) + h * delta1, B = h * h * delta2, c = e - h * delta2 * sigma;
     const Scalar m = abs(c);
     if (m == Scalar(0)) return Scalar(0);
-    Scalar y;
+    Scalar q;
     if (inv_p == Scalar(0.5)) {
-      const Scalar q = (-b + sqrt(b * b + Scalar(4) * a * m)) / (Scalar(2) * a);  // sqrt(|x|)
-      y = q * q;
-    } else {
-      y = m / a;  // right of the root; the left side is concave in |x|, so Newton then rises to it
-      for (int it = 0; it < 60; ++it) {
-        const Scalar gy = a * y + b * pow(y, inv_p) - m;
-        const Scalar dg = a + b * inv_p * pow(y, inv_p - Scalar(1));
-        Scalar yn = y - gy / dg;
-        if (!(yn > Scalar(0))) yn = y / Scalar(2);
-        const bool done = abs(yn - y) <= Scalar(8) * std::numeric_limits<Scalar>::epsilon() * y;
-        y = yn;
-        if (done) break;
-      }
+      q = Scalar(2) * m / (B + sqrt(B * B + Scalar(4) * A * m));  // the stable form of the root
+      return copysign(q * q, c);
     }
-    return copysign(y, c);
+    const Scalar p = Scalar(1) / inv_p;
+    q = B > Scalar(0) ? m / B : pow(m / A, inv_p);
+    const Scalar q2 = pow(m / A, inv_p);
+    if (q2 < q) q = q2;
+    for (int it = 0; it < 100; ++it) {
+      const Scalar qp1 = pow(q, p - Scalar(1));
+      const Scalar f = A * qp1 * q + B * q - m;
+      const Scalar df = p * A * qp1 + B;
+      const Scalar qn = q - f / df;
+      if (!(qn < q) || !(qn > Scalar(0))) break;  // monotone descent ends at the root (to rounding)
+      q = qn;
+    }
+    return copysign(pow(q, p), c);
   }
 
   /// Eq. (17) with the inverse of g.

@@ -101,14 +101,18 @@ class Sensor {
   Scalar sample(Scalar y) noexcept {
     head_ = (head_ + 1) % (kMaxSensorDelay + 1);
     line_[head_] = read(y);
-    return line_[(head_ + kMaxSensorDelay + 1 - p_.delay) % (kMaxSensorDelay + 1)];
+    const int d = p_.delay < 0 ? 0 : (p_.delay > kMaxSensorDelay ? kMaxSensorDelay : p_.delay);  // validate() names a bad one
+    return line_[(head_ + kMaxSensorDelay + 1 - d) % (kMaxSensorDelay + 1)];
   }
   /// The reading of y without delay (noise drawn, counts rounded).
   Scalar read(Scalar y) noexcept {
     using std::round;
     Scalar m = y;
     if (p_.noise_sd > Scalar(0)) m += p_.noise_sd * static_cast<Scalar>(noise_.normal());
-    if (p_.quantize) m = round(m * p_.counts_per_unit) / p_.counts_per_unit;
+    using std::abs;
+    // beyond 2^52 counts a double is already a whole count: rounding would only overflow
+    if (p_.quantize && abs(m * p_.counts_per_unit) < Scalar(4503599627370496.0))
+      m = round(m * p_.counts_per_unit) / p_.counts_per_unit;
     return m;
   }
 
@@ -172,7 +176,7 @@ class MeasurementChain {
         sensor_[i].reset(y0(i));
         m(i) = sensor_[i].sample(y0(i));
       }
-    if (p_.differentiate) {
+    if (differentiates()) {
       const int c = p_.channel - 1;
       diff_.reset(m(c));
       for (int k = 1; k <= p_.differentiator.order; ++k) m(c + k) = diff_.estimate(k);
@@ -185,7 +189,7 @@ class MeasurementChain {
     Values m = y;
     for (int i = 0; i < N; ++i)
       if (p_.sensed[i]) m(i) = sensor_[i].sample(y(i));
-    if (p_.differentiate) {  // the estimates of this sample's time, then the sample taken in
+    if (differentiates()) {  // the estimates of this sample's time, then the sample taken in
       const int c = p_.channel - 1;
       for (int k = 1; k <= p_.differentiator.order; ++k) m(c + k) = diff_.estimate(k);
       diff_.step(m(c), tau);
@@ -194,6 +198,11 @@ class MeasurementChain {
     return m;
   }
   const Values& last() const noexcept { return last_; }
+  /// A differentiator is configured and its channels fit the chain (validate() names a bad one).
+  bool differentiates() const noexcept {
+    return p_.differentiate && p_.channel >= 1 && p_.differentiator.order >= 1 &&
+           p_.channel + p_.differentiator.order <= N && p_.differentiator.order <= diff_.order();
+  }
   const Differentiator<Scalar>& differentiator() const noexcept { return diff_; }
 
  private:

@@ -104,7 +104,8 @@ class SuperTwisting : public SampledForm<SuperTwisting<Scalar, N>, Scalar, N, 1,
       u = v_next;
     } else {
       const Scalar sg = sign(b);
-      const Scalar q = (-gk1 + sqrt(gk1 * gk1 + Scalar(4) * (abs(b) - gk2))) / Scalar(2);  // |s_{k+1}|^(1/2)
+      const Scalar rest = abs(b) - gk2;
+      const Scalar q = Scalar(2) * rest / (gk1 + sqrt(gk1 * gk1 + Scalar(4) * rest));  // |s_{k+1}|^(1/2), stable form
       v_next = xc(0) - h * p_.k2 * sg;
       u = -p_.k1 * sg * q + v_next;
     }
@@ -112,7 +113,13 @@ class SuperTwisting : public SampledForm<SuperTwisting<Scalar, N>, Scalar, N, 1,
     out.u = saturate(u, p_.u_min, p_.u_max);
     out.saturated = out.u != out.u_unsat;
     const Scalar rate = (v_next - xc(0)) / h;
-    if (!(p_.anti_windup && winds_up(out.u_unsat, p_.u_min, p_.u_max, rate))) xc(0) = v_next;
+    if (p_.anti_windup && winds_up(out.u_unsat, p_.u_min, p_.u_max, rate)) {
+      out.u_unsat += xc(0) - v_next;  // the integral held: the law with the v it keeps
+      out.u = saturate(out.u_unsat, p_.u_min, p_.u_max);
+      out.saturated = out.u != out.u_unsat;
+    } else {
+      xc(0) = v_next;
+    }
     return out;
   }
   CState initial_state(const Measurement&, Scalar) const noexcept { return CState::Zero(); }

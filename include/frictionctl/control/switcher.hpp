@@ -118,6 +118,31 @@ class Switcher : public SampledForm<Switcher<A, B>, typename A::scalar_type, A::
     return out;
   }
 
+  /// Sampled form of one sample: the controller in charge takes its own discrete step (explicit,
+  /// or implicit where it is configured so); while A drives, B tracks with an Euler step.
+  Output discrete_step(Scalar t, CState& xc, const Measurement& y, Scalar r, Scalar dr, Scalar h) const noexcept {
+    Output out;
+    typename A::CState xa = xc.template head<A::nc>();
+    typename B::CState xb = xc.template tail<B::nc>(), db;
+    if (t < p_.t_switch) {
+      out.a = a_.discrete_step(t, xa, y, r, dr, h);
+      out.u = out.a.u;
+      out.u_unsat = out.a.u_unsat;
+      xc.template head<A::nc>() = xa;
+      if constexpr (detail::has_track<B>::value) {
+        b_.track(xb, y, out.u, db);
+        xc.template tail<B::nc>() = xb + h * db;
+      }
+    } else {
+      out.second = true;
+      out.b = b_.discrete_step(t, xb, y, r, dr, h);
+      out.u = out.b.u;
+      out.u_unsat = out.b.u_unsat;
+      xc.template tail<B::nc>() = xb;
+    }
+    return out;
+  }
+
   CState initial_state(const Measurement& y0, Scalar r0) const noexcept {
     CState xc;
     xc.template head<A::nc>() = a_.initial_state(y0, r0);

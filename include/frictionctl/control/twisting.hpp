@@ -6,9 +6,10 @@
 // Sampled, it can be discretised implicitly (Acary and Brogliato 2010; Huber, Acary, Brogliato and
 // Plestan 2016): with the nominal error dynamics e'' = g u over one sample h, u_k is chosen in
 //   u_k in -r1 Sgn(e_{k+1}) - r2 Sgn(e'_{k+1}),  e'_{k+1} = e'_k + h g u_k,  e_{k+1} = e_k + h e'_{k+1},
-// with the set-valued Sgn(0) = [-1, 1], solved exactly (a finite case analysis). Where the sampled
-// loop can reach e = e' = 0 within the gains, u is the value that does so, a continuous function of
-// the state, instead of a switch between +-(r1 +- r2).
+// with the set-valued Sgn(0) = [-1, 1], solved exactly (a finite case analysis). Near rest the
+// solution puts e_{k+1} = 0 (or e'_{k+1} = 0) with u inside the gains: u = -(e + h e')/(h^2 g), a
+// continuous, linear function of the state instead of a switch between +-(r1 +- r2). That linear
+// law keeps the sampled loop stable only while the true gain is below twice the nominal g.
 #pragma once
 
 #include "frictionctl/control/sampled.hpp"

@@ -3,6 +3,8 @@
 #pragma once
 
 #include <stdexcept>
+#include <cmath>
+#include <limits>
 #include <string>
 #include <type_traits>
 #include <vector>
@@ -94,9 +96,29 @@ void assign_json(T& member, const nlohmann::json& v, const std::string& what) {
   } else if constexpr (std::is_arithmetic_v<T>) {
     if (!v.is_number()) throw std::invalid_argument(what + ": expected a number, got " + short_dump(v));
     if constexpr (std::is_integral_v<T>) {
-      if (!v.is_number_integer()) throw std::invalid_argument(what + ": expected an integer, got " + short_dump(v));
+      // An integer field takes an integer, or a float with an integral value (a sweep's grid, a
+      // JSON 2.0), within the type's range; anything else is refused, never rounded or wrapped.
+      const auto lo = static_cast<long double>(std::numeric_limits<T>::min());
+      const auto hi = static_cast<long double>(std::numeric_limits<T>::max());
+      long double x;
+      if (v.is_number_unsigned()) x = static_cast<long double>(v.get<unsigned long long>());
+      else if (v.is_number_integer()) x = static_cast<long double>(v.get<long long>());
+      else {
+        const double d = v.get<double>();
+        if (!std::isfinite(d) || d != std::floor(d) || std::abs(d) > 9007199254740992.0)
+          throw std::invalid_argument(what + ": expected an integer, got " + short_dump(v));
+        x = static_cast<long double>(d);
+      }
+      if (x < lo || x > hi)
+        throw std::invalid_argument(what + " = " + short_dump(v) + ": must be an integer in [" +
+                                    std::to_string(std::numeric_limits<T>::min()) + ", " +
+                                    std::to_string(std::numeric_limits<T>::max()) + "]");
+      if (v.is_number_unsigned()) member = static_cast<T>(v.get<unsigned long long>());
+      else if (v.is_number_integer()) member = static_cast<T>(v.get<long long>());
+      else member = static_cast<T>(x);
+    } else {
+      member = static_cast<T>(v.get<double>());
     }
-    member = static_cast<T>(v.get<double>());
   } else if constexpr (is_std_vector<T>::value) {  // runtime length: any JSON array of numbers
     if (!v.is_array()) throw std::invalid_argument(what + ": expected an array of numbers, got " + short_dump(v));
     T out;

@@ -145,6 +145,13 @@ struct PlantRunner {
   }
 
   static RunResult run(const json& desc, const RunSettings& opt, RunControl* control) {
+    if (!(opt.sample_time > 0.0))  // an implicit discretisation needs samples: never ignore it silently
+      for (const json& st : desc.at("schedule")) {
+        const std::string c = st.at("controller").get<std::string>();
+        if (c != "none" && desc.at(c).value("implicit", false))
+          throw std::invalid_argument(c + ".implicit = true: the implicit discretisation is a sampled controller's "
+                                          "(sample_time > 0); a continuous run has no samples to solve it on");
+      }
     const auto loop = make_loop(desc);
     return simulate(loop, loop.plant().initial_state(), opt, spec(control));
   }
