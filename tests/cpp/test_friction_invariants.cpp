@@ -78,12 +78,31 @@ struct LuGreTag {
   static constexpr double z_scale = 1e-5;  // bristle deflection [m]
 };
 
+struct ElastoPlasticTag {
+  template <class S> using M = fc::ElastoPlastic<S>;
+  template <class S> static std::vector<M<S>> variants() {
+    fc::ElastoPlasticParams<S> p;
+    std::vector<M<S>> out{M<S>(p)};
+    p.z_ba = S(0.0);  // no elastic range: the transition band starts at z = 0
+    out.emplace_back(p);
+    p.sigma0 = S(1e3);
+    p.sigma1 = S(2.0);
+    p.vs = S(0.05);
+    p.z_ba = S(4e-4);
+    out.emplace_back(p);
+    return out;
+  }
+  // bristle deflection [m]; 1.1e-5 keeps the sample points off the default z_ba = 9e-6, where
+  // alpha's second derivative jumps and a central difference is off by O(h)
+  static constexpr double z_scale = 1.1e-5;
+};
+
 const double kVelocities[] = {-3.0, -0.2, -0.011, -2.3e-3, -6e-4, -1e-4, 2e-5, 3e-4, 1.1e-3, 0.04, 0.7, 12.0};
 
 }  // namespace
 
-#define ALL_MODELS CoulombTag, StribeckTag, StickSlipTag, DahlTag, LuGreTag
-#define DYNAMIC_MODELS DahlTag, LuGreTag
+#define ALL_MODELS CoulombTag, StribeckTag, StickSlipTag, DahlTag, LuGreTag, ElastoPlasticTag
+#define DYNAMIC_MODELS DahlTag, LuGreTag, ElastoPlasticTag
 
 TEST_CASE_TEMPLATE("friction: steady sliding friction opposes motion and vanishes at v = 0", T, ALL_MODELS) {
   for (const auto& m : T::template variants<double>()) {

@@ -43,6 +43,35 @@ int check_model(int code) {
   return 0;
 }
 
+template <class S>
+using MaxwellSlip4 = frictionctl::MaxwellSlip<S, 4>;
+template <class S>
+using Gms3 = frictionctl::Gms<S, 3>;
+
+// The multi-element models along a velocity history: advance (with GMS's mode switches), dz,
+// force and partials in float against double.
+template <template <class> class Model>
+int check_elements(int code) {
+  const Model<float> mf;
+  const Model<double> md;
+  if (!mf.validate().ok() || !md.validate().ok()) return code;
+  typename Model<float>::State zf = Model<float>::State::Zero();
+  typename Model<double>::State zd = Model<double>::State::Zero();
+  for (int i = 0; i < 400; ++i) {
+    const double v = 2e-3 * std::sin(0.05 * i) + 1e-4;
+    const auto vf = static_cast<float>(v);
+    zd = md.advance(zd, v, 1e-3);
+    zf = mf.advance(zf, vf, 1e-3f);
+    if (!close(mf.force(zf, vf), md.force(zd, v), 2e-3)) return code + 1;
+    const auto Pf = mf.partials(zf, vf);
+    const auto Pd = md.partials(zd, v);
+    if (!close(Pf.dF_dv, Pd.dF_dv, 1e-3)) return code + 2;
+    if (!close(mf.dz(zf, vf).sum(), md.dz(zd, v).sum(), 1e-2)) return code + 3;
+  }
+  if (!close(mf.steady_force(1e-3f), md.steady_force(1e-3), 1e-5)) return code + 4;
+  return 0;
+}
+
 }  // namespace
 
 int main() {
@@ -51,6 +80,9 @@ int main() {
   if (int e = check_model<frictionctl::StickSlip>(30)) return e;
   if (int e = check_model<frictionctl::Dahl>(40)) return e;
   if (int e = check_model<frictionctl::LuGre>(50)) return e;
+  if (int e = check_model<frictionctl::ElastoPlastic>(70)) return e;
+  if (int e = check_elements<MaxwellSlip4>(80)) return e;
+  if (int e = check_elements<Gms3>(90)) return e;
   if (!frictionctl::Coulomb<float>().sticks(0.0f, 1.2f)) return 60;
   if (frictionctl::StickSlip<float>().sticks(0.0f, 0.0f, 2.0f)) return 61;
   return 0;
