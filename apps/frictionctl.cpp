@@ -89,7 +89,8 @@ struct ModelList {
   }
 };
 using FrictionModels = ModelList<fc::Coulomb<double>, fc::Dahl<double>, fc::LuGre<double>, fc::StickSlip<double>,
-                                 fc::Stribeck<double>>;
+                                 fc::Stribeck<double>, fc::ElastoPlastic<double>, fc::MaxwellSlipN<double>,
+                                 fc::GmsN<double>>;
 
 void run_curve(const CurveOptions& o) {
   if (!std::isfinite(o.v_min)) throw InputError("--v-min = " + fc::io::format_number(o.v_min) + ": must be finite");

@@ -68,6 +68,14 @@ std::vector<ParamType>& friction_registry() {
       param_type<StribeckParams<double>>("stribeck", "static Stribeck curve with viscous term, eq. (3)"),
       param_type<LuGreParams<double>>("lugre", "LuGre bristle model, eq. (4)/(22)-(23)"),
       param_type<StickSlipParams<double>>("stick-slip", "the composite stick-slip law, eq. (5)-(6)"),
+      param_type<ElastoPlasticParams<double>>("elasto-plastic",
+                                              "LuGre's bristle, purely elastic below z_ba (Dupont et al. 2002): no drift"),
+      param_type<MaxwellSlipN<double>::Params>("maxwell-slip",
+                                               "n elasto-slide elements (Lampaert et al. 2003): rate-independent "
+                                               "hysteresis with return-point memory"),
+      param_type<GmsN<double>::Params>("gms",
+                                       "generalized Maxwell-slip (Al-Bender et al. 2005): Stribeck sliding, "
+                                       "non-local memory in pre-sliding, frictional lag"),
   };
   return t;
 }
@@ -572,7 +580,7 @@ json text_value(const json& desc, const std::string& dotted, const std::string& 
 /// Units of a friction model's fields on a rotary plant (forces are torques, velocities angular).
 std::string rotary_unit(const std::string& u) {
   static const std::pair<const char*, const char*> map[] = {
-      {"N", "N m"}, {"m/s", "rad/s"}, {"N/m", "N m/rad"}, {"N s/m", "N m s/rad"}, {"m", "rad"}, {"1/m", "1/rad"}, {"s/m", "s/rad"}};
+      {"N", "N m"}, {"m/s", "rad/s"}, {"N/m", "N m/rad"}, {"N s/m", "N m s/rad"}, {"N/s", "N m/s"}, {"m", "rad"}, {"1/m", "1/rad"}, {"s/m", "s/rad"}};
   for (const auto& [lin, rot] : map)
     if (u == lin) return rot;
   return u;

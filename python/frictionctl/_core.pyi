@@ -6,7 +6,7 @@ import collections.abc
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['Cascade', 'ChainedPlant', 'Coulomb', 'CoulombMass', 'Dahl', 'InductionMotor', 'IntegrationError', 'LuGre', 'Maglev', 'NullController', 'Pendulum', 'Pid', 'SolverError', 'StickSlip', 'Stribeck', 'SuperTwisting', 'Switcher', 'Twisting', 'integrate', 'metrics', 'sundials_version']
+__all__: list[str] = ['Cascade', 'ChainedPlant', 'Coulomb', 'CoulombMass', 'Dahl', 'ElastoPlastic', 'Gms', 'InductionMotor', 'IntegrationError', 'LuGre', 'Maglev', 'MaxwellSlip', 'NullController', 'Pendulum', 'Pid', 'SolverError', 'StickSlip', 'Stribeck', 'SuperTwisting', 'Switcher', 'Twisting', 'integrate', 'metrics', 'sundials_version']
 class Stribeck:
     """
     Static Stribeck friction, eq. (3):
@@ -379,6 +379,32 @@ class Dahl:
         ...
     def __repr__(self) -> str:
         ...
+    def displacement_response(self, x: typing.Any, t: typing.Any = None, z0: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> tuple[numpy.typing.NDArray[numpy.float64], numpy.typing.NDArray[numpy.float64]]:
+        """
+        Internal state and friction force along a prescribed displacement history (position-driven
+        hysteresis).
+        
+        The displacement is taken piecewise linear between samples, so the velocity is constant on
+        each interval and every interval is one exact step. The force at a sample uses the velocity
+        of the interval ending there.
+        
+        Parameters
+        ----------
+        x : array_like, shape (n,)
+            Displacement samples [m].
+        t : array_like, shape (n,), optional
+            Strictly increasing sample times [s]; default 0, 1, 2, ...
+            (rate-independent models such as MaxwellSlip do not depend on it).
+        z0 : float, default 0
+            Initial internal state (the friction force F [N]).
+        
+        Returns
+        -------
+        z : ndarray, shape (n,)
+            Internal state at the samples.
+        F : ndarray, shape (n,)
+            Friction force at the samples [N].
+        """
     def dz(self, z: typing.Any, v: typing.Any) -> typing.Any:
         """
         Time derivative of the internal state, for use with any ODE solver (e.g. scipy's solve_ivp).
@@ -524,6 +550,32 @@ class LuGre:
         """
         Velocity-dependent bristle damping sigma1(v) [N s/m] (constant sigma1 when vd = 0).
         """
+    def displacement_response(self, x: typing.Any, t: typing.Any = None, z0: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> tuple[numpy.typing.NDArray[numpy.float64], numpy.typing.NDArray[numpy.float64]]:
+        """
+        Internal state and friction force along a prescribed displacement history (position-driven
+        hysteresis).
+        
+        The displacement is taken piecewise linear between samples, so the velocity is constant on
+        each interval and every interval is one exact step. The force at a sample uses the velocity
+        of the interval ending there.
+        
+        Parameters
+        ----------
+        x : array_like, shape (n,)
+            Displacement samples [m].
+        t : array_like, shape (n,), optional
+            Strictly increasing sample times [s]; default 0, 1, 2, ...
+            (rate-independent models such as MaxwellSlip do not depend on it).
+        z0 : float, default 0
+            Initial internal state (the mean bristle deflection z [m]).
+        
+        Returns
+        -------
+        z : ndarray, shape (n,)
+            Internal state at the samples.
+        F : ndarray, shape (n,)
+            Friction force at the samples [N].
+        """
     def dz(self, z: typing.Any, v: typing.Any) -> typing.Any:
         """
         Time derivative of the internal state, for use with any ODE solver (e.g. scipy's solve_ivp).
@@ -654,6 +706,608 @@ class LuGre:
         """
         Stribeck velocity [m/s]
         """
+class ElastoPlastic:
+    """
+    Elasto-plastic friction (Dupont, Hayward, Armstrong-Helouvry, Altpeter 2002): LuGre's
+    bristle, purely elastic below the break-away deflection z_ba, so that forces below
+    sigma0 z_ba cause no drift:
+    
+        dz/dt = v - alpha(z, v) |v| z / z_ss(v),   z_ss(v) = g(v) / sigma0
+        F = sigma0 z + sigma1 dz/dt + sigma2 v
+        alpha = 0 for |z| <= z_ba or sign(z) != sign(v), 1 for |z| >= z_ss, a half sine between
+    
+    Parameters
+    ----------
+    sigma0 : float, default 100000.0 [N/m]
+        bristle stiffness; allowed (0, inf).
+    sigma1 : float, default 316.22776601683796 [N s/m]
+        bristle (micro-)damping; allowed [0, inf).
+    sigma2 : float, default 0.4 [N s/m]
+        viscous friction coefficient; allowed [0, inf).
+    Fc : float, default 1.0 [N]
+        Coulomb (kinetic) friction level; allowed (0, inf).
+    Fs : float, default 1.5 [N]
+        stiction (breakaway) level, >= Fc; allowed (0, inf).
+    vs : float, default 0.001 [m/s]
+        Stribeck velocity; allowed (0, inf).
+    z_ba : float, default 9e-06 [m]
+        break-away deflection: purely elastic below it, < Fc/sigma0; allowed [0, inf).
+    
+    Notes
+    -----
+    F is the friction force opposing motion: a plant subtracts it, m x'' = ... - F.
+    Invalid values raise ValueError naming the field; unknown names raise KeyError.
+    """
+    name: typing.ClassVar[str] = 'elasto-plastic'
+    nz: typing.ClassVar[int] = 1
+    def __init__(self, **kwargs) -> None:
+        ...
+    def __repr__(self) -> str:
+        ...
+    def alpha(self, z: typing.Any, v: typing.Any) -> typing.Any:
+        """
+        The switch alpha(z, v) in [0, 1] (0: purely elastic).
+        """
+    def displacement_response(self, x: typing.Any, t: typing.Any = None, z0: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> tuple[numpy.typing.NDArray[numpy.float64], numpy.typing.NDArray[numpy.float64]]:
+        """
+        Internal state and friction force along a prescribed displacement history (position-driven
+        hysteresis).
+        
+        The displacement is taken piecewise linear between samples, so the velocity is constant on
+        each interval and every interval is one exact step. The force at a sample uses the velocity
+        of the interval ending there.
+        
+        Parameters
+        ----------
+        x : array_like, shape (n,)
+            Displacement samples [m].
+        t : array_like, shape (n,), optional
+            Strictly increasing sample times [s]; default 0, 1, 2, ...
+            (rate-independent models such as MaxwellSlip do not depend on it).
+        z0 : float, default 0
+            Initial internal state (the mean bristle deflection z [m]).
+        
+        Returns
+        -------
+        z : ndarray, shape (n,)
+            Internal state at the samples.
+        F : ndarray, shape (n,)
+            Friction force at the samples [N].
+        """
+    def dz(self, z: typing.Any, v: typing.Any) -> typing.Any:
+        """
+        Time derivative of the internal state, for use with any ODE solver (e.g. scipy's solve_ivp).
+        
+        Parameters
+        ----------
+        z : float or array_like
+            Internal state: the mean bristle deflection z [m].
+        v : float or array_like
+            Velocity [m/s].
+        
+        Returns
+        -------
+        float or ndarray
+            dz/dt.
+        """
+    def force(self, z: typing.Any, v: typing.Any) -> typing.Any:
+        """
+        Friction force for internal state z at velocity v (broadcast).
+        
+        Parameters
+        ----------
+        z : float or array_like
+            Internal state: the mean bristle deflection z [m].
+        v : float or array_like
+            Velocity [m/s].
+        
+        Returns
+        -------
+        float or ndarray
+            Friction force [N].
+        """
+    def g(self, v: typing.Any) -> typing.Any:
+        """
+        Stribeck level g(v) = Fc + (Fs - Fc) exp(-(v/vs)^2) [N].
+        """
+    def partials(self, z: typing.Any, v: typing.Any) -> dict:
+        """
+        Partial derivatives of dz/dt and F (a Jacobian for implicit solvers; 0 across sign jumps).
+        
+        Returns
+        -------
+        dict
+            Keys ``ddz_dz``, ``ddz_dv``, ``dF_dz``, ``dF_dv``, each float or ndarray.
+        """
+    def response(self, t: typing.Any, v: typing.Any, z0: typing.SupportsFloat | typing.SupportsIndex = 0.0, substeps: typing.SupportsInt | typing.SupportsIndex = 1) -> tuple[numpy.typing.NDArray[numpy.float64], numpy.typing.NDArray[numpy.float64]]:
+        """
+        Internal state and friction force along a prescribed velocity history.
+        
+        The velocity is taken piecewise linear between samples. Each step solves the state equation
+        exactly with the velocity frozen at the step's midpoint (an exponential-midpoint scheme):
+        unconditionally stable however stiff the model (sigma0 = 1e5 is fine at any step), exact for
+        constant velocity, and second order in the step for smoothly varying velocity.
+        
+        Parameters
+        ----------
+        t : array_like, shape (n,)
+            Strictly increasing sample times [s].
+        v : array_like, shape (n,)
+            Velocity at those times [m/s].
+        z0 : float, default 0
+            Initial internal state (the mean bristle deflection z [m]).
+        substeps : int, default 1
+            Exact steps per sample interval (more for coarse sampling).
+        
+        Returns
+        -------
+        z : ndarray, shape (n,)
+            Internal state at the sample times.
+        F : ndarray, shape (n,)
+            Friction force at the sample times [N].
+        """
+    def steady_force(self, v: typing.Any) -> typing.Any:
+        """
+        Friction in steady sliding at constant velocity.
+        
+        Parameters
+        ----------
+        v : float or array_like
+            Velocity [m/s].
+        
+        Returns
+        -------
+        float or ndarray
+            Steady friction force [N], same shape as `v`.
+        """
+    def steady_state(self, v: typing.Any) -> typing.Any:
+        """
+        Internal state reached in steady sliding at constant velocity v.
+        """
+    def z_ss(self, v: typing.Any) -> typing.Any:
+        """
+        Steady deflection z_ss(v) = g(v) / sigma0 [m].
+        """
+    @property
+    def Fc(self) -> typing.Any:
+        """
+        Coulomb (kinetic) friction level [N]
+        """
+    @property
+    def Fs(self) -> typing.Any:
+        """
+        stiction (breakaway) level, >= Fc [N]
+        """
+    @property
+    def params(self) -> dict:
+        """
+        All parameters as a dict.
+        """
+    @property
+    def sigma0(self) -> typing.Any:
+        """
+        bristle stiffness [N/m]
+        """
+    @property
+    def sigma1(self) -> typing.Any:
+        """
+        bristle (micro-)damping [N s/m]
+        """
+    @property
+    def sigma2(self) -> typing.Any:
+        """
+        viscous friction coefficient [N s/m]
+        """
+    @property
+    def vs(self) -> typing.Any:
+        """
+        Stribeck velocity [m/s]
+        """
+    @property
+    def z_ba(self) -> typing.Any:
+        """
+        break-away deflection: purely elastic below it, < Fc/sigma0 [m]
+        """
+class MaxwellSlip:
+    """
+    Maxwell-slip friction (Lampaert, Al-Bender, Swevers 2003): n elasto-slide elements in
+    parallel, each a spring k_i whose block slips at the force W_i. Rate-independent hysteresis
+    with return-point memory; the states are the element forces F_i:
+    
+        dF_i/dt = k_i v while sign(v) F_i < W_i, else 0
+        F = sum F_i + sigma2 v
+    
+    At most 8 elements (the capacity of this build).
+    
+    Parameters
+    ----------
+    k : array_like, default [50000.0,25000.0,16666.666666666668,12500.0] [N/m]
+        element stiffnesses k_i (1 to the capacity, as many as W); allowed (0, inf).
+    W : array_like, default [0.375,0.375,0.375,0.375] [N]
+        element saturation (slip) forces W_i; allowed (0, inf).
+    sigma2 : float, default 0.0 [N s/m]
+        viscous friction coefficient; allowed [0, inf).
+    
+    Notes
+    -----
+    F is the friction force opposing motion: a plant subtracts it, m x'' = ... - F.
+    Invalid values raise ValueError naming the field; unknown names raise KeyError.
+    """
+    capacity: typing.ClassVar[int] = 8
+    name: typing.ClassVar[str] = 'maxwell-slip'
+    def __init__(self, **kwargs) -> None:
+        ...
+    def __repr__(self) -> str:
+        ...
+    def displacement_response(self, x: typing.Any, t: typing.Any = None, z0: typing.Any = None) -> tuple[numpy.typing.NDArray[numpy.float64], numpy.typing.NDArray[numpy.float64]]:
+        """
+        Internal state and friction force along a prescribed displacement history (position-driven
+        hysteresis).
+        
+        The displacement is taken piecewise linear between samples, so the velocity is constant on
+        each interval and every interval is one exact step. The force at a sample uses the velocity
+        of the interval ending there.
+        
+        Parameters
+        ----------
+        x : array_like, shape (n,)
+            Displacement samples [m].
+        t : array_like, shape (n,), optional
+            Strictly increasing sample times [s]; default 0, 1, 2, ...
+            (rate-independent models such as MaxwellSlip do not depend on it).
+        z0 : array_like, shape (nz,), optional
+            Initial internal states; default all zero.
+        
+        Returns
+        -------
+        z : ndarray, shape (n, nz)
+            Internal states at the samples.
+        F : ndarray, shape (n,)
+            Friction force at the samples [N].
+        """
+    def dz(self, z: typing.Any, v: typing.Any) -> numpy.typing.NDArray[numpy.float64]:
+        """
+        Time derivative of the internal states (shape (..., nz)), for use with any ODE solver.
+        """
+    def force(self, z: typing.Any, v: typing.Any) -> typing.Any:
+        """
+        Friction force for internal states z at velocity v.
+        
+        Parameters
+        ----------
+        z : array_like, shape (..., nz)
+            Internal states (see state_names); the leading axes broadcast against v.
+        v : float or array_like
+            Velocity [m/s].
+        
+        Returns
+        -------
+        float or ndarray
+            Friction force [N], shape of the broadcast.
+        """
+    def partials(self, z: typing.Any, v: typing.Any) -> dict:
+        """
+        Partial derivatives of dz/dt and F within the current element modes.
+        
+        Returns
+        -------
+        dict
+            ``ddz_dz`` (..., nz, nz), ``ddz_dv`` (..., nz), ``dF_dz`` (..., nz), ``dF_dv`` (...).
+        """
+    def response(self, t: typing.Any, v: typing.Any, z0: typing.Any = None, substeps: typing.SupportsInt | typing.SupportsIndex = 1) -> tuple[numpy.typing.NDArray[numpy.float64], numpy.typing.NDArray[numpy.float64]]:
+        """
+        Internal states and friction force along a prescribed velocity history.
+        
+        The velocity is taken piecewise linear between samples. Each step solves the state equation
+        with the velocity frozen at the step's midpoint (an exponential-midpoint scheme; exact steps
+        for LuGre, Dahl, Maxwell-slip and GMS, see docs/friction.md for the elasto-plastic band):
+        unconditionally stable however stiff the model (sigma0 = 1e5 is fine at any step), exact for
+        constant velocity, and second order in the step for smoothly varying velocity.
+        
+        Parameters
+        ----------
+        t : array_like, shape (n,)
+            Strictly increasing sample times [s].
+        v : array_like, shape (n,)
+            Velocity at those times [m/s].
+        z0 : array_like, shape (nz,), optional
+            Initial internal states; default all zero (unloaded, every element sticking).
+        substeps : int, default 1
+            Exact steps per sample interval.
+        
+        Returns
+        -------
+        z : ndarray, shape (n, nz)
+            Internal states at the sample times.
+        F : ndarray, shape (n,)
+            Friction force at the sample times [N].
+        """
+    def steady_force(self, v: typing.Any) -> typing.Any:
+        """
+        Friction in steady sliding at constant velocity.
+        
+        Parameters
+        ----------
+        v : float or array_like
+            Velocity [m/s].
+        
+        Returns
+        -------
+        float or ndarray
+            Steady friction force [N], same shape as `v`.
+        """
+    def steady_state(self, v: typing.Any) -> numpy.typing.NDArray[numpy.float64]:
+        """
+        Internal states reached in steady sliding at constant velocity v (shape (..., nz)).
+        """
+    @property
+    def W(self) -> typing.Any:
+        """
+        element saturation (slip) forces W_i [N]
+        """
+    @property
+    def elements(self) -> int:
+        """
+        Number of elements n.
+        """
+    @property
+    def k(self) -> typing.Any:
+        """
+        element stiffnesses k_i (1 to the capacity, as many as W) [N/m]
+        """
+    @property
+    def nz(self) -> int:
+        """
+        Number of internal states in use (per element: the force, and for Gms its mode).
+        """
+    @property
+    def params(self) -> dict:
+        """
+        All parameters as a dict.
+        """
+    @property
+    def sigma2(self) -> typing.Any:
+        """
+        viscous friction coefficient [N s/m]
+        """
+    @property
+    def state_names(self) -> list[str]:
+        """
+        Names of the internal states, in order (as the trace columns of a simulation).
+        """
+    @property
+    def total_level(self) -> float:
+        """
+        sum W_i, the steady sliding level [N].
+        """
+class Gms:
+    """
+    Generalized Maxwell-slip friction, GMS (Al-Bender, Lampaert, Swevers 2005): n Maxwell-slip
+    elements whose slip levels follow a Stribeck curve s(v), with a slip law that makes the
+    force lag the curve. States per element: the force F_i and its mode m_i (0 stick, +-1 slip):
+    
+        s(v) = Fc + (Fs - Fc) exp(-(|v|/vs)^ds)
+        stick: dF_i/dt = k_i v until sign(v) F_i reaches alpha_i s(v)
+        slip:  dF_i/dt = C (m_i alpha_i - F_i / s(v)) until v goes through zero
+        F = sum F_i + (sigma1 / sum k_i) sum dF_i/dt + sigma2 v
+    
+    The modes change only at events: response() switches them itself; to integrate dz
+    yourself, call settle(z, v) after every step (or at the roots of mode_roots).
+    
+    At most 8 elements (the capacity of this build).
+    
+    Parameters
+    ----------
+    k : array_like, default [50000.0,25000.0,16666.666666666668,12500.0] [N/m]
+        element stiffnesses k_i (1 to the capacity, as many as alpha); allowed (0, inf).
+    alpha : array_like, default [0.25,0.25,0.25,0.25]
+        element shares alpha_i of the Stribeck curve, summing to 1; allowed (0, inf).
+    C : float, default 20.0 [N/s]
+        attraction parameter: rate of the slip law (frictional lag s(v)/C); allowed (0, inf).
+    Fc : float, default 1.0 [N]
+        Coulomb level of the Stribeck curve; allowed (0, inf).
+    Fs : float, default 1.5 [N]
+        static level of the Stribeck curve, >= Fc; allowed (0, inf).
+    vs : float, default 0.001 [m/s]
+        Stribeck velocity; allowed (0, inf).
+    ds : float, default 2.0
+        Stribeck exponent; allowed (0, inf).
+    sigma1 : float, default 0.0 [N s/m]
+        damping of the stuck contact, shared by the elements as k_i/K; allowed [0, inf).
+    sigma2 : float, default 0.4 [N s/m]
+        viscous friction coefficient; allowed [0, inf).
+    
+    Notes
+    -----
+    F is the friction force opposing motion: a plant subtracts it, m x'' = ... - F.
+    Invalid values raise ValueError naming the field; unknown names raise KeyError.
+    """
+    capacity: typing.ClassVar[int] = 8
+    name: typing.ClassVar[str] = 'gms'
+    def __init__(self, **kwargs) -> None:
+        ...
+    def __repr__(self) -> str:
+        ...
+    def displacement_response(self, x: typing.Any, t: typing.Any = None, z0: typing.Any = None) -> tuple[numpy.typing.NDArray[numpy.float64], numpy.typing.NDArray[numpy.float64]]:
+        """
+        Internal state and friction force along a prescribed displacement history (position-driven
+        hysteresis).
+        
+        The displacement is taken piecewise linear between samples, so the velocity is constant on
+        each interval and every interval is one exact step. The force at a sample uses the velocity
+        of the interval ending there.
+        
+        Parameters
+        ----------
+        x : array_like, shape (n,)
+            Displacement samples [m].
+        t : array_like, shape (n,), optional
+            Strictly increasing sample times [s]; default 0, 1, 2, ...
+            (rate-independent models such as MaxwellSlip do not depend on it).
+        z0 : array_like, shape (nz,), optional
+            Initial internal states; default all zero.
+        
+        Returns
+        -------
+        z : ndarray, shape (n, nz)
+            Internal states at the samples.
+        F : ndarray, shape (n,)
+            Friction force at the samples [N].
+        """
+    def dz(self, z: typing.Any, v: typing.Any) -> numpy.typing.NDArray[numpy.float64]:
+        """
+        Time derivative of the internal states (shape (..., nz)), for use with any ODE solver.
+        """
+    def force(self, z: typing.Any, v: typing.Any) -> typing.Any:
+        """
+        Friction force for internal states z at velocity v.
+        
+        Parameters
+        ----------
+        z : array_like, shape (..., nz)
+            Internal states (see state_names); the leading axes broadcast against v.
+        v : float or array_like
+            Velocity [m/s].
+        
+        Returns
+        -------
+        float or ndarray
+            Friction force [N], shape of the broadcast.
+        """
+    def mode_roots(self, z: typing.Any, v: typing.Any) -> numpy.typing.NDArray[numpy.float64]:
+        """
+        One function per element that crosses zero downwards at its next mode change (for an ODE
+        solver's event location): alpha_i s(v) - |F_i| while sticking, m_i v while slipping.
+        """
+    def partials(self, z: typing.Any, v: typing.Any) -> dict:
+        """
+        Partial derivatives of dz/dt and F within the current element modes.
+        
+        Returns
+        -------
+        dict
+            ``ddz_dz`` (..., nz, nz), ``ddz_dv`` (..., nz), ``dF_dz`` (..., nz), ``dF_dv`` (...).
+        """
+    def response(self, t: typing.Any, v: typing.Any, z0: typing.Any = None, substeps: typing.SupportsInt | typing.SupportsIndex = 1) -> tuple[numpy.typing.NDArray[numpy.float64], numpy.typing.NDArray[numpy.float64]]:
+        """
+        Internal states and friction force along a prescribed velocity history.
+        
+        The velocity is taken piecewise linear between samples. Each step solves the state equation
+        with the velocity frozen at the step's midpoint (an exponential-midpoint scheme; exact steps
+        for LuGre, Dahl, Maxwell-slip and GMS, see docs/friction.md for the elasto-plastic band):
+        unconditionally stable however stiff the model (sigma0 = 1e5 is fine at any step), exact for
+        constant velocity, and second order in the step for smoothly varying velocity.
+        
+        Parameters
+        ----------
+        t : array_like, shape (n,)
+            Strictly increasing sample times [s].
+        v : array_like, shape (n,)
+            Velocity at those times [m/s].
+        z0 : array_like, shape (nz,), optional
+            Initial internal states; default all zero (unloaded, every element sticking).
+        substeps : int, default 1
+            Exact steps per sample interval.
+        
+        Returns
+        -------
+        z : ndarray, shape (n, nz)
+            Internal states at the sample times.
+        F : ndarray, shape (n,)
+            Friction force at the sample times [N].
+        """
+    def s(self, v: typing.Any) -> typing.Any:
+        """
+        The Stribeck curve s(v) [N].
+        """
+    def settle(self, z: typing.Any, v: typing.Any) -> numpy.typing.NDArray[numpy.float64]:
+        """
+        States with the element modes re-decided at velocity v: a slipping element whose velocity
+        has reversed sticks, a sticking one at its slip level slips (its force set to the level).
+        """
+    def steady_force(self, v: typing.Any) -> typing.Any:
+        """
+        Friction in steady sliding at constant velocity.
+        
+        Parameters
+        ----------
+        v : float or array_like
+            Velocity [m/s].
+        
+        Returns
+        -------
+        float or ndarray
+            Steady friction force [N], same shape as `v`.
+        """
+    def steady_state(self, v: typing.Any) -> numpy.typing.NDArray[numpy.float64]:
+        """
+        Internal states reached in steady sliding at constant velocity v (shape (..., nz)).
+        """
+    @property
+    def C(self) -> typing.Any:
+        """
+        attraction parameter: rate of the slip law (frictional lag s(v)/C) [N/s]
+        """
+    @property
+    def Fc(self) -> typing.Any:
+        """
+        Coulomb level of the Stribeck curve [N]
+        """
+    @property
+    def Fs(self) -> typing.Any:
+        """
+        static level of the Stribeck curve, >= Fc [N]
+        """
+    @property
+    def alpha(self) -> typing.Any:
+        """
+        element shares alpha_i of the Stribeck curve, summing to 1 [-]
+        """
+    @property
+    def ds(self) -> typing.Any:
+        """
+        Stribeck exponent [-]
+        """
+    @property
+    def elements(self) -> int:
+        """
+        Number of elements n.
+        """
+    @property
+    def k(self) -> typing.Any:
+        """
+        element stiffnesses k_i (1 to the capacity, as many as alpha) [N/m]
+        """
+    @property
+    def nz(self) -> int:
+        """
+        Number of internal states in use (per element: the force, and for Gms its mode).
+        """
+    @property
+    def params(self) -> dict:
+        """
+        All parameters as a dict.
+        """
+    @property
+    def sigma1(self) -> typing.Any:
+        """
+        damping of the stuck contact, shared by the elements as k_i/K [N s/m]
+        """
+    @property
+    def sigma2(self) -> typing.Any:
+        """
+        viscous friction coefficient [N s/m]
+        """
+    @property
+    def state_names(self) -> list[str]:
+        """
+        Names of the internal states, in order (as the trace columns of a simulation).
+        """
+    @property
+    def vs(self) -> typing.Any:
+        """
+        Stribeck velocity [m/s]
+        """
 class InductionMotor:
     """
     Field-oriented induction motor with friction, eq. (21)-(23):
@@ -664,8 +1318,10 @@ class InductionMotor:
     
     Parameters
     ----------
-    friction : LuGre, Dahl, Coulomb, Stribeck or StickSlip, optional
-        Friction model acting on the velocity state; default LuGre with its default parameters.
+    friction : LuGre, Dahl, Coulomb, Stribeck, StickSlip, ElastoPlastic, MaxwellSlip or Gms, optional
+        Friction model acting on the velocity state; default LuGre with its default parameters. The state holds the
+        friction model's states last: for MaxwellSlip and Gms room for all of their capacity
+        (unused element states stay 0).
     J : float, default 0.01 [kg m^2]
         rotor inertia; allowed (0, inf).
     K_T : float, default 1.0 [N m/A]
@@ -830,8 +1486,10 @@ class CoulombMass:
     
     Parameters
     ----------
-    friction : LuGre, Dahl, Coulomb, Stribeck or StickSlip, optional
-        Friction model acting on the velocity state; default Coulomb (with stiction) with its default parameters.
+    friction : LuGre, Dahl, Coulomb, Stribeck, StickSlip, ElastoPlastic, MaxwellSlip or Gms, optional
+        Friction model acting on the velocity state; default Coulomb (with stiction) with its default parameters. The state holds the
+        friction model's states last: for MaxwellSlip and Gms room for all of their capacity
+        (unused element states stay 0).
     m : float, default 1.0
         mass; allowed (0, inf).
     alpha : float, default 1.0
@@ -2203,19 +2861,39 @@ class Switcher:
         """
 class SolverError(IntegrationError):
     pass
-def _describe(arg0: str) -> str:
+def _describe(name_or_desc: str, is_desc: bool = False) -> str:
+    ...
+def _normalize(arg0: str) -> str:
+    ...
+def _parse_grid(key: str, text: str) -> list[float]:
+    ...
+def _parse_spec(arg0: str) -> None:
+    ...
+def _parts() -> dict:
+    ...
+def _preset(arg0: str) -> str:
     ...
 def _read_trace_csv(arg0: str) -> tuple[list[str], dict]:
     ...
-def _rhs_seconds(name: str, overrides: collections.abc.Sequence[tuple[str, typing.Any]], n: typing.SupportsInt | typing.SupportsIndex = 1000000) -> float:
+def _rhs_seconds(name_or_desc: str, is_desc: bool, overrides: str, n: typing.SupportsInt | typing.SupportsIndex = 1000000, options_json: str = '{}') -> float:
     ...
-def _run(name: str, overrides: collections.abc.Sequence[tuple[str, typing.Any]], options_json: str) -> tuple[dict, str, float]:
+def _run(name_or_desc: str, is_desc: bool, overrides: str, options_json: str, progress: typing.Any = None) -> tuple[dict, str, float]:
     ...
 def _scenario_names() -> list[str]:
     ...
+def _signal(section: str, t: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> tuple[numpy.typing.NDArray[numpy.float64], numpy.typing.NDArray[numpy.float64], list[float]]:
+    ...
+def _spec_holds(arg0: str, arg1: str) -> bool:
+    ...
+def _sweep_expand(description: str, spec: str) -> str:
+    ...
+def _sweep_run(description: str, rows: str, options: str, jobs: typing.SupportsInt | typing.SupportsIndex, progress: typing.Any = None) -> tuple[str, bool]:
+    ...
+def _with_values(arg0: str, arg1: str) -> str:
+    ...
 def _write_text(arg0: str, arg1: str) -> None:
     ...
-def _write_trace_csv(path: str, names: collections.abc.Sequence[str], columns: collections.abc.Sequence[typing.Annotated[numpy.typing.ArrayLike, numpy.float64]]) -> None:
+def _write_trace(path: str, names: collections.abc.Sequence[str], columns: collections.abc.Sequence[typing.Annotated[numpy.typing.ArrayLike, numpy.float64]], sidecar_text: str, with_sidecar: bool) -> None:
     ...
 def integrate(plant: typing.Any, x0: typing.Any, t: typing.Any, u: typing.Any = 0.0, d: typing.Any = 0.0, method: str = 'cvode', rtol: typing.SupportsFloat | typing.SupportsIndex = 1e-06, atol: typing.Any = 1e-09, max_step: typing.SupportsFloat | typing.SupportsIndex = 0.0, max_steps: typing.SupportsInt | typing.SupportsIndex = 100000, lmm: str = 'bdf', jacobian: str = 'auto', init_step: typing.SupportsFloat | typing.SupportsIndex = 0.0, kernels: str = 'eigen', jac_eval_frequency: typing.SupportsInt | typing.SupportsIndex = 10) -> typing.Any:
     """
@@ -2265,7 +2943,8 @@ def integrate(plant: typing.Any, x0: typing.Any, t: typing.Any, u: typing.Any = 
     stats : dict
         Solver statistics: steps, rhs_evals, lin_rhs_evals (RHS calls for difference-quotient
         Jacobians), total_rhs_evals, jac_evals, lin_setups, err_test_fails, nonlin_iters,
-        nonlin_conv_fails, last_step, last_order, method, jacobian.
+        nonlin_conv_fails, last_step, last_order, method, jacobian; with a Gms friction model also
+        friction_mode_switches (its element modes switch at CVODE's roots, or after every RK4 step).
     
     Raises
     ------

@@ -31,7 +31,8 @@ __all__ = ["Loop", "Schedule", "Signal", "Sines", "Constant", "Step", "Ramp", "C
 _PLANTS = {"CoulombMass": "coulomb-mass", "Pendulum": "pendulum", "InductionMotor": "induction-motor",
            "Maglev": "maglev"}
 _FRICTION = {"Coulomb": "coulomb", "Dahl": "dahl", "Stribeck": "stribeck", "LuGre": "lugre",
-             "StickSlip": "stick-slip"}
+             "StickSlip": "stick-slip", "ElastoPlastic": "elasto-plastic", "MaxwellSlip": "maxwell-slip",
+             "Gms": "gms"}
 _CONTROLLERS = {"Cascade": "ihosmc", "Twisting": "twisting", "SuperTwisting": "super-twisting", "Pid": "pid",
                 "NullController": "none"}
 

@@ -124,6 +124,16 @@ void check_signals() {
   if (PyErr_CheckSignals() != 0) throw py::error_already_set();
 }
 
+/// CVODE root function of a friction model's element modes (GMS), on a PlantSystem's plant.
+template <typename Ode>
+int mode_roots(double /*t*/, const double* x, double* g, void* user) {
+  const auto& plant = static_cast<Ode*>(user)->system().plant;
+  using Plant = std::decay_t<decltype(plant)>;
+  const Eigen::Map<const typename Plant::State> xs(x);
+  fc::friction_mode_roots(plant, xs, g);
+  return 0;
+}
+
 template <typename Plant>
 py::tuple run(const Plant& plant, const Request& r) {
   using State = typename Plant::State;
@@ -141,6 +151,12 @@ py::tuple run(const Plant& plant, const Request& r) {
   auto put = [&](std::size_t k, const State& x) {
     for (int i = 0; i < n; ++i) X.mutable_at(static_cast<py::ssize_t>(k), i) = x(i);
   };
+  // Element modes of the friction model (GMS): settled at the start, at CVODE's roots and after
+  // every RK4 step.
+  constexpr bool modes = fc::has_friction_modes<Plant>::value;
+  long mode_switches = 0;
+  if constexpr (modes)
+    if (fc::settle_friction_modes(plant, x0)) ++mode_switches;
   put(0, x0);
   py::dict stats;
   auto sys = fc::make_plant_system(plant, SignalRef{&r.u}, SignalRef{&r.d});
@@ -151,10 +167,24 @@ py::tuple run(const Plant& plant, const Request& r) {
     if (!r.opt.atol_vec.empty() && static_cast<int>(r.opt.atol_vec.size()) != n)
       throw py::value_error("atol has " + std::to_string(r.opt.atol_vec.size()) + " components: the plant has " +
                             std::to_string(n) + " states");
-    fc::CvodeOde<decltype(sys)> ode(sys, r.t.front(), x0, r.opt, analytic);
+    using Ode = fc::CvodeOde<decltype(sys)>;
+    Ode ode(sys, r.t.front(), x0, r.opt, analytic);
     if (nt > 1) ode.solver().set_stop_time(r.t.back());
+    if constexpr (modes) {
+      static const std::vector<int> falling(static_cast<std::size_t>(fc::friction_mode_root_count<Plant>()), -1);
+      ode.solver().set_roots(fc::friction_mode_root_count<Plant>(), &mode_roots<Ode>, falling.data());
+    }
     for (std::size_t k = 1; k < nt; ++k) {
-      ode.advance(r.t[k]);
+      while (ode.advance(r.t[k]) == fc::CvodeStatus::root) {
+        if constexpr (modes) {
+          State xr = ode.state();
+          if (fc::settle_friction_modes(plant, xr)) {
+            ++mode_switches;
+            ode.reinit(ode.t(), xr);
+            ode.solver().set_stop_time(r.t.back());
+          }
+        }
+      }
       put(k, ode.state());
       check_signals();
     }
@@ -179,7 +209,15 @@ py::tuple run(const Plant& plant, const Request& r) {
     for (std::size_t k = 1; k < nt; ++k) {
       const double dt = r.t[k] - r.t[k - 1];
       const long m = r.opt.max_step > 0 ? std::max(1L, static_cast<long>(std::ceil(dt / r.opt.max_step - 1e-9))) : 1L;
-      fc::rk4_integrate(f, r.t[k - 1], r.t[k], x, static_cast<int>(m));
+      if constexpr (modes) {
+        const double h = dt / static_cast<double>(m);
+        for (long i = 0; i < m; ++i) {
+          fc::rk4_integrate(f, r.t[k - 1] + i * h, i + 1 == m ? r.t[k] : r.t[k - 1] + (i + 1) * h, x, 1);
+          if (fc::settle_friction_modes(plant, x)) ++mode_switches;
+        }
+      } else {
+        fc::rk4_integrate(f, r.t[k - 1], r.t[k], x, static_cast<int>(m));
+      }
       steps += m;
       if (!x.allFinite())
         throw fc::CvodeError("RK4 state became non-finite between t=" + std::to_string(r.t[k - 1]) + " and t=" +
@@ -194,6 +232,7 @@ py::tuple run(const Plant& plant, const Request& r) {
     stats["rhs_evals"] = 4 * steps;
     stats["total_rhs_evals"] = 4 * steps;
   }
+  if (modes) stats["friction_mode_switches"] = mode_switches;
   return py::make_tuple(py::array_t<double>(static_cast<py::ssize_t>(nt), r.t.data()), X, stats);
 }
 
@@ -298,7 +337,8 @@ x : ndarray, shape (nt, nx)
 stats : dict
     Solver statistics: steps, rhs_evals, lin_rhs_evals (RHS calls for difference-quotient
     Jacobians), total_rhs_evals, jac_evals, lin_setups, err_test_fails, nonlin_iters,
-    nonlin_conv_fails, last_step, last_order, method, jacobian.
+    nonlin_conv_fails, last_step, last_order, method, jacobian; with a Gms friction model also
+    friction_mode_switches (its element modes switch at CVODE's roots, or after every RK4 step).
 
 Raises
 ------

@@ -92,8 +92,15 @@ FrictionPlant<PlantT> make_friction_plant(const py::object& fr, const typename F
     return {PlantT<double, fc::Stribeck<double>>(p, fr.cast<fc::Stribeck<double>>())};
   if (py::isinstance<fc::StickSlip<double>>(fr))
     return {PlantT<double, fc::StickSlip<double>>(p, fr.cast<fc::StickSlip<double>>())};
-  throw py::type_error("friction must be a frictionctl friction model (LuGre, Dahl, Coulomb, Stribeck, StickSlip), got " +
-                       std::string(py::str(py::type::of(fr).attr("__name__"))));
+  if (py::isinstance<fc::ElastoPlastic<double>>(fr))
+    return {PlantT<double, fc::ElastoPlastic<double>>(p, fr.cast<fc::ElastoPlastic<double>>())};
+  if (py::isinstance<fc::MaxwellSlipN<double>>(fr))
+    return {PlantT<double, fc::MaxwellSlipN<double>>(p, fr.cast<fc::MaxwellSlipN<double>>())};
+  if (py::isinstance<fc::GmsN<double>>(fr)) return {PlantT<double, fc::GmsN<double>>(p, fr.cast<fc::GmsN<double>>())};
+  throw py::type_error(
+      "friction must be a frictionctl friction model (LuGre, Dahl, Coulomb, Stribeck, StickSlip, ElastoPlastic, "
+      "MaxwellSlip, Gms), got " +
+      std::string(py::str(py::type::of(fr).attr("__name__"))));
 }
 
 const char* kStateDoc =
@@ -187,9 +194,14 @@ void bind_friction_plant(py::module_& m, const char* py_name, const char* cli_na
   using P = typename W::Params;
   const std::string doc = summary +
                           "\n\nParameters\n----------\n"
-                          "friction : LuGre, Dahl, Coulomb, Stribeck or StickSlip, optional\n"
+                          "friction : LuGre, Dahl, Coulomb, Stribeck, StickSlip, ElastoPlastic, MaxwellSlip or Gms, "
+                          "optional\n"
                           "    Friction model acting on the velocity state; default " +
-                          default_friction + " with its default parameters.\n" + params_doc<P>();
+                          default_friction +
+                          " with its default parameters. The state holds the\n"
+                          "    friction model's states last: for MaxwellSlip and Gms room for all of their capacity\n"
+                          "    (unused element states stay 0).\n" +
+                          params_doc<P>();
   py::class_<W> cls(m, py_name, doc.c_str());
   cls.def(py::init([](const py::object& friction, const py::kwargs& kw) {
             return make_friction_plant<PlantT, Default>(friction, params_from_kwargs<P>(kw));

@@ -24,7 +24,8 @@ template <template <typename, typename> class PlantT>
 struct FrictionPlant {
   using Variant = std::variant<PlantT<double, LuGre<double>>, PlantT<double, Dahl<double>>,
                                PlantT<double, Coulomb<double>>, PlantT<double, Stribeck<double>>,
-                               PlantT<double, StickSlip<double>>>;
+                               PlantT<double, StickSlip<double>>, PlantT<double, ElastoPlastic<double>>,
+                               PlantT<double, MaxwellSlipN<double>>, PlantT<double, GmsN<double>>>;
   using Params = typename std::variant_alternative_t<0, Variant>::Params;
   Variant v;
 

@@ -332,7 +332,7 @@ def test_describe_works_on_any_loop_with_units_of_the_plant():
     assert units["Fc"] == "N m" and units["sigma0"] == "N m/rad"
     assert d["parameters"]["friction"][0] == {"name": "model", "value": "dahl", "unit": "",
                                               "doc": d["parameters"]["friction"][0]["doc"],
-                                              "range": "coulomb|dahl|stribeck|lugre|stick-slip"}
+                                              "range": "coulomb|dahl|stribeck|lugre|stick-slip|elasto-plastic|maxwell-slip|gms"}
     assert {p["name"] for p in fc.describe("coulomb-mass")["parameters"]["friction"]} >= {"Fc", "Fs"}
     assert fc.describe("coulomb-mass")["parameters"]["friction"][1]["unit"] == "N"
 

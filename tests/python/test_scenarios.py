@@ -37,7 +37,8 @@ def test_list_names_the_four_scenarios(cli):
     lines = dict(line.split(": ", 1) for line in parts.splitlines())
     assert lines["plant types"].split(", ") == fc.parts()["plants"] == [
         "coulomb-mass", "pendulum", "induction-motor", "maglev"]
-    assert lines["friction models"].split(", ") == ["coulomb", "dahl", "stribeck", "lugre", "stick-slip"]
+    assert lines["friction models"].split(", ") == ["coulomb", "dahl", "stribeck", "lugre", "stick-slip",
+                                                    "elasto-plastic", "maxwell-slip", "gms"]
     assert lines["controller types"].split(", ") == ["ihosmc", "twisting", "super-twisting", "pid", "none"]
     assert lines["signal terms"].split(", ") == ["sines", "constant", "step", "ramp", "chirp", "table"]
 

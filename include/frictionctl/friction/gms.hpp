@@ -15,7 +15,8 @@
 // that sigma1 is the total damping of the fully stuck contact (as LuGre's sigma1).
 //
 // The stick/slip mode of each element is part of the state: z = [F_1, m_1, F_2, m_2, ...] with
-// m_i in {-1, 0, +1} (0: sticking). The modes change only at events, never by integration
+// m_i in {-1, 0, +1} (0: sticking), read as the nearest of the three (an integrator may carry a
+// mode as 1e-40 instead of 0). The modes change only at events, never by integration
 // (their derivative is 0): whoever integrates the state calls settle(z, v) after each step, or at
 // the roots of mode_roots(z, v), which is what frictionctl's simulators do; advance() does it
 // itself. N is the capacity; elements n..N-1 (beyond the parameters' length) stay at zero.
@@ -104,6 +105,11 @@ class Gms {
   int elements() const noexcept { return static_cast<int>(p_.k.size()); }
   int active_states() const noexcept { return 2 * elements(); }
 
+  /// The mode a state component stands for: -1, 0 (sticking) or +1, the nearest of the three.
+  static Scalar mode_of(Scalar m) noexcept {
+    return m > Scalar(0.5) ? Scalar(1) : (m < Scalar(-0.5) ? Scalar(-1) : Scalar(0));
+  }
+
   /// The Stribeck curve s(v) > 0.
   Scalar s(Scalar v) const noexcept {
     using std::abs;
@@ -166,10 +172,10 @@ class Gms {
     for (int i = 0; i < N; ++i) {
       if (i >= elements()) {
         g[i] = Scalar(1);
-      } else if (z(2 * i + 1) == Scalar(0)) {
+      } else if (mode_of(z(2 * i + 1)) == Scalar(0)) {
         g[i] = p_.alpha(i) * sv - abs(z(2 * i));
       } else {
-        g[i] = sign(z(2 * i + 1)) * v;
+        g[i] = mode_of(z(2 * i + 1)) * v;
       }
     }
   }
@@ -184,7 +190,7 @@ class Gms {
     for (int i = 0; i < elements(); ++i) {
       Scalar& F = z(2 * i);
       Scalar& m = z(2 * i + 1);
-      const Scalar m0 = sign(m);
+      const Scalar m0 = mode_of(m);
       Scalar mode = m0;
       if (mode != Scalar(0) && mode * sgn < Scalar(0)) mode = Scalar(0);
       if (mode == Scalar(0) && sgn != Scalar(0)) {
@@ -208,7 +214,7 @@ class Gms {
     using std::exp;
     State out = z;
     settle(out, v);
-    if (!(h > Scalar(0))) return out;
+    if (!(h > Scalar(0))) return out;  // (settle wrote every mode as exactly -1, 0 or +1)
     const Scalar sgn = sign(v), sv = s(v);
     for (int i = 0; i < elements(); ++i) {
       Scalar& F = out(2 * i);
@@ -242,7 +248,7 @@ class Gms {
     Scalar drate_dv = Scalar(0);
     for (int i = 0; i < elements(); ++i) {
       const int j = 2 * i;
-      if (z(j + 1) == Scalar(0)) {
+      if (mode_of(z(j + 1)) == Scalar(0)) {
         P.ddz_dv(j) = p_.k(i);
       } else {
         P.ddz_dz(j, j) = -p_.C / sv;
@@ -257,8 +263,9 @@ class Gms {
 
  private:
   Scalar rate(int i, Scalar F, Scalar m, Scalar v, Scalar sv) const noexcept {
-    if (m == Scalar(0)) return p_.k(i) * v;
-    return p_.C * (sign(m) * p_.alpha(i) - F / sv);
+    const Scalar mode = mode_of(m);
+    if (mode == Scalar(0)) return p_.k(i) * v;
+    return p_.C * (mode * p_.alpha(i) - F / sv);
   }
 
   /// sigma1 / K: the damping force per unit of sum dF_i/dt.
@@ -269,5 +276,9 @@ class Gms {
 
   Params p_{};
 };
+
+/// GMS with the run-time element count of loop descriptions and Python (up to kElementCapacity).
+template <typename Scalar = double>
+using GmsN = Gms<Scalar, kElementCapacity>;
 
 }  // namespace frictionctl

@@ -168,4 +168,12 @@ class MaxwellSlip {
   Params p_{};
 };
 
+/// The element capacity of the multi-element models as loop descriptions, the CLI and Python
+/// build them (MaxwellSlipN, GmsN): up to this many elements, chosen at run time. C++ code
+/// instantiates MaxwellSlip<Scalar, N> with the N it needs.
+inline constexpr int kElementCapacity = 8;
+
+template <typename Scalar = double>
+using MaxwellSlipN = MaxwellSlip<Scalar, kElementCapacity>;
+
 }  // namespace frictionctl

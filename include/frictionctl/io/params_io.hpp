@@ -106,6 +106,18 @@ void assign_json(T& member, const nlohmann::json& v, const std::string& what) {
       out.push_back(static_cast<typename T::value_type>(x.get<double>()));
     }
     member = std::move(out);
+  } else if constexpr (T::RowsAtCompileTime == Eigen::Dynamic) {
+    // Eigen vector of run-time length with a fixed capacity (BoundedVec): 1 to capacity numbers
+    constexpr int cap = T::MaxRowsAtCompileTime;
+    if (!v.is_array() || v.empty() || v.size() > static_cast<std::size_t>(cap))
+      throw std::invalid_argument(what + ": expected an array of 1 to " + std::to_string(cap) + " numbers, got " +
+                                  short_dump(v));
+    T out(static_cast<Eigen::Index>(v.size()));
+    for (std::size_t i = 0; i < v.size(); ++i) {
+      if (!v[i].is_number()) throw std::invalid_argument(what + ": expected numbers, got " + short_dump(v));
+      out(static_cast<Eigen::Index>(i)) = static_cast<typename T::Scalar>(v[i].get<double>());
+    }
+    member = out;
   } else {  // Eigen fixed-size vector: a JSON array of the same length, or one number for every entry
     const auto n = static_cast<std::size_t>(member.size());
     if (v.is_number()) {

@@ -62,7 +62,65 @@ Scalar position_gain(const Friction& fr, Scalar v, Scalar q, Scalar f_applied) n
   }
 }
 
+template <typename Fr, typename = void>
+struct has_friction_modes : std::false_type {};
+template <typename Fr>
+struct has_friction_modes<Fr, std::void_t<decltype(Fr::n_roots),
+                                          decltype(std::declval<const Fr&>().settle(
+                                              std::declval<typename Fr::State&>(), typename Fr::scalar_type(0)))>>
+    : std::true_type {};
+
 }  // namespace detail
+
+/// True for a plant whose friction model switches discrete element modes at events (GMS): whoever
+/// integrates the plant calls settle_friction_modes after each step, or at the roots of
+/// friction_mode_roots (the simulators do).
+template <typename Plant, typename = void>
+struct has_friction_modes : std::false_type {};
+template <typename Plant>
+struct has_friction_modes<Plant, std::void_t<typename Plant::friction_type>>
+    : detail::has_friction_modes<typename Plant::friction_type> {};
+
+/// Number of root functions of friction_mode_roots (0 without modes).
+template <typename Plant>
+constexpr int friction_mode_root_count() noexcept {
+  if constexpr (has_friction_modes<Plant>::value) {
+    return Plant::friction_type::n_roots;
+  } else {
+    return 0;
+  }
+}
+
+/// The friction model's mode root functions at plant state x (friction states last, velocity at
+/// Plant::velocity_index): each crosses zero downwards at an element's next mode change.
+template <typename Plant, typename X, typename Scalar>
+void friction_mode_roots(const Plant& plant, const X& x, Scalar* g) noexcept {
+  if constexpr (has_friction_modes<Plant>::value) {
+    using Fr = typename Plant::friction_type;
+    const typename Fr::State z = x.template segment<Fr::nz>(Plant::nx - Fr::nz);
+    plant.friction().mode_roots(z, x(Plant::velocity_index), g);
+  } else {
+    (void)plant;
+    (void)x;
+    (void)g;
+  }
+}
+
+/// Re-decides the friction element modes in plant state x; returns whether any changed.
+template <typename Plant, typename X>
+bool settle_friction_modes(const Plant& plant, X& x) noexcept {
+  if constexpr (has_friction_modes<Plant>::value) {
+    using Fr = typename Plant::friction_type;
+    typename Fr::State z = x.template segment<Fr::nz>(Plant::nx - Fr::nz);
+    const bool changed = plant.friction().settle(z, x(Plant::velocity_index));
+    if (changed) x.template segment<Fr::nz>(Plant::nx - Fr::nz) = z;
+    return changed;
+  } else {
+    (void)plant;
+    (void)x;
+    return false;
+  }
+}
 
 /// Placeholder friction type of plants whose friction is written into their own equations
 /// (the pendulum's eq. (20), the maglev's hysteresis eq. (26)): no internal states.

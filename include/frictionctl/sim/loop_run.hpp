@@ -47,9 +47,42 @@ Schedule<N> build_schedule(const json& desc);  // loop_controllers.cpp (N = 2, 3
 /// The reference or disturbance section as a signal sum.
 SignalSum build_signal(const json& section, const std::string& prefix);  // loop.cpp
 
+template <typename T, typename = void>
+struct has_friction_model : std::false_type {};
+template <typename T>
+struct has_friction_model<T, std::void_t<typename T::friction_type::Params>> : std::true_type {};
+
 /// Trace column names of the plant's states: x1..x_chain, then the states after the chain (x3 of
 /// the maglev), then the friction states (z, or z1..zn).
 std::vector<std::string> state_names(int nx, int n_plant, int nz);
+
+template <typename Fr, typename = void>
+struct has_element_states : std::false_type {};
+template <typename Fr>
+struct has_element_states<Fr, std::void_t<decltype(Fr::element_states), decltype(std::declval<const Fr&>().elements())>>
+    : std::true_type {};
+
+/// state_names for a plant, with the friction model's element states named per element (F1, m1,
+/// F2, ... for GMS) and the unused ones of its capacity named "" (no trace column).
+template <typename Plant>
+std::vector<std::string> plant_state_names(const Plant& plant) {
+  constexpr int nz = has_friction_model<Plant>::value ? Plant::friction_type::nz : 0;
+  std::vector<std::string> names = state_names(Plant::nx, Plant::nx - nz, nz);
+  if constexpr (nz > 0) {
+    using Fr = typename Plant::friction_type;
+    if constexpr (has_element_states<Fr>::value) {
+      constexpr int per = Fr::states_per_element;
+      const int used = plant.friction().elements();
+      for (int i = 0; i < Fr::capacity; ++i)
+        for (int j = 0; j < per; ++j)
+          names[static_cast<std::size_t>(Plant::nx - nz + i * per + j)] =
+              i < used ? std::string(Fr::element_states[j]) + std::to_string(i + 1) : std::string();
+    }
+  } else {
+    (void)plant;
+  }
+  return names;
+}
 
 /// A closed loop that logs the (t, X) of its deriv() calls, for timing the RHS on a real run.
 /// Calls are kept in blocks of 1024 consecutive ones; when the log is full, every other block is
@@ -108,11 +141,6 @@ struct RhsRecorder : Loop {
   std::shared_ptr<Log> log;  // shared: simulate() works on copies
 };
 
-template <typename T, typename = void>
-struct has_friction_model : std::false_type {};
-template <typename T>
-struct has_friction_model<T, std::void_t<typename T::friction_type::Params>> : std::true_type {};
-
 /// Runs a description on the plant type Plant (its friction model included in the type).
 template <typename Plant>
 struct PlantRunner {
@@ -133,14 +161,13 @@ struct PlantRunner {
                           build_signal(desc.at("disturbance"), "disturbance"));
   }
 
-  static SimSpec spec(RunControl* control = nullptr) {
-    constexpr int nz = has_friction_model<Plant>::value ? Plant::friction_type::nz : 0;
-    return SimSpec{state_names(Plant::nx, Plant::nx - nz, nz), {}, control};
+  static SimSpec spec(const Plant& plant, RunControl* control = nullptr) {
+    return SimSpec{plant_state_names(plant), {}, control};
   }
 
   static RunResult run(const json& desc, const RunSettings& opt, RunControl* control) {
     const auto loop = make_loop(desc);
-    return simulate(loop, loop.plant().initial_state(), opt, spec(control));
+    return simulate(loop, loop.plant().initial_state(), opt, spec(loop.plant(), control));
   }
 
   // Replays the right-hand-side calls of a run with `opt` (continuous controller), in their
@@ -151,7 +178,7 @@ struct PlantRunner {
     RhsRecorder<Loop> rec(make_loop(desc));
     opt.sample_time = 0.0;
     try {
-      simulate(rec, rec.plant().initial_state(), opt, spec());
+      simulate(rec, rec.plant().initial_state(), opt, spec(rec.plant()));
     } catch (const SolverFailure&) {
       // a run that fails part-way still recorded the calls up to there
     }
@@ -209,13 +236,26 @@ ParamType param_type(std::string name, std::string summary) {
   return {std::move(name), std::move(summary), &defaults_of<P>, &normalize_as<P>, &describe_as<P>};
 }
 
+template <typename P, typename = void>
+struct has_velocity_index : std::false_type {};
+template <typename P>
+struct has_velocity_index<P, std::void_t<decltype(P::velocity_index)>> : std::true_type {};
+
+/// Every library friction model on PlantT. GMS switches its element modes at velocity reversals,
+/// so it needs the plant to say which state is the velocity (velocity_index): a plant of one's own
+/// without it is compiled with the other models only.
 template <template <typename, typename> class PlantT>
 std::vector<ModelRunner> library_model_runners() {
-  return {{Coulomb<double>::name, runner_of<PlantT<double, Coulomb<double>>>()},
+  std::vector<ModelRunner> r{{Coulomb<double>::name, runner_of<PlantT<double, Coulomb<double>>>()},
           {Dahl<double>::name, runner_of<PlantT<double, Dahl<double>>>()},
           {Stribeck<double>::name, runner_of<PlantT<double, Stribeck<double>>>()},
           {LuGre<double>::name, runner_of<PlantT<double, LuGre<double>>>()},
-          {StickSlip<double>::name, runner_of<PlantT<double, StickSlip<double>>>()}};
+          {StickSlip<double>::name, runner_of<PlantT<double, StickSlip<double>>>()},
+          {ElastoPlastic<double>::name, runner_of<PlantT<double, ElastoPlastic<double>>>()},
+          {MaxwellSlipN<double>::name, runner_of<PlantT<double, MaxwellSlipN<double>>>()}};
+  if constexpr (has_velocity_index<PlantT<double, GmsN<double>>>::value)
+    r.push_back({GmsN<double>::name, runner_of<PlantT<double, GmsN<double>>>()});
+  return r;
 }
 
 const std::vector<ModelRunner>& coulomb_mass_runners();

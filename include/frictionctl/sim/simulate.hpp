@@ -10,6 +10,8 @@
 // With stick_slip = "events" (continuous mode, CVODE, a plant with Coulomb stiction) the stick and
 // slide phases are tracked exactly: CVODE locates v = 0 and |F_applied| = Fs as roots and restarts
 // there with the friction in the new mode (StictionMode), instead of the Karnopp band.
+// A friction model with element modes in its state (GMS) has them switched at CVODE roots, or after
+// every RK4 step (plants/body_friction.hpp, settle_friction_modes).
 #pragma once
 
 #include <algorithm>
@@ -29,6 +31,7 @@
 #include "frictionctl/integrate/rk4.hpp"
 #include "frictionctl/io/params_io.hpp"
 #include "frictionctl/io/trace.hpp"
+#include "frictionctl/plants/body_friction.hpp"
 #include "frictionctl/sim/metrics.hpp"
 #include "frictionctl/sim/scenario.hpp"
 
@@ -251,6 +254,31 @@ class StickSlipTracker<Loop, false> {
   nlohmann::json summary() const { return nullptr; }
 };
 
+// ---- friction element modes (GMS): switched at CVODE roots, or after every fixed step ----
+
+/// CVODE root function of the friction model's element modes, for an Ode whose system has a
+/// `loop` (LoopRhs, HeldRhs) and whose state starts with the plant state.
+template <typename Ode>
+int friction_mode_roots_fn(double /*t*/, const double* x, double* g, void* user) {
+  const auto& loop = *static_cast<Ode*>(user)->system().loop;
+  using Loop = std::decay_t<decltype(loop)>;
+  const Eigen::Map<const typename Loop::PlantState> xs(x);
+  friction_mode_roots(loop.plant(), xs, g);
+  return 0;
+}
+
+/// Installs the element-mode roots on a CVODE integrator (all falling: see Gms::mode_roots).
+template <typename Ode, typename Plant>
+void set_friction_mode_roots(Ode& ode) {
+  constexpr int n = friction_mode_root_count<Plant>();
+  if constexpr (n > 0) {
+    static const std::vector<int> falling(static_cast<std::size_t>(n), -1);
+    ode.solver().set_roots(n, &friction_mode_roots_fn<Ode>, falling.data());
+  } else {
+    (void)ode;
+  }
+}
+
 /// The plant alone with its input held at *u (sampled-data mode).
 template <typename Loop>
 struct HeldRhs {
@@ -318,7 +346,7 @@ inline CvodeOptions cvode_options(const RunSettings& opt) {
 
 /// What to call the trace's state columns, and further known discontinuity times.
 struct SimSpec {
-  std::vector<std::string> state_names;  ///< one per plant state (friction states included)
+  std::vector<std::string> state_names;  ///< one per plant state (friction states included); "" for no column
   std::vector<double> events;            ///< further known discontinuity times
   RunControl* control = nullptr;         ///< progress and stop requests (optional)
 };
@@ -336,8 +364,13 @@ RunResult simulate(const Loop& loop, const typename Loop::PlantState& x0, const 
 
   // ---- columns ----
   std::vector<std::string> names{"t"};
-  for (int i = 0; i < nx; ++i)
-    names.push_back(i < static_cast<int>(spec.state_names.size()) ? spec.state_names[i] : "x" + std::to_string(i + 1));
+  // A state named "" has no column: the unused element states of a multi-element friction model.
+  bool column[nx];
+  for (int i = 0; i < nx; ++i) {
+    const std::string n = i < static_cast<int>(spec.state_names.size()) ? spec.state_names[i] : "x" + std::to_string(i + 1);
+    column[i] = !n.empty();
+    if (column[i]) names.push_back(n);
+  }
   for (const char* c : {"r", "e", "u", "u_unsat", "F", "d", "active"}) names.emplace_back(c);
   for (int i = 1; i < nl; ++i) names.push_back("r" + std::to_string(i + 1));
   for (int i = 0; i < nl; ++i) names.push_back("eta" + std::to_string(i + 1));
@@ -360,7 +393,8 @@ RunResult simulate(const Loop& loop, const typename Loop::PlantState& x0, const 
   auto record = [&](double t, const typename Loop::PlantState& x, const typename Loop::Probe& p) {
     std::size_t j = 0;
     row[j++] = t;
-    for (int i = 0; i < nx; ++i) row[j++] = x(i);
+    for (int i = 0; i < nx; ++i)
+      if (column[i]) row[j++] = x(i);
     const double e = x(0) - p.r;
     row[j++] = p.r;
     row[j++] = e;
@@ -431,6 +465,11 @@ RunResult simulate(const Loop& loop, const typename Loop::PlantState& x0, const 
       }
     };
     const bool exact = opt.stick_slip == "events";
+    // Element modes of the friction model (GMS): settled at the start, after every RK4 step and at
+    // the CVODE roots where one changes.
+    constexpr bool modes = has_friction_modes<typename Loop::PlantType>::value;
+    long mode_switches = 0;
+    if (settle_friction_modes(live.plant(), X0)) ++mode_switches;
     sim_detail::StickSlipTracker<Loop> stick_slip(live);
     if (exact) {
       if (!stick_slip.available)
@@ -454,7 +493,15 @@ RunResult simulate(const Loop& loop, const typename Loop::PlantState& x0, const 
           const double tb = at_event ? events[ev] : tk;
           if (before(t, tb)) {
             const auto n = static_cast<int>(std::max(1.0, std::ceil((tb - t) / opt.dt - 1e-9)));
-            rk4_integrate(f, t, tb, Xs, n);
+            if constexpr (modes) {
+              const double h = (tb - t) / n;
+              for (int i = 0; i < n; ++i) {
+                rk4_integrate(f, t + i * h, i + 1 == n ? tb : t + (i + 1) * h, Xs, 1);
+                if (settle_friction_modes(live.plant(), Xs)) ++mode_switches;
+              }
+            } else {
+              rk4_integrate(f, t, tb, Xs, n);
+            }
             steps += n;
             h_max = std::max(h_max, (tb - t) / n);
           }
@@ -485,6 +532,7 @@ RunResult simulate(const Loop& loop, const typename Loop::PlantState& x0, const 
           cv.set_roots(2, &sim_detail::stick_slip_roots<Loop>, falling);
         }
       }
+      sim_detail::set_friction_mode_roots<decltype(ode), typename Loop::PlantType>(ode);
       for (std::size_t k = 1; k <= n_out; ++k) {
         const double tk = out_time(k);
         while (before(cv.t(), tk)) {
@@ -501,11 +549,18 @@ RunResult simulate(const Loop& loop, const typename Loop::PlantState& x0, const 
           // see the next controller, whose state handle_event has not set yet.
           const bool transition =
               exact && !event_due && (status == CvodeStatus::root || stick_slip.broke_away(cv.t(), ode.state()));
-          if (!event_due && !transition) continue;
+          const bool mode_root = modes && status == CvodeStatus::root;
+          if (!event_due && !transition && !mode_root) continue;
           X Xs = ode.state();
           const double t_restart = event_due ? tb : cv.t();
           if (event_due) handle_event(events[ev++], Xs);
           if (exact) stick_slip.settle(t_restart, Xs, transition);
+          bool restart = event_due || transition;
+          if (settle_friction_modes(live.plant(), Xs)) {  // a root where no mode changes needs no restart
+            ++mode_switches;
+            restart = true;
+          }
+          if (!restart) continue;
           ode.reinit(t_restart, Xs);
           cv.set_stop_time(next_stop());
         }
@@ -522,6 +577,7 @@ RunResult simulate(const Loop& loop, const typename Loop::PlantState& x0, const 
       solver["atol_per_state"] = co.atol_vec;  // friction states scaled to their range
     }
     if (!switches.empty()) solver["switches"] = switches;
+    if (modes) solver["friction_mode_switches"] = mode_switches;
   } else {
     // ================= sampled-data loop =================
     using PX = typename Loop::PlantState;
@@ -552,10 +608,14 @@ RunResult simulate(const Loop& loop, const typename Loop::PlantState& x0, const 
     record(0.0, x, make_probe(0.0));
     std::optional<CvodeOde<sim_detail::HeldRhs<Loop>>> ode;
     long rk_steps = 0;
+    constexpr bool modes = has_friction_modes<typename Loop::PlantType>::value;
+    long mode_switches = 0;
+    if (settle_friction_modes(loop.plant(), x)) ++mode_switches;
     if (opt.integrator == "cvode") {
       CvodeOptions co = sim_detail::cvode_options(opt);
       co.atol_vec = sim_detail::atol_vector(loop.plant(), opt.atol, static_cast<int>(x.size()));
       ode.emplace(sim_detail::HeldRhs<Loop>{&loop, &u}, 0.0, x, co);
+      sim_detail::set_friction_mode_roots<CvodeOde<sim_detail::HeldRhs<Loop>>, typename Loop::PlantType>(*ode);
     }
     double t = 0.0;
     // tb: where to go now (an output, sample or event time); t_break: the next sample or event,
@@ -564,7 +624,15 @@ RunResult simulate(const Loop& loop, const typename Loop::PlantState& x0, const 
       if (ode) {
         ode->solver().set_stop_time(t_break);
         try {
-          while (before(ode->t(), tb)) ode->advance(tb);
+          while (before(ode->t(), tb)) {
+            const CvodeStatus st = ode->advance(tb);
+            if (!modes || st != CvodeStatus::root) continue;
+            PX xr = ode->state();
+            if (!settle_friction_modes(loop.plant(), xr)) continue;
+            ++mode_switches;
+            ode->reinit(ode->t(), xr);
+            ode->solver().set_stop_time(t_break);
+          }
         } catch (const CvodeError& e) {
           throw SolverFailure(std::string("cvode: ") + e.what());
         }
@@ -572,7 +640,15 @@ RunResult simulate(const Loop& loop, const typename Loop::PlantState& x0, const 
       } else {
         auto f = [&](double tt, const PX& xs, PX& dx) { loop.held_deriv(tt, xs, u, dx); };
         const auto n = static_cast<int>(std::max(1.0, std::ceil((tb - t) / opt.dt - 1e-9)));
-        rk4_integrate(f, t, tb, x, n);
+        if constexpr (modes) {
+          const double h = (tb - t) / n;
+          for (int i = 0; i < n; ++i) {
+            rk4_integrate(f, t + i * h, i + 1 == n ? tb : t + (i + 1) * h, x, 1);
+            if (settle_friction_modes(loop.plant(), x)) ++mode_switches;
+          }
+        } else {
+          rk4_integrate(f, t, tb, x, n);
+        }
         rk_steps += n;
       }
       t = tb;
@@ -610,6 +686,7 @@ RunResult simulate(const Loop& loop, const typename Loop::PlantState& x0, const 
       solver["rhs_evals"] = 4 * rk_steps;
     }
     solver["sample_time"] = Ts;
+    if (modes) solver["friction_mode_switches"] = mode_switches;
     nlohmann::json switches = nlohmann::json::array();
     for (const auto& sw : ctrl.switch_log()) {
       switches.push_back({{"t", sw.t}, {"stage", sw.stage}, {"bumpless", sw.bumpless}});
