@@ -10,6 +10,10 @@
 #include <doctest/doctest.h>
 
 #include "frictionctl/control.hpp"
+#include "frictionctl/friction.hpp"
+#include "frictionctl/plants/body_friction.hpp"
+#include "frictionctl/plants/coulomb_mass.hpp"
+#include "frictionctl/plants/induction_motor.hpp"
 
 namespace {
 std::atomic<long> g_allocations{0};
@@ -105,6 +109,57 @@ TEST_CASE("control: 10^5 sampled steps of every controller allocate nothing" * d
   }
   const long used = g_allocations.load() - start;
   CHECK(sw.switched());
+  CHECK(std::isfinite(sink));
+  CHECK(used == 0);
+}
+
+namespace {
+// deriv, jacobian, the friction model's advance/partials/force, and the element-mode switches of a
+// plant with friction model Fr, along a sliding-and-reversing trajectory.
+template <typename Plant>
+double step_plant(const Plant& p, int n) {
+  using Fr = typename Plant::friction_type;
+  typename Plant::State x = p.initial_state(), dx;
+  fc::Mat<double, Plant::nx> J;
+  typename Fr::State z = Fr::State::Zero();
+  double g[fc::Gms<double, 8>::n_roots > Fr::nz ? fc::Gms<double, 8>::n_roots : Fr::nz];
+  double sink = 0.0;
+  for (int k = 0; k < n; ++k) {
+    const double t = 1e-3 * k, v = 3e-3 * std::sin(t);
+    x(1) = v;
+    p.deriv(x, 2.0 * std::sin(t), 0.1, dx);
+    p.jacobian(x, 2.0 * std::sin(t), 0.1, J);
+    x += 1e-6 * dx;
+    fc::settle_friction_modes(p, x);
+    fc::friction_mode_roots(p, x, g);
+    z = p.friction().advance(z, v, 1e-3);
+    const auto P = p.friction().partials(z, v);
+    sink += J(1, 1) + P.dF_dv + p.friction().force(z, v) + p.friction_force(x, 0.0, 0.0) + g[0];
+  }
+  return sink;
+}
+}  // namespace
+
+TEST_CASE("friction: elasto-plastic, Maxwell-slip and GMS steps on the plants allocate nothing" *
+          doctest::skip(!FC_ALLOC_COUNTING)) {
+  const fc::CoulombMass<double, fc::ElastoPlastic<double>> m1;
+  const fc::CoulombMass<double, fc::MaxwellSlipN<double>> m2;
+  const fc::InductionMotor<double, fc::GmsN<double>> m3;
+  const fc::CoulombMass<float, fc::Gms<float, 3>> m4;
+  const long start = g_allocations.load();
+  double sink = step_plant(m1, 20000) + step_plant(m2, 20000) + step_plant(m3, 20000);
+  {
+    using P = fc::CoulombMass<float, fc::Gms<float, 3>>;
+    P::State x = m4.initial_state(), dx;
+    for (int k = 0; k < 20000; ++k) {
+      x(1) = 3e-3f * std::sin(1e-3f * static_cast<float>(k));
+      m4.deriv(x, 1.0f, 0.0f, dx);
+      x += 1e-6f * dx;
+      fc::settle_friction_modes(m4, x);
+    }
+    sink += static_cast<double>(x.sum());
+  }
+  const long used = g_allocations.load() - start;
   CHECK(std::isfinite(sink));
   CHECK(used == 0);
 }
