@@ -182,6 +182,17 @@ def _velocity_unit(vmax: float):
     return 1e6, r"$\mu$m/s"
 
 
+def _presliding_length(params: dict) -> float:
+    """The displacement over which a dynamic model's force builds up after a reversal: level /
+    stiffness (Fs / sigma0), or for the element models (Maxwell-slip, GMS) the largest element's
+    slip displacement W_i / k_i or alpha_i Fs / k_i."""
+    if "k" in params:
+        k = np.asarray(params["k"], dtype=float)
+        level = np.asarray(params["W"], dtype=float) if "W" in params else np.asarray(params["alpha"]) * params["Fs"]
+        return float(np.max(level / k))
+    return params.get("Fs", params.get("Fc", 1.0)) / params.get("sigma0", 1.0)
+
+
 def plot_friction(model, v=None, path: Optional[str | os.PathLike] = None, *, amplitude: Optional[float] = None,
                   period: float = 1.0, rotary: bool = False, dpi: int = 120):
     """Friction curves of a model: steady force against velocity and, for dynamic models,
@@ -190,13 +201,15 @@ def plot_friction(model, v=None, path: Optional[str | os.PathLike] = None, *, am
     Parameters
     ----------
     model : friction model
-        Any of ``fc.Coulomb``, ``fc.Stribeck``, ``fc.Dahl``, ``fc.LuGre``, ``fc.StickSlip``.
+        Any of ``fc.Coulomb``, ``fc.Stribeck``, ``fc.Dahl``, ``fc.LuGre``, ``fc.StickSlip``,
+        ``fc.ElastoPlastic``, ``fc.MaxwellSlip``, ``fc.Gms``.
     v : array_like, optional
         Velocities for the steady curve; default symmetric around 0, a few Stribeck velocities wide.
     path : path-like, optional
         Where to save the figure.
     amplitude : float, optional
-        Displacement amplitude of the hysteresis loop; default a few pre-sliding lengths.
+        Displacement amplitude of the hysteresis loop; default three pre-sliding lengths (Fs / sigma0,
+        or the largest element's slip displacement for MaxwellSlip and Gms).
     period : float
         Period of the displacement [s].
     rotary : bool
@@ -234,14 +247,12 @@ def plot_friction(model, v=None, path: Optional[str | os.PathLike] = None, *, am
     axes[0].axhline(0, color="k", lw=0.5)
     axes[0].axvline(0, color="k", lw=0.5)
     if dynamic:
-        sigma0 = params.get("sigma0", 1.0)
-        level = params.get("Fs", params.get("Fc", 1.0))
-        a = amplitude if amplitude is not None else 3.0 * level / sigma0
+        a = amplitude if amplitude is not None else 3.0 * _presliding_length(params)
         t = np.linspace(0.0, 3 * period, 6001)
         w = 2 * np.pi / period
         x = a * np.sin(w * t)
         vel = a * w * np.cos(w * t)
-        _, F = model.response(t, vel, 0.0, 4)
+        _, F = model.response(t, vel, substeps=4)
         last = t >= period  # drop the first cycle (the virgin curve)
         axes[1].plot(x[last] * 1e6, F[last], lw=1.0)
         axes[1].set_xlabel(r"angle $x$ [$\mu$rad]" if rotary else r"displacement $x$ [$\mu$m]")

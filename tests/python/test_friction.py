@@ -2,6 +2,7 @@
 against scipy's Radau solver as an independent integrator."""
 
 import math
+import re
 
 import numpy as np
 import pytest
@@ -9,9 +10,10 @@ from scipy.integrate import solve_ivp
 
 import frictionctl as fc
 
-ALL = [fc.Coulomb, fc.Dahl, fc.LuGre, fc.StickSlip, fc.Stribeck]
+ALL = [fc.Coulomb, fc.Dahl, fc.LuGre, fc.StickSlip, fc.Stribeck, fc.ElastoPlastic, fc.MaxwellSlip, fc.Gms]
 STATIC = [fc.Coulomb, fc.StickSlip, fc.Stribeck]
-DYNAMIC = [fc.Dahl, fc.LuGre]
+DYNAMIC = [fc.Dahl, fc.LuGre, fc.ElastoPlastic]   # one internal state
+ELEMENTS = [fc.MaxwellSlip, fc.Gms]                # one (Maxwell-slip) or two (GMS) per element
 
 
 # ---- closed forms, independent of the C++ code -------------------------------------------------
@@ -34,8 +36,12 @@ def steady_formula(cls, v, p):
         return p["Fc"] * np.sign(v) + p["Fv"] * v
     if cls is fc.Dahl:
         return p["Fc"] * np.sign(v)
-    if cls is fc.LuGre:
+    if cls in (fc.LuGre, fc.ElastoPlastic):
         return lugre_g(v, p["Fc"], p["Fs"], p["vs"]) * np.sign(v) + p["sigma2"] * v
+    if cls is fc.MaxwellSlip:
+        return np.sum(p["W"]) * np.sign(v) + p["sigma2"] * v
+    if cls is fc.Gms:
+        return (p["Fc"] + (p["Fs"] - p["Fc"]) * np.exp(-((np.abs(v) / p["vs"]) ** p["ds"]))) * np.sign(v) + p["sigma2"] * v
     if cls is fc.StickSlip:
         return (p["tau_st"] - p["tau_c"] * (1 - np.exp(-p["T0"] * np.abs(v)))) * np.sign(v) + p["k_vis"] * v
     return (p["Fc"] + (p["Fs"] - p["Fc"]) * np.exp(-((np.abs(v) / p["vs"]) ** p["ds"]))) * np.sign(v) + p["Fv"] * v
@@ -46,10 +52,12 @@ def steady_formula(cls, v, p):
 @pytest.mark.parametrize("cls", ALL)
 def test_repr_round_trips_and_params_are_read_only(cls):
     m = cls()
-    assert m.nz == (1 if cls in DYNAMIC else 0)
+    assert m.nz == {fc.MaxwellSlip: 4, fc.Gms: 8}.get(cls, 1 if cls in DYNAMIC else 0)
     assert isinstance(m.name, str) and m.name
     again = eval(repr(m), {cls.__name__: cls})
-    assert again.params == m.params
+    assert again.params.keys() == m.params.keys()
+    for key, value in m.params.items():
+        np.testing.assert_array_equal(again.params[key], value)
     first = next(iter(m.params))
     with pytest.raises(AttributeError):
         setattr(m, first, 1.0)
@@ -73,10 +81,21 @@ def test_repr_round_trips_and_params_are_read_only(cls):
         (fc.StickSlip, dict(tau_c=3.0), "tau_c = 3: must be <= tau_st"),
         (fc.StickSlip, dict(beta1=2.0), "beta1 = 2: must be <= tau_st - tau_c"),
         (fc.StickSlip, dict(T0=-2.0), "T0 = -2: must be > 0"),
+        (fc.ElastoPlastic, dict(z_ba=2e-5), "z_ba = 2e-05: must be < Fc/sigma0 = 1e-05"),
+        (fc.ElastoPlastic, dict(sigma0=2e5), "z_ba = 9e-06: must be < Fc/sigma0 = 5e-06"),
+        (fc.ElastoPlastic, dict(z_ba=-1.0), "z_ba = -1: must be >= 0"),
+        (fc.MaxwellSlip, dict(k=[1e4, 2e4]), "len(W) = 4: must equal len(k) = 2"),
+        (fc.MaxwellSlip, dict(W=[0.5, -0.1, 0.3, 0.2]), r"W[1] = -0.1: must be > 0"),
+        (fc.MaxwellSlip, dict(k=[], W=[]), "k: expected an array of 1 to 8 numbers"),
+        (fc.MaxwellSlip, dict(k=np.ones(9), W=np.ones(9)), "k: expected an array of 1 to 8 numbers"),
+        (fc.Gms, dict(alpha=[0.4, 0.4, 0.1, 0.05]), "sum(alpha) = 0.95: must be 1 (within 1e-6)"),
+        (fc.Gms, dict(k=[1e4], alpha=[0.5, 0.5]), "len(alpha) = 2: must equal len(k) = 1"),
+        (fc.Gms, dict(C=-3.0), "C = -3: must be > 0"),
+        (fc.Gms, dict(Fs=0.9), "Fs = 0.9: must be >= Fc"),
     ],
 )
 def test_invalid_parameters_raise_valueerror_naming_the_field(cls, kwargs, message):
-    with pytest.raises(ValueError, match=message.replace("(", r"\(")):
+    with pytest.raises(ValueError, match=re.escape(message)):
         cls(**kwargs)
 
 
@@ -145,7 +164,8 @@ def test_static_models_use_position_and_applied_force():
 
 @pytest.mark.parametrize("cls, kw", [(fc.LuGre, {}), (fc.LuGre, dict(vd=2e-3)), (fc.Dahl, {}),
                                      (fc.Dahl, dict(delta=2.5)), (fc.Stribeck, dict(ds=1.3)),
-                                     (fc.StickSlip, {}), (fc.Coulomb, dict(Fv=0.2))])
+                                     (fc.StickSlip, {}), (fc.Coulomb, dict(Fv=0.2)),
+                                     (fc.ElastoPlastic, dict(z_ba=6.5e-6)), (fc.ElastoPlastic, dict(z_ba=0.0))])
 def test_partials_match_finite_differences(cls, kw):
     m = cls(**kw)
     v = np.array([-0.3, -2e-3, -4e-4, 7e-4, 1.5e-3, 0.05])
@@ -176,6 +196,7 @@ def test_partials_match_finite_differences(cls, kw):
     (fc.Dahl, {}, 2e-3, 1.0),
     (fc.Dahl, dict(delta=2.0, sigma0=2e4), 5e-3, 1.0),
     (fc.Dahl, dict(delta=0.6, sigma0=5e3), 5e-3, 1.0),
+    (fc.ElastoPlastic, {}, 3e-3, 1e-5),
 ])
 def test_response_matches_scipy_radau(cls, kw, v_amp, zs):
     m = cls(**kw)
@@ -268,5 +289,116 @@ def test_cli_curve_overrides_and_errors(cli, tmp_path):
     code, _, err = cli("curve", "stick-slip", "--set", "tau_c=5", "--out", tmp_path / "x.csv")
     assert code == 2 and "tau_c = 5: must be <= tau_st" in err and len(err.strip().splitlines()) == 1
     code, _, err = cli("curve", "lugree")
-    assert code == 2 and "known: coulomb, dahl, lugre, stick-slip, stribeck" in err
+    assert code == 2 and "known: coulomb, dahl, lugre, stick-slip, stribeck, elasto-plastic, maxwell-slip, gms" in err
+    code, _, err = cli("curve", "gms", "--set", "alpha=0.5,0.6", "--out", tmp_path / "x.csv")
+    assert code == 2 and err.strip() == "frictionctl: error: len(alpha) = 2: must equal len(k) = 4"
+    code, _, err = cli("curve", "elasto-plastic", "--set", "z_ba=1e-4", "--out", tmp_path / "x.csv")
+    assert code == 2 and err.strip() == "frictionctl: error: z_ba = 0.0001: must be < Fc/sigma0 = 1e-05"
     assert not (tmp_path / "x.csv").exists()
+
+
+# ---- the multi-element models: states on the last axis --------------------------------------------
+
+def gms_state(m, v, slipping):
+    """A GMS state at velocity v: elements in `slipping` at 97 % of their level, the others stuck."""
+    z = np.zeros(m.nz)
+    s = np.sign(v)
+    for i in range(m.elements):
+        if i in slipping:
+            z[2 * i], z[2 * i + 1] = 0.97 * s * m.alpha[i] * m.s(v), s
+        else:
+            z[2 * i] = -0.2 * m.alpha[i] + 0.01 * i
+    return z
+
+
+@pytest.mark.parametrize("cls, kw", [(fc.MaxwellSlip, {}), (fc.MaxwellSlip, dict(k=[3e4, 1e4], W=[0.3, 0.9], sigma2=0.2)),
+                                     (fc.Gms, {}), (fc.Gms, dict(sigma1=60.0, ds=1.4))])
+def test_element_partials_match_finite_differences(cls, kw):
+    m = cls(**kw)
+    for v in [-0.03, -1.1e-3, 4e-4, 2.5e-3]:
+        if cls is fc.Gms:
+            z = gms_state(m, v, {1, 3})
+        else:
+            z = 0.3 * np.asarray(m.W) * np.array([1, -1, 0.5, 0.2])[: m.elements]
+        P = m.partials(z, v)
+        hv = 1e-6 * abs(v)
+        fd_v = (m.dz(z, v + hv) - m.dz(z, v - hv)) / (2 * hv)
+        np.testing.assert_allclose(P["ddz_dv"], fd_v, rtol=1e-6, atol=1e-6 * np.abs(fd_v).max())
+        fd_Fv = (m.force(z, v + hv) - m.force(z, v - hv)) / (2 * hv)
+        assert P["dF_dv"] == pytest.approx(fd_Fv, rel=1e-5, abs=1e-6)
+        for j in range(0, m.nz, 1 if cls is fc.MaxwellSlip else 2):  # GMS modes are not differentiated
+            e = np.zeros(m.nz)
+            e[j] = 1e-7
+            col = (m.dz(z + e, v) - m.dz(z - e, v)) / 2e-7
+            np.testing.assert_allclose(P["ddz_dz"][:, j], col, rtol=1e-6, atol=1e-9)
+            assert P["dF_dz"][j] == pytest.approx((m.force(z + e, v) - m.force(z - e, v)) / 2e-7, rel=1e-6)
+
+
+def test_element_models_broadcast_states_against_velocities():
+    m = fc.Gms()
+    v = np.array([-1e-3, 0.0, 2e-3])
+    Z = np.stack([m.steady_state(x) for x in v])         # (3, 8)
+    assert m.steady_state(v).shape == (3, 8)
+    np.testing.assert_array_equal(m.steady_state(v), Z)
+    np.testing.assert_allclose(m.force(Z, v), m.steady_force(v), rtol=1e-14)
+    assert m.force(Z[None, :, :], np.array([[1e-3], [2e-3]])).shape == (2, 3)
+    assert isinstance(m.force(Z[0], v[0]), float)
+    P = m.partials(Z, v)
+    assert P["ddz_dz"].shape == (3, 8, 8) and P["ddz_dv"].shape == (3, 8) and P["dF_dv"].shape == (3,)
+    assert m.dz(Z, v).shape == (3, 8)
+    with pytest.raises(ValueError, match=r"z must have shape \(\.\.\., 8\)"):
+        m.force(np.zeros(4), 1e-3)
+    with pytest.raises(ValueError, match="z must be finite"):
+        m.force(np.full(8, np.nan), 1e-3)
+    assert m.state_names == ["F1", "m1", "F2", "m2", "F3", "m3", "F4", "m4"]
+    assert fc.MaxwellSlip(k=[1e4], W=[1.0]).nz == 1 and fc.MaxwellSlip.capacity == 8
+
+
+def test_maxwell_slip_is_rate_independent_and_follows_its_virgin_curve():
+    m = fc.MaxwellSlip()
+    x = np.linspace(0, 4e-5, 401)
+    _, F1 = m.displacement_response(x)                        # unit time steps
+    _, F2 = m.displacement_response(x, t=np.linspace(0, 1e-3, 401))
+    np.testing.assert_allclose(F1, F2, rtol=1e-14, atol=1e-15)
+    virgin = np.minimum(np.multiply.outer(x, m.k), m.W).sum(axis=1)
+    np.testing.assert_allclose(F1, virgin, rtol=1e-12, atol=1e-15)
+
+
+def test_gms_response_matches_scipy_radau_with_events():
+    # scipy integrates the exposed dz with the exposed partials, stopping at the roots of mode_roots
+    # and re-deciding the modes with settle: an independent integrator of the same hybrid model.
+    m = fc.Gms(k=[4e3, 2e3, 1e3], alpha=[0.5, 0.3, 0.2], C=30.0)
+    vel = lambda t: 4e-3 * np.sin(2 * np.pi * t) + 1e-3 * np.cos(5.3 * t)
+    T = 1.5
+    t = np.linspace(0.0, T, 3001)
+    z, F = m.response(t, vel(t), substeps=8)
+    y, t0, ts, ys = np.zeros(m.nz), 0.0, [], []
+    events = [lambda tt, yy, i=i: m.mode_roots(yy, vel(tt))[i] for i in range(m.elements)]
+    for e in events:
+        e.terminal, e.direction = True, -1
+    while t0 < T:
+        sol = solve_ivp(lambda tt, yy: m.dz(yy, vel(tt)), (t0, T), y, method="Radau", rtol=1e-10, atol=1e-12,
+                        jac=lambda tt, yy: m.partials(yy, vel(tt))["ddz_dz"], events=events, dense_output=True)
+        ts.append(sol.t)
+        ys.append(sol.y.T)
+        if sol.status == 0:
+            break
+        # scipy locates a root to within rounding on either side of it: step 1 ns past it (as CVODE
+        # returns) before re-deciding the modes there
+        te, ye, dt = sol.t[-1], sol.y[:, -1], 1e-9
+        t0, y = te + dt, m.settle(ye + dt * m.dz(ye, vel(te)), vel(te + dt))
+    tt, yy = np.concatenate(ts), np.concatenate(ys)
+    forces = np.interp(t, tt, [m.force(yi, vel(ti)) for ti, yi in zip(tt, yy)])
+    assert np.max(np.abs(F - forces)) < 2e-3 * np.abs(F).max()
+
+
+def test_plants_carry_the_element_states_and_integrate_them():
+    p = fc.CoulombMass(friction=fc.Gms())
+    assert p.nx == 2 + 16 and p.nz == 16     # room for the build's capacity of 8 elements
+    r = fc.integrate(p, None, np.linspace(0, 5, 501), u=2.0)
+    assert r.stats["friction_mode_switches"] >= 4          # every element went into slip
+    assert set(np.unique(r.y[3:10:2])) <= {-1.0, 0.0, 1.0}
+    assert np.all(r.y[10:] == 0.0)                         # unused elements stay at zero
+    tr = fc.simulate(fc.Loop(plant=p, controller=fc.NullController(), reference=fc.Constant(0.0),
+                             disturbance=fc.Constant(2.0)), t_end=5.0, dt_out=0.01)
+    np.testing.assert_allclose(tr["x1"][::100], r.y[0][::100], rtol=1e-4, atol=1e-6)

@@ -92,7 +92,8 @@ def tick_labels_overlap(fig):
     return clashes
 
 
-@pytest.mark.parametrize("model", [fc.Stribeck(), fc.Coulomb(), fc.LuGre(), fc.Dahl(), fc.StickSlip()])
+@pytest.mark.parametrize("model", [fc.Stribeck(), fc.Coulomb(), fc.LuGre(), fc.Dahl(), fc.StickSlip(), fc.ElastoPlastic(),
+                                   fc.MaxwellSlip(), fc.Gms()])
 def test_friction_figure_tick_labels_do_not_run_together(model):
     fig = fc.plot_friction(model)
     assert tick_labels_overlap(fig) == []
@@ -118,7 +119,8 @@ def test_cli_plot_bad_input(cli, tmp_path):
     assert not (tmp_path / "x.png").exists()
 
 
-@pytest.mark.parametrize("model", [fc.Stribeck(), fc.Coulomb(), fc.LuGre(), fc.Dahl()])
+@pytest.mark.parametrize("model", [fc.Stribeck(), fc.Coulomb(), fc.LuGre(), fc.Dahl(), fc.ElastoPlastic(), fc.MaxwellSlip(),
+                                   fc.Gms()])
 def test_friction_figure(model, tmp_path):
     fig = fc.plot_friction(model, path=tmp_path / "f.png")
     assert len(fig.axes) == (2 if model.nz else 1)
