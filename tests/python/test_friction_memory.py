@@ -137,6 +137,8 @@ def test_gms_frictional_lag_loop_widens_with_frequency():
     assert 0.022 < widths[0] < 0.026   # docs: 0.024 N at 0.05 Hz
     assert 0.15 < widths[-1] < 0.17    # docs: 0.16 N at 0.5 Hz
     assert widths[1] / widths[0] == pytest.approx(2.0, rel=0.05)  # docs: proportional to f at low f
+    # docs: above about 1 Hz the accelerating point is still in pre-sliding (not every element slips)
+    assert not np.all(lag_loop(m, 1.0)[2] == 1.0)
     # the lag is the slip law's: a faster attraction (C x 10) narrows the loop about tenfold
     Fa, Fd, _ = lag_loop(fc.Gms(C=200.0), 0.1)
     assert (Fa - Fd) == pytest.approx(widths[1] / 10, rel=0.1)
