@@ -162,3 +162,16 @@ def test_new_models_run_in_loop_descriptions_with_scaled_tolerances(model):
         assert tr.solver["friction_mode_switches"] > 0
         modes = np.concatenate([tr[c] for c in states if c.startswith("m")])
         assert set(np.unique(modes)) <= {-1.0, 0.0, 1.0}
+
+
+@pytest.mark.parametrize("options", [dict(sample_time=1e-3), dict(integrator="rk4", dt=2e-5),
+                                     dict(sample_time=1e-3, integrator="rk4", dt=2e-5)],
+                         ids=["sampled-cvode", "rk4", "sampled-rk4"])
+def test_gms_modes_switch_in_every_integration_path(options):
+    ref = fc.run("coulomb-mass", **{"friction.model": "gms", "t_end": 20.0})
+    tr = fc.run("coulomb-mass", **{"friction.model": "gms", "t_end": 20.0, **options})
+    assert tr.solver["friction_mode_switches"] > 0
+    modes = np.concatenate([tr[f"m{i}"] for i in range(1, 5)])
+    assert set(np.unique(modes)) <= {-1.0, 0.0, 1.0}
+    # the same motion (control is off until t = 50: the mass rocks in pre-sliding) to 1 % of its range
+    assert np.max(np.abs(tr["x1"] - ref["x1"])) < 0.01 * np.ptp(ref["x1"])
