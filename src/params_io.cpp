@@ -39,7 +39,12 @@ std::size_t edit_distance(const std::string& a, const std::string& b) {
 
 std::string format_error(const ParamError& e, const std::string& prefix) {
   if (e.ok()) return {};
-  std::string s = prefix + e.field;
+  // A rule on a whole array names it as len(k) or sum(alpha): the prefix goes inside the brackets.
+  const std::string f = e.field;
+  const auto open = f.find('(');
+  std::string s = open != std::string::npos && f.back() == ')'
+                      ? f.substr(0, open + 1) + prefix + f.substr(open + 1)
+                      : prefix + f;
   if (e.index >= 0) s += "[" + std::to_string(e.index) + "]";
   s += " = " + num(e.value) + ": " + e.rule;
   if (!std::isnan(e.bound)) s += " " + num(e.bound);

@@ -59,6 +59,7 @@ TEST_CASE("maxwell-slip: defaults and parameter errors name the field and the ru
   p.W.resize(3);
   p.W.setConstant(0.5);
   CHECK(err(p) == "len(W) = 3: must equal len(k) = 4");
+  CHECK(fc::io::format_error(p.validate(), "friction.") == "len(friction.W) = 3: must equal len(k) = 4");
   p = {};
   p.k(2) = -1.0;
   CHECK(err(p) == "k[2] = -1: must be > 0");

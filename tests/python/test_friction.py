@@ -292,6 +292,11 @@ def test_cli_curve_overrides_and_errors(cli, tmp_path):
     assert code == 2 and "known: coulomb, dahl, lugre, stick-slip, stribeck, elasto-plastic, maxwell-slip, gms" in err
     code, _, err = cli("curve", "gms", "--set", "alpha=0.5,0.6", "--out", tmp_path / "x.csv")
     assert code == 2 and err.strip() == "frictionctl: error: len(alpha) = 2: must equal len(k) = 4"
+    code, _, err = cli("run", "coulomb-mass", "--set", "friction.model=gms", "--set", "friction.alpha=0.5,0.6",
+                       "--out", tmp_path / "x.csv")
+    assert code == 2 and err.strip() == "frictionctl: error: len(friction.alpha) = 2: must equal len(k) = 4"
+    with pytest.raises(ValueError, match=re.escape("sum(friction.alpha) = 1.1: must be 1 (within 1e-6)")):
+        fc.run("coulomb-mass", **{"friction.model": "gms", "friction.alpha": [0.5, 0.6], "friction.k": [1e4, 1e4]})
     code, _, err = cli("curve", "elasto-plastic", "--set", "z_ba=1e-4", "--out", tmp_path / "x.csv")
     assert code == 2 and err.strip() == "frictionctl: error: z_ba = 0.0001: must be < Fc/sigma0 = 1e-05"
     assert not (tmp_path / "x.csv").exists()
