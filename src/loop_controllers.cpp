@@ -46,6 +46,9 @@ std::shared_ptr<const FrictionCurve> make_curve(const json& section) {
   if (model == Stribeck<double>::name) return curve<Stribeck<double>>(values);
   if (model == LuGre<double>::name) return curve<LuGre<double>>(values);
   if (model == StickSlip<double>::name) return curve<StickSlip<double>>(values);
+  if (model == ElastoPlastic<double>::name) return curve<ElastoPlastic<double>>(values);
+  if (model == MaxwellSlipN<double>::name) return curve<MaxwellSlipN<double>>(values);
+  if (model == GmsN<double>::name) return curve<GmsN<double>>(values);
   throw std::invalid_argument("compensation.model = '" + model +
                               "': a registered model without a library steady curve cannot be fed forward");
 }

@@ -6,7 +6,7 @@ import collections.abc
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['Cascade', 'ChainedPlant', 'Coulomb', 'CoulombMass', 'Dahl', 'Differentiator', 'InductionMotor', 'IntegrationError', 'LuGre', 'Maglev', 'NullController', 'Pendulum', 'Pid', 'Sensor', 'SolverError', 'StickSlip', 'Stribeck', 'SuperTwisting', 'Switcher', 'Twisting', 'integrate', 'metrics', 'sundials_version']
+__all__: list[str] = ['Cascade', 'ChainedPlant', 'Coulomb', 'CoulombMass', 'Dahl', 'ElastoPlastic', 'Gms', 'InductionMotor', 'IntegrationError', 'LuGre', 'Maglev', 'MaxwellSlip', 'NullController', 'Pendulum', 'Pid', 'SolverError', 'StickSlip', 'Stribeck', 'SuperTwisting', 'Switcher', 'Twisting', 'integrate', 'metrics', 'sundials_version']
 class Stribeck:
     """
     Static Stribeck friction, eq. (3):
@@ -379,6 +379,32 @@ class Dahl:
         ...
     def __repr__(self) -> str:
         ...
+    def displacement_response(self, x: typing.Any, t: typing.Any = None, z0: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> tuple[numpy.typing.NDArray[numpy.float64], numpy.typing.NDArray[numpy.float64]]:
+        """
+        Internal state and friction force along a prescribed displacement history (position-driven
+        hysteresis).
+        
+        The displacement is taken piecewise linear between samples, so the velocity is constant on
+        each interval and every interval is one exact step. The force at a sample uses the velocity
+        of the interval ending there.
+        
+        Parameters
+        ----------
+        x : array_like, shape (n,)
+            Displacement samples [m].
+        t : array_like, shape (n,), optional
+            Strictly increasing sample times [s]; default 0, 1, 2, ...
+            (rate-independent models such as MaxwellSlip do not depend on it).
+        z0 : float, default 0
+            Initial internal state (the friction force F [N]).
+        
+        Returns
+        -------
+        z : ndarray, shape (n,)
+            Internal state at the samples.
+        F : ndarray, shape (n,)
+            Friction force at the samples [N].
+        """
     def dz(self, z: typing.Any, v: typing.Any) -> typing.Any:
         """
         Time derivative of the internal state, for use with any ODE solver (e.g. scipy's solve_ivp).
@@ -524,6 +550,32 @@ class LuGre:
         """
         Velocity-dependent bristle damping sigma1(v) [N s/m] (constant sigma1 when vd = 0).
         """
+    def displacement_response(self, x: typing.Any, t: typing.Any = None, z0: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> tuple[numpy.typing.NDArray[numpy.float64], numpy.typing.NDArray[numpy.float64]]:
+        """
+        Internal state and friction force along a prescribed displacement history (position-driven
+        hysteresis).
+        
+        The displacement is taken piecewise linear between samples, so the velocity is constant on
+        each interval and every interval is one exact step. The force at a sample uses the velocity
+        of the interval ending there.
+        
+        Parameters
+        ----------
+        x : array_like, shape (n,)
+            Displacement samples [m].
+        t : array_like, shape (n,), optional
+            Strictly increasing sample times [s]; default 0, 1, 2, ...
+            (rate-independent models such as MaxwellSlip do not depend on it).
+        z0 : float, default 0
+            Initial internal state (the mean bristle deflection z [m]).
+        
+        Returns
+        -------
+        z : ndarray, shape (n,)
+            Internal state at the samples.
+        F : ndarray, shape (n,)
+            Friction force at the samples [N].
+        """
     def dz(self, z: typing.Any, v: typing.Any) -> typing.Any:
         """
         Time derivative of the internal state, for use with any ODE solver (e.g. scipy's solve_ivp).
@@ -654,6 +706,608 @@ class LuGre:
         """
         Stribeck velocity [m/s]
         """
+class ElastoPlastic:
+    """
+    Elasto-plastic friction (Dupont, Hayward, Armstrong-Helouvry, Altpeter 2002): LuGre's
+    bristle, purely elastic below the break-away deflection z_ba, so that forces below
+    sigma0 z_ba cause no drift:
+    
+        dz/dt = v - alpha(z, v) |v| z / z_ss(v),   z_ss(v) = g(v) / sigma0
+        F = sigma0 z + sigma1 dz/dt + sigma2 v
+        alpha = 0 for |z| <= z_ba or sign(z) != sign(v), 1 for |z| >= z_ss, a half sine between
+    
+    Parameters
+    ----------
+    sigma0 : float, default 100000.0 [N/m]
+        bristle stiffness; allowed (0, inf).
+    sigma1 : float, default 316.22776601683796 [N s/m]
+        bristle (micro-)damping; allowed [0, inf).
+    sigma2 : float, default 0.4 [N s/m]
+        viscous friction coefficient; allowed [0, inf).
+    Fc : float, default 1.0 [N]
+        Coulomb (kinetic) friction level; allowed (0, inf).
+    Fs : float, default 1.5 [N]
+        stiction (breakaway) level, >= Fc; allowed (0, inf).
+    vs : float, default 0.001 [m/s]
+        Stribeck velocity; allowed (0, inf).
+    z_ba : float, default 9e-06 [m]
+        break-away deflection: purely elastic below it, < Fc/sigma0; allowed [0, inf).
+    
+    Notes
+    -----
+    F is the friction force opposing motion: a plant subtracts it, m x'' = ... - F.
+    Invalid values raise ValueError naming the field; unknown names raise KeyError.
+    """
+    name: typing.ClassVar[str] = 'elasto-plastic'
+    nz: typing.ClassVar[int] = 1
+    def __init__(self, **kwargs) -> None:
+        ...
+    def __repr__(self) -> str:
+        ...
+    def alpha(self, z: typing.Any, v: typing.Any) -> typing.Any:
+        """
+        The switch alpha(z, v) in [0, 1] (0: purely elastic).
+        """
+    def displacement_response(self, x: typing.Any, t: typing.Any = None, z0: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> tuple[numpy.typing.NDArray[numpy.float64], numpy.typing.NDArray[numpy.float64]]:
+        """
+        Internal state and friction force along a prescribed displacement history (position-driven
+        hysteresis).
+        
+        The displacement is taken piecewise linear between samples, so the velocity is constant on
+        each interval and every interval is one exact step. The force at a sample uses the velocity
+        of the interval ending there.
+        
+        Parameters
+        ----------
+        x : array_like, shape (n,)
+            Displacement samples [m].
+        t : array_like, shape (n,), optional
+            Strictly increasing sample times [s]; default 0, 1, 2, ...
+            (rate-independent models such as MaxwellSlip do not depend on it).
+        z0 : float, default 0
+            Initial internal state (the mean bristle deflection z [m]).
+        
+        Returns
+        -------
+        z : ndarray, shape (n,)
+            Internal state at the samples.
+        F : ndarray, shape (n,)
+            Friction force at the samples [N].
+        """
+    def dz(self, z: typing.Any, v: typing.Any) -> typing.Any:
+        """
+        Time derivative of the internal state, for use with any ODE solver (e.g. scipy's solve_ivp).
+        
+        Parameters
+        ----------
+        z : float or array_like
+            Internal state: the mean bristle deflection z [m].
+        v : float or array_like
+            Velocity [m/s].
+        
+        Returns
+        -------
+        float or ndarray
+            dz/dt.
+        """
+    def force(self, z: typing.Any, v: typing.Any) -> typing.Any:
+        """
+        Friction force for internal state z at velocity v (broadcast).
+        
+        Parameters
+        ----------
+        z : float or array_like
+            Internal state: the mean bristle deflection z [m].
+        v : float or array_like
+            Velocity [m/s].
+        
+        Returns
+        -------
+        float or ndarray
+            Friction force [N].
+        """
+    def g(self, v: typing.Any) -> typing.Any:
+        """
+        Stribeck level g(v) = Fc + (Fs - Fc) exp(-(v/vs)^2) [N].
+        """
+    def partials(self, z: typing.Any, v: typing.Any) -> dict:
+        """
+        Partial derivatives of dz/dt and F (a Jacobian for implicit solvers; 0 across sign jumps).
+        
+        Returns
+        -------
+        dict
+            Keys ``ddz_dz``, ``ddz_dv``, ``dF_dz``, ``dF_dv``, each float or ndarray.
+        """
+    def response(self, t: typing.Any, v: typing.Any, z0: typing.SupportsFloat | typing.SupportsIndex = 0.0, substeps: typing.SupportsInt | typing.SupportsIndex = 1) -> tuple[numpy.typing.NDArray[numpy.float64], numpy.typing.NDArray[numpy.float64]]:
+        """
+        Internal state and friction force along a prescribed velocity history.
+        
+        The velocity is taken piecewise linear between samples. Each step solves the state equation
+        exactly with the velocity frozen at the step's midpoint (an exponential-midpoint scheme):
+        unconditionally stable however stiff the model (sigma0 = 1e5 is fine at any step), exact for
+        constant velocity, and second order in the step for smoothly varying velocity.
+        
+        Parameters
+        ----------
+        t : array_like, shape (n,)
+            Strictly increasing sample times [s].
+        v : array_like, shape (n,)
+            Velocity at those times [m/s].
+        z0 : float, default 0
+            Initial internal state (the mean bristle deflection z [m]).
+        substeps : int, default 1
+            Exact steps per sample interval (more for coarse sampling).
+        
+        Returns
+        -------
+        z : ndarray, shape (n,)
+            Internal state at the sample times.
+        F : ndarray, shape (n,)
+            Friction force at the sample times [N].
+        """
+    def steady_force(self, v: typing.Any) -> typing.Any:
+        """
+        Friction in steady sliding at constant velocity.
+        
+        Parameters
+        ----------
+        v : float or array_like
+            Velocity [m/s].
+        
+        Returns
+        -------
+        float or ndarray
+            Steady friction force [N], same shape as `v`.
+        """
+    def steady_state(self, v: typing.Any) -> typing.Any:
+        """
+        Internal state reached in steady sliding at constant velocity v.
+        """
+    def z_ss(self, v: typing.Any) -> typing.Any:
+        """
+        Steady deflection z_ss(v) = g(v) / sigma0 [m].
+        """
+    @property
+    def Fc(self) -> typing.Any:
+        """
+        Coulomb (kinetic) friction level [N]
+        """
+    @property
+    def Fs(self) -> typing.Any:
+        """
+        stiction (breakaway) level, >= Fc [N]
+        """
+    @property
+    def params(self) -> dict:
+        """
+        All parameters as a dict.
+        """
+    @property
+    def sigma0(self) -> typing.Any:
+        """
+        bristle stiffness [N/m]
+        """
+    @property
+    def sigma1(self) -> typing.Any:
+        """
+        bristle (micro-)damping [N s/m]
+        """
+    @property
+    def sigma2(self) -> typing.Any:
+        """
+        viscous friction coefficient [N s/m]
+        """
+    @property
+    def vs(self) -> typing.Any:
+        """
+        Stribeck velocity [m/s]
+        """
+    @property
+    def z_ba(self) -> typing.Any:
+        """
+        break-away deflection: purely elastic below it, < Fc/sigma0 [m]
+        """
+class MaxwellSlip:
+    """
+    Maxwell-slip friction (Lampaert, Al-Bender, Swevers 2003): n elasto-slide elements in
+    parallel, each a spring k_i whose block slips at the force W_i. Rate-independent hysteresis
+    with return-point memory; the states are the element forces F_i:
+    
+        dF_i/dt = k_i v while sign(v) F_i < W_i, else 0
+        F = sum F_i + sigma2 v
+    
+    At most 8 elements (the capacity of this build).
+    
+    Parameters
+    ----------
+    k : array_like, default [50000.0,25000.0,16666.666666666668,12500.0] [N/m]
+        element stiffnesses k_i (1 to the capacity, as many as W); allowed (0, inf).
+    W : array_like, default [0.375,0.375,0.375,0.375] [N]
+        element saturation (slip) forces W_i; allowed (0, inf).
+    sigma2 : float, default 0.0 [N s/m]
+        viscous friction coefficient; allowed [0, inf).
+    
+    Notes
+    -----
+    F is the friction force opposing motion: a plant subtracts it, m x'' = ... - F.
+    Invalid values raise ValueError naming the field; unknown names raise KeyError.
+    """
+    capacity: typing.ClassVar[int] = 8
+    name: typing.ClassVar[str] = 'maxwell-slip'
+    def __init__(self, **kwargs) -> None:
+        ...
+    def __repr__(self) -> str:
+        ...
+    def displacement_response(self, x: typing.Any, t: typing.Any = None, z0: typing.Any = None) -> tuple[numpy.typing.NDArray[numpy.float64], numpy.typing.NDArray[numpy.float64]]:
+        """
+        Internal state and friction force along a prescribed displacement history (position-driven
+        hysteresis).
+        
+        The displacement is taken piecewise linear between samples, so the velocity is constant on
+        each interval and every interval is one exact step. The force at a sample uses the velocity
+        of the interval ending there.
+        
+        Parameters
+        ----------
+        x : array_like, shape (n,)
+            Displacement samples [m].
+        t : array_like, shape (n,), optional
+            Strictly increasing sample times [s]; default 0, 1, 2, ...
+            (rate-independent models such as MaxwellSlip do not depend on it).
+        z0 : array_like, shape (nz,), optional
+            Initial internal states; default all zero.
+        
+        Returns
+        -------
+        z : ndarray, shape (n, nz)
+            Internal states at the samples.
+        F : ndarray, shape (n,)
+            Friction force at the samples [N].
+        """
+    def dz(self, z: typing.Any, v: typing.Any) -> numpy.typing.NDArray[numpy.float64]:
+        """
+        Time derivative of the internal states (shape (..., nz)), for use with any ODE solver.
+        """
+    def force(self, z: typing.Any, v: typing.Any) -> typing.Any:
+        """
+        Friction force for internal states z at velocity v.
+        
+        Parameters
+        ----------
+        z : array_like, shape (..., nz)
+            Internal states (see state_names); the leading axes broadcast against v.
+        v : float or array_like
+            Velocity [m/s].
+        
+        Returns
+        -------
+        float or ndarray
+            Friction force [N], shape of the broadcast.
+        """
+    def partials(self, z: typing.Any, v: typing.Any) -> dict:
+        """
+        Partial derivatives of dz/dt and F within the current element modes.
+        
+        Returns
+        -------
+        dict
+            ``ddz_dz`` (..., nz, nz), ``ddz_dv`` (..., nz), ``dF_dz`` (..., nz), ``dF_dv`` (...).
+        """
+    def response(self, t: typing.Any, v: typing.Any, z0: typing.Any = None, substeps: typing.SupportsInt | typing.SupportsIndex = 1) -> tuple[numpy.typing.NDArray[numpy.float64], numpy.typing.NDArray[numpy.float64]]:
+        """
+        Internal states and friction force along a prescribed velocity history.
+        
+        The velocity is taken piecewise linear between samples. Each step solves the state equation
+        with the velocity frozen at the step's midpoint (an exponential-midpoint scheme; exact steps
+        for LuGre, Dahl, Maxwell-slip and GMS, see docs/friction.md for the elasto-plastic band):
+        unconditionally stable however stiff the model (sigma0 = 1e5 is fine at any step), exact for
+        constant velocity, and second order in the step for smoothly varying velocity.
+        
+        Parameters
+        ----------
+        t : array_like, shape (n,)
+            Strictly increasing sample times [s].
+        v : array_like, shape (n,)
+            Velocity at those times [m/s].
+        z0 : array_like, shape (nz,), optional
+            Initial internal states; default all zero (unloaded, every element sticking).
+        substeps : int, default 1
+            Exact steps per sample interval.
+        
+        Returns
+        -------
+        z : ndarray, shape (n, nz)
+            Internal states at the sample times.
+        F : ndarray, shape (n,)
+            Friction force at the sample times [N].
+        """
+    def steady_force(self, v: typing.Any) -> typing.Any:
+        """
+        Friction in steady sliding at constant velocity.
+        
+        Parameters
+        ----------
+        v : float or array_like
+            Velocity [m/s].
+        
+        Returns
+        -------
+        float or ndarray
+            Steady friction force [N], same shape as `v`.
+        """
+    def steady_state(self, v: typing.Any) -> numpy.typing.NDArray[numpy.float64]:
+        """
+        Internal states reached in steady sliding at constant velocity v (shape (..., nz)).
+        """
+    @property
+    def W(self) -> typing.Any:
+        """
+        element saturation (slip) forces W_i [N]
+        """
+    @property
+    def elements(self) -> int:
+        """
+        Number of elements n.
+        """
+    @property
+    def k(self) -> typing.Any:
+        """
+        element stiffnesses k_i (1 to the capacity, as many as W) [N/m]
+        """
+    @property
+    def nz(self) -> int:
+        """
+        Number of internal states in use (per element: the force, and for Gms its mode).
+        """
+    @property
+    def params(self) -> dict:
+        """
+        All parameters as a dict.
+        """
+    @property
+    def sigma2(self) -> typing.Any:
+        """
+        viscous friction coefficient [N s/m]
+        """
+    @property
+    def state_names(self) -> list[str]:
+        """
+        Names of the internal states, in order (as the trace columns of a simulation).
+        """
+    @property
+    def total_level(self) -> float:
+        """
+        sum W_i, the steady sliding level [N].
+        """
+class Gms:
+    """
+    Generalized Maxwell-slip friction, GMS (Al-Bender, Lampaert, Swevers 2005): n Maxwell-slip
+    elements whose slip levels follow a Stribeck curve s(v), with a slip law that makes the
+    force lag the curve. States per element: the force F_i and its mode m_i (0 stick, +-1 slip):
+    
+        s(v) = Fc + (Fs - Fc) exp(-(|v|/vs)^ds)
+        stick: dF_i/dt = k_i v until sign(v) F_i reaches alpha_i s(v)
+        slip:  dF_i/dt = C (m_i alpha_i - F_i / s(v)) until v goes through zero
+        F = sum F_i + (sigma1 / sum k_i) sum dF_i/dt + sigma2 v
+    
+    The modes change only at events: response() switches them itself; to integrate dz
+    yourself, call settle(z, v) after every step (or at the roots of mode_roots).
+    
+    At most 8 elements (the capacity of this build).
+    
+    Parameters
+    ----------
+    k : array_like, default [50000.0,25000.0,16666.666666666668,12500.0] [N/m]
+        element stiffnesses k_i (1 to the capacity, as many as alpha); allowed (0, inf).
+    alpha : array_like, default [0.25,0.25,0.25,0.25]
+        element shares alpha_i of the Stribeck curve, summing to 1; allowed (0, inf).
+    C : float, default 20.0 [N/s]
+        attraction parameter: rate of the slip law (frictional lag s(v)/C); allowed (0, inf).
+    Fc : float, default 1.0 [N]
+        Coulomb level of the Stribeck curve; allowed (0, inf).
+    Fs : float, default 1.5 [N]
+        static level of the Stribeck curve, >= Fc; allowed (0, inf).
+    vs : float, default 0.001 [m/s]
+        Stribeck velocity; allowed (0, inf).
+    ds : float, default 2.0
+        Stribeck exponent; allowed (0, inf).
+    sigma1 : float, default 0.0 [N s/m]
+        damping of the stuck contact, shared by the elements as k_i/K; allowed [0, inf).
+    sigma2 : float, default 0.4 [N s/m]
+        viscous friction coefficient; allowed [0, inf).
+    
+    Notes
+    -----
+    F is the friction force opposing motion: a plant subtracts it, m x'' = ... - F.
+    Invalid values raise ValueError naming the field; unknown names raise KeyError.
+    """
+    capacity: typing.ClassVar[int] = 8
+    name: typing.ClassVar[str] = 'gms'
+    def __init__(self, **kwargs) -> None:
+        ...
+    def __repr__(self) -> str:
+        ...
+    def displacement_response(self, x: typing.Any, t: typing.Any = None, z0: typing.Any = None) -> tuple[numpy.typing.NDArray[numpy.float64], numpy.typing.NDArray[numpy.float64]]:
+        """
+        Internal state and friction force along a prescribed displacement history (position-driven
+        hysteresis).
+        
+        The displacement is taken piecewise linear between samples, so the velocity is constant on
+        each interval and every interval is one exact step. The force at a sample uses the velocity
+        of the interval ending there.
+        
+        Parameters
+        ----------
+        x : array_like, shape (n,)
+            Displacement samples [m].
+        t : array_like, shape (n,), optional
+            Strictly increasing sample times [s]; default 0, 1, 2, ...
+            (rate-independent models such as MaxwellSlip do not depend on it).
+        z0 : array_like, shape (nz,), optional
+            Initial internal states; default all zero.
+        
+        Returns
+        -------
+        z : ndarray, shape (n, nz)
+            Internal states at the samples.
+        F : ndarray, shape (n,)
+            Friction force at the samples [N].
+        """
+    def dz(self, z: typing.Any, v: typing.Any) -> numpy.typing.NDArray[numpy.float64]:
+        """
+        Time derivative of the internal states (shape (..., nz)), for use with any ODE solver.
+        """
+    def force(self, z: typing.Any, v: typing.Any) -> typing.Any:
+        """
+        Friction force for internal states z at velocity v.
+        
+        Parameters
+        ----------
+        z : array_like, shape (..., nz)
+            Internal states (see state_names); the leading axes broadcast against v.
+        v : float or array_like
+            Velocity [m/s].
+        
+        Returns
+        -------
+        float or ndarray
+            Friction force [N], shape of the broadcast.
+        """
+    def mode_roots(self, z: typing.Any, v: typing.Any) -> numpy.typing.NDArray[numpy.float64]:
+        """
+        One function per element that crosses zero downwards at its next mode change (for an ODE
+        solver's event location): alpha_i s(v) - |F_i| while sticking, m_i v while slipping.
+        """
+    def partials(self, z: typing.Any, v: typing.Any) -> dict:
+        """
+        Partial derivatives of dz/dt and F within the current element modes.
+        
+        Returns
+        -------
+        dict
+            ``ddz_dz`` (..., nz, nz), ``ddz_dv`` (..., nz), ``dF_dz`` (..., nz), ``dF_dv`` (...).
+        """
+    def response(self, t: typing.Any, v: typing.Any, z0: typing.Any = None, substeps: typing.SupportsInt | typing.SupportsIndex = 1) -> tuple[numpy.typing.NDArray[numpy.float64], numpy.typing.NDArray[numpy.float64]]:
+        """
+        Internal states and friction force along a prescribed velocity history.
+        
+        The velocity is taken piecewise linear between samples. Each step solves the state equation
+        with the velocity frozen at the step's midpoint (an exponential-midpoint scheme; exact steps
+        for LuGre, Dahl, Maxwell-slip and GMS, see docs/friction.md for the elasto-plastic band):
+        unconditionally stable however stiff the model (sigma0 = 1e5 is fine at any step), exact for
+        constant velocity, and second order in the step for smoothly varying velocity.
+        
+        Parameters
+        ----------
+        t : array_like, shape (n,)
+            Strictly increasing sample times [s].
+        v : array_like, shape (n,)
+            Velocity at those times [m/s].
+        z0 : array_like, shape (nz,), optional
+            Initial internal states; default all zero (unloaded, every element sticking).
+        substeps : int, default 1
+            Exact steps per sample interval.
+        
+        Returns
+        -------
+        z : ndarray, shape (n, nz)
+            Internal states at the sample times.
+        F : ndarray, shape (n,)
+            Friction force at the sample times [N].
+        """
+    def s(self, v: typing.Any) -> typing.Any:
+        """
+        The Stribeck curve s(v) [N].
+        """
+    def settle(self, z: typing.Any, v: typing.Any) -> numpy.typing.NDArray[numpy.float64]:
+        """
+        States with the element modes re-decided at velocity v: a slipping element whose velocity
+        has reversed sticks, a sticking one at its slip level slips (its force set to the level).
+        """
+    def steady_force(self, v: typing.Any) -> typing.Any:
+        """
+        Friction in steady sliding at constant velocity.
+        
+        Parameters
+        ----------
+        v : float or array_like
+            Velocity [m/s].
+        
+        Returns
+        -------
+        float or ndarray
+            Steady friction force [N], same shape as `v`.
+        """
+    def steady_state(self, v: typing.Any) -> numpy.typing.NDArray[numpy.float64]:
+        """
+        Internal states reached in steady sliding at constant velocity v (shape (..., nz)).
+        """
+    @property
+    def C(self) -> typing.Any:
+        """
+        attraction parameter: rate of the slip law (frictional lag s(v)/C) [N/s]
+        """
+    @property
+    def Fc(self) -> typing.Any:
+        """
+        Coulomb level of the Stribeck curve [N]
+        """
+    @property
+    def Fs(self) -> typing.Any:
+        """
+        static level of the Stribeck curve, >= Fc [N]
+        """
+    @property
+    def alpha(self) -> typing.Any:
+        """
+        element shares alpha_i of the Stribeck curve, summing to 1 [-]
+        """
+    @property
+    def ds(self) -> typing.Any:
+        """
+        Stribeck exponent [-]
+        """
+    @property
+    def elements(self) -> int:
+        """
+        Number of elements n.
+        """
+    @property
+    def k(self) -> typing.Any:
+        """
+        element stiffnesses k_i (1 to the capacity, as many as alpha) [N/m]
+        """
+    @property
+    def nz(self) -> int:
+        """
+        Number of internal states in use (per element: the force, and for Gms its mode).
+        """
+    @property
+    def params(self) -> dict:
+        """
+        All parameters as a dict.
+        """
+    @property
+    def sigma1(self) -> typing.Any:
+        """
+        damping of the stuck contact, shared by the elements as k_i/K [N s/m]
+        """
+    @property
+    def sigma2(self) -> typing.Any:
+        """
+        viscous friction coefficient [N s/m]
+        """
+    @property
+    def state_names(self) -> list[str]:
+        """
+        Names of the internal states, in order (as the trace columns of a simulation).
+        """
+    @property
+    def vs(self) -> typing.Any:
+        """
+        Stribeck velocity [m/s]
+        """
 class InductionMotor:
     """
     Field-oriented induction motor with friction, eq. (21)-(23):
@@ -664,8 +1318,10 @@ class InductionMotor:
     
     Parameters
     ----------
-    friction : LuGre, Dahl, Coulomb, Stribeck or StickSlip, optional
-        Friction model acting on the velocity state; default LuGre with its default parameters.
+    friction : LuGre, Dahl, Coulomb, Stribeck, StickSlip, ElastoPlastic, MaxwellSlip or Gms, optional
+        Friction model acting on the velocity state; default LuGre with its default parameters. The state holds the
+        friction model's states last: for MaxwellSlip and Gms room for all of their capacity
+        (unused element states stay 0).
     J : float, default 0.01 [kg m^2]
         rotor inertia; allowed (0, inf).
     K_T : float, default 1.0 [N m/A]
@@ -830,8 +1486,10 @@ class CoulombMass:
     
     Parameters
     ----------
-    friction : LuGre, Dahl, Coulomb, Stribeck or StickSlip, optional
-        Friction model acting on the velocity state; default Coulomb (with stiction) with its default parameters.
+    friction : LuGre, Dahl, Coulomb, Stribeck, StickSlip, ElastoPlastic, MaxwellSlip or Gms, optional
+        Friction model acting on the velocity state; default Coulomb (with stiction) with its default parameters. The state holds the
+        friction model's states last: for MaxwellSlip and Gms room for all of their capacity
+        (unused element states stay 0).
     m : float, default 1.0
         mass; allowed (0, inf).
     alpha : float, default 1.0
@@ -1453,8 +2111,6 @@ class Cascade:
         use the uncertainty observer of eq. (16); allowed [0, 1].
     anti_windup : bool, default true
         freeze integrals that would wind up while saturated; allowed [0, 1].
-    implicit : bool, default false
-        sampled form: implicit Euler step of the integrals' Hoelder term; allowed [0, 1].
     
     Examples
     --------
@@ -1539,11 +2195,6 @@ class Cascade:
     def g(self) -> typing.Any:
         """
         nominal input gain per loop, nonzero
-        """
-    @property
-    def implicit(self) -> typing.Any:
-        """
-        sampled form: implicit Euler step of the integrals' Hoelder term
         """
     @property
     def lambda_(self) -> typing.Any:
@@ -1713,10 +2364,6 @@ class Twisting:
         actuator lower limit; allowed (-inf, inf).
     u_max : float, default 1000000000.0 [input unit]
         actuator upper limit, > u_min; allowed (-inf, inf).
-    g : float, default 1.0 [1/input unit]
-        nominal input gain of the error's second derivative (implicit form); allowed (0, inf).
-    implicit : bool, default false
-        sampled form: solve the set-valued sign implicitly each sample (no numerical chattering); allowed [0, 1].
     """
     def __init__(self, **kwargs) -> None:
         ...
@@ -1770,16 +2417,6 @@ class Twisting:
             Reference and its derivative.
         dt : float, keyword-only
             Sample period [s].
-        """
-    @property
-    def g(self) -> typing.Any:
-        """
-        nominal input gain of the error's second derivative (implicit form) [1/input unit]
-        """
-    @property
-    def implicit(self) -> typing.Any:
-        """
-        sampled form: solve the set-valued sign implicitly each sample (no numerical chattering)
         """
     @property
     def last_output(self) -> dict:
@@ -1849,10 +2486,6 @@ class SuperTwisting:
         actuator upper limit, > u_min; allowed (-inf, inf).
     anti_windup : bool, default true
         freeze the integral while saturated and winding up; allowed [0, 1].
-    g : float, default 1.0 [1/input unit]
-        nominal input gain of the sliding variable's derivative (implicit form); allowed (0, inf).
-    implicit : bool, default false
-        sampled form: solve the set-valued sign implicitly each sample (no numerical chattering); allowed [0, 1].
     """
     def __init__(self, **kwargs) -> None:
         ...
@@ -1916,16 +2549,6 @@ class SuperTwisting:
     def c(self) -> typing.Any:
         """
         slope of the sliding variable s = de/dt + c e [1/s]
-        """
-    @property
-    def g(self) -> typing.Any:
-        """
-        nominal input gain of the sliding variable's derivative (implicit form) [1/input unit]
-        """
-    @property
-    def implicit(self) -> typing.Any:
-        """
-        sampled form: solve the set-valued sign implicitly each sample (no numerical chattering)
         """
     @property
     def k1(self) -> typing.Any:
@@ -2238,154 +2861,6 @@ class Switcher:
         """
 class SolverError(IntegrationError):
     pass
-class Differentiator:
-    """
-    Levant's robust exact differentiator of arbitrary order (Levant 2003), with the filtering version of
-    Levant (2018) and the discrete form with Taylor terms (Livne and Levant 2014). It estimates f, f', ...,
-    f^(order) of a sampled signal whose derivative of order `order + 1` is bounded by L.
-    
-    Parameters
-    ----------
-    order : int, default 1
-        derivatives estimated (nd); allowed [1, 7].
-    filter : int, default 0
-        filtering order nf (0: classical differentiator); order + filter <= 7; allowed [0, 6].
-    L : float, default 1.0 [signal unit / s^(order+1)]
-        bound of the (order+1)-th derivative of the signal; allowed (0, inf).
-    taylor : bool, default true
-        discrete form with the Taylor terms (exact on polynomials of degree order); allowed [0, 1].
-    
-    Notes
-    -----
-    ``run(t, f)`` differentiates a whole record; ``reset``/``step`` run it sample by sample as
-    firmware would; ``deriv`` is the continuous form for your own ODE solver. See docs/control.md.
-    """
-    def __init__(self, **kwargs) -> None:
-        ...
-    def __repr__(self) -> str:
-        ...
-    def deriv(self, c: typing.Any, f: typing.SupportsFloat | typing.SupportsIndex) -> numpy.typing.NDArray[numpy.float64]:
-        """
-        Continuous form: dc/dt of the chain c (as ``state``) for the measured value f (discontinuous: integrate with a fixed small step, or sampled).
-        """
-    def reset(self, f0: typing.SupportsFloat | typing.SupportsIndex) -> None:
-        """
-        Starts on the value f0, derivative estimates 0, filters at rest.
-        """
-    def reset_to(self, derivs: typing.Any) -> None:
-        """
-        Starts on given estimates [f, f', ..., f^(order)], filters at rest.
-        """
-    def run(self, t: typing.Any, f: typing.Any) -> numpy.typing.NDArray[numpy.float64]:
-        """
-        Differentiates a record: column i of the result is the estimate of f^(i) at each sample time
-        (from the samples before it), starting on f[0] with derivatives 0. The object itself is not changed.
-        """
-    def step(self, f: typing.SupportsFloat | typing.SupportsIndex, tau: typing.SupportsFloat | typing.SupportsIndex) -> None:
-        """
-        Takes the sample f (of the current time) and advances the estimates by tau to the next sample time.
-        """
-    @property
-    def L(self) -> typing.Any:
-        """
-        bound of the (order+1)-th derivative of the signal [signal unit / s^(order+1)]
-        """
-    @property
-    def coefficients(self) -> numpy.typing.NDArray[numpy.float64]:
-        """
-        The non-recursive coefficients lambda~_0 .. lambda~_n (n = order + filter).
-        """
-    @property
-    def estimates(self) -> numpy.typing.NDArray[numpy.float64]:
-        """
-        [f, f', ..., f^(order)] estimated for the current sample time.
-        """
-    @property
-    def filter(self) -> typing.Any:
-        """
-        filtering order nf (0: classical differentiator); order + filter <= 7 [-]
-        """
-    @property
-    def order(self) -> typing.Any:
-        """
-        derivatives estimated (nd) [-]
-        """
-    @property
-    def params(self) -> dict:
-        """
-        All parameters as a dict.
-        """
-    @property
-    def size(self) -> int:
-        """
-        Number of states, order + filter + 1.
-        """
-    @property
-    def state(self) -> numpy.typing.NDArray[numpy.float64]:
-        """
-        The whole chain [w_1 .. w_filter, z_0 .. z_order].
-        """
-    @property
-    def taylor(self) -> typing.Any:
-        """
-        discrete form with the Taylor terms (exact on polynomials of degree order) []
-        """
-class Sensor:
-    """
-    What a sensor reports of a true signal each sample: Gaussian white noise (seeded), rounding to whole
-    counts, and a transport delay of whole samples (in that order).
-    
-    Parameters
-    ----------
-    quantize : bool, default false
-        round the measurement to whole counts; allowed [0, 1].
-    counts_per_unit : float, default 1.0 [counts / unit]
-        quantiser resolution (used when quantize is on); allowed (0, inf).
-    noise_sd : float, default 0.0 [unit]
-        standard deviation of the additive Gaussian white noise; allowed [0, inf).
-    delay : int, default 0 [samples]
-        transport delay in whole samples; allowed [0, 64].
-    seed : int, default 1
-        seed of the noise generator (an integer); allowed [0, inf).
-    """
-    def __init__(self, **kwargs) -> None:
-        ...
-    def __repr__(self) -> str:
-        ...
-    def measure(self, y: typing.Any) -> numpy.typing.NDArray[numpy.float64]:
-        """
-        The readings of a sampled true signal y (one per sample), the delay line starting full of y[0]'s reading. The object itself is not changed (each call starts the noise stream from its seed).
-        """
-    @property
-    def counts_per_unit(self) -> typing.Any:
-        """
-        quantiser resolution (used when quantize is on) [counts / unit]
-        """
-    @property
-    def delay(self) -> typing.Any:
-        """
-        transport delay in whole samples [samples]
-        """
-    @property
-    def noise_sd(self) -> typing.Any:
-        """
-        standard deviation of the additive Gaussian white noise [unit]
-        """
-    @property
-    def params(self) -> dict:
-        """
-        All parameters as a dict.
-        """
-    @property
-    def quantize(self) -> typing.Any:
-        """
-        round the measurement to whole counts []
-        """
-    @property
-    def seed(self) -> typing.Any:
-        """
-        seed of the noise generator (an integer) [-]
-        """
 def _describe(name_or_desc: str, is_desc: bool = False) -> str:
     ...
 def _normalize(arg0: str) -> str:
@@ -2468,7 +2943,8 @@ def integrate(plant: typing.Any, x0: typing.Any, t: typing.Any, u: typing.Any = 
     stats : dict
         Solver statistics: steps, rhs_evals, lin_rhs_evals (RHS calls for difference-quotient
         Jacobians), total_rhs_evals, jac_evals, lin_setups, err_test_fails, nonlin_iters,
-        nonlin_conv_fails, last_step, last_order, method, jacobian.
+        nonlin_conv_fails, last_step, last_order, method, jacobian; with a Gms friction model also
+        friction_mode_switches (its element modes switch at CVODE's roots, or after every RK4 step).
     
     Raises
     ------
