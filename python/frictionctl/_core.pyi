@@ -6,7 +6,7 @@ import collections.abc
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['Cascade', 'ChainedPlant', 'Coulomb', 'CoulombMass', 'Dahl', 'ElastoPlastic', 'Gms', 'InductionMotor', 'IntegrationError', 'LuGre', 'Maglev', 'MaxwellSlip', 'NullController', 'Pendulum', 'Pid', 'SolverError', 'StickSlip', 'Stribeck', 'SuperTwisting', 'Switcher', 'Twisting', 'integrate', 'metrics', 'sundials_version']
+__all__: list[str] = ['Cascade', 'ChainedPlant', 'Coulomb', 'CoulombMass', 'Dahl', 'Differentiator', 'ElastoPlastic', 'Gms', 'InductionMotor', 'IntegrationError', 'LuGre', 'Maglev', 'MaxwellSlip', 'NullController', 'Pendulum', 'Pid', 'Sensor', 'SolverError', 'StickSlip', 'Stribeck', 'SuperTwisting', 'Switcher', 'Twisting', 'integrate', 'metrics', 'sundials_version']
 class Stribeck:
     """
     Static Stribeck friction, eq. (3):
@@ -2111,6 +2111,8 @@ class Cascade:
         use the uncertainty observer of eq. (16); allowed [0, 1].
     anti_windup : bool, default true
         freeze integrals that would wind up while saturated; allowed [0, 1].
+    implicit : bool, default false
+        sampled form: implicit Euler step of the integrals' Hoelder term; allowed [0, 1].
     
     Examples
     --------
@@ -2195,6 +2197,11 @@ class Cascade:
     def g(self) -> typing.Any:
         """
         nominal input gain per loop, nonzero
+        """
+    @property
+    def implicit(self) -> typing.Any:
+        """
+        sampled form: implicit Euler step of the integrals' Hoelder term
         """
     @property
     def lambda_(self) -> typing.Any:
@@ -2364,6 +2371,10 @@ class Twisting:
         actuator lower limit; allowed (-inf, inf).
     u_max : float, default 1000000000.0 [input unit]
         actuator upper limit, > u_min; allowed (-inf, inf).
+    g : float, default 1.0 [1/input unit]
+        nominal input gain of the error's second derivative (implicit form); allowed (0, inf).
+    implicit : bool, default false
+        sampled form: solve the set-valued sign implicitly each sample (no numerical chattering); allowed [0, 1].
     """
     def __init__(self, **kwargs) -> None:
         ...
@@ -2417,6 +2428,16 @@ class Twisting:
             Reference and its derivative.
         dt : float, keyword-only
             Sample period [s].
+        """
+    @property
+    def g(self) -> typing.Any:
+        """
+        nominal input gain of the error's second derivative (implicit form) [1/input unit]
+        """
+    @property
+    def implicit(self) -> typing.Any:
+        """
+        sampled form: solve the set-valued sign implicitly each sample (no numerical chattering)
         """
     @property
     def last_output(self) -> dict:
@@ -2486,6 +2507,10 @@ class SuperTwisting:
         actuator upper limit, > u_min; allowed (-inf, inf).
     anti_windup : bool, default true
         freeze the integral while saturated and winding up; allowed [0, 1].
+    g : float, default 1.0 [1/input unit]
+        nominal input gain of the sliding variable's derivative (implicit form); allowed (0, inf).
+    implicit : bool, default false
+        sampled form: solve the set-valued sign implicitly each sample (no numerical chattering); allowed [0, 1].
     """
     def __init__(self, **kwargs) -> None:
         ...
@@ -2549,6 +2574,16 @@ class SuperTwisting:
     def c(self) -> typing.Any:
         """
         slope of the sliding variable s = de/dt + c e [1/s]
+        """
+    @property
+    def g(self) -> typing.Any:
+        """
+        nominal input gain of the sliding variable's derivative (implicit form) [1/input unit]
+        """
+    @property
+    def implicit(self) -> typing.Any:
+        """
+        sampled form: solve the set-valued sign implicitly each sample (no numerical chattering)
         """
     @property
     def k1(self) -> typing.Any:
@@ -2861,6 +2896,154 @@ class Switcher:
         """
 class SolverError(IntegrationError):
     pass
+class Differentiator:
+    """
+    Levant's robust exact differentiator of arbitrary order (Levant 2003), with the filtering version of
+    Levant (2018) and the discrete form with Taylor terms (Livne and Levant 2014). It estimates f, f', ...,
+    f^(order) of a sampled signal whose derivative of order `order + 1` is bounded by L.
+    
+    Parameters
+    ----------
+    order : int, default 1
+        derivatives estimated (nd); allowed [1, 7].
+    filter : int, default 0
+        filtering order nf (0: classical differentiator); order + filter <= 7; allowed [0, 6].
+    L : float, default 1.0 [signal unit / s^(order+1)]
+        bound of the (order+1)-th derivative of the signal; allowed (0, inf).
+    taylor : bool, default true
+        discrete form with the Taylor terms (exact on polynomials of degree order); allowed [0, 1].
+    
+    Notes
+    -----
+    ``run(t, f)`` differentiates a whole record; ``reset``/``step`` run it sample by sample as
+    firmware would; ``deriv`` is the continuous form for your own ODE solver. See docs/control.md.
+    """
+    def __init__(self, **kwargs) -> None:
+        ...
+    def __repr__(self) -> str:
+        ...
+    def deriv(self, c: typing.Any, f: typing.SupportsFloat | typing.SupportsIndex) -> numpy.typing.NDArray[numpy.float64]:
+        """
+        Continuous form: dc/dt of the chain c (as ``state``) for the measured value f (discontinuous: integrate with a fixed small step, or sampled).
+        """
+    def reset(self, f0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        """
+        Starts on the value f0, derivative estimates 0, filters at rest.
+        """
+    def reset_to(self, derivs: typing.Any) -> None:
+        """
+        Starts on given estimates [f, f', ..., f^(order)], filters at rest.
+        """
+    def run(self, t: typing.Any, f: typing.Any) -> numpy.typing.NDArray[numpy.float64]:
+        """
+        Differentiates a record: column i of the result is the estimate of f^(i) at each sample time
+        (from the samples before it), starting on f[0] with derivatives 0. The object itself is not changed.
+        """
+    def step(self, f: typing.SupportsFloat | typing.SupportsIndex, tau: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        """
+        Takes the sample f (of the current time) and advances the estimates by tau to the next sample time.
+        """
+    @property
+    def L(self) -> typing.Any:
+        """
+        bound of the (order+1)-th derivative of the signal [signal unit / s^(order+1)]
+        """
+    @property
+    def coefficients(self) -> numpy.typing.NDArray[numpy.float64]:
+        """
+        The non-recursive coefficients lambda~_0 .. lambda~_n (n = order + filter).
+        """
+    @property
+    def estimates(self) -> numpy.typing.NDArray[numpy.float64]:
+        """
+        [f, f', ..., f^(order)] estimated for the current sample time.
+        """
+    @property
+    def filter(self) -> typing.Any:
+        """
+        filtering order nf (0: classical differentiator); order + filter <= 7 [-]
+        """
+    @property
+    def order(self) -> typing.Any:
+        """
+        derivatives estimated (nd) [-]
+        """
+    @property
+    def params(self) -> dict:
+        """
+        All parameters as a dict.
+        """
+    @property
+    def size(self) -> int:
+        """
+        Number of states, order + filter + 1.
+        """
+    @property
+    def state(self) -> numpy.typing.NDArray[numpy.float64]:
+        """
+        The whole chain [w_1 .. w_filter, z_0 .. z_order].
+        """
+    @property
+    def taylor(self) -> typing.Any:
+        """
+        discrete form with the Taylor terms (exact on polynomials of degree order) []
+        """
+class Sensor:
+    """
+    What a sensor reports of a true signal each sample: Gaussian white noise (seeded), rounding to whole
+    counts, and a transport delay of whole samples (in that order).
+    
+    Parameters
+    ----------
+    quantize : bool, default false
+        round the measurement to whole counts; allowed [0, 1].
+    counts_per_unit : float, default 1.0 [counts / unit]
+        quantiser resolution (used when quantize is on); allowed (0, inf).
+    noise_sd : float, default 0.0 [unit]
+        standard deviation of the additive Gaussian white noise; allowed [0, inf).
+    delay : int, default 0 [samples]
+        transport delay in whole samples; allowed [0, 64].
+    seed : int, default 1
+        seed of the noise generator (an integer); allowed [0, inf).
+    """
+    def __init__(self, **kwargs) -> None:
+        ...
+    def __repr__(self) -> str:
+        ...
+    def measure(self, y: typing.Any) -> numpy.typing.NDArray[numpy.float64]:
+        """
+        The readings of a sampled true signal y (one per sample), the delay line starting full of y[0]'s reading. The object itself is not changed (each call starts the noise stream from its seed).
+        """
+    @property
+    def counts_per_unit(self) -> typing.Any:
+        """
+        quantiser resolution (used when quantize is on) [counts / unit]
+        """
+    @property
+    def delay(self) -> typing.Any:
+        """
+        transport delay in whole samples [samples]
+        """
+    @property
+    def noise_sd(self) -> typing.Any:
+        """
+        standard deviation of the additive Gaussian white noise [unit]
+        """
+    @property
+    def params(self) -> dict:
+        """
+        All parameters as a dict.
+        """
+    @property
+    def quantize(self) -> typing.Any:
+        """
+        round the measurement to whole counts []
+        """
+    @property
+    def seed(self) -> typing.Any:
+        """
+        seed of the noise generator (an integer) [-]
+        """
 def _describe(name_or_desc: str, is_desc: bool = False) -> str:
     ...
 def _normalize(arg0: str) -> str:

@@ -149,7 +149,7 @@ double step_plant(const Plant& p, int n) {
   typename Plant::State x = p.initial_state(), dx;
   fc::Mat<double, Plant::nx> J;
   typename Fr::State z = Fr::State::Zero();
-  double g[fc::Gms<double, 8>::n_roots > Fr::nz ? fc::Gms<double, 8>::n_roots : Fr::nz];
+  double g[fc::Gms<double, 8>::n_roots > Fr::nz ? fc::Gms<double, 8>::n_roots : Fr::nz] = {};
   double sink = 0.0;
   for (int k = 0; k < n; ++k) {
     const double t = 1e-3 * k, v = 3e-3 * std::sin(t);
