@@ -1,0 +1,700 @@
+"""The four presets written as a Python user would without frictionctl, for `make bench`.
+
+One set of plain-Python functions holds the equations (the plants of include/frictionctl/plants/,
+the Coulomb and LuGre friction laws, the IHOSMC cascade with its observers of
+include/frictionctl/control/cascade.hpp, twisting, the signals of sim/signal.hpp). The same source
+serves two peers, so they cannot drift apart:
+
+- scipy: the functions called as they are, from a ``solve_ivp`` right-hand side (every call in Python);
+- numba: the functions compiled by ``numba.njit`` and wrapped in a ``numba.cfunc`` that numbalsoda's
+  ``lsoda`` (LSODA in C) calls with no Python in between -- what a speed-minded user writes.
+
+Parameters come from ``fc.describe`` into one flat float64 array ``p`` (numbalsoda's ``data``
+pointer), so a sweep varies a parameter without recompiling. ``p[0]`` counts right-hand-side
+evaluations (numbalsoda reports no statistics); ``p[1]`` is the schedule stage in control.
+
+Hand-overs are reproduced the way a user would: integrate up to the switch time, set the incoming
+controller's integral states as our ``Cascade::match_output`` does (bumpless), restart the
+integrator there. Every time our simulator stops at (hand-overs, the disturbance's amplitude step)
+ends a segment here too.
+"""
+
+from __future__ import annotations
+
+import math
+from types import SimpleNamespace
+from typing import Callable, Dict, List, Optional, Sequence, Tuple
+
+import numpy as np
+
+# ---- the layout of the parameter array p ----
+P_COUNT = 0     # right-hand-side evaluations (incremented by every call)
+P_STAGE = 1     # schedule stage in control (0, 1)
+KMAX = 4        # sine terms per signal
+SIG = 6 + 3 * KMAX
+P_REF = 2
+P_DIST = P_REF + SIG
+P_PLANT = P_DIST + SIG          # plant and friction parameters (16 slots)
+P_CTRL = P_PLANT + 16           # cascade: N, u_min, u_max, observer, anti_windup, then 8 per loop
+CSTRIDE = 8
+P_TWIST = P_CTRL + 5 + 3 * CSTRIDE
+NP = P_TWIST + 4
+
+SCENARIOS = ("coulomb-mass", "pendulum", "induction-motor", "maglev")
+# chain length N (cascade loops), plant states
+SIZES = {"coulomb-mass": (2, 2), "pendulum": (2, 2), "induction-motor": (3, 4), "maglev": (2, 3)}
+
+
+def _identity(f):
+    return f
+
+
+def equations(jit: Callable = _identity) -> SimpleNamespace:
+    """The closed-loop right-hand sides ``rhs(t, X, dX, p)`` of the four presets and the helpers
+    they use, each passed through ``jit`` (identity: plain Python for scipy; ``numba.njit``)."""
+
+    @jit
+    def signal(t, p, o):
+        """sim/signal.hpp Sines (a constant is offset = value, no terms): value and derivative."""
+        base = p[o]
+        dbase = 0.0
+        for i in range(int(p[o + 1])):
+            a = p[o + 6 + 3 * i]
+            w = p[o + 7 + 3 * i]
+            arg = w * t + p[o + 8 + 3 * i]
+            base += a * math.sin(arg)
+            dbase += a * w * math.cos(arg)
+        env = 1.0
+        denv = 0.0
+        if p[o + 2] != 0.0:
+            arg = p[o + 2] * t + p[o + 3]
+            env = math.sin(arg)
+            denv = p[o + 2] * math.cos(arg)
+        k = 1.0 + p[o + 5] if (p[o + 5] != 0.0 and t >= p[o + 4]) else 1.0
+        return k * env * base, k * (denv * base + env * dbase)
+
+    @jit
+    def sign(x):
+        return 1.0 if x > 0.0 else (-1.0 if x < 0.0 else 0.0)
+
+    @jit
+    def clamp(x, lo, hi):
+        return lo if x < lo else (hi if x > hi else x)
+
+    @jit
+    def sigma_rate(e, inv_p):
+        """Eq. (12)'s integrand sig(e, 1/p); sqrt for p = 2 as ihosmc.hpp."""
+        if inv_p == 0.5:
+            return math.copysign(math.sqrt(abs(e)), e)
+        return 0.0 if e == 0.0 else sign(e) * abs(e) ** inv_p
+
+    @jit
+    def cascade(X, xo, dX, p, r, dr):
+        """Cascade::evaluate, eq. (12)-(17): y_i = X[i], controller states X[xo:xo + 2N]
+        ([sigma_0..sigma_N-1, w_0..w_N-1]); writes their derivatives, returns the saturated u."""
+        co = P_CTRL
+        n = int(p[co])
+        umin = p[co + 1]
+        umax = p[co + 2]
+        obs = p[co + 3] != 0.0
+        ri = r
+        dri = dr
+        v = 0.0
+        eta = 0.0
+        for i in range(n):
+            b = co + 5 + CSTRIDE * i
+            d1 = p[b]
+            d2 = p[b + 1]
+            inv_g = p[b + 2]
+            lam = p[b + 5]
+            g = p[b + 6]
+            y = X[i]
+            e = y - ri
+            eta = lam * (X[xo + n + i] + y) if obs else 0.0
+            rate = sigma_rate(e, p[b + 3])
+            dX[xo + i] = rate
+            v = -inv_g * (eta - p[b + 4] * dri + d1 * e + d2 * X[xo + i])
+            if i + 1 < n:
+                if p[b + CSTRIDE + 4] != 0.0:  # the next loop's feed-forward: derivative-free dr estimate
+                    ydot = eta + g * X[i + 1]
+                    dri = -inv_g * (d1 * (ydot - dri) + d2 * rate)
+                dX[xo + n + i] = -g * X[i + 1] - eta if obs else 0.0
+                ri = v
+        u = clamp(v, umin, umax)
+        gl = p[co + 5 + CSTRIDE * (n - 1) + 6]
+        dX[xo + 2 * n - 1] = -gl * u - eta if obs else 0.0
+        if p[co + 4] != 0.0 and u != v:  # anti-windup (saturation.hpp): conditional integration
+            for i in range(n):
+                du = p[co + 5 + CSTRIDE * i + 7] * dX[xo + i]
+                if (v > umax and du > 0.0) or (v < umin and du < 0.0):
+                    dX[xo + i] = 0.0
+        return u
+
+    @jit
+    def cascade_track(X, xo, dX, p, u_applied):
+        """Cascade::track: integrals held, observers fed the input the plant really gets."""
+        co = P_CTRL
+        n = int(p[co])
+        obs = p[co + 3] != 0.0
+        for i in range(n):
+            b = co + 5 + CSTRIDE * i
+            dX[xo + i] = 0.0
+            ui = X[i + 1] if i + 1 < n else u_applied
+            dX[xo + n + i] = -p[b + 6] * ui - p[b + 5] * (X[xo + n + i] + X[i]) if obs else 0.0
+
+    @jit
+    def twisting(X, p, r, dr):
+        e = X[0] - r
+        de = X[1] - dr
+        o = P_TWIST
+        return clamp(-p[o] * sign(e) - p[o + 1] * sign(de), p[o + 2], p[o + 3])
+
+    @jit
+    def rhs_coulomb_mass(t, X, dX, p):
+        """Eq. (18)-(19), Coulomb friction with stiction in the Karnopp band |v| <= dv; schedule
+        none -> cascade."""
+        p[P_COUNT] += 1.0
+        r, dr = signal(t, p, P_REF)
+        d, _ = signal(t, p, P_DIST)
+        if p[P_STAGE] == 0.0:
+            u = 0.0
+            cascade_track(X, 2, dX, p, u)
+        else:
+            u = cascade(X, 2, dX, p, r, dr)
+        o = P_PLANT
+        m, alpha, Fc, Fs, Fv, dv = p[o], p[o + 1], p[o + 2], p[o + 3], p[o + 4], p[o + 5]
+        v = X[1]
+        fa = u + d - alpha * X[0]
+        if abs(v) <= dv:
+            F = clamp(fa, -Fs, Fs)
+        else:
+            F = Fc * sign(v) + Fv * v
+        dX[0] = v
+        dX[1] = (fa - F) / m
+
+    @jit
+    def rhs_pendulum(t, X, dX, p):
+        """Eq. (20); schedule twisting -> cascade (whose observers track from t = 0)."""
+        p[P_COUNT] += 1.0
+        r, dr = signal(t, p, P_REF)
+        d, _ = signal(t, p, P_DIST)
+        if p[P_STAGE] == 0.0:
+            u = twisting(X, p, r, dr)
+            cascade_track(X, 2, dX, p, u)
+        else:
+            u = cascade(X, 2, dX, p, r, dr)
+        o = P_PLANT
+        m, l, g, v_s, p_s = p[o], p[o + 1], p[o + 2], p[o + 3], p[o + 4]
+        J = m * l * l
+        dX[0] = X[1]
+        dX[1] = -g * math.sin(X[0]) / l - (v_s * X[1] + p_s * sign(X[1])) / J + d + u / J
+
+    @jit
+    def rhs_induction_motor(t, X, dX, p):
+        """Eq. (21)-(23) with LuGre (sigma1 constant: vd = 0), 3-loop cascade from t = 0."""
+        p[P_COUNT] += 1.0
+        r, dr = signal(t, p, P_REF)
+        d, _ = signal(t, p, P_DIST)
+        u = cascade(X, 4, dX, p, r, dr)
+        o = P_PLANT
+        J, KT, a1, a2, b = p[o], p[o + 1], p[o + 2], p[o + 3], p[o + 4]
+        s0, s1, s2, Fc, Fs, vs = p[o + 5], p[o + 6], p[o + 7], p[o + 8], p[o + 9], p[o + 10]
+        v = X[1]
+        q = v / vs
+        gv = Fc + (Fs - Fc) * math.exp(-q * q)
+        dz = v - s0 * abs(v) * X[3] / gv
+        F = s0 * X[3] + s1 * dz + s2 * v
+        dX[0] = v
+        dX[1] = (KT * X[2] - d - F) / J
+        dX[2] = a1 * v + a2 * X[2] + b * u
+        dX[3] = dz
+
+    @jit
+    def rhs_maglev(t, X, dX, p):
+        """Eq. (25)-(26) as maglev.hpp reads them; schedule none -> cascade."""
+        p[P_COUNT] += 1.0
+        r, dr = signal(t, p, P_REF)
+        d, _ = signal(t, p, P_DIST)
+        if p[P_STAGE] == 0.0:
+            u = 0.0
+            cascade_track(X, 3, dX, p, u)
+        else:
+            u = cascade(X, 3, dX, p, r, dr)
+        o = P_PLANT
+        delta, gamma, F0, mu1, mu2, eps = p[o], p[o + 1], p[o + 2], p[o + 3], p[o + 4], p[o + 5]
+        v = X[1]
+        if v >= eps:
+            h = mu1
+        elif v <= -eps:
+            h = -mu2
+        else:
+            h = (mu1 - mu2) / 2.0 + (mu1 + mu2) * v / (2.0 * eps)
+        dX[0] = v
+        dX[1] = -delta * v - X[0] + X[2] + d + u
+        dX[2] = -gamma * (X[2] - F0 * math.exp(-X[0]) * (1.0 - h))
+
+    return SimpleNamespace(signal=signal, sigma_rate=sigma_rate, cascade=cascade, cascade_track=cascade_track, twisting=twisting,
+                           rhs={"coulomb-mass": rhs_coulomb_mass, "pendulum": rhs_pendulum,
+                                "induction-motor": rhs_induction_motor, "maglev": rhs_maglev})
+
+
+PLAIN = equations()
+
+
+# ---- parameters from fc.describe ----
+
+def params_of(describe: dict) -> Dict[str, dict]:
+    return {sec: {q["name"]: q["value"] for q in items} for sec, items in describe["parameters"].items()}
+
+
+def _pack_signal(p: np.ndarray, o: int, s: dict) -> None:
+    if s["type"] == "constant":
+        p[o] = s["value"]
+        return
+    assert s["type"] == "sines", s["type"]
+    k = len(s["amplitude"])
+    assert k <= KMAX
+    p[o:o + 6] = [s["offset"], k, s["envelope_omega"], s["envelope_phase"], s["t_step"], s["step_fraction"]]
+    for i in range(k):
+        p[o + 6 + 3 * i:o + 9 + 3 * i] = [s["amplitude"][i], s["omega"][i], s["phase"][i]]
+
+
+def pack(name: str, P: Dict[str, dict], **plant_overrides: float) -> np.ndarray:
+    """The flat parameter array of preset `name` (P from params_of(fc.describe(name)))."""
+    p = np.zeros(NP)
+    _pack_signal(p, P_REF, P["reference"])
+    _pack_signal(p, P_DIST, P["disturbance"])
+    pl = dict(P["plant"], **plant_overrides)
+    fr = P.get("friction", {})
+    o = P_PLANT
+    if name == "coulomb-mass":
+        assert fr["model"] == "coulomb"
+        p[o:o + 6] = [pl["m"], pl["alpha"], fr["Fc"], fr["Fs"], fr["Fv"], fr["dv"]]
+    elif name == "pendulum":
+        p[o:o + 5] = [pl["m"], pl["l"], pl["g"], pl["v_s"], pl["p_s"]]
+        tw = P["twisting"]
+        p[P_TWIST:P_TWIST + 4] = [tw["r1"], tw["r2"], tw["u_min"], tw["u_max"]]
+    elif name == "induction-motor":
+        assert fr["model"] == "lugre" and fr["vd"] == 0.0
+        p[o:o + 11] = [pl["J"], pl["K_T"], pl["a1"], pl["a2"], pl["b"],
+                       fr["sigma0"], fr["sigma1"], fr["sigma2"], fr["Fc"], fr["Fs"], fr["vs"]]
+    elif name == "maglev":
+        p[o:o + 6] = [pl["delta"], pl["gamma"], pl["F0"], pl["mu1"], pl["mu2"], pl["eps"]]
+    else:
+        raise ValueError(name)
+    c = P["controller"]
+    assert c["type"] == "ihosmc"
+    n = len(c["delta1"])
+    p[P_CTRL:P_CTRL + 5] = [n, c["u_min"], c["u_max"], float(c["observer"]), float(c["anti_windup"])]
+    k = 1.0  # d u / d sigma_i through the loops below i (Cascade::configure)
+    dus = [0.0] * n
+    for i in reversed(range(n)):
+        dus[i] = -c["delta2"][i] * (1.0 / c["g"][i]) * k
+        k *= c["delta1"][i] * (1.0 / c["g"][i])
+    for i in range(n):
+        b = P_CTRL + 5 + CSTRIDE * i
+        p[b:b + 8] = [c["delta1"][i], c["delta2"][i], 1.0 / c["g"][i], 1.0 / c["p"][i], c["ff"][i],
+                      c["lambda"][i], c["g"][i], dus[i]]
+    return p
+
+
+def schedule_of(P: Dict[str, dict]) -> List[dict]:
+    """[{t, controller, bumpless}] in order."""
+    s = P.get("schedule", {})
+    out = []
+    k = 0
+    while f"{k}.t" in s:
+        out.append({"t": s[f"{k}.t"], "controller": s[f"{k}.controller"], "bumpless": s[f"{k}.bumpless"]})
+        k += 1
+    return out
+
+
+def initial_state(name: str, P: Dict[str, dict]) -> np.ndarray:
+    """Plant state from the preset, friction states 0, integrals 0, observers at eta_hat = 0."""
+    n, nx = SIZES[name]
+    pl = P["plant"]
+    X0 = np.zeros(nx + 2 * n)
+    for i in range(min(nx, 3)):
+        key = f"x{i + 1}0"
+        if key in pl:
+            X0[i] = pl[key]
+    X0[nx + n:nx + 2 * n] = -X0[:n]  # w = eta_hat / lambda - y with eta_hat = 0
+    return X0
+
+
+def events(name: str, P: Dict[str, dict], t_end: float) -> Tuple[List[float], List[float]]:
+    """(hand-over times, all stop times) in (0, t_end), as our simulator stops there."""
+    switches = [s["t"] for s in schedule_of(P)[1:]]
+    stops = list(switches)
+    for sec in ("reference", "disturbance"):
+        s = P[sec]
+        if s["type"] == "sines" and s["step_fraction"] != 0.0:
+            stops.append(s["t_step"])
+    stops = sorted({t for t in stops if 0.0 < t < t_end})
+    return switches, stops
+
+
+def match_output(name: str, X: np.ndarray, p: np.ndarray, t: float, u_target: float) -> None:
+    """Cascade::match_output in place: the bumpless hand-over (inner references = measured next
+    states, the last integral such that the law outputs u_target). Plain Python: once per run."""
+    n, nx = SIZES[name]
+    r, dr = PLAIN.signal(t, p, P_REF)
+    co = P_CTRL
+    obs = p[co + 3] != 0.0
+    ri, dri = r, dr
+    for i in range(n):
+        b = co + 5 + CSTRIDE * i
+        d1, d2, inv_g, inv_p, ff, lam, g = p[b:b + 7]
+        e = X[i] - ri
+        eta = lam * (X[nx + n + i] + X[i]) if obs else 0.0
+        target = X[i + 1] if i + 1 < n else u_target
+        X[nx + i] = (-target / inv_g - eta + ff * dri - d1 * e) / d2
+        if i + 1 < n:
+            if p[b + CSTRIDE + 4] != 0.0:
+                ydot = eta + g * X[i + 1]
+                dri = -inv_g * (d1 * (ydot - dri) + d2 * PLAIN.sigma_rate(e, inv_p))
+            ri = target
+
+
+def hand_over(name: str, X: np.ndarray, p: np.ndarray, t: float, stage: dict) -> None:
+    """What Schedule::on_switch does at t for the incoming stage (the cascade, which tracked)."""
+    prev = int(p[P_STAGE])
+    if stage["bumpless"]:
+        # the outgoing stage's output at t: 0 for "none"; twisting hands over with bumpless = false
+        assert prev == 0 and name in ("coulomb-mass", "maglev"), "only none -> cascade is matched here"
+        match_output(name, X, p, t, 0.0)
+    p[P_STAGE] = prev + 1
+
+
+def segments(t_grid: np.ndarray, stops: Sequence[float]) -> List[Tuple[int, int]]:
+    """Index ranges [i0, i1] (inclusive) of the output grid between stops; a stop is a grid point."""
+    cuts = [0]
+    for ts in stops:
+        k = int(np.argmin(np.abs(t_grid - ts)))
+        assert abs(t_grid[k] - ts) < 1e-9, f"stop {ts} is not on the output grid"
+        cuts.append(k)
+    cuts.append(len(t_grid) - 1)
+    return list(zip(cuts[:-1], cuts[1:]))
+
+
+def drive(name: str, P: Dict[str, dict], t_grid: np.ndarray, p,
+          integrate: Callable[[np.ndarray, np.ndarray], Tuple[Optional[np.ndarray], bool, str]],
+          locate: bool = False) -> Tuple[np.ndarray, bool, str]:
+    """Integrates segment by segment with `integrate(X0, t_seg) -> (Y [len(t_seg) x n], ok, msg)`,
+    with the hand-overs in between. Returns the states on t_grid (up to a failure) and, for a
+    failure, a message naming the segment or, with `locate`, the output interval where it failed
+    (found by integrating the failed segment again one output interval at a time)."""
+    switches, stops = events(name, P, float(t_grid[-1]))
+    stages = schedule_of(P)
+    X = initial_state(name, P)
+    p[P_STAGE] = 0.0
+    Y = np.empty((len(t_grid), len(X)))
+    Y[0] = X
+    for i0, i1 in segments(t_grid, stops):
+        t0 = float(t_grid[i0])
+        if any(abs(t0 - ts) < 1e-9 for ts in switches):
+            hand_over(name, X, p, t0, stages[int(p[P_STAGE]) + 1])
+        seg, ok, msg = integrate(X.copy(), t_grid[i0:i1 + 1])
+        if not ok:
+            where = f"in [{t0:g}, {t_grid[i1]:g}]"
+            if locate:
+                count = p[P_COUNT]
+                for k in range(i0, i1):
+                    step, ok_k, _ = integrate(X.copy(), t_grid[k:k + 2])
+                    if not ok_k:
+                        where = f"in [{t_grid[k]:g}, {t_grid[k + 1]:g}]"
+                        break
+                    X = step[-1].copy()
+                p[P_COUNT] = count  # the first attempt's evaluations are what the run cost
+            return Y[:i0 + 1], False, f"{msg} {where}"
+        Y[i0:i1 + 1] = seg
+        X = seg[-1].copy()
+    return Y, True, ""
+
+
+# ---- the scipy peer ----
+
+class _OverBudget(Exception):
+    def __init__(self, t: float):
+        self.t = t
+
+
+def scipy_rhs(name: str, p: list, deadline: float = math.inf):
+    """fun(t, X) for solve_ivp: the plain-Python equations on Python floats; p (a list) is shared
+    with the driver, which sets the stage in it, and counts the calls. Past `deadline`
+    (time.perf_counter()), checked every 4096 calls, it stops the integration."""
+    import time
+    f = PLAIN.rhs[name]
+    n = SIZES[name][1] + 2 * SIZES[name][0]
+
+    def fun(t, X, _f=f, _n=n, _p=p):
+        dX = [0.0] * _n
+        _f(t, X.tolist(), dX, _p)
+        if _p[P_COUNT] % 4096.0 == 0.0 and time.perf_counter() > deadline:
+            raise _OverBudget(t)
+        return dX
+
+    return fun
+
+
+def run_scipy(name: str, P: Dict[str, dict], t_grid: np.ndarray, rtol: float, atol: float, method: str = "LSODA",
+              max_step: float = math.inf, budget: float = math.inf) -> Tuple[np.ndarray, bool, str, int]:
+    """solve_ivp on the plain-Python right-hand side; (states on t_grid, ok, message, RHS evals).
+    A run that takes longer than `budget` seconds is stopped and reported with the time it reached."""
+    import time
+    from scipy.integrate import solve_ivp
+    pl = pack(name, P).tolist()  # a list: indexing Python floats is several times faster than a numpy array
+    fun = scipy_rhs(name, pl, time.perf_counter() + budget)
+
+    def integrate(X0, ts):
+        sol = solve_ivp(fun, (float(ts[0]), float(ts[-1])), X0, method=method, rtol=rtol, atol=atol, t_eval=ts,
+                        max_step=max_step)
+        return (sol.y.T if sol.success else None), sol.success, sol.message
+
+    try:
+        Y, ok, msg = drive(name, P, t_grid, pl, integrate)  # drive sets the stage in the same list
+    except _OverBudget as e:
+        return np.empty((0, 0)), False, f"stopped after {budget:g} s at t = {e.t:.4g}", int(pl[P_COUNT])
+    return Y, ok, msg, int(pl[P_COUNT])
+
+
+# ---- the numba peer ----
+
+_NUMBA: Optional[SimpleNamespace] = None
+
+
+def numba_peer() -> SimpleNamespace:
+    """The equations compiled by numba.njit, a numba.cfunc per preset for numbalsoda, and a
+    compiled RK4 driver; compiled once per process (first call: a few seconds)."""
+    global _NUMBA
+    if _NUMBA is not None:
+        return _NUMBA
+    import numba
+    from numbalsoda import lsoda_sig
+
+    eq = equations(numba.njit)
+    cfuncs = {}
+    for name, f in eq.rhs.items():
+        n = SIZES[name][1] + 2 * SIZES[name][0]
+
+        def make(f=f, n=n):
+            @numba.cfunc(lsoda_sig)
+            def rhs_c(t, u, du, p):
+                f(t, numba.carray(u, (n,)), numba.carray(du, (n,)), numba.carray(p, (NP,)))
+            return rhs_c
+
+        cfuncs[name] = make()
+
+    def make_rk4(f):
+        @numba.njit
+        def rk4(X, ts, dt, p):
+            """Classic RK4 with steps of at most dt between consecutive output times (as ours)."""
+            n = X.shape[0]
+            out = np.empty((ts.shape[0], n))
+            out[0] = X
+            k1 = np.empty(n)
+            k2 = np.empty(n)
+            k3 = np.empty(n)
+            k4 = np.empty(n)
+            xs = np.empty(n)
+            x = X.copy()
+            for j in range(1, ts.shape[0]):
+                t = ts[j - 1]
+                m = max(1, int(math.ceil((ts[j] - t) / dt - 1e-9)))
+                h = (ts[j] - t) / m
+                for s in range(m):
+                    f(t, x, k1, p)
+                    for i in range(n):
+                        xs[i] = x[i] + 0.5 * h * k1[i]
+                    f(t + 0.5 * h, xs, k2, p)
+                    for i in range(n):
+                        xs[i] = x[i] + 0.5 * h * k2[i]
+                    f(t + 0.5 * h, xs, k3, p)
+                    for i in range(n):
+                        xs[i] = x[i] + h * k3[i]
+                    f(t + h, xs, k4, p)
+                    for i in range(n):
+                        x[i] += h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i])
+                    t += h
+                out[j] = x
+            return out
+        return rk4
+
+    rk4 = {name: make_rk4(f) for name, f in eq.rhs.items()}
+    _NUMBA = SimpleNamespace(eq=eq, cfuncs=cfuncs, address={k: c.address for k, c in cfuncs.items()}, rk4=rk4)
+    return _NUMBA
+
+
+def warm_up() -> float:
+    """Compiles the numba peer (every preset's cfunc, njit kernels and the RK4 driver) and runs
+    each once on a short grid; returns the seconds it took (what a user waits once per process)."""
+    import time
+    import frictionctl as fc
+    t0 = time.perf_counter()
+    nb = numba_peer()
+    for name in SCENARIOS:
+        P = params_of(fc.describe(name))
+        ts = np.linspace(0.0, 0.01, 3)
+        run_numba(name, P, ts, 1e-6, 1e-8, nb=nb)
+        run_numba(name, P, ts, 1e-6, 1e-8, method="dop853", nb=nb)
+        run_numba_rk4(name, P, ts, 1e-3, nb=nb)
+    return time.perf_counter() - t0
+
+
+def run_numba(name: str, P: Dict[str, dict], t_grid: np.ndarray, rtol: float, atol: float,
+              method: str = "lsoda", mxstep: int = 100000, p: Optional[np.ndarray] = None,
+              nb: Optional[SimpleNamespace] = None, locate: bool = False) -> Tuple[np.ndarray, bool, str, int]:
+    """numbalsoda's lsoda (or dop853, its explicit Dormand-Prince 8(5,3)) on the numba cfunc;
+    (states on t_grid, ok, message, RHS evals). mxstep: internal steps per output interval."""
+    import numbalsoda
+    nb = nb or numba_peer()
+    if p is None:
+        p = pack(name, P)
+    addr = nb.address[name]
+    solver = {"lsoda": numbalsoda.lsoda, "dop853": numbalsoda.dop853}[method]
+
+    def integrate(X0, ts):
+        usol, ok = solver(addr, X0, np.ascontiguousarray(ts), data=p, rtol=rtol, atol=atol, mxstep=mxstep)
+        return usol, ok, f"{method} stopped (mxstep = {mxstep} per output interval)"
+
+    Y, ok, msg = drive(name, P, t_grid, p, integrate, locate=locate)
+    return Y, ok, msg, int(p[P_COUNT])
+
+
+def run_numba_rk4(name: str, P: Dict[str, dict], t_grid: np.ndarray, dt: float,
+                  nb: Optional[SimpleNamespace] = None) -> Tuple[np.ndarray, bool, str, int]:
+    """The numba-compiled RK4 of the same equations, step dt (the pendulum's default integrator)."""
+    nb = nb or numba_peer()
+    p = pack(name, P)
+    f = nb.rk4[name]
+
+    def integrate(X0, ts):
+        Y = f(X0, np.ascontiguousarray(ts), dt, p)
+        return Y, bool(np.all(np.isfinite(Y[-1]))), "non-finite state"
+
+    Y, ok, msg = drive(name, P, t_grid, p, integrate)
+    return Y, ok, msg, int(p[P_COUNT])
+
+
+def output_scale(name: str, P: Dict[str, dict], y_ours: np.ndarray) -> Tuple[float, str]:
+    """What a deviation is divided by: the reference amplitude, or (a constant reference, the
+    maglev's) the largest |x1| of our trace."""
+    ref = P["reference"]
+    if ref["type"] == "sines" and ref["amplitude"]:
+        a = float(sum(abs(x) for x in ref["amplitude"]))
+        return a, f"reference amplitude {a:g}"
+    a = float(np.max(np.abs(y_ours)))
+    return a, f"max |x1| of our trace, {a:.3g}"
+
+
+# ---- the sweep peer (issue #16): one run of the coulomb-mass with a given mass ----
+
+_SWEEP: Dict[str, object] = {}
+
+
+def sweep_setup(name: str, P: Dict[str, dict], t_grid: np.ndarray, rtol: float, atol: float,
+                window: Tuple[float, float], method: str) -> None:
+    """Compiles (in the parent, before the pool forks, so the workers inherit the machine code)
+    and stores what each run needs."""
+    _SWEEP.update(name=name, P=P, t_grid=t_grid, rtol=rtol, atol=atol, window=window, method=method,
+                  nb=numba_peer())
+
+
+def sweep_one(m: float) -> Tuple[float, float, bool]:
+    """(m, max |e| over the window, ok): one peer run of the swept loop (what a pool worker does)."""
+    S = _SWEEP
+    name, P, t = S["name"], S["P"], S["t_grid"]
+    p = pack(name, P, m=m)
+    Y, ok, _, _ = run_numba(name, P, t, S["rtol"], S["atol"], method=S["method"], p=p, nb=S["nb"])
+    if not ok:
+        return m, math.nan, False
+    r = _reference(p, t)
+    w0, w1 = S["window"]
+    sel = (t >= w0) & (t <= w1)
+    return m, float(np.max(np.abs(Y[sel, 0] - r[sel]))), True
+
+
+def _reference(p: np.ndarray, t: np.ndarray) -> np.ndarray:
+    """The sines reference on a grid, vectorised (numpy), for the error metric."""
+    o = P_REF
+    base = np.full_like(t, p[o])
+    for i in range(int(p[o + 1])):
+        base += p[o + 6 + 3 * i] * np.sin(p[o + 7 + 3 * i] * t + p[o + 8 + 3 * i])
+    env = np.sin(p[o + 2] * t + p[o + 3]) if p[o + 2] != 0.0 else 1.0
+    k = np.where((p[o + 5] != 0.0) & (t >= p[o + 4]), 1.0 + p[o + 5], 1.0)
+    return k * env * base
+
+
+# ---- the peers' equations against ours ----
+
+def our_parts(name: str, P: Dict[str, dict]):
+    """Our plant, and our controller for each stage (fc.Switcher of the schedule's two stages), as
+    the bindings expose them: what the peer's right-hand side is compared with."""
+    import frictionctl as fc
+    n, _ = SIZES[name]
+    c = P["controller"]
+    casc = fc.Cascade(n_loops=n, **{k: c[k] for k in ("delta1", "delta2", "lambda", "g", "p", "ff", "u_min", "u_max",
+                                                       "observer", "anti_windup")})
+    pl = {k: v for k, v in P["plant"].items() if k != "type"}
+    fr = {k: v for k, v in P.get("friction", {}).items() if k != "model"}
+    plant = {"coulomb-mass": lambda: fc.CoulombMass(friction=fc.Coulomb(**fr), **pl),
+             "induction-motor": lambda: fc.InductionMotor(friction=fc.LuGre(**fr), **pl),
+             "pendulum": lambda: fc.Pendulum(**pl), "maglev": lambda: fc.Maglev(**pl)}[name]()
+    stages = schedule_of(P)
+    if len(stages) == 1:
+        return plant, casc, None
+    first = (fc.Twisting(**{k: v for k, v in P["twisting"].items() if k != "type"})
+             if stages[0]["controller"] == "twisting" else fc.NullController(n))
+    return plant, casc, fc.Switcher(first, casc, t_switch=stages[1]["t"], bumpless=stages[1]["bumpless"])
+
+
+def compare_with_ours(name: str, P: Dict[str, dict], n_states: int = 200, seed: int = 1) -> Dict[str, float]:
+    """The plain-Python right-hand side against ours (plant.deriv of the bound plant at the input of
+    the bound controller, fc.Switcher before and after the hand-over, our signals) at random
+    states, including saturated inputs and velocities inside the friction bands; and the bumpless
+    hand-over against Switcher.on_switch. Returns the largest relative differences and how many
+    evaluations saturated."""
+    import json
+    import frictionctl as fc
+    rng = np.random.default_rng(seed)
+    n, nx = SIZES[name]
+    p = pack(name, P)
+    plant, casc, sw = our_parts(name, P)
+    stages = schedule_of(P)
+    t_sw = stages[-1]["t"]
+    ref, dist = json.dumps(P["reference"]), json.dumps(P["disturbance"])
+    worst, saturated, evals = 0.0, 0, 0
+    c = P["controller"]
+    for k in range(n_states):
+        t = float(rng.uniform(0.0, 2.0 * max(t_sw, 50.0)))
+        X = rng.normal(size=nx + 2 * n) * (0.5 if k % 2 else 5.0)  # large states saturate
+        if name == "induction-motor":
+            X[3] *= 1e-5
+            X[1] *= rng.choice([1e-4, 1e-2, 1.0])
+        if k % 3 == 0 and name in ("coulomb-mass", "maglev"):  # inside the Karnopp band / the linear band
+            X[1] = rng.uniform(-1.0, 1.0) * (P["friction"]["dv"] if name == "coulomb-mass" else P["plant"]["eps"])
+        r, dr = (float(a[0]) for a in fc._core._signal(ref, np.array([t]))[:2])
+        d = float(fc._core._signal(dist, np.array([t]))[0][0])
+        for st in ([0, 1] if sw is not None else [0]):
+            p[P_STAGE] = st
+            dX = np.zeros_like(X)
+            PLAIN.rhs[name](t, X, dX, p)
+            if sw is not None:  # the Switcher decides by its own clock; the signals are taken at t
+                u, dxc = sw.evaluate(t_sw - 1.0 if st == 0 else t_sw + 1.0, X[nx:], X[:n], r, dr)
+            else:
+                u, dxc = casc.evaluate(t, X[nx:], X[:n], r, dr)
+            ours = np.concatenate([plant.deriv(X[:nx], u, d), dxc])
+            worst = max(worst, float(np.max(np.abs(dX - ours) / (1.0 + np.abs(ours)))))
+            saturated += int(u in (c["u_min"], c["u_max"]) or abs(u) == P.get("twisting", {}).get("u_max", np.nan))
+            evals += 1
+    hand = math.nan
+    if sw is not None and stages[-1]["bumpless"]:
+        hand = 0.0
+        for _ in range(20):
+            X = rng.normal(size=nx + 2 * n)
+            r, dr = (float(a[0]) for a in fc._core._signal(ref, np.array([t_sw]))[:2])
+            _, xc = sw.on_switch(t_sw, X[nx:], X[:n], r, dr)
+            p[P_STAGE] = 0.0
+            hand_over(name, X, p, t_sw, stages[-1])
+            hand = max(hand, float(np.max(np.abs(X[nx:] - xc) / (1.0 + np.abs(xc)))))
+    return {"rhs": worst, "hand_over": hand, "evaluations": evals, "saturated": saturated}

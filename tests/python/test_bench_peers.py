@@ -1,0 +1,40 @@
+"""The benchmark peers of bench/peers.py (issue #17) compute our equations: their plain-Python
+right-hand side (the same source numba compiles for the numbalsoda peer) against our bound plants,
+controllers and signals, and a short run with a hand-over against fc.run. No timing here."""
+
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import frictionctl as fc
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "bench"))
+import peers  # noqa: E402
+
+
+@pytest.mark.parametrize("name", peers.SCENARIOS)
+def test_peer_rhs_is_ours(name):
+    P = peers.params_of(fc.describe(name))
+    r = peers.compare_with_ours(name, P, n_states=200)
+    assert r["rhs"] < 1e-12
+    # the comparison reached the saturated branch (anti-windup) and the unsaturated one
+    assert 0 < r["saturated"] < r["evaluations"]
+    if peers.schedule_of(P)[-1]["bumpless"] and len(peers.schedule_of(P)) > 1:
+        assert r["hand_over"] < 1e-12
+
+
+def test_peer_trace_with_hand_over_matches_ours():
+    # coulomb-mass with its hand-over moved to t = 2 and the disturbance step to t = 3: the scipy
+    # peer integrates in segments, sets the bumpless state and restarts, as fc.run does
+    loop = fc.Loop.preset("coulomb-mass").set("schedule.1.t", 2.0).set("disturbance.t_step", 3.0)
+    P = peers.params_of(fc.describe(loop))
+    assert peers.events("coulomb-mass", P, 4.0) == ([2.0], [2.0, 3.0])
+    tr = fc.simulate(loop, t_end=4.0, rtol=1e-9, atol=1e-11)
+    Y, ok, msg, nfev = peers.run_scipy("coulomb-mass", P, tr.t, 1e-9, 1e-11, method="LSODA", max_step=0.01)
+    assert ok, msg
+    assert nfev > 0
+    assert np.max(np.abs(Y[:, 0] - tr.x1)) < 1e-6
+    # the controller is on after the hand-over (the trace is not the uncontrolled one)
+    assert np.max(np.abs(tr.u[tr.t > 2.0])) > 0.01
