@@ -12,6 +12,9 @@ export PATH := $(CURDIR)/$(VENV)/bin:$(PATH)
 # build/ is reused between runs instead of being rebuilt from scratch).
 PY_BUILD_DEPS := "scikit-build-core>=0.10" "pybind11>=2.12" "cmake>=3.20" ninja "numpy>=1.22"
 PY_TEST_DEPS  := "pytest>=7" "scipy>=1.9" "matplotlib>=3.5" "pandas>=1.5" "tqdm>=4.60" "dask[distributed]>=2023.1"
+# What `make bench` adds: the strongest Python peers (a numba right-hand side under numbalsoda's
+# LSODA and DOP853, issue #17), from the package registry only. Same list as the `bench` extra.
+PY_BENCH_DEPS := "numba>=0.59" "numbalsoda>=0.3"
 
 PIP_BUILD_FLAGS := --no-build-isolation --no-deps \
   -C build-dir=$(BUILD) \
@@ -55,9 +58,14 @@ test: install
 	ctest --test-dir $(BUILD) --output-on-failure -j2
 	$(VPY) -m pytest -q
 
+$(VENV)/.bench-ready: $(VENV)/.ready Makefile
+	@echo "installing Python benchmark peers into $(VENV)"
+	@$(VPY) -m pip install -q --disable-pip-version-check $(PY_BENCH_DEPS)
+	@touch $@
+
 # Benchmarks (not part of `make test`): builds bench/ too, runs every benchmark with its peers
 # in the same run and writes the table into docs/benchmarks.md.
-bench: install
+bench: install $(VENV)/.bench-ready
 	$(VPY) bench/run_all.py
 	$(VPY) bench/bench_motor_open_loop.py
 

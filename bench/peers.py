@@ -21,7 +21,10 @@ ends a segment here too.
 
 from __future__ import annotations
 
+import contextlib
 import math
+import os
+import sys
 from types import SimpleNamespace
 from typing import Callable, Dict, List, Optional, Sequence, Tuple
 
@@ -459,6 +462,37 @@ def run_scipy(name: str, P: Dict[str, dict], t_grid: np.ndarray, rtol: float, at
 
 
 # ---- the numba peer ----
+
+@contextlib.contextmanager
+def quiet_c_output():
+    """numbalsoda's C solvers print when they give up ("[lsoda] 100000 steps taken before reaching
+    tout", DOP853's "the problem seems to become stiff"), thousands of lines in a sweep: file
+    descriptors 1 and 2 go to /dev/null meanwhile (the failure is reported as a value anyway)."""
+    import ctypes
+    sys.stdout.flush()
+    sys.stderr.flush()
+    saved = os.dup(1), os.dup(2)
+    devnull = os.open(os.devnull, os.O_WRONLY)
+    try:
+        os.dup2(devnull, 1)
+        os.dup2(devnull, 2)
+        yield
+    finally:
+        ctypes.CDLL(None).fflush(None)  # C's buffered stdout, before it points back
+        sys.stdout.flush()
+        sys.stderr.flush()
+        os.dup2(saved[0], 1)
+        os.dup2(saved[1], 2)
+        for fd in (*saved, devnull):
+            os.close(fd)
+
+
+def silence_worker() -> None:
+    """Pool initializer: a worker's C output to /dev/null for good."""
+    devnull = os.open(os.devnull, os.O_WRONLY)
+    os.dup2(devnull, 1)
+    os.dup2(devnull, 2)
+
 
 _NUMBA: Optional[SimpleNamespace] = None
 

@@ -9,6 +9,8 @@ from __future__ import annotations
 
 import argparse
 import json
+import math
+import multiprocessing
 import os
 import platform
 import shutil
@@ -19,12 +21,10 @@ import time
 from pathlib import Path
 
 import numpy as np
-from scipy.integrate import solve_ivp
-
 import frictionctl as fc
 
 sys.path.insert(0, str(Path(__file__).parent))
-import peer_motor  # noqa: E402
+import peers  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[1]
 BEGIN, END = "<!-- make-bench:begin -->", "<!-- make-bench:end -->"
@@ -49,7 +49,8 @@ def cli_exe():
 
 
 def run_child(args):
-    """Runs a command; returns (wall seconds, peak resident memory in MiB)."""
+    """Runs a command; returns (wall seconds, peak resident memory in MiB). The memory is only an
+    upper bound (it includes this process's RSS at the fork): use peak_rss_child for memory."""
     t0 = time.perf_counter()
     proc = subprocess.Popen(args, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
     _, status, usage = os.wait4(proc.pid, 0)
@@ -58,6 +59,27 @@ def run_child(args):
     if proc.returncode != 0:
         raise RuntimeError(f"{' '.join(args)} failed: {proc.stderr.read().decode()}")
     return wall, usage.ru_maxrss / 1024.0
+
+
+# Runs a command and reports its exit code, wall time and peak RSS. In between so that the peak is
+# the command's own: Linux keeps the largest RSS a process had across exec(), so a child forked
+# from this (large) process would report at least this process's RSS at the fork.
+_RSS_WRAPPER = """import os, subprocess, sys, time
+t0 = time.perf_counter()
+p = subprocess.Popen(sys.argv[1:], stdout=subprocess.DEVNULL)
+_, status, usage = os.wait4(p.pid, 0)
+print(os.waitstatus_to_exitcode(status), time.perf_counter() - t0, usage.ru_maxrss)
+"""
+
+
+def peak_rss_child(args):
+    """(wall seconds, peak resident memory in MiB) of a command, measured by a small intermediate
+    process (see _RSS_WRAPPER)."""
+    out = subprocess.run([sys.executable, "-c", _RSS_WRAPPER, *args], capture_output=True, text=True)
+    fields = out.stdout.split()
+    if out.returncode != 0 or len(fields) != 3 or fields[0] != "0":
+        raise RuntimeError(f"{' '.join(args)} failed: {out.stderr.strip()}")
+    return float(fields[1]), int(fields[2]) / 1024.0
 
 
 def machine():
@@ -130,37 +152,196 @@ def bench_scenarios(repeat, lines):
     return results
 
 
-def bench_motor_peer(repeat, lines, ours):
-    P = peer_motor.params_of(fc.describe("induction-motor"))
-    tr = ours[("induction-motor", "cvode")]["trace"]
-    rtol, atol = tr.options["rtol"], tr.options["atol"]
-    t_end = tr.options["t_end"]
-    t_eval = tr.t
-    rhs = peer_motor.make_rhs(P)
-    X0 = peer_motor.initial_state(P)
-    # sanity: the peer's right-hand side is the same function as ours (checked at the start)
-    lines += ["### induction-motor: frictionctl (CVODE) against scipy on the same closed loop", "",
-              f"Same equations and parameters (read from `fc.describe`), rtol = {rtol:g}, atol = {atol:g}, "
-              f"t_end = {t_end:g} s. Deviation: max |x1_peer - x1_ours| on the output grid over the reference "
-              "amplitude 5.6.", "",
-              "| solver | wall [s] | RHS evals | ratio to frictionctl | max deviation / 5.6 |",
-              "|---|---|---|---|---|"]
-    ours_t = ours[("induction-motor", "cvode")]["py"]
-    lines.append(f"| frictionctl CVODE BDF (fc.run) | {ours_t:.3f} | {tr.solver['rhs_evals']} | 1 | 0 (reference) |")
-    stock = ours.get(("induction-motor", "cvode, sundials kernels"))
-    if stock:
-        dev = float(np.max(np.abs(stock["trace"].x1 - tr.x1)) / 5.6)
-        lines.append(f"| frictionctl CVODE BDF, SUNDIALS' own kernels (fc.run) | {stock['py']:.3f} | "
-                     f"{stock['trace'].solver['rhs_evals']} | {stock['py'] / ours_t:.1f} | {dev:.2e} |")
-    for method in ("LSODA", "BDF", "Radau"):
-        wall, sol = median_wall(
-            lambda: solve_ivp(rhs, (0.0, t_end), X0, method=method, rtol=rtol, atol=atol, t_eval=t_eval), repeat)
-        if not sol.success:
-            lines.append(f"| scipy {method} | {wall:.2f} | {sol.nfev} | failed: {sol.message} | - |")
+def _alternate(fns, repeat, min_total=1.0, max_repeat=30):
+    """Calls each (label, fn) in turn, round after round, so that a change in the machine's speed
+    hits all alike; at least `repeat` rounds, more until the first fills min_total seconds.
+    Returns {label: (median wall, last result)}."""
+    times = {label: [] for label, _ in fns}
+    last = {}
+    rounds = 0
+    while rounds < repeat or (sum(times[fns[0][0]]) < min_total and rounds < max_repeat):
+        for label, fn in fns:
+            t0 = time.perf_counter()
+            last[label] = fn()
+            times[label].append(time.perf_counter() - t0)
+        rounds += 1
+    return {label: (statistics.median(times[label]), last[label]) for label, _ in fns}
+
+
+# The presets without stiff states, for which a user would also try an explicit method.
+NON_STIFF = ("coulomb-mass", "maglev")
+
+
+def bench_peers(repeat, lines, budget):
+    """Issue #17: every preset against the strongest Python peers, timed in this run."""
+    lines += ["### Python peers: every preset (issue #17)", "",
+              "The same loops written as a Python user would (`bench/peers.py`): one plain-Python source of the "
+              "equations, compiled by `numba.njit` into a `numba.cfunc` that numbalsoda's `lsoda` (LSODA in C) or "
+              "`dop853` calls with no Python in between, and called as it is by scipy's `solve_ivp` (every "
+              "evaluation in Python). Parameters from `fc.describe`; the presets' rtol, atol, t_end and output grid; "
+              "hand-overs by integrating in segments and setting the incoming cascade's integral states as "
+              "`Cascade::match_output` does (bumpless), every stop time of ours (hand-overs, the disturbance's "
+              "amplitude step) a restart. numbalsoda has no maximum step (CVODE and scipy use the preset's "
+              "max_step) and one scalar atol (CVODE scales the LuGre state's by Fs/sigma0); `mxstep` = 100000 "
+              "internal steps per output interval, as our max_steps. Deviation: max |x1_peer - x1_ours| on our "
+              "output grid over the scale named per preset. frictionctl and the numba peers are timed alternately "
+              "(medians, at least 5 rounds); scipy once, or the median of the repeats when a run takes under 5 s, "
+              f"and stopped after {budget:g} s. RHS evals of the numba and scipy peers: counted by the right-hand "
+              "side itself; of ours: CVODE's count (the controller's Jacobian columns by differences not included).",
+              ""]
+    try:
+        import numba  # noqa: F401
+        import numbalsoda  # noqa: F401
+    except ImportError:
+        lines += ["(numba and numbalsoda are not installed: `make bench` installs them, PY_BENCH_DEPS)", ""]
+        return None
+    load0 = os.getloadavg()[0]
+    compile_s = peers.warm_up()
+    names = [n for n in fc.scenarios() if n in peers.SCENARIOS]
+    check = {name: peers.compare_with_ours(name, peers.params_of(fc.describe(name)), n_states=100)
+             for name in names}
+    worst = max(c["rhs"] for c in check.values())
+    hand = max((c["hand_over"] for c in check.values() if not math.isnan(c["hand_over"])), default=0.0)
+    lines += [f"Right-hand sides checked first: the peer's against ours (bound plant, `fc.Switcher` / `fc.Cascade`, "
+              f"our signals) at {sum(c['evaluations'] for c in check.values())} random states of the four presets "
+              f"({sum(c['saturated'] for c in check.values())} with the input saturated): largest relative "
+              f"difference {worst:.1e}; the bumpless hand-over against `Switcher.on_switch`: {hand:.1e} "
+              "(`tests/python/test_bench_peers.py` asserts both). numba compilation of the four peers (once per "
+              f"process, not in the timings): {compile_s:.1f} s.", "",
+              "| preset | solver | wall [s] | RHS evals | wall / RHS eval [us] | wall / frictionctl | "
+              "max deviation / scale |",
+              "|---|---|---|---|---|---|---|"]
+    out = {}
+    for name in names:
+        P = peers.params_of(fc.describe(name))
+        ref = fc.run(name)
+        o = ref.options
+        t, rtol, atol = ref.t, o["rtol"], o["atol"]
+        scale, scale_txt = peers.output_scale(name, P, ref.x1)
+        ms = o["max_step"] if o["max_step"] > 0 else math.inf
+        ours_label = ("frictionctl CVODE BDF (fc.run)" if o["integrator"] == "cvode"
+                      else f"frictionctl RK4, dt = {o['dt']:g} (fc.run)")
+        fns = [(ours_label, lambda: fc.run(name)),
+               ("numba + numbalsoda LSODA", lambda: peers.run_numba(name, P, t, rtol, atol, method="lsoda"))]
+        if name in NON_STIFF:
+            fns.append(("numba + numbalsoda DOP853", lambda: peers.run_numba(name, P, t, rtol, atol, method="dop853")))
+        if o["integrator"] == "rk4":
+            fns.append((f"numba RK4, dt = {o['dt']:g}", lambda: peers.run_numba_rk4(name, P, t, o["dt"])))
+        with peers.quiet_c_output():
+            timed = _alternate(fns, max(repeat, 5))
+        ms_txt = f", max_step {ms:g}" if math.isfinite(ms) else ""
+        slow = [(f"scipy LSODA{ms_txt}", "LSODA", ms)]
+        if name in NON_STIFF:
+            slow += [("scipy LSODA, no max_step (as numbalsoda)", "LSODA", math.inf),
+                     (f"scipy DOP853{ms_txt}", "DOP853", ms)]
+        if name == "induction-motor":
+            slow += [("scipy BDF", "BDF", ms), ("scipy Radau", "Radau", ms)]
+        for label, method, mstep in slow:
+            fn = (lambda method=method, mstep=mstep:
+                  peers.run_scipy(name, P, t, rtol, atol, method=method, max_step=mstep, budget=budget))
+            t0 = time.perf_counter()
+            res = fn()
+            walls = [time.perf_counter() - t0]
+            while res[1] and walls[0] < 5.0 and len(walls) < repeat:
+                t0 = time.perf_counter()
+                res = fn()
+                walls.append(time.perf_counter() - t0)
+            timed[label] = (statistics.median(walls), res)
+        ours_t = timed[ours_label][0]
+        rec = {"ours": ours_t, "scale": scale_txt, "peers": {}}
+        lines.append(f"| {name} | {ours_label} | {ours_t:.4f} | {ref.solver['rhs_evals']} | "
+                     f"{ours_t / ref.solver['rhs_evals'] * 1e6:.2f} | 1 | 0 (reference; scale: {scale_txt}) |")
+        for label, (wall, res) in list(timed.items())[1:]:
+            Y, ok, msg, nfev = res
+            if not ok and label.startswith("numba"):  # where it stopped (not timed)
+                method = "dop853" if "DOP853" in label else "lsoda"
+                with peers.quiet_c_output():
+                    msg = peers.run_numba(name, P, t, rtol, atol, method=method, locate=True)[2]
+            per = f"{wall / nfev * 1e6:.2f}" if nfev else "-"
+            if ok:
+                dev = float(np.max(np.abs(Y[:, 0] - ref.x1)) / scale)
+                lines.append(f"| {name} | {label} | {wall:.4f} | {nfev} | {per} | {wall / ours_t:.1f} | {dev:.1e} |")
+            else:
+                lines.append(f"| {name} | {label} | failed after {wall:.3g} | {nfev} | {per} | - | {msg} |")
+            rec["peers"][label] = {"wall": wall, "ok": ok, "dev": dev if ok else None, "evals": nfev}
+            print(lines[-1], flush=True)
+        # Whose error is a deviation? Ours at a tenth of the tolerances, against ours and the peers.
+        finished = {label: res[0] for label, (_, res) in list(timed.items())[1:] if res[1] and label.startswith("numba")}
+        cross = {"name": name}
+        if o["integrator"] == "cvode":
+            try:
+                tight = fc.run(name, rtol=rtol / 10, atol=atol / 10).x1
+                cross["tight_vs_ours"] = float(np.max(np.abs(tight - ref.x1)) / scale)
+                cross["tight_vs_peers"] = {label: float(np.max(np.abs(tight - Y[:, 0])) / scale)
+                                           for label, Y in finished.items()}
+            except fc.SolverError as e:
+                cross["tight_failed"] = str(e).splitlines()[0][:80]
+        if len(finished) >= 2:
+            (la, Ya), (lb, Yb) = list(finished.items())[:2]
+            cross["between"] = (la, lb, float(np.max(np.abs(Ya[:, 0] - Yb[:, 0])) / scale))
+        rec["cross"] = cross
+        out[name] = rec
+    others = [n for n in fc.scenarios() if n not in peers.SCENARIOS]
+    lines += ["", (f"Presets without a peer in `bench/peers.py`: {', '.join(others)}. " if others else "")
+              + f"Load average (1 min) at the start and the end of this section: {load0:.1f} / "
+              f"{os.getloadavg()[0]:.1f} on {os.cpu_count()} CPUs.", "",
+              "Whose error a deviation is: frictionctl at a tenth of the preset's rtol and atol (the same scale "
+              "as above) against our default run and against the numba peers that finish, and two numba peers "
+              "against each other.", "",
+              "| preset | ours at rtol/10 vs ours | ours at rtol/10 vs numba peers | numba peers against each other |",
+              "|---|---|---|---|"]
+    short = lambda label: label.replace("numba + numbalsoda ", "").replace("numba ", "")  # noqa: E731
+    for name, rec in out.items():
+        c = rec["cross"]
+        if "tight_failed" in c:
+            a, b = f"failed: {c['tight_failed']}", "-"
+        elif "tight_vs_ours" in c:
+            a = f"{c['tight_vs_ours']:.1e}"
+            b = "; ".join(f"{short(k)} {v:.1e}" for k, v in c["tight_vs_peers"].items()) or "-"
+        else:
+            a = b = "- (RK4)"
+        btw = f"{short(c['between'][0])} vs {short(c['between'][1])}: {c['between'][2]:.1e}" if "between" in c else "-"
+        lines.append(f"| {name} | {a} | {b} | {btw} |")
+    lines.append("")
+    _peer_goals(lines, out)
+    return out
+
+
+def _peer_goals(lines, out):
+    """The goals of issue #17 as measured in this run."""
+    def ratio(name, label):
+        p = out[name]["peers"].get(label)
+        if p is None:
+            return None, "-"
+        if not p["ok"]:
+            return math.inf, "peer fails"
+        return p["wall"] / out[name]["ours"], f"{p['wall'] / out[name]['ours']:.1f}x"
+
+    lines += ["#### Goals of issue #17 in this run", "",
+              "| goal | measured (peer wall / frictionctl wall) | met |", "|---|---|---|"]
+    r, txt = ratio("induction-motor", "numba + numbalsoda LSODA")
+    lines.append(f"| induction-motor: at least 3x faster than numbalsoda LSODA with a numba RHS | {txt} | "
+                 f"{'yes' if r >= 3 else 'no'} |")
+    r, txt = ratio("induction-motor", "scipy LSODA")
+    lines.append(f"| induction-motor: at least 300x faster than scipy LSODA with a numpy RHS | {txt} | "
+                 f"{'yes' if r >= 300 else 'no'} |")
+    parts, met = [], True
+    for name in out:
+        r, txt = ratio(name, "numba + numbalsoda LSODA")
+        parts.append(f"{name} {txt}")
+        met &= r > 1
+    lines.append(f"| every preset faster than its numbalsoda LSODA peer | {'; '.join(parts)} | {'yes' if met else 'no'} |")
+    parts, met = [], True
+    for name, rec in out.items():
+        best = min(((p["wall"], label) for label, p in rec["peers"].items() if p["ok"] and label.startswith("numba")),
+                   default=None)
+        if best is None:
+            parts.append(f"{name}: every numba peer fails")
             continue
-        dev = float(np.max(np.abs(sol.y[0] - tr.x1)) / 5.6)
-        lines.append(f"| scipy {method} | {wall:.2f} | {sol.nfev} | {wall / ours_t:.0f} | {dev:.2e} |")
-        print(lines[-1], flush=True)
+        parts.append(f"{name} {best[0] / rec['ours']:.1f}x ({best[1].replace('numba + numbalsoda ', '')})")
+        met &= best[0] > rec["ours"]
+    lines.append(f"| every preset faster than its fastest numba peer that finishes | {'; '.join(parts)} | "
+                 f"{'yes' if met else 'no'} |")
     lines.append("")
 
 
@@ -202,33 +383,197 @@ def bench_loop_rhs(lines):
     lines.append("")
 
 
+SWEEP = dict(loop="coulomb-mass", draws={"plant.m": "rel:0.2"}, n=200, seed=1, window=(50.0, 100.0))
+# ~0.05 s per run on this machine (quiet): the pendulum (RK4, dt 1e-4) cut from 30 s to 16 s
+DASK = dict(loop="pendulum", draws={"plant.m": "rel:0.2"}, n=1000, seed=2, t_end=16.0)
+MEMORY_RUNS = 100
+
+
+def bench_sweep(repeat, lines):
+    """Issue #16: sweep throughput against the numbalsoda peer in a Pool of 2, Dask, memory."""
+    S = SWEEP
+    name = S["loop"]
+    lines += ["### Sweeps (issue #16)", "",
+              f"{S['n']} runs of `{name}` with `plant.m` drawn uniformly within +-20 % (`draws={S['draws']}`, "
+              f"seed {S['seed']}), metrics over [{S['window'][0]:g}, {S['window'][1]:g}], traces not kept. "
+              "frictionctl: the `fc.sweep` call (C++ worker threads, the GIL released), jobs = 1 and 2 alternately, "
+              f"median of {repeat}. Peer: the same masses (`fc.sweep_rows`) run by the numba cfunc of "
+              "`bench/peers.py` under numbalsoda in a `multiprocessing` pool of 2 (fork, workers started and warm "
+              "before the clock starts, which favours the peer), each run computing max |e| over the window from "
+              "its states on the output grid; DOP853 (the numba peer that finishes this loop) and LSODA.", ""]
+    try:
+        import numba  # noqa: F401
+        import numbalsoda  # noqa: F401
+        have_peer = True
+    except ImportError:
+        have_peer = False
+    load0 = os.getloadavg()[0]
+    kw = dict(draws=S["draws"], n=S["n"], seed=S["seed"], window=S["window"])
+    t_ours = {1: [], 2: []}
+    df = None
+    for _ in range(repeat):
+        for jobs in (1, 2):
+            t0 = time.perf_counter()
+            df = fc.sweep(name, jobs=jobs, **kw)
+            t_ours[jobs].append(time.perf_counter() - t0)
+    w1, w2 = statistics.median(t_ours[1]), statistics.median(t_ours[2])
+    n = S["n"]
+    lines += ["| sweep | wall [s] | runs/s | failed runs | max abs difference of max_abs_error from fc.sweep |",
+              "|---|---|---|---|---|",
+              f"| fc.sweep, jobs = 1 | {w1:.2f} | {n / w1:.0f} | {int((df.status != 'ok').sum())} | (reference) |",
+              f"| fc.sweep, jobs = 2 | {w2:.2f} | {n / w2:.0f} | {int((df.status != 'ok').sum())} | 0 |"]
+    peer_rate = {}
+    if have_peer:
+        P = peers.params_of(fc.describe(name))
+        ref = fc.run(name)
+        ms = [r["values"][0][1] for r in fc.sweep_rows(name, draws=S["draws"], n=n, seed=S["seed"])]
+        ours_err = df["max_abs_error"].to_numpy()
+        for method in ("dop853", "lsoda"):
+            peers.sweep_setup(name, P, ref.t, ref.options["rtol"], ref.options["atol"], S["window"], method)
+            serial = None
+            if method == "dop853":
+                t0 = time.perf_counter()
+                [peers.sweep_one(m) for m in ms]
+                serial = time.perf_counter() - t0
+            with multiprocessing.get_context("fork").Pool(2, initializer=peers.silence_worker) as pool:
+                pool.map(peers.sweep_one, ms[:8])  # both workers up and through a run
+                walls = []
+                for _ in range(repeat):
+                    t0 = time.perf_counter()
+                    res = pool.map(peers.sweep_one, ms)
+                    walls.append(time.perf_counter() - t0)
+            wall = statistics.median(walls)
+            err = np.array([r[1] for r in res])
+            failed = int(sum(not r[2] for r in res))
+            diff = float(np.nanmax(np.abs(err - ours_err))) if failed < n else math.nan
+            label = f"numba + numbalsoda {method.upper()}"
+            if serial is not None:
+                lines.append(f"| {label}, one process | {serial:.2f} | {n / serial:.0f} | {failed} | {diff:.1e} |")
+            lines.append(f"| {label}, Pool(2) | {wall:.2f} | {n / wall:.0f} | {failed} | "
+                         f"{'-' if math.isnan(diff) else f'{diff:.1e}'} |")
+            peer_rate[method] = (n / wall, failed)
+            print(lines[-1], flush=True)
+    lines += ["", f"Speed-up from 1 to 2 jobs: {w1 / w2:.2f}x. "
+              + "; ".join(f"fc.sweep (jobs = 2) against the {m.upper()} peer in Pool(2): "
+                          f"{(n / w2) / rate:.2f}x its runs/s" + (f" ({failed} of its {n} runs fail)" if failed else "")
+                          for m, (rate, failed) in peer_rate.items())
+              + f". Load average (1 min) at the start and the end: {load0:.1f} / {os.getloadavg()[0]:.1f}.", ""]
+    dask = bench_dask(lines)
+    mem = bench_sweep_memory(lines)
+    return dict(speedup=w1 / w2, ours_rate=n / w2, peer_rate=peer_rate, dask=dask, memory=mem)
+
+
+def bench_dask(lines):
+    D = DASK
+    try:
+        import distributed
+    except ImportError:
+        lines += ["(dask.distributed is not installed: no Dask row)", ""]
+        return None
+    kw = dict(draws=D["draws"], n=D["n"], seed=D["seed"], t_end=D["t_end"])
+    lines += ["#### Dask", "",
+              f"{D['n']} runs of `{D['loop']}` cut to t_end = {D['t_end']:g} s (RK4, dt 1e-4: "
+              f"{int(round(D['t_end'] / 1e-4))} steps a run), `plant.m` drawn within +-20 %, seed {D['seed']}: "
+              "`fc.sweep(..., jobs=2)` against `fc.sweep(..., executor=Client(LocalCluster(n_workers=2, "
+              "threads_per_worker=1)))` (batches of 64 runs, each a Dask task), alternately, twice each; the "
+              "cluster is started and its workers have imported frictionctl (a 4-run sweep) before the clock starts.",
+              ""]
+    load0 = os.getloadavg()[0]
+    t_local, t_dask = [], []
+    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None) as cl, \
+            distributed.Client(cl) as client:
+        fc.sweep(D["loop"], executor=client, **dict(kw, n=4))
+        for _ in range(2):
+            t0 = time.perf_counter()
+            local = fc.sweep(D["loop"], jobs=2, **kw)
+            t_local.append(time.perf_counter() - t0)
+            t0 = time.perf_counter()
+            remote = fc.sweep(D["loop"], executor=client, **kw)
+            t_dask.append(time.perf_counter() - t0)
+    same = all(list(local[c]) == list(remote[c]) for c in ("index", "plant.m", "max_abs_error", "steps", "status"))
+    tl, td = statistics.median(t_local), statistics.median(t_dask)
+    per_run = float(local["wall_seconds"].median())
+    overhead = (td - tl) / tl * 100.0
+    lines += ["| sweep | wall [s] | runs/s | median run [s] |", "|---|---|---|---|",
+              f"| fc.sweep, jobs = 2 | {tl:.2f} | {D['n'] / tl:.0f} | {per_run:.3f} |",
+              f"| fc.sweep, Dask LocalCluster (2 workers x 1 thread) | {td:.2f} | {D['n'] / td:.0f} | "
+              f"{float(remote['wall_seconds'].median()):.3f} |", "",
+              f"Dask overhead: {overhead:+.1f} % of the local run; rows identical to the local run: "
+              f"{'yes' if same else 'no'}. Load average (1 min) at the start and the end: {load0:.1f} / "
+              f"{os.getloadavg()[0]:.1f}.", ""]
+    print(lines[-2], flush=True)
+    return dict(overhead=overhead, same=same)
+
+
+def bench_sweep_memory(lines):
+    S = SWEEP
+    code = ("import sys, frictionctl as fc; fc.sweep(%r, draws=%r, n=int(sys.argv[1]), seed=1, jobs=2)"
+            % (S["loop"], S["draws"]))
+    lines += ["#### Memory of a sweep", "",
+              f"Peak resident memory of a Python process that imports frictionctl and runs one `fc.sweep` of "
+              f"`{S['loop']}` (jobs = 2, traces not kept, the DataFrame of results kept), against the number of "
+              "runs (measured as in the memory table above).", "",
+              "| runs | wall [s] | peak RSS [MiB] |", "|---|---|---|"]
+    rss = {}
+    for n in (1, MEMORY_RUNS, 4 * MEMORY_RUNS):
+        wall, rss[n] = peak_rss_child([sys.executable, "-c", code, str(n)])
+        lines.append(f"| {n} | {wall:.2f} | {rss[n]:.1f} |")
+        print(lines[-1], flush=True)
+    growth = rss[4 * MEMORY_RUNS] - rss[MEMORY_RUNS]
+    lines += ["", f"From {MEMORY_RUNS} to {4 * MEMORY_RUNS} runs the peak grows by {growth:.1f} MiB "
+              f"({growth / rss[MEMORY_RUNS] * 100:.1f} %).", ""]
+    return dict(growth_mib=growth, rel=growth / rss[MEMORY_RUNS])
+
+
 def bench_memory(lines):
     exe = cli_exe()
     lines += ["### Memory with decimated output", "",
-              "coulomb-mass, RK4, output every 0.01 s (10^4 rows); only the step count changes.", "",
+              "coulomb-mass, RK4, output every 0.01 s (10^4 rows); only the step count changes. Peak RSS of the "
+              "CLI process itself (measured from a small intermediate process: a child forked from this one "
+              "would report this process's RSS).", "",
               "| RK4 steps | dt [s] | wall [s] | peak RSS [MiB] |", "|---|---|---|---|"]
     for dt in (1e-4, 1e-5):
-        wall, rss = run_child([exe, "run", "coulomb-mass", "-q", "--integrator", "rk4", "--dt", str(dt)])
+        wall, rss = peak_rss_child([exe, "run", "coulomb-mass", "-q", "--integrator", "rk4", "--dt", str(dt)])
         lines.append(f"| {int(round(100 / dt)):.0e} | {dt:g} | {wall:.2f} | {rss:.1f} |")
         print(lines[-1], flush=True)
     lines.append("")
+
+
+SECTIONS = ("scenarios", "peers", "step", "loop-rhs", "memory", "sweep")
 
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__)
     ap.add_argument("--repeat", type=int, default=3, help="repeats per timing (median is reported)")
     ap.add_argument("--no-write", action="store_true", help="print only; do not update docs/benchmarks.md")
+    ap.add_argument("--peer-budget", type=float, default=60.0,
+                    help="seconds after which a scipy peer run is stopped (reported as such)")
+    ap.add_argument("--only", default=",".join(SECTIONS),
+                    help=f"comma-separated sections to run ({', '.join(SECTIONS)}); "
+                         "anything but all of them implies --no-write")
     args = ap.parse_args()
+    only = [x.strip() for x in args.only.split(",") if x.strip()]
+    unknown = set(only) - set(SECTIONS)
+    if unknown:
+        ap.error(f"--only: unknown section(s) {', '.join(sorted(unknown))}; known: {', '.join(SECTIONS)}")
+    write = not args.no_write and set(only) == set(SECTIONS)
     lines = [f"Measured by `make bench` on {time.strftime('%Y-%m-%d')}: {machine()}. "
              f"Medians of {args.repeat} runs unless stated.", ""]
-    ours = bench_scenarios(args.repeat, lines)
-    bench_motor_peer(args.repeat, lines, ours)
-    bench_step(lines)
-    bench_loop_rhs(lines)
-    bench_memory(lines)
+    if "scenarios" in only:
+        bench_scenarios(args.repeat, lines)
+    if "peers" in only:
+        bench_peers(args.repeat, lines, args.peer_budget)
+    if "step" in only:
+        bench_step(lines)
+    if "loop-rhs" in only:
+        bench_loop_rhs(lines)
+    if "memory" in only:
+        bench_memory(lines)
+    if "sweep" in only:
+        bench_sweep(args.repeat, lines)
     text = "\n".join(lines)
     print("\n" + text)
-    if not args.no_write:
+    if write:
         doc = ROOT / "docs" / "benchmarks.md"
         old = doc.read_text() if doc.exists() else "# Benchmarks\n"
         block = f"{BEGIN}\n{text}\n{END}"

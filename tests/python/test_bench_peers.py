@@ -38,3 +38,15 @@ def test_peer_trace_with_hand_over_matches_ours():
     assert np.max(np.abs(Y[:, 0] - tr.x1)) < 1e-6
     # the controller is on after the hand-over (the trace is not the uncontrolled one)
     assert np.max(np.abs(tr.u[tr.t > 2.0])) > 0.01
+
+
+def test_bench_dependencies_agree():
+    # the Makefile's PY_BENCH_DEPS (what `make bench` installs) are in the `bench` extra too
+    import re
+    tomllib = pytest.importorskip("tomllib")  # Python 3.11+
+    root = Path(__file__).resolve().parents[2]
+    line = next(x for x in (root / "Makefile").read_text().splitlines() if x.startswith("PY_BENCH_DEPS"))
+    make_deps = re.findall(r'"([^"]+)"', line)
+    extra = tomllib.loads((root / "pyproject.toml").read_text())["project"]["optional-dependencies"]["bench"]
+    assert {"numba", "numbalsoda"} <= {re.split(r"[<>=\[]", d)[0] for d in make_deps}
+    assert set(make_deps) <= set(extra)
