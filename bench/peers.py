@@ -441,24 +441,39 @@ def scipy_rhs(name: str, p: list, deadline: float = math.inf):
 
 
 def run_scipy(name: str, P: Dict[str, dict], t_grid: np.ndarray, rtol: float, atol: float, method: str = "LSODA",
-              max_step: float = math.inf, budget: float = math.inf) -> Tuple[np.ndarray, bool, str, int]:
-    """solve_ivp on the plain-Python right-hand side; (states on t_grid, ok, message, RHS evals).
-    A run that takes longer than `budget` seconds is stopped and reported with the time it reached."""
+              max_step: float = math.inf, budget: float = math.inf) -> Tuple[np.ndarray, bool, str, int, int]:
+    """scipy's solver `method` (what solve_ivp runs: its step loop, the outputs from its dense output)
+    on the plain-Python right-hand side; (states on t_grid, ok, message, RHS evals, steps). A run
+    that takes longer than `budget` seconds is stopped and reported with the time it reached."""
     import time
-    from scipy.integrate import solve_ivp
+    from scipy.integrate import BDF, DOP853, LSODA, RK45, Radau
+    cls = {"LSODA": LSODA, "BDF": BDF, "Radau": Radau, "DOP853": DOP853, "RK45": RK45}[method]
     pl = pack(name, P).tolist()  # a list: indexing Python floats is several times faster than a numpy array
     fun = scipy_rhs(name, pl, time.perf_counter() + budget)
+    steps = [0]
 
     def integrate(X0, ts):
-        sol = solve_ivp(fun, (float(ts[0]), float(ts[-1])), X0, method=method, rtol=rtol, atol=atol, t_eval=ts,
-                        max_step=max_step)
-        return (sol.y.T if sol.success else None), sol.success, sol.message
+        s = cls(fun, float(ts[0]), X0, float(ts[-1]), rtol=rtol, atol=atol, max_step=max_step)
+        Y = np.empty((len(ts), len(X0)))
+        Y[0] = X0
+        k = 1
+        while s.status == "running":
+            msg = s.step()
+            steps[0] += 1
+            if s.status == "failed":
+                return None, False, msg
+            if k < len(ts) and ts[k] <= s.t:
+                dense = s.dense_output()
+                j = int(np.searchsorted(ts, s.t, side="right"))
+                Y[k:j] = dense(ts[k:j]).T
+                k = j
+        return Y, True, ""
 
     try:
         Y, ok, msg = drive(name, P, t_grid, pl, integrate)  # drive sets the stage in the same list
     except _OverBudget as e:
-        return np.empty((0, 0)), False, f"stopped after {budget:g} s at t = {e.t:.4g}", int(pl[P_COUNT])
-    return Y, ok, msg, int(pl[P_COUNT])
+        return np.empty((0, 0)), False, f"stopped after {budget:g} s at t = {e.t:.4g}", int(pl[P_COUNT]), steps[0]
+    return Y, ok, msg, int(pl[P_COUNT]), steps[0]
 
 
 # ---- the numba peer ----

@@ -181,7 +181,8 @@ def bench_peers(repeat, lines, budget):
               "evaluation in Python). Parameters from `fc.describe`; the presets' rtol, atol, t_end and output grid; "
               "hand-overs by integrating in segments and setting the incoming cascade's integral states as "
               "`Cascade::match_output` does (bumpless), every stop time of ours (hand-overs, the disturbance's "
-              "amplitude step) a restart. numbalsoda has no maximum step (CVODE and scipy use the preset's "
+              "amplitude step) a restart. scipy's solvers are stepped as `solve_ivp` steps them (its outputs from "
+              "the dense output), to count their steps. numbalsoda has no maximum step (CVODE and scipy use the preset's "
               "max_step) and one scalar atol (CVODE scales the LuGre state's by Fs/sigma0); `mxstep` = 100000 "
               "internal steps per output interval, as our max_steps. Deviation: max |x1_peer - x1_ours| on our "
               "output grid over the scale named per preset. frictionctl and the numba peers are timed alternately "
@@ -208,9 +209,9 @@ def bench_peers(repeat, lines, budget):
               f"difference {worst:.1e}; the bumpless hand-over against `Switcher.on_switch`: {hand:.1e} "
               "(`tests/python/test_bench_peers.py` asserts both). numba compilation of the four peers (once per "
               f"process, not in the timings): {compile_s:.1f} s.", "",
-              "| preset | solver | wall [s] | RHS evals | wall / RHS eval [us] | wall / frictionctl | "
+              "| preset | solver | wall [s] | steps | RHS evals | wall / RHS eval [us] | wall / frictionctl | "
               "max deviation / scale |",
-              "|---|---|---|---|---|---|---|"]
+              "|---|---|---|---|---|---|---|---|"]
     out = {}
     for name in names:
         P = peers.params_of(fc.describe(name))
@@ -249,10 +250,12 @@ def bench_peers(repeat, lines, budget):
             timed[label] = (statistics.median(walls), res)
         ours_t = timed[ours_label][0]
         rec = {"ours": ours_t, "scale": scale_txt, "peers": {}}
-        lines.append(f"| {name} | {ours_label} | {ours_t:.4f} | {ref.solver['rhs_evals']} | "
+        lines.append(f"| {name} | {ours_label} | {ours_t:.4f} | {ref.solver['steps']} | {ref.solver['rhs_evals']} | "
                      f"{ours_t / ref.solver['rhs_evals'] * 1e6:.2f} | 1 | 0 (reference; scale: {scale_txt}) |")
         for label, (wall, res) in list(timed.items())[1:]:
-            Y, ok, msg, nfev = res
+            Y, ok, msg, nfev = res[:4]
+            # scipy's step count; numbalsoda reports none (RK4: four evaluations a step)
+            steps = res[4] if len(res) > 4 else (nfev // 4 if "RK4" in label else "-")
             if not ok and label.startswith("numba"):  # where it stopped (not timed)
                 method = "dop853" if "DOP853" in label else "lsoda"
                 with peers.quiet_c_output():
@@ -260,9 +263,10 @@ def bench_peers(repeat, lines, budget):
             per = f"{wall / nfev * 1e6:.2f}" if nfev else "-"
             if ok:
                 dev = float(np.max(np.abs(Y[:, 0] - ref.x1)) / scale)
-                lines.append(f"| {name} | {label} | {wall:.4f} | {nfev} | {per} | {wall / ours_t:.1f} | {dev:.1e} |")
+                lines.append(f"| {name} | {label} | {wall:.4f} | {steps} | {nfev} | {per} | {wall / ours_t:.1f} | "
+                             f"{dev:.1e} |")
             else:
-                lines.append(f"| {name} | {label} | failed after {wall:.3g} | {nfev} | {per} | - | {msg} |")
+                lines.append(f"| {name} | {label} | failed after {wall:.3g} | {steps} | {nfev} | {per} | - | {msg} |")
             rec["peers"][label] = {"wall": wall, "ok": ok, "dev": dev if ok else None, "evals": nfev}
             print(lines[-1], flush=True)
         # Whose error is a deviation? Ours at a tenth of the tolerances, against ours and the peers.
@@ -345,8 +349,8 @@ def _peer_goals(lines, out):
     lines.append("")
 
 
-def bench_step(lines):
-    exe = ROOT / "build" / "bench" / "bench_control_step"
+def bench_step(lines, build):
+    exe = build / "bench" / "bench_control_step"
     lines += ["### Embedded step (Google Benchmark)", ""]
     if not exe.exists():
         lines += ["(bench_control_step not built: run `make bench`, which configures with FRICTIONCTL_BUILD_BENCH=ON)", ""]
@@ -361,9 +365,9 @@ def bench_step(lines):
     lines.append("")
 
 
-def bench_loop_rhs(lines):
+def bench_loop_rhs(lines, build):
     """The closed-loop right-hand side of a loop description against the compile-time loop."""
-    exe = ROOT / "build" / "bench" / "bench_loop_rhs"
+    exe = build / "bench" / "bench_loop_rhs"
     lines += ["### Runtime composition: one right-hand side (Google Benchmark)", "",
               "The same loop (equations, parameters, states) as a loop description (`DynLoop`: controllers behind a "
               "virtual call, runtime-sized state, signal sums) and composed at compile time (the embedded "
@@ -548,6 +552,8 @@ def main():
     ap.add_argument("--no-write", action="store_true", help="print only; do not update docs/benchmarks.md")
     ap.add_argument("--peer-budget", type=float, default=60.0,
                     help="seconds after which a scipy peer run is stopped (reported as such)")
+    ap.add_argument("--build-dir", default=str(ROOT / "build"),
+                    help="the build tree whose bench/ programs (Google Benchmark) to run")
     ap.add_argument("--only", default=",".join(SECTIONS),
                     help=f"comma-separated sections to run ({', '.join(SECTIONS)}); "
                          "anything but all of them implies --no-write")
@@ -564,9 +570,9 @@ def main():
     if "peers" in only:
         bench_peers(args.repeat, lines, args.peer_budget)
     if "step" in only:
-        bench_step(lines)
+        bench_step(lines, Path(args.build_dir))
     if "loop-rhs" in only:
-        bench_loop_rhs(lines)
+        bench_loop_rhs(lines, Path(args.build_dir))
     if "memory" in only:
         bench_memory(lines)
     if "sweep" in only:

@@ -32,9 +32,9 @@ def test_peer_trace_with_hand_over_matches_ours():
     P = peers.params_of(fc.describe(loop))
     assert peers.events("coulomb-mass", P, 4.0) == ([2.0], [2.0, 3.0])
     tr = fc.simulate(loop, t_end=4.0, rtol=1e-9, atol=1e-11)
-    Y, ok, msg, nfev = peers.run_scipy("coulomb-mass", P, tr.t, 1e-9, 1e-11, method="LSODA", max_step=0.01)
+    Y, ok, msg, nfev, steps = peers.run_scipy("coulomb-mass", P, tr.t, 1e-9, 1e-11, method="LSODA", max_step=0.01)
     assert ok, msg
-    assert nfev > 0
+    assert nfev > steps >= 400  # max_step 0.01 over 4 s
     assert np.max(np.abs(Y[:, 0] - tr.x1)) < 1e-6
     # the controller is on after the hand-over (the trace is not the uncontrolled one)
     assert np.max(np.abs(tr.u[tr.t > 2.0])) > 0.01
