@@ -133,7 +133,7 @@ def bench_scenarios(repeat, lines):
                     py_ts.append(time.perf_counter() - t0)
                     inner_walls.append(tr.meta["wall_seconds"])
                 cli_t, py_t = statistics.median(cli_ts), statistics.median(py_ts)
-            except (RuntimeError, fc.SolverError) as e:
+            except (RuntimeError, ValueError, fc.SolverError) as e:
                 reason = str(e).split("failed: ")[-1].strip().splitlines()[0]
                 lines.append(f"| {name} | {label} | - | - | - | - | failed | failed | - | - | "
                              f"{reason[:90]} |")
@@ -226,6 +226,8 @@ def bench_peers(repeat, lines, budget):
                ("numba + numbalsoda LSODA", lambda: peers.run_numba(name, P, t, rtol, atol, method="lsoda"))]
         if name in NON_STIFF:
             fns.append(("numba + numbalsoda DOP853", lambda: peers.run_numba(name, P, t, rtol, atol, method="dop853")))
+        if math.isfinite(ms) and o["integrator"] == "cvode":
+            fns.append(("frictionctl CVODE BDF, no max_step (as numbalsoda)", lambda: fc.run(name, max_step=0.0)))
         if o["integrator"] == "rk4":
             fns.append((f"numba RK4, dt = {o['dt']:g}", lambda: peers.run_numba_rk4(name, P, t, o["dt"])))
         with peers.quiet_c_output():
@@ -253,6 +255,12 @@ def bench_peers(repeat, lines, budget):
         lines.append(f"| {name} | {ours_label} | {ours_t:.4f} | {ref.solver['steps']} | {ref.solver['rhs_evals']} | "
                      f"{ours_t / ref.solver['rhs_evals'] * 1e6:.2f} | 1 | 0 (reference; scale: {scale_txt}) |")
         for label, (wall, res) in list(timed.items())[1:]:
+            if label.startswith("frictionctl"):  # ours with other settings
+                dev = float(np.max(np.abs(res.x1 - ref.x1)) / scale)
+                lines.append(f"| {name} | {label} | {wall:.4f} | {res.solver['steps']} | {res.solver['rhs_evals']} | "
+                             f"{wall / res.solver['rhs_evals'] * 1e6:.2f} | {wall / ours_t:.2f} | {dev:.1e} |")
+                rec["no_max_step"] = wall
+                continue
             Y, ok, msg, nfev = res[:4]
             # scipy's step count; numbalsoda reports none (RK4: four evaluations a step)
             steps = res[4] if len(res) > 4 else (nfev // 4 if "RK4" in label else "-")
@@ -267,10 +275,12 @@ def bench_peers(repeat, lines, budget):
                              f"{dev:.1e} |")
             else:
                 lines.append(f"| {name} | {label} | failed after {wall:.3g} | {steps} | {nfev} | {per} | - | {msg} |")
-            rec["peers"][label] = {"wall": wall, "ok": ok, "dev": dev if ok else None, "evals": nfev}
+            rec["peers"][label] = {"wall": wall, "ok": ok, "dev": dev if ok else None, "evals": nfev,
+                                   "stopped": not ok and msg.startswith("stopped after")}
             print(lines[-1], flush=True)
         # Whose error is a deviation? Ours at a tenth of the tolerances, against ours and the peers.
-        finished = {label: res[0] for label, (_, res) in list(timed.items())[1:] if res[1] and label.startswith("numba")}
+        finished = {label: res[0] for label, (_, res) in list(timed.items())[1:]
+                    if label.startswith("numba") and res[1]}
         cross = {"name": name}
         if o["integrator"] == "cvode":
             try:
@@ -317,6 +327,9 @@ def _peer_goals(lines, out):
         p = out[name]["peers"].get(label)
         if p is None:
             return None, "-"
+        if p["stopped"]:  # stopped by the time budget: a lower bound
+            lower = p["wall"] / out[name]["ours"]
+            return lower, f"more than {lower:.0f}x (the peer was stopped)"
         if not p["ok"]:
             return math.inf, "peer fails"
         return p["wall"] / out[name]["ours"], f"{p['wall'] / out[name]['ours']:.1f}x"
@@ -342,7 +355,8 @@ def _peer_goals(lines, out):
         if best is None:
             parts.append(f"{name}: every numba peer fails")
             continue
-        parts.append(f"{name} {best[0] / rec['ours']:.1f}x ({best[1].replace('numba + numbalsoda ', '')})")
+        extra = (f"; {best[0] / rec['no_max_step']:.1f}x against ours without max_step" if "no_max_step" in rec else "")
+        parts.append(f"{name} {best[0] / rec['ours']:.1f}x ({best[1].replace('numba + numbalsoda ', '')}{extra})")
         met &= best[0] > rec["ours"]
     lines.append(f"| every preset faster than its fastest numba peer that finishes | {'; '.join(parts)} | "
                  f"{'yes' if met else 'no'} |")
