@@ -747,3 +747,32 @@ def compare_with_ours(name: str, P: Dict[str, dict], n_states: int = 200, seed: 
             hand_over(name, X, p, t_sw, stages[-1])
             hand = max(hand, float(np.max(np.abs(X[nx:] - xc) / (1.0 + np.abs(xc)))))
     return {"rhs": worst, "hand_over": hand, "evaluations": evals, "saturated": saturated}
+
+
+def numba_rhs_seconds(name: str, n: int = 1_000_000) -> float:
+    """Seconds per call of the numba right-hand side alone (a compiled loop of n calls at states
+    near the start, after the hand-over): how much of a numba peer's time is the model."""
+    import numba
+    nb = numba_peer()
+    f = nb.eq.rhs[name]
+
+    @numba.njit
+    def loop(X, dX, p, n):
+        s = 0.0
+        for k in range(n):
+            X[0] += 1e-9
+            f(k * 1e-6, X, dX, p)
+            s += dX[0]
+        return s
+
+    import frictionctl as fc
+    import time
+    P = params_of(fc.describe(name))
+    p = pack(name, P)
+    p[P_STAGE] = float(len(schedule_of(P)) - 1)
+    X = initial_state(name, P) + 0.01
+    dX = np.zeros_like(X)
+    loop(X, dX, p, 10)
+    t0 = time.perf_counter()
+    loop(X, dX, p, n)
+    return (time.perf_counter() - t0) / n

@@ -201,6 +201,7 @@ def bench_peers(repeat, lines, budget):
     names = [n for n in fc.scenarios() if n in peers.SCENARIOS]
     check = {name: peers.compare_with_ours(name, peers.params_of(fc.describe(name)), n_states=100)
              for name in names}
+    rhs_ns = {name: peers.numba_rhs_seconds(name) * 1e9 for name in names}
     worst = max(c["rhs"] for c in check.values())
     hand = max((c["hand_over"] for c in check.values() if not math.isnan(c["hand_over"])), default=0.0)
     lines += [f"Right-hand sides checked first: the peer's against ours (bound plant, `fc.Switcher` / `fc.Cascade`, "
@@ -208,7 +209,9 @@ def bench_peers(repeat, lines, budget):
               f"({sum(c['saturated'] for c in check.values())} with the input saturated): largest relative "
               f"difference {worst:.1e}; the bumpless hand-over against `Switcher.on_switch`: {hand:.1e} "
               "(`tests/python/test_bench_peers.py` asserts both). numba compilation of the four peers (once per "
-              f"process, not in the timings): {compile_s:.1f} s.", "",
+              f"process, not in the timings): {compile_s:.1f} s. The numba right-hand side alone, in a compiled "
+              "loop of 10^6 calls: " + ", ".join(f"{k} {v:.0f} ns" for k, v in rhs_ns.items())
+              + " a call (ours: the RHS cost column of the table above).", "",
               "| preset | solver | wall [s] | steps | RHS evals | wall / RHS eval [us] | wall / frictionctl | "
               "max deviation / scale |",
               "|---|---|---|---|---|---|---|---|"]
