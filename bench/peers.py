@@ -649,18 +649,21 @@ def sweep_setup(name: str, P: Dict[str, dict], t_grid: np.ndarray, rtol: float, 
                   nb=numba_peer())
 
 
-def sweep_one(m: float) -> Tuple[float, float, bool]:
-    """(m, max |e| over the window, ok): one peer run of the swept loop (what a pool worker does)."""
+def sweep_one(m: float) -> Tuple[float, float, bool, float]:
+    """(m, max |e| over the window, ok, CPU seconds): one peer run of the swept loop (what a pool
+    worker does)."""
+    import time
+    c0 = time.process_time()
     S = _SWEEP
     name, P, t = S["name"], S["P"], S["t_grid"]
     p = pack(name, P, m=m)
     Y, ok, _, _ = run_numba(name, P, t, S["rtol"], S["atol"], method=S["method"], p=p, nb=S["nb"])
     if not ok:
-        return m, math.nan, False
+        return m, math.nan, False, time.process_time() - c0
     r = _reference(p, t)
     w0, w1 = S["window"]
     sel = (t >= w0) & (t <= w1)
-    return m, float(np.max(np.abs(Y[sel, 0] - r[sel]))), True
+    return m, float(np.max(np.abs(Y[sel, 0] - r[sel]))), True, time.process_time() - c0
 
 
 def _reference(p: np.ndarray, t: np.ndarray) -> np.ndarray:

@@ -431,18 +431,28 @@ def bench_sweep(repeat, lines):
     load0 = os.getloadavg()[0]
     kw = dict(draws=S["draws"], n=S["n"], seed=S["seed"], window=S["window"])
     t_ours = {1: [], 2: []}
+    cpu_ours = {1: [], 2: []}
     df = None
     for _ in range(repeat):
         for jobs in (1, 2):
-            t0 = time.perf_counter()
+            c0, t0 = os.times(), time.perf_counter()
             df = fc.sweep(name, jobs=jobs, **kw)
             t_ours[jobs].append(time.perf_counter() - t0)
+            c1 = os.times()
+            cpu_ours[jobs].append(c1.user - c0.user + c1.system - c0.system)
     w1, w2 = statistics.median(t_ours[1]), statistics.median(t_ours[2])
+    c1_, c2_ = statistics.median(cpu_ours[1]), statistics.median(cpu_ours[2])
     n = S["n"]
-    lines += ["| sweep | wall [s] | runs/s | failed runs | max abs difference of max_abs_error from fc.sweep |",
-              "|---|---|---|---|---|",
-              f"| fc.sweep, jobs = 1 | {w1:.2f} | {n / w1:.0f} | {int((df.status != 'ok').sum())} | (reference) |",
-              f"| fc.sweep, jobs = 2 | {w2:.2f} | {n / w2:.0f} | {int((df.status != 'ok').sum())} | 0 |"]
+    lines += ["CPU: user + system seconds of the process during the `fc.sweep` call (of the peer: the sum over "
+              "its runs of each worker's process time); runs per CPU second do not depend on how many cores "
+              "other processes leave free, runs per second do.", "",
+              "| sweep | wall [s] | runs/s | CPU [s] | runs per CPU s | failed runs | "
+              "max abs difference of max_abs_error from fc.sweep |",
+              "|---|---|---|---|---|---|---|",
+              f"| fc.sweep, jobs = 1 | {w1:.2f} | {n / w1:.0f} | {c1_:.2f} | {n / c1_:.0f} | "
+              f"{int((df.status != 'ok').sum())} | (reference) |",
+              f"| fc.sweep, jobs = 2 | {w2:.2f} | {n / w2:.0f} | {c2_:.2f} | {n / c2_:.0f} | "
+              f"{int((df.status != 'ok').sum())} | 0 |"]
     peer_rate = {}
     if have_peer:
         P = peers.params_of(fc.describe(name))
@@ -451,37 +461,41 @@ def bench_sweep(repeat, lines):
         ours_err = df["max_abs_error"].to_numpy()
         for method in ("dop853", "lsoda"):
             peers.sweep_setup(name, P, ref.t, ref.options["rtol"], ref.options["atol"], S["window"], method)
-            serial = None
+            label = f"numba + numbalsoda {method.upper()}"
             if method == "dop853":
                 t0 = time.perf_counter()
-                [peers.sweep_one(m) for m in ms]
+                res = [peers.sweep_one(m) for m in ms]
                 serial = time.perf_counter() - t0
+                cpu = sum(r[3] for r in res)
+                lines.append(f"| {label}, one process | {serial:.2f} | {n / serial:.0f} | {cpu:.2f} | {n / cpu:.0f} "
+                             f"| {int(sum(not r[2] for r in res))} | - |")
             with multiprocessing.get_context("fork").Pool(2, initializer=peers.silence_worker) as pool:
                 pool.map(peers.sweep_one, ms[:8])  # both workers up and through a run
-                walls = []
+                walls, cpus = [], []
                 for _ in range(repeat):
                     t0 = time.perf_counter()
                     res = pool.map(peers.sweep_one, ms)
                     walls.append(time.perf_counter() - t0)
-            wall = statistics.median(walls)
+                    cpus.append(sum(r[3] for r in res))
+            wall, cpu = statistics.median(walls), statistics.median(cpus)
             err = np.array([r[1] for r in res])
             failed = int(sum(not r[2] for r in res))
             diff = float(np.nanmax(np.abs(err - ours_err))) if failed < n else math.nan
-            label = f"numba + numbalsoda {method.upper()}"
-            if serial is not None:
-                lines.append(f"| {label}, one process | {serial:.2f} | {n / serial:.0f} | {failed} | {diff:.1e} |")
-            lines.append(f"| {label}, Pool(2) | {wall:.2f} | {n / wall:.0f} | {failed} | "
+            lines.append(f"| {label}, Pool(2) | {wall:.2f} | {n / wall:.0f} | {cpu:.2f} | {n / cpu:.0f} | {failed} | "
                          f"{'-' if math.isnan(diff) else f'{diff:.1e}'} |")
-            peer_rate[method] = (n / wall, failed)
+            peer_rate[method] = (n / wall, failed, n / cpu)
             print(lines[-1], flush=True)
     lines += ["", f"Speed-up from 1 to 2 jobs: {w1 / w2:.2f}x. "
+              + f"CPU seconds of jobs = 2 over jobs = 1: {c2_ / c1_:.2f}. "
               + "; ".join(f"fc.sweep (jobs = 2) against the {m.upper()} peer in Pool(2): "
-                          f"{(n / w2) / rate:.2f}x its runs/s" + (f" ({failed} of its {n} runs fail)" if failed else "")
-                          for m, (rate, failed) in peer_rate.items())
+                          f"{(n / w2) / rate:.2f}x its runs/s, {(n / c2_) / per_cpu:.2f}x its runs per CPU second"
+                          + (f" ({failed} of its {n} runs fail)" if failed else "")
+                          for m, (rate, failed, per_cpu) in peer_rate.items())
               + f". Load average (1 min) at the start and the end: {load0:.1f} / {os.getloadavg()[0]:.1f}.", ""]
     dask = bench_dask(lines)
     mem = bench_sweep_memory(lines)
-    return dict(speedup=w1 / w2, ours_rate=n / w2, peer_rate=peer_rate, dask=dask, memory=mem)
+    return dict(speedup=w1 / w2, ours_rate=n / w2, peer_rate=peer_rate, dask=dask, memory=mem,
+                cpu_ratio=c2_ / c1_)
 
 
 def bench_dask(lines):
