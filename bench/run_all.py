@@ -453,6 +453,15 @@ def bench_sweep(repeat, lines):
               f"{int((df.status != 'ok').sum())} | (reference) |",
               f"| fc.sweep, jobs = 2 | {w2:.2f} | {n / w2:.0f} | {c2_:.2f} | {n / c2_:.0f} | "
               f"{int((df.status != 'ok').sum())} | 0 |"]
+    # the peer has no maximum step (numbalsoda cannot set one): ours without it too
+    c0, t0 = os.times(), time.perf_counter()
+    df0 = fc.sweep(name, jobs=2, max_step=0.0, **kw)
+    w0 = time.perf_counter() - t0
+    c1 = os.times()
+    cpu0 = c1.user - c0.user + c1.system - c0.system
+    d0 = float(np.nanmax(np.abs(df0["max_abs_error"].to_numpy() - df["max_abs_error"].to_numpy())))
+    lines.append(f"| fc.sweep, jobs = 2, no max_step (as the peer) | {w0:.2f} | {n / w0:.0f} | {cpu0:.2f} | "
+                 f"{n / cpu0:.0f} | {int((df0.status != 'ok').sum())} | {d0:.1e} |")
     peer_rate = {}
     if have_peer:
         P = peers.params_of(fc.describe(name))
