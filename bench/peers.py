@@ -7,7 +7,9 @@ serves two peers, so they cannot drift apart:
 
 - scipy: the functions called as they are, from a ``solve_ivp`` right-hand side (every call in Python);
 - numba: the functions compiled by ``numba.njit`` and wrapped in a ``numba.cfunc`` that numbalsoda's
-  ``lsoda`` (LSODA in C) calls with no Python in between -- what a speed-minded user writes.
+  ``lsoda`` (LSODA in C) or ``dop853`` (explicit Dormand-Prince 8) calls with no Python in between --
+  what a speed-minded user writes; and a numba-compiled RK4 with our step, for the pendulum, whose
+  preset runs RK4.
 
 Parameters come from ``fc.describe`` into one flat float64 array ``p`` (numbalsoda's ``data``
 pointer), so a sweep varies a parameter without recompiling. ``p[0]`` counts right-hand-side
