@@ -96,7 +96,7 @@ def machine():
 
 
 # Per scenario, the RK4 step that is stable for it (the motor's bristles need a small one).
-RK4_OPTIONS = {"induction-motor": dict(dt=2e-6, t_end=10.0)}
+RK4_OPTIONS = {"induction-motor": dict(dt=2e-6, t_end=10.0), "induction-motor-encoder": dict(dt=2e-6, t_end=10.0)}
 
 
 def bench_scenarios(repeat, lines):
@@ -114,15 +114,20 @@ def bench_scenarios(repeat, lines):
               "|---|---|---|---|---|---|---|---|---|---|---|"]
     results = {}
     for name in fc.scenarios():
+        # A preset whose controller is sampled (the encoder preset: its sensors need samples) runs
+        # sampled in every row; its right-hand side is the plant's alone, so no RHS replay.
+        sampled = fc.describe(name)["run_defaults"].get("sample_time", 0.0) > 0.0
         for label, opts in (("cvode", dict(integrator="cvode")),
                             ("cvode, sundials kernels", dict(integrator="cvode", kernels="sundials")),
                             ("rk4", dict(integrator="rk4", **RK4_OPTIONS.get(name, {})))):
+            if sampled:
+                label += " (sampled)"
             args = [exe, "run", name, "-q"]
             for k, v in opts.items():
                 args += [f"--{k.replace('_', '-')}", str(v)]
             try:
                 # the RHS timed on the calls of this very run (its integrator, its step pattern)
-                rhs_cost = statistics.median(
+                rhs_cost = float("nan") if sampled else statistics.median(
                     fc._core._rhs_seconds(name, False, "[]", 200000, json.dumps(opts)) for _ in range(max(repeat, 5)))
                 # CLI and fc.run alternate, so that a change in the machine's speed hits both alike
                 cli_ts, py_ts, inner_walls = [], [], []
@@ -145,8 +150,10 @@ def bench_scenarios(repeat, lines):
             cs = st.get("stats")
             fails = f"{cs['err_test_fails']} / {cs['nonlin_conv_fails']} / {cs['jac_evals']}" if cs else "-"
             results[(name, label)] = dict(cli=cli_t, py=py_t, trace=tr, rhs_cost=rhs_cost, overhead=overhead)
+            cost = "-" if sampled else f"{rhs_cost * 1e9:.0f}"
+            over = "-" if sampled else f"{overhead:.1f}"
             lines.append(f"| {name} | {label} | {tr.options['t_end']:g} | {st['steps']} | {st['rhs_evals']} | {fails} | "
-                         f"{cli_t:.3f} | {py_t:.3f} | {py_t / cli_t:.2f} | {rhs_cost * 1e9:.0f} | {overhead:.1f} |")
+                         f"{cli_t:.3f} | {py_t:.3f} | {py_t / cli_t:.2f} | {cost} | {over} |")
             print(lines[-1], flush=True)
     lines.append("")
     return results
