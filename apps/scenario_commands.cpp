@@ -349,7 +349,7 @@ void add_loop_options(CLI::App& r, ScenarioCommands& cmd, const char* what) {
                "Parameter override section.key=value (repeatable), e.g. controller.delta1=25,10 or friction.model=lugre")
       ->allow_extra_args(false);
   r.add_option("--config", cmd.config, "JSON file with parameters and options (a sidecar of an earlier run works)");
-  r.add_option("--integrator", a.integrator, "cvode or rk4");
+  r.add_option("--integrator", a.integrator, "cvode (BDF, stiff loops), dop853 (explicit order 8, non-stiff loops) or rk4 (fixed step)");
   r.add_option("--rtol", a.rtol, "CVODE relative tolerance");
   r.add_option("--atol", a.atol, "CVODE absolute tolerance");
   r.add_option("--dt", a.dt, "RK4 step [s] (at most dt_out)");

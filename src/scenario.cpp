@@ -62,8 +62,8 @@ RunSettings resolve_options(const RunOptions& request, const RunOptions& default
 
   require_range(std::isfinite(r.t_end) && r.t_end > 0.0, "t_end", r.t_end, "> 0");
   require_range(r.t_end <= 1e7, "t_end", r.t_end, "in (0, 1e7]");
-  if (r.integrator != "cvode" && r.integrator != "rk4")
-    throw std::invalid_argument("integrator = '" + r.integrator + "': must be one of cvode, rk4");
+  if (r.integrator != "cvode" && r.integrator != "rk4" && r.integrator != "dop853")
+    throw std::invalid_argument("integrator = '" + r.integrator + "': must be one of cvode, dop853, rk4");
   require_range(std::isfinite(r.rtol) && r.rtol >= 1e-14 && r.rtol < 1.0, "rtol", r.rtol, "in [1e-14, 1)");
   require_range(std::isfinite(r.atol) && r.atol > 0.0, "atol", r.atol, "> 0");
   require_range(r.atol < 1.0, "atol", r.atol, "in (0, 1)");

@@ -2,3 +2,4 @@
 #pragma once
 
 #include "frictionctl/integrate/rk4.hpp"
+#include "frictionctl/integrate/dop853.hpp"

@@ -46,7 +46,7 @@ def describe(name: Any) -> dict:
 
 
 _NUMBER_OPTIONS = ("t_end", "rtol", "atol", "dt", "dt_out", "sample_time", "max_step")
-_TEXT_OPTIONS = {"integrator": '"cvode" or "rk4"', "kernels": '"eigen" or "sundials"',
+_TEXT_OPTIONS = {"integrator": '"cvode", "dop853" or "rk4"', "kernels": '"eigen" or "sundials"',
                  "stick_slip": '"band" or "events"'}
 
 
@@ -136,7 +136,7 @@ def run(name: Any, *, t_end: Optional[float] = None, integrator: Optional[str] =
         A preset (``fc.scenarios()``: ``"coulomb-mass"``, ``"pendulum"``, ``"induction-motor"``,
         ``"maglev"``), an :class:`fc.Loop`, or a loop description dict.
     t_end, integrator, rtol, atol, dt, dt_out, sample_time, max_step, max_steps, kernels, stick_slip : optional
-        Run options, as the CLI's ``--t-end``, ``--integrator`` (``"cvode"`` or ``"rk4"``) etc.;
+        Run options, as the CLI's ``--t-end``, ``--integrator`` (``"cvode"``, ``"dop853"`` or ``"rk4"``) etc.;
         unset ones take the loop's defaults (see ``describe(name)["run_defaults"]``).
         ``kernels`` picks CVODE's vector and dense-LU code: ``"eigen"`` (default) or
         ``"sundials"`` (the linked library's own; same equations, slower here). ``stick_slip``:

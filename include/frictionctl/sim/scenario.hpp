@@ -18,7 +18,7 @@ namespace frictionctl {
 /// member is used as given or refused with a message; it is never replaced silently.
 struct RunOptions {
   std::optional<double> t_end;        ///< end time [s]
-  std::optional<std::string> integrator;  ///< "cvode" or "rk4"
+  std::optional<std::string> integrator;  ///< "cvode", "dop853" or "rk4"
   std::optional<double> rtol;         ///< CVODE relative tolerance
   std::optional<double> atol;         ///< CVODE absolute tolerance (all components)
   std::optional<double> dt;           ///< RK4 step [s] (at most; steps end at output and event times)

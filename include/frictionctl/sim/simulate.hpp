@@ -28,6 +28,7 @@
 
 #include "frictionctl/friction/coulomb.hpp"
 #include "frictionctl/integrate/cvode.hpp"
+#include "frictionctl/integrate/dop853.hpp"
 #include "frictionctl/integrate/rk4.hpp"
 #include "frictionctl/io/params_io.hpp"
 #include "frictionctl/io/trace.hpp"
@@ -288,6 +289,49 @@ struct HeldRhs {
   void operator()(double t, const State& x, State& dx) const { loop->held_deriv(t, x, *u, dx); }
 };
 
+/// DOP853's settings from the run options (the atol vector as CVODE's: friction states scaled).
+inline Dop853Options<double> dop853_options(const RunSettings& opt) {
+  Dop853Options<double> o;
+  o.rtol = opt.rtol;
+  if (opt.max_step > 0.0) o.max_step = opt.max_step;
+  o.max_steps = opt.max_steps;
+  return o;
+}
+
+template <typename State>
+State dop853_atol(const std::vector<double>& a) {
+  State v(static_cast<Eigen::Index>(a.size()));
+  for (std::size_t i = 0; i < a.size(); ++i) v(static_cast<Eigen::Index>(i)) = a[i];
+  return v;
+}
+
+inline nlohmann::json dop853_stats_json(const Dop853Stats& st) {
+  return {{"steps", st.steps},         {"accepted", st.accepted},       {"rejected", st.rejected},
+          {"rhs_evals", st.rhs_evals}, {"dense_steps", st.dense_steps}, {"restarts", st.restarts}};
+}
+
+/// A DOP853 failure as one line: when, what, and what to do.
+template <typename Solver>
+std::string dop853_failure(Dop853Status st, const Solver& ode, double t_next, const RunSettings& opt) {
+  const std::string at = "dop853: " + std::string(to_string(st)) + " at t = " + io::format_number(ode.t());
+  switch (st) {
+    case Dop853Status::too_much_work:
+      return at + ": " + std::to_string(opt.max_steps) + " steps (max_steps) did not reach the next output at t = " +
+             io::format_number(t_next) + " (next step " + io::format_number(ode.next_step()) +
+             "); raise max_steps, or use integrator = cvode if the loop is stiff";
+    case Dop853Status::stiff:
+      return "dop853: the loop became stiff at t = " + io::format_number(ode.stiff_time()) + " (|h lambda| = " +
+             io::format_number(ode.stiffness_estimate()) +
+             " > 6.1 on 15 tested steps: an explicit method would need tiny steps); use integrator = cvode";
+    case Dop853Status::non_finite:
+      return at + ": the right-hand side stayed non-finite while the step shrank to " +
+             io::format_number(ode.next_step());
+    default:
+      return at + ": the step shrank below the resolution of t (a discontinuity or a singularity of the "
+                  "loop there?); use integrator = cvode, or rk4 with a fixed step";
+  }
+}
+
 inline nlohmann::json stats_json(const CvodeStats& s) {
   return {{"steps", s.steps},
           {"rhs_evals", s.rhs_evals},
@@ -526,6 +570,52 @@ RunResult simulate(const Loop& loop, const typename Loop::PlantState& x0, const 
       solver["rhs_evals"] = 4 * steps;
       solver["dt"] = opt.dt;
       solver["dt_max_used"] = h_max;
+    } else if (opt.integrator == "dop853") {
+      // Adaptive explicit steps; outputs from the dense output of the step that covers them. An
+      // event time ends a step exactly: the outputs before it come from the step's dense output,
+      // the event is handled, and the integrator restarts there.
+      auto f = [&live](double t, const X& x, X& dx) { live.deriv(t, x, dx); };
+      const auto atol = sim_detail::dop853_atol<X>(sim_detail::atol_vector(loop.plant(), opt.atol, static_cast<int>(X0.size())));
+      Dop853<decltype(f), X> ode(f, 0.0, X0, atol, sim_detail::dop853_options(opt));
+      auto next_stop = [&] { return ev < events.size() ? events[ev] : opt.t_end; };
+      std::size_t k = 1;
+      X xo = X0;
+      // Records the outputs up to (strictly before, or also at) the end of the last step.
+      auto flush = [&](bool at_end) {
+        while (k <= n_out) {
+          const double tk = out_time(k);
+          if (at_end ? before(ode.t(), tk) : !before(tk, ode.t())) break;
+          ode.interpolate(std::min(tk, ode.t()), xo);
+          record(tk, xo.template head<nx>(), live.probe(tk, xo));
+          ode.reset_work();
+          ++k;
+        }
+      };
+      while (k <= n_out) {
+        const double stop = next_stop();
+        const Dop853Status st = ode.step(stop);
+        if (st != Dop853Status::ok) throw SolverFailure(sim_detail::dop853_failure(st, ode, out_time(k), opt));
+        flush(false);
+        bool restart = false;
+        X Xs = ode.state();
+        if (ev < events.size() && !before(ode.t(), stop)) {
+          handle_event(events[ev++], Xs);
+          restart = true;
+        }
+        if (settle_friction_modes(live.plant(), Xs)) {
+          ++mode_switches;
+          restart = true;
+        }
+        if (restart) ode.reinit(ode.t(), Xs);
+        flush(true);
+      }
+      const Dop853Stats& st = ode.stats();
+      solver["steps"] = st.steps;
+      solver["rhs_evals"] = st.rhs_evals;
+      solver["stats"] = sim_detail::dop853_stats_json(st);
+      solver["rtol"] = opt.rtol;
+      solver["atol"] = opt.atol;
+      solver["atol_per_state"] = sim_detail::atol_vector(loop.plant(), opt.atol, static_cast<int>(X0.size()));
     } else {
       CvodeOptions co = sim_detail::cvode_options(opt);
       co.atol_vec = sim_detail::atol_vector(loop.plant(), opt.atol, static_cast<int>(X0.size()));
@@ -628,6 +718,7 @@ RunResult simulate(const Loop& loop, const typename Loop::PlantState& x0, const 
     sample(0.0);
     record(0.0, x, make_probe(0.0));
     std::optional<CvodeOde<sim_detail::HeldRhs<Loop>>> ode;
+    std::optional<Dop853<sim_detail::HeldRhs<Loop>, PX>> dop;
     long rk_steps = 0;
     constexpr bool modes = has_friction_modes<typename Loop::PlantType>::value;
     long mode_switches = 0;
@@ -637,6 +728,9 @@ RunResult simulate(const Loop& loop, const typename Loop::PlantState& x0, const 
       co.atol_vec = sim_detail::atol_vector(loop.plant(), opt.atol, static_cast<int>(x.size()));
       ode.emplace(sim_detail::HeldRhs<Loop>{&loop, &u}, 0.0, x, co);
       sim_detail::set_friction_mode_roots<CvodeOde<sim_detail::HeldRhs<Loop>>, typename Loop::PlantType>(*ode);
+    } else if (opt.integrator == "dop853") {
+      const auto atol = sim_detail::dop853_atol<PX>(sim_detail::atol_vector(loop.plant(), opt.atol, static_cast<int>(x.size())));
+      dop.emplace(sim_detail::HeldRhs<Loop>{&loop, &u}, 0.0, x, atol, sim_detail::dop853_options(opt));
     }
     double t = 0.0;
     // tb: where to go now (an output, sample or event time); t_break: the next sample or event,
@@ -658,6 +752,26 @@ RunResult simulate(const Loop& loop, const typename Loop::PlantState& x0, const 
           throw SolverFailure(std::string("cvode: ") + e.what());
         }
         x = ode->state();
+      } else if (dop) {
+        // Steps up to the next sample or event; an output before it comes from the dense output.
+        // Element modes (GMS) are settled after every step, once its outputs are read.
+        auto settle = [&] {
+          if constexpr (modes) {
+            PX xr = dop->state();
+            if (!settle_friction_modes(loop.plant(), xr)) return;
+            ++mode_switches;
+            dop->reinit(dop->t(), xr);
+          }
+        };
+        dop->reset_work();
+        while (before(dop->t(), tb)) {
+          const Dop853Status st = dop->step(t_break);
+          if (st != Dop853Status::ok) throw SolverFailure(sim_detail::dop853_failure(st, *dop, tb, opt));
+          if (before(dop->t(), tb)) settle();
+        }
+        dop->interpolate(std::min(tb, dop->t()), x);
+        settle();
+        if (!before(tb, dop->t())) x = dop->state();
       } else {
         auto f = [&](double tt, const PX& xs, PX& dx) { loop.held_deriv(tt, xs, u, dx); };
         const auto n = static_cast<int>(std::max(1.0, std::ceil((tb - t) / opt.dt - 1e-9)));
@@ -693,6 +807,7 @@ RunResult simulate(const Loop& loop, const typename Loop::PlantState& x0, const 
           restart = true;
         }
         if (restart && ode) ode->reinit(t, x);
+        if (restart && dop) dop->reinit(t, x);
       }
       if (!x.allFinite()) throw SolverFailure("state became non-finite before t = " + std::to_string(tk));
       record(tk, x, make_probe(tk));
@@ -702,6 +817,10 @@ RunResult simulate(const Loop& loop, const typename Loop::PlantState& x0, const 
       solver["stats"] = sim_detail::stats_json(st);
       solver["steps"] = st.steps;
       solver["rhs_evals"] = st.total_rhs_evals();
+    } else if (dop) {
+      solver["stats"] = sim_detail::dop853_stats_json(dop->stats());
+      solver["steps"] = dop->stats().steps;
+      solver["rhs_evals"] = dop->stats().rhs_evals;
     } else {
       solver["steps"] = rk_steps;
       solver["rhs_evals"] = 4 * rk_steps;

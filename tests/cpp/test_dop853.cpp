@@ -1,0 +1,183 @@
+// DOP853 against truths nobody here chose: closed-form solutions, the method's orders (8 for the
+// step, 7 for the dense output), the periodicity of the Arenstorf orbit, and Hairer's stiffness test.
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+#include <doctest/doctest.h>
+
+#include "frictionctl/core/types.hpp"
+#include "frictionctl/integrate/dop853.hpp"
+
+namespace {
+using V1 = frictionctl::Vec<double, 1>;
+using V2 = frictionctl::Vec<double, 2>;
+using V4 = frictionctl::Vec<double, 4>;
+using frictionctl::Dop853;
+using frictionctl::Dop853Options;
+using frictionctl::Dop853Status;
+
+auto oscillator = [](double, const V2& x, V2& dx) noexcept { dx << x(1), -x(0); };
+using Osc = Dop853<decltype(oscillator), V2>;
+
+Dop853Options<double> with_tol(double rtol) {
+  Dop853Options<double> o;
+  o.rtol = rtol;
+  return o;
+}
+
+// Largest error of x(t) = (cos t, -sin t) on a grid of dense outputs over [0, 20].
+double oscillator_error(double tol, Osc::Scalar max_step = std::numeric_limits<double>::infinity()) {
+  auto o = with_tol(tol);
+  o.max_step = max_step;
+  Osc s(oscillator, 0.0, V2(1.0, 0.0), V2::Constant(tol), o);
+  double err = 0.0;
+  V2 x;
+  for (int k = 1; k <= 400; ++k) {
+    const double t = 0.05 * k;
+    REQUIRE(s.advance(t, 20.0, x) == Dop853Status::ok);
+    err = std::max(err, std::hypot(x(0) - std::cos(t), x(1) + std::sin(t)));
+  }
+  return err;
+}
+}  // namespace
+
+TEST_CASE("dop853: the global error follows the tolerance on the harmonic oscillator") {
+  for (double tol : {1e-5, 1e-7, 1e-9, 1e-11}) {
+    const double err = oscillator_error(tol);
+    CHECK(err < 10.0 * tol);
+    CHECK(err > 0.01 * tol);  // and it is not a far more expensive run than asked for
+  }
+}
+
+TEST_CASE("dop853: order 8 for the steps, order 7 for the dense output") {
+  // Steps forced to h by max_step with a tolerance that never rejects them.
+  auto run = [](double h, double& err_end, double& err_mid) {
+    auto o = with_tol(1.0);
+    o.max_step = h;
+    Osc s(oscillator, 0.0, V2(1.0, 0.0), V2::Constant(1.0), o);
+    V2 x;
+    REQUIRE(s.advance(4.0, 4.0, x) == Dop853Status::ok);
+    CHECK(s.stats().rejected == 0);
+    err_end = std::hypot(x(0) - std::cos(4.0), x(1) + std::sin(4.0));
+    // within the last step: the dense output against the exact solution
+    const double tm = s.t_old() + 0.37 * (s.t() - s.t_old());
+    V2 xm;
+    s.interpolate(tm, xm);
+    err_mid = std::hypot(xm(0) - std::cos(tm), xm(1) + std::sin(tm));
+  };
+  double e1, m1, e2, m2;
+  run(0.4, e1, m1);
+  run(0.2, e2, m2);
+  CHECK(std::log2(e1 / e2) == doctest::Approx(8.0).epsilon(0.08));
+  // the interpolant's own error is O(h^8) locally (order 7), on top of the propagated O(h^8) one
+  CHECK(std::log2(m1 / m2) > 7.0);
+}
+
+TEST_CASE("dop853: the Arenstorf orbit closes after one period") {
+  // Restricted three-body problem (Hairer, Norsett, Wanner, Sec. II.0): periodic with period T.
+  const double mu = 0.012277471, mup = 1.0 - mu;
+  auto f = [=](double, const V4& y, V4& dy) noexcept {
+    const double d1 = std::pow((y(0) + mu) * (y(0) + mu) + y(1) * y(1), 1.5);
+    const double d2 = std::pow((y(0) - mup) * (y(0) - mup) + y(1) * y(1), 1.5);
+    dy << y(2), y(3), y(0) + 2.0 * y(3) - mup * (y(0) + mu) / d1 - mu * (y(0) - mup) / d2,
+        y(1) - 2.0 * y(2) - mup * y(1) / d1 - mu * y(1) / d2;
+  };
+  const double T = 17.0652165601579625588917206249;
+  const V4 y0(0.994, 0.0, 0.0, -2.00158510637908252240537862224);
+  double prev = 1.0;
+  for (double tol : {1e-8, 1e-10, 1e-12}) {
+    Dop853<decltype(f), V4> s(f, 0.0, y0, V4::Constant(tol), with_tol(tol));
+    V4 y;
+    REQUIRE(s.advance(T, T, y) == Dop853Status::ok);
+    const double err = (y - y0).norm();
+    CHECK(err < 1e5 * tol);  // the orbit's close approaches amplify local errors
+    CHECK(err < prev);
+    prev = err;
+    // 12 right-hand sides for an accepted step, 11 for a rejected one, 2 for the start; no dense
+    // output, the last step ending at T exactly.
+    const auto& st = s.stats();
+    CHECK(st.rhs_evals == 12 * st.accepted + 11 * (st.steps - st.accepted) + 2);
+    CHECK(st.dense_steps == 0);
+  }
+}
+
+TEST_CASE("dop853: outputs inside a step come from the dense output, not from shorter steps") {
+  Osc coarse(oscillator, 0.0, V2(1.0, 0.0), V2::Constant(1e-8), with_tol(1e-8));
+  V2 x;
+  REQUIRE(coarse.advance(20.0, 20.0, x) == Dop853Status::ok);
+  Osc fine(oscillator, 0.0, V2(1.0, 0.0), V2::Constant(1e-8), with_tol(1e-8));
+  for (int k = 1; k <= 2000; ++k) REQUIRE(fine.advance(0.01 * k, 20.0, x) == Dop853Status::ok);
+  CHECK(fine.stats().accepted == coarse.stats().accepted);
+  CHECK(std::hypot(x(0) - std::cos(20.0), x(1) + std::sin(20.0)) < 1e-7);
+}
+
+TEST_CASE("dop853: a stiff problem is reported, not ground through") {
+  // y' = -1e6 (y - cos t): the step is held at |h lambda| ~ 6 by stability, not by accuracy.
+  auto f = [](double t, const V1& y, V1& dy) noexcept { dy(0) = -1e6 * (y(0) - std::cos(t)); };
+  Dop853<decltype(f), V1> s(f, 0.0, V1(0.0), V1::Constant(1e-9), with_tol(1e-6));
+  V1 y;
+  CHECK(s.advance(10.0, 10.0, y) == Dop853Status::stiff);
+  CHECK(s.stiff());
+  CHECK(s.stiff_time() < 0.1);
+  CHECK(s.stiffness_estimate() > 6.1);
+  auto o = with_tol(1e-6);
+  o.stop_when_stiff = false;
+  o.max_steps = 1000;
+  Dop853<decltype(f), V1> t(f, 0.0, V1(0.0), V1::Constant(1e-9), o);
+  CHECK(t.advance(10.0, 10.0, y) == Dop853Status::too_much_work);
+}
+
+TEST_CASE("dop853: a blow-up stops with a status near the singularity") {
+  // y' = y^2, y(0) = 1: y = 1 / (1 - t), singular at t = 1.
+  auto f = [](double, const V1& y, V1& dy) noexcept { dy(0) = y(0) * y(0); };
+  Dop853<decltype(f), V1> s(f, 0.0, V1(1.0), V1::Constant(1e-10), with_tol(1e-10));
+  V1 y;
+  const Dop853Status st = s.advance(2.0, 2.0, y);
+  CAPTURE(std::string(frictionctl::to_string(st)));
+  CHECK(st != Dop853Status::ok);
+  CHECK(std::abs(s.t() - 1.0) < 1e-3);
+}
+
+TEST_CASE("dop853: restarts and stop times: a kink at t = 1 is stepped onto exactly") {
+  // x' = -x for t < 1 and x' = +1 after: exact x(2) = e^-1 + 1.
+  double kick = 0.0;
+  auto f = [&kick](double, const V1& x, V1& dx) noexcept { dx(0) = kick > 0 ? 1.0 : -x(0); };
+  Dop853<decltype(f), V1> s(f, 0.0, V1(1.0), V1::Constant(1e-12), with_tol(1e-12));
+  V1 x;
+  REQUIRE(s.advance(1.0, 1.0, x) == Dop853Status::ok);
+  CHECK(s.t() == 1.0);
+  kick = 1.0;
+  s.reinit(1.0, x);
+  REQUIRE(s.advance(2.0, 2.0, x) == Dop853Status::ok);
+  CHECK(x(0) == doctest::Approx(std::exp(-1.0) + 1.0).epsilon(1e-11));
+  CHECK(s.stats().restarts == 1);
+}
+
+TEST_CASE("dop853: noexcept follows the right-hand side, and its exception propagates") {
+  static_assert(noexcept(std::declval<Osc&>().step(1.0)), "a noexcept right-hand side gives a noexcept step");
+  struct Boom : std::runtime_error {
+    using std::runtime_error::runtime_error;
+  };
+  int calls = 0;
+  auto g = [&calls](double, const V2& x, V2& dx) {
+    if (++calls > 30) throw Boom("from the right-hand side");
+    dx << x(1), -x(0);
+  };
+  using G = Dop853<decltype(g), V2>;
+  static_assert(!noexcept(std::declval<G&>().step(1.0)), "a throwing right-hand side gives a throwing step");
+  G s(g, 0.0, V2(1.0, 0.0), V2::Constant(1e-8), with_tol(1e-8));
+  V2 x;
+  CHECK_THROWS_AS(s.advance(100.0, 100.0, x), Boom);
+}
+
+TEST_CASE("dop853: float") {
+  using F2 = frictionctl::Vec<float, 2>;
+  auto f = [](float, const F2& x, F2& dx) noexcept { dx << x(1), -x(0); };
+  Dop853Options<float> o;
+  o.rtol = 1e-5f;
+  Dop853<decltype(f), F2> s(f, 0.0f, F2(1.0f, 0.0f), F2::Constant(1e-5f), o);
+  F2 x = F2::Zero();
+  REQUIRE(s.advance(2.0f, 2.0f, x) == Dop853Status::ok);
+  CHECK(std::hypot(x(0) - std::cos(2.0f), x(1) + std::sin(2.0f)) < 1e-4f);
+}

@@ -1,0 +1,109 @@
+"""The explicit integrator (integrator = "dop853") in the loop runner, against truths nobody here
+chose: the same loop integrated by scipy's DOP853 (bench/peers.py: the equations written again in
+plain Python, scipy's own implementation of the method), a tight CVODE run, and Hairer's stiffness
+test on the stiff loops. The C++ tests (tests/cpp/test_dop853.cpp) check the method itself."""
+
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import frictionctl as fc
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "bench"))
+import peers  # noqa: E402
+
+NON_STIFF = ["coulomb-mass", "maglev"]
+
+
+@pytest.mark.parametrize("name", NON_STIFF)
+def test_dop853_agrees_with_scipys_dop853_on_the_same_loop(name):
+    ours = fc.run(name, integrator="dop853", max_step=0.0)
+    assert ours.solver["integrator"] == "dop853"
+    P = peers.params_of(fc.describe(name))
+    Y, ok, msg = peers.run_scipy(name, P, ours.t, ours.options["rtol"], ours.options["atol"], method="DOP853",
+                                 max_step=np.inf, budget=60)[:3]
+    assert ok, msg
+    scale = np.max(np.abs(ours.x1))
+    # two implementations of one method at rtol 1e-6: 1.6e-6 (coulomb-mass) and 1.1e-6 (maglev) measured
+    assert np.max(np.abs(Y[:, 0] - ours.x1)) / scale < 5e-6
+
+
+@pytest.mark.parametrize("name", NON_STIFF)
+def test_dop853_is_closer_to_a_tight_reference_than_cvode_at_the_same_tolerances(name):
+    # The claim of docs/integrators.md ("Which integrator"): at the presets' rtol and atol, DOP853
+    # without a maximum step lands within 2e-6 of the amplitude of a tight run, CVODE at 2e-5 to 6e-5.
+    # maglev's tight reference is DOP853 at 1e-8: tighter runs of either method stop in the
+    # sliding motion on the saturation boundary after the hand-over (issue #13).
+    if name == "maglev":
+        tight = fc.run(name, integrator="dop853", rtol=1e-8, atol=1e-10, max_step=0.0)
+    else:
+        tight = fc.run(name, rtol=1e-10, atol=1e-12, max_step=0.0)
+    scale = np.max(np.abs(tight.x1))
+    dop = fc.run(name, integrator="dop853", max_step=0.0)
+    bdf = fc.run(name, max_step=0.0)
+    dev_dop = np.max(np.abs(dop.x1 - tight.x1)) / scale
+    dev_bdf = np.max(np.abs(bdf.x1 - tight.x1)) / scale
+    assert dev_dop < 2e-6
+    assert 1e-5 < dev_bdf < 1e-4
+    # and it gets there in fewer steps (about 2.5x fewer on both)
+    assert dop.solver["steps"] * 2 < bdf.solver["steps"]
+    # the sidecar says what was used
+    st = dop.solver["stats"]
+    assert st["accepted"] + st["rejected"] <= st["steps"]
+    assert dop.solver["rhs_evals"] == st["rhs_evals"] > 12 * st["accepted"]
+
+
+def test_dop853_keeps_the_chapters_claims_on_the_coulomb_mass():
+    # the metrics of the preset's window move by less than the tolerance would explain
+    a = fc.run("coulomb-mass", integrator="dop853").metrics
+    b = fc.run("coulomb-mass").metrics
+    for key in ("max_abs_error", "rms_error", "iae"):
+        assert a[key] == pytest.approx(b[key], rel=1e-3)
+
+
+@pytest.mark.parametrize("name,kwargs", [("induction-motor", {}),
+                                         ("coulomb-mass", {"friction": {"model": "lugre"}})])
+def test_stiff_loops_are_refused_with_the_time_and_the_way_out(name, kwargs):
+    with pytest.raises(fc.SolverError, match=r"dop853: the loop became stiff at t = [0-9.]+ .*use integrator = cvode"):
+        fc.run(name, integrator="dop853", **kwargs)
+
+
+def test_dop853_in_a_sampled_loop_matches_its_own_tight_run():
+    kw = dict(sample_time=1e-3, max_step=0.0, t_end=30.0)
+    a = fc.run("coulomb-mass", integrator="dop853", **kw)
+    b = fc.run("coulomb-mass", integrator="dop853", rtol=1e-10, atol=1e-12, **kw)
+    c = fc.run("coulomb-mass", rtol=1e-10, atol=1e-12, **kw)
+    assert a.solver["mode"] == "sampled"
+    assert np.max(np.abs(a.x1 - b.x1)) < 2e-6
+    assert np.max(np.abs(b.x1 - c.x1)) < 1e-5  # and the tight runs of both integrators agree
+
+
+def test_dop853_with_hand_overs_restarts_at_each_event():
+    r = fc.run("coulomb-mass", integrator="dop853", max_step=0.0)
+    # the hand-over at 50 and the disturbance step at 75 are restarts, not smeared
+    assert r.solver["stats"]["restarts"] == 2
+    assert r.solver["switches"][0]["t"] == 50.0
+
+
+def test_stick_slip_events_need_cvode():
+    with pytest.raises(ValueError, match=r"stick_slip = 'events': needs integrator = cvode .*'dop853'"):
+        fc.run("coulomb-mass", integrator="dop853", stick_slip="events")
+
+
+def test_dop853_budget_and_unknown_integrator_messages():
+    with pytest.raises(fc.SolverError, match=r"dop853: too much work at t = .*max_steps"):
+        fc.run("coulomb-mass", integrator="dop853", max_steps=5)
+    with pytest.raises(ValueError, match=r"integrator = 'dopri': must be one of cvode, dop853, rk4"):
+        fc.run("coulomb-mass", integrator="dopri")
+
+
+def test_cli_runs_dop853_and_records_it(cli, tmp_path):
+    out = tmp_path / "cm.csv"
+    cli("run", "coulomb-mass", "--integrator", "dop853", "--max-step", "0", "-q", "-o", out, check=True)
+    tr = fc.read_trace(out)
+    assert tr.solver["integrator"] == "dop853"
+    assert tr.options["max_step"] == 0.0
+    ref = fc.run("coulomb-mass", integrator="dop853", max_step=0.0)
+    assert np.max(np.abs(tr.x1 - ref.x1)) < 1e-12
