@@ -1,6 +1,8 @@
 // The closed loop of a firmware-in-the-loop test, built with -fno-exceptions -fno-rtti for float:
-// the motor with LuGre friction under the 3-loop cascade, integrated with RK4, must track.
+// the motor with LuGre friction under the 3-loop cascade, integrated with RK4, must track; DOP853
+// on the same loop must report its stiffness as a status.
 #include <cmath>
+#include <utility>
 
 #include "frictionctl/frictionctl.hpp"
 
@@ -35,5 +37,17 @@ int main() {
     acc.add(t, X(0) - p.r, p.out.u, false);
   }
   const auto m = acc.result();
-  return (std::isfinite(m.max_abs_error) && m.max_abs_error < 0.05f) ? 0 : 1;
+  if (!(std::isfinite(m.max_abs_error) && m.max_abs_error < 0.05f)) return 1;
+
+  // DOP853 on the same loop: no exception to throw, so the stiff bristles come back as a status.
+  using D = frictionctl::Dop853<decltype(f), decltype(X)>;
+  static_assert(noexcept(std::declval<D&>().step(S(1))), "the embedded DOP853 step stays no-throw");
+  decltype(X) atol = decltype(X)::Constant(1e-6f);
+  atol(3) = 1e-9f;  // LuGre's z, of order Fs / sigma0
+  frictionctl::Dop853Options<S> o;
+  o.rtol = 1e-4f;
+  D dop(f, S(0), loop.initial_state(plant.initial_state()), atol, o);
+  decltype(X) xo;
+  if (dop.advance(S(1), S(1), xo) != frictionctl::Dop853Status::stiff) return 2;
+  return 0;
 }

@@ -30,12 +30,13 @@ def test_dop853_agrees_with_scipys_dop853_on_the_same_loop(name):
     assert np.max(np.abs(Y[:, 0] - ours.x1)) / scale < 5e-6
 
 
-@pytest.mark.parametrize("name", NON_STIFF)
-def test_dop853_is_closer_to_a_tight_reference_than_cvode_at_the_same_tolerances(name):
-    # The claim of docs/integrators.md ("Which integrator"): at the presets' rtol and atol, DOP853
-    # without a maximum step lands within 2e-6 of the amplitude of a tight run, CVODE at 2e-5 to 6e-5.
-    # maglev's tight reference is DOP853 at 1e-8: tighter runs of either method stop in the
-    # sliding motion on the saturation boundary after the hand-over (issue #13).
+@pytest.mark.parametrize("name,step_ratio,bdf_error", [("coulomb-mass", 2.6, 2e-5), ("maglev", 2.5, 6e-5)])
+def test_dop853_is_closer_to_a_tight_reference_than_cvode_at_the_same_tolerances(name, step_ratio, bdf_error):
+    # The table of docs/integrators.md ("When it is the better choice"): at the presets' rtol and atol,
+    # without a maximum step, DOP853 lands within 2e-6 of the amplitude of a tight run, CVODE at 2e-5
+    # (coulomb-mass) and 6e-5 (maglev), with 2.6 and 2.5 times DOP853's steps. maglev's tight
+    # reference is DOP853 at 1e-8: tighter runs of either method stop in the sliding motion on the
+    # saturation boundary after the hand-over (issue #13).
     if name == "maglev":
         tight = fc.run(name, integrator="dop853", rtol=1e-8, atol=1e-10, max_step=0.0)
     else:
@@ -43,12 +44,9 @@ def test_dop853_is_closer_to_a_tight_reference_than_cvode_at_the_same_tolerances
     scale = np.max(np.abs(tight.x1))
     dop = fc.run(name, integrator="dop853", max_step=0.0)
     bdf = fc.run(name, max_step=0.0)
-    dev_dop = np.max(np.abs(dop.x1 - tight.x1)) / scale
-    dev_bdf = np.max(np.abs(bdf.x1 - tight.x1)) / scale
-    assert dev_dop < 2e-6
-    assert 1e-5 < dev_bdf < 1e-4
-    # and it gets there in fewer steps (about 2.5x fewer on both)
-    assert dop.solver["steps"] * 2 < bdf.solver["steps"]
+    assert np.max(np.abs(dop.x1 - tight.x1)) / scale < 2e-6
+    assert np.max(np.abs(bdf.x1 - tight.x1)) / scale == pytest.approx(bdf_error, rel=0.25)
+    assert bdf.solver["steps"] / dop.solver["steps"] == pytest.approx(step_ratio, abs=0.05)
     # the sidecar says what was used
     st = dop.solver["stats"]
     assert st["accepted"] + st["rejected"] <= st["steps"]
@@ -107,3 +105,27 @@ def test_cli_runs_dop853_and_records_it(cli, tmp_path):
     assert tr.options["max_step"] == 0.0
     ref = fc.run("coulomb-mass", integrator="dop853", max_step=0.0)
     assert np.max(np.abs(tr.x1 - ref.x1)) < 1e-12
+
+
+@pytest.mark.parametrize("ctrl", ["ihosmc", "pid", "none"])
+@pytest.mark.parametrize("plant, model", [("coulomb-mass", "coulomb"), ("induction-motor", "coulomb"), ("maglev", None)])
+def test_every_non_stiff_plant_and_smooth_controller_agrees_with_tight_cvode(plant, model, ctrl):
+    from test_loop import loop  # the combinations of tests/python/test_loop.py
+
+    lp = loop(plant, model, ctrl)
+    a = fc.simulate(lp, t_end=5.0, dt_out=0.01, integrator="dop853", max_step=0.0, rtol=1e-8, atol=1e-10)
+    b = fc.simulate(lp, t_end=5.0, dt_out=0.01, rtol=1e-10, atol=1e-12)
+    scale = max(np.max(np.abs(b.x1)), 1e-3)
+    assert np.max(np.abs(a.x1 - b.x1)) / scale < 1e-5
+    assert np.max(np.abs(a.u - b.u)) <= 1e-4 * max(np.max(np.abs(b.u)), 1.0)
+
+
+def test_a_bare_sign_where_the_body_sticks_stops_the_explicit_steps_with_a_message():
+    # The pendulum's Coulomb term is sign(v) with no band: where the controlled pendulum comes to
+    # rest (t = 3.15), the right-hand side switches on every step and DOP853's step collapses. The
+    # run stops with the budget named, not after hours (docs/loops.md: use RK4 or CVODE there).
+    from test_loop import loop
+
+    with pytest.raises(fc.SolverError, match=r"dop853: too much work at t = 3\.1[0-9]*: 100000 steps"):
+        fc.simulate(loop("pendulum", None, "ihosmc"), t_end=5.0, dt_out=0.01, integrator="dop853", max_step=0.0,
+                    rtol=1e-8, atol=1e-10)
