@@ -238,6 +238,9 @@ def bench_peers(repeat, lines, budget):
             fns.append(("numba + numbalsoda DOP853", lambda: peers.run_numba(name, P, t, rtol, atol, method="dop853")))
         if math.isfinite(ms) and o["integrator"] == "cvode":
             fns.append(("frictionctl CVODE BDF, no max_step (as numbalsoda)", lambda: fc.run(name, max_step=0.0)))
+        if name in NON_STIFF:  # the same method as the DOP853 peer, with its settings
+            fns.append(("frictionctl DOP853, no max_step (as numbalsoda)",
+                        lambda: fc.run(name, integrator="dop853", max_step=0.0)))
         if o["integrator"] == "rk4":
             fns.append((f"numba RK4, dt = {o['dt']:g}", lambda: peers.run_numba_rk4(name, P, t, o["dt"])))
         with peers.quiet_c_output():
@@ -269,7 +272,9 @@ def bench_peers(repeat, lines, budget):
                 dev = float(np.max(np.abs(res.x1 - ref.x1)) / scale)
                 lines.append(f"| {name} | {label} | {wall:.4f} | {res.solver['steps']} | {res.solver['rhs_evals']} | "
                              f"{wall / res.solver['rhs_evals'] * 1e6:.2f} | {wall / ours_t:.2f} | {dev:.1e} |")
-                rec["no_max_step"] = wall
+                rec.setdefault("variants", {})[label] = {"wall": wall, "dev": dev}
+                if "CVODE" in label:
+                    rec["no_max_step"] = wall
                 continue
             Y, ok, msg, nfev = res[:4]
             # scipy's step count; numbalsoda reports none (RK4: four evaluations a step)
@@ -368,8 +373,21 @@ def _peer_goals(lines, out):
         extra = (f"; {best[0] / rec['no_max_step']:.1f}x against ours without max_step" if "no_max_step" in rec else "")
         parts.append(f"{name} {best[0] / rec['ours']:.1f}x ({best[1].replace('numba + numbalsoda ', '')}{extra})")
         met &= best[0] > rec["ours"]
-    lines.append(f"| every preset faster than its fastest numba peer that finishes | {'; '.join(parts)} | "
-                 f"{'yes' if met else 'no'} |")
+    lines.append(f"| every preset faster than its fastest numba peer that finishes, with the preset's own settings | "
+                 f"{'; '.join(parts)} | {'yes' if met else 'no'} |")
+    # Like for like: the same method and settings on both sides (DOP853 against DOP853, no max_step).
+    parts, met = [], True
+    for name, rec in out.items():
+        ours = rec.get("variants", {}).get("frictionctl DOP853, no max_step (as numbalsoda)")
+        peer = rec["peers"].get("numba + numbalsoda DOP853")
+        if ours is None or peer is None or not peer["ok"]:
+            continue
+        parts.append(f"{name} {peer['wall'] / ours['wall']:.2f}x (deviation of ours {ours['dev']:.1e}, "
+                     f"of the peer {peer['dev']:.1e})")
+        met &= peer["wall"] > ours["wall"]
+    if parts:
+        lines.append(f"| the non-stiff presets under DOP853 on both sides, no max_step: faster than the numba peer | "
+                     f"{'; '.join(parts)} | {'yes' if met else 'no'} |")
     lines.append("")
 
 
@@ -469,6 +487,18 @@ def bench_sweep(repeat, lines):
     d0 = float(np.nanmax(np.abs(df0["max_abs_error"].to_numpy() - df["max_abs_error"].to_numpy())))
     lines.append(f"| fc.sweep, jobs = 2, no max_step (as the peer) | {w0:.2f} | {n / w0:.0f} | {cpu0:.2f} | "
                  f"{n / cpu0:.0f} | {int((df0.status != 'ok').sum())} | {d0:.1e} |")
+    # the same method as the DOP853 peer, with its settings
+    walls_d, cpus_d = [], []
+    for _ in range(repeat):
+        c0, t0 = os.times(), time.perf_counter()
+        dfd = fc.sweep(name, jobs=2, integrator="dop853", max_step=0.0, **kw)
+        walls_d.append(time.perf_counter() - t0)
+        c1 = os.times()
+        cpus_d.append(c1.user - c0.user + c1.system - c0.system)
+    wd, cpud = statistics.median(walls_d), statistics.median(cpus_d)
+    dd = float(np.nanmax(np.abs(dfd["max_abs_error"].to_numpy() - df["max_abs_error"].to_numpy())))
+    lines.append(f"| fc.sweep, jobs = 2, DOP853, no max_step (the peer's method and settings) | {wd:.2f} | "
+                 f"{n / wd:.0f} | {cpud:.2f} | {n / cpud:.0f} | {int((dfd.status != 'ok').sum())} | {dd:.1e} |")
     peer_rate = {}
     if have_peer:
         P = peers.params_of(fc.describe(name))
@@ -507,11 +537,14 @@ def bench_sweep(repeat, lines):
                           f"{(n / w2) / rate:.2f}x its runs/s, {(n / c2_) / per_cpu:.2f}x its runs per CPU second"
                           + (f" ({failed} of its {n} runs fail)" if failed else "")
                           for m, (rate, failed, per_cpu) in peer_rate.items())
+              + ("; fc.sweep with DOP853 and no max_step (jobs = 2) against the DOP853 peer in Pool(2): "
+                 f"{(n / wd) / peer_rate['dop853'][0]:.2f}x its runs/s, "
+                 f"{(n / cpud) / peer_rate['dop853'][2]:.2f}x its runs per CPU second" if "dop853" in peer_rate else "")
               + f". Load average (1 min) at the start and the end: {load0:.1f} / {os.getloadavg()[0]:.1f}.", ""]
     dask = bench_dask(lines)
     mem = bench_sweep_memory(lines)
-    return dict(speedup=w1 / w2, ours_rate=n / w2, peer_rate=peer_rate, dask=dask, memory=mem,
-                cpu_ratio=c2_ / c1_)
+    return dict(speedup=w1 / w2, ours_rate=n / w2, ours_rate_dop853=n / wd, peer_rate=peer_rate, dask=dask,
+                memory=mem, cpu_ratio=c2_ / c1_)
 
 
 def bench_dask(lines):

@@ -4,6 +4,7 @@
 
 #include "cvode_kernels.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -122,6 +123,7 @@ struct Cvode::Impl {
   SUNContext ctx = nullptr;
   N_Vector y = nullptr;
   N_Vector atol = nullptr;
+  N_Vector dky = nullptr;  // dky()'s output, made on first use (an output row may ask at every row)
   SUNMatrix A = nullptr;
   SUNLinearSolver LS = nullptr;
   void* mem = nullptr;
@@ -143,6 +145,7 @@ struct Cvode::Impl {
     if (LS) SUNLinSolFree(LS);
     if (A) SUNMatDestroy(A);
     if (atol) N_VDestroy(atol);
+    if (dky) N_VDestroy(dky);
     if (y) N_VDestroy(y);
     if (ctx) SUNContext_Free(&ctx);
   }
@@ -439,17 +442,20 @@ CvodeStatus Cvode::step(double tout) { return impl_->run(tout, CV_ONE_STEP, "CVo
 
 void Cvode::dky(double t, int k, double* out) const {
   Impl& I = *impl_;
-  N_Vector v = N_VMake_Serial(static_cast<sunindextype>(I.n), out, I.ctx);
-  if (!v) throw std::bad_alloc();
-  // CVodeGetDky sums the history into v with v's own linear-combination op.
-  if (I.opt.kernels == CvodeKernels::eigen) cvode_kernels::install_vector_ops(v);
-  const int flag = CVodeGetDky(I.mem, static_cast<sunrealtype>(t), k, v);
-  N_VDestroy(v);
+  if (!I.dky) {
+    I.dky = N_VNew_Serial(static_cast<sunindextype>(I.n), I.ctx);
+    if (!I.dky) throw std::bad_alloc();
+    // CVodeGetDky sums the history into the vector with its own linear-combination op.
+    if (I.opt.kernels == CvodeKernels::eigen) cvode_kernels::install_vector_ops(I.dky);
+  }
+  const int flag = CVodeGetDky(I.mem, static_cast<sunrealtype>(t), k, I.dky);
   if (flag < 0) {
     throw CvodeError("CVodeGetDky(t=" + num(t) + ", k=" + std::to_string(k) + ") failed: " + cvode_flag_name(flag) +
                          ": " + cvode_flag_meaning(flag),
                      I.t, flag, cvode_flag_name(flag));
   }
+  const double* d = N_VGetArrayPointer(I.dky);
+  std::copy(d, d + I.n, out);
 }
 
 int Cvode::size() const noexcept { return impl_->n; }

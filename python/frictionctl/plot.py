@@ -362,7 +362,12 @@ def plot_sweep(sweep, path: Optional[str | os.PathLike] = None, *, metric: str =
         cx = hx.twinx()
         v = np.sort(y[good])
         if v.size:
-            bins = np.logspace(np.log10(v[0]), np.log10(v[-1]), 30) if logy else 30
+            if logy:
+                # 10**log10(x) may round below x: pin the outer edges, so no run falls outside
+                bins = np.logspace(np.log10(v[0]), np.log10(v[-1]), 30)
+                bins[0], bins[-1] = v[0], v[-1]
+            else:
+                bins = 30
             hx.hist(v, bins=bins, color="C0", alpha=0.6)
             cx.step(v, np.arange(1, v.size + 1) / v.size, where="post", color="C3")
             if logy:

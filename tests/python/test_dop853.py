@@ -55,10 +55,15 @@ def test_dop853_is_closer_to_a_tight_reference_than_cvode_at_the_same_tolerances
 
 def test_dop853_keeps_the_chapters_claims_on_the_coulomb_mass():
     # the metrics of the preset's window move by less than the tolerance would explain
-    a = fc.run("coulomb-mass", integrator="dop853").metrics
-    b = fc.run("coulomb-mass").metrics
+    a = fc.run("coulomb-mass", integrator="dop853")
+    b = fc.run("coulomb-mass")
     for key in ("max_abs_error", "rms_error", "iae"):
-        assert a[key] == pytest.approx(b[key], rel=1e-3)
+        assert a.metrics[key] == pytest.approx(b.metrics[key], rel=1e-3)
+    # docs/integrators.md: under the preset's max_step of 0.01, a step per 0.01 s at least and ten
+    # times CVODE's right-hand sides
+    assert a.options["max_step"] == 0.01
+    assert a.solver["steps"] >= 10000
+    assert a.solver["rhs_evals"] / b.solver["rhs_evals"] == pytest.approx(10.0, rel=0.15)
 
 
 @pytest.mark.parametrize("name,kwargs", [("induction-motor", {}),

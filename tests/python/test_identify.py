@@ -453,8 +453,10 @@ def test_friction_doc_runs_and_says_what_it_shows(tmp_path, capsys, cli):
         assert abs(ns["tr"].metrics["max_abs_error"] / ns["ref"].metrics["max_abs_error"] - 1) < 0.01, m.group(0)
         assert ns["tr"].metrics["window"] == [50.0, 100.0]
 
-        assert says("`Fc`, `Fs`, `vs` and `sigma2` come back with the truth inside their 95 % intervals")
-        assert set(inside(traj, truth)) == {"Fc", "Fs", "vs", "sigma2"} == set(traj.estimates), traj.table()
+        assert says("`Fc`, `Fs` and `sigma2` come back within 1 % of the truth and `vs` within 15 %")
+        assert set(traj.estimates) == {"Fc", "Fs", "vs", "sigma2"}, traj.table()
+        rel = {k: abs(traj.estimates[k] / truth[k] - 1) for k in traj.estimates}
+        assert max(rel["Fc"], rel["Fs"], rel["sigma2"]) < 0.01 and rel["vs"] < 0.15, rel
         assert says("(1e-3 in x and 1e-2 in v, within 5 %)")
         assert traj.channel_rms["x"] == pytest.approx(1e-3, rel=0.05)
         assert traj.channel_rms["v"] == pytest.approx(1e-2, rel=0.05)

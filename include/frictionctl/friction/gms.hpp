@@ -145,6 +145,19 @@ class Gms {
     return F + damping_per_rate() * dsum;
   }
 
+  /// The force with dz/dt given instead of evaluated from z: what the simulator writes to the
+  /// trace, with the integrator's interpolated rate at the output time. Evaluated from z, sigma1
+  /// dz/dt would amplify z's relative error by about sigma0 |v| / g(v) (1e8 and more at speed on
+  /// the motor's defaults); the interpolated rate carries only the solver's error (docs/friction.md).
+  Scalar force_at_rate(const State& z, const State& dz, Scalar v) const noexcept {
+    Scalar F = p_.sigma2 * v, dsum = Scalar(0);
+    for (int i = 0; i < elements(); ++i) {
+      F += z(2 * i);
+      dsum += dz(2 * i);
+    }
+    return F + damping_per_rate() * dsum;
+  }
+
   /// Steady sliding: every element slips at alpha_i s(v), F = s(v) sign(v) + sigma2 v.
   Scalar steady_force(Scalar v) const noexcept { return s(v) * sign(v) + p_.sigma2 * v; }
 

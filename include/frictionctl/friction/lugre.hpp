@@ -96,6 +96,14 @@ class LuGre {
     return p_.sigma0 * z(0) + sigma1(v) * dz(z, v)(0) + p_.sigma2 * v;
   }
 
+  /// The force with dz/dt given instead of evaluated from z: what the simulator writes to the
+  /// trace, with the integrator's interpolated rate at the output time. Evaluated from z, sigma1
+  /// dz/dt would amplify z's relative error by about sigma0 |v| / g(v) (1e8 and more at speed on
+  /// the motor's defaults); the interpolated rate carries only the solver's error (docs/friction.md).
+  Scalar force_at_rate(const State& z, const State& dz, Scalar v) const noexcept {
+    return p_.sigma0 * z(0) + sigma1(v) * dz(0) + p_.sigma2 * v;
+  }
+
   /// At constant v, z settles at g(v) sign(v) / sigma0, so F = g(v) sign(v) + sigma2 v.
   Scalar steady_force(Scalar v) const noexcept { return g(v) * sign(v) + p_.sigma2 * v; }
 

@@ -30,6 +30,13 @@ template <typename Fr, typename Scalar>
 struct has_dforce_dq<Fr, Scalar, std::void_t<decltype(std::declval<const Fr&>().dforce_dq(Scalar(0), Scalar(0)))>>
     : std::true_type {};
 
+template <typename Fr, typename = void>
+struct has_force_at_rate : std::false_type {};
+template <typename Fr>
+struct has_force_at_rate<Fr, std::void_t<decltype(std::declval<const Fr&>().force_at_rate(
+                                 std::declval<const typename Fr::State&>(), std::declval<const typename Fr::State&>(),
+                                 typename Fr::scalar_type(0)))>> : std::true_type {};
+
 /// dF/d(f_applied): 1 while a stiction model holds the body (F cancels the applied force exactly),
 /// 0 for models whose force does not depend on the applied force.
 template <typename Friction, typename Scalar>

@@ -81,6 +81,19 @@ class InductionMotor {
   Scalar friction_force(const State& x, Scalar /*u*/, Scalar d) const noexcept {
     return fr_.force(z_of(x), x(1), x(0), applied_torque(x, d));
   }
+  /// The friction force with the friction states' rates given (the integrator's, at an output
+  /// time): see LuGre::force_at_rate. Models without a rate term give friction_force.
+  Scalar friction_force_at_rate(const State& x, const State& dx, Scalar u, Scalar d) const noexcept {
+    if constexpr (detail::has_force_at_rate<Friction>::value) {
+      (void)u;
+      (void)d;
+      return fr_.force_at_rate(z_of(x), z_of(dx), x(1));
+    } else {
+      (void)dx;
+      return friction_force(x, u, d);
+    }
+  }
+
 
   void deriv(const State& x, Scalar u, Scalar d, State& dx) const noexcept {
     const auto z = z_of(x);

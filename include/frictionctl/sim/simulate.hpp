@@ -289,6 +289,13 @@ struct HeldRhs {
   void operator()(double t, const State& x, State& dx) const { loop->held_deriv(t, x, *u, dx); }
 };
 
+template <typename Plant, typename = void>
+struct has_rate_force : std::false_type {};
+template <typename Plant>
+struct has_rate_force<Plant, std::void_t<decltype(std::declval<const Plant&>().friction_force_at_rate(
+                                 std::declval<const typename Plant::State&>(),
+                                 std::declval<const typename Plant::State&>(), 0.0, 0.0))>> : std::true_type {};
+
 /// DOP853's settings from the run options (the atol vector as CVODE's: friction states scaled).
 inline Dop853Options<double> dop853_options(const RunSettings& opt) {
   Dop853Options<double> o;
@@ -632,6 +639,7 @@ RunResult simulate(const Loop& loop, const typename Loop::PlantState& x0, const 
         }
       }
       sim_detail::set_friction_mode_roots<decltype(ode), typename Loop::PlantType>(ode);
+      bool stepped = false;  // a step since the last (re)start: the interpolant exists
       for (std::size_t k = 1; k <= n_out; ++k) {
         const double tk = out_time(k);
         while (before(cv.t(), tk)) {
@@ -639,7 +647,10 @@ RunResult simulate(const Loop& loop, const typename Loop::PlantState& x0, const 
           const double tb = at_event ? events[ev] : tk;
           CvodeStatus status = CvodeStatus::reached;
           try {
-            if (before(cv.t(), tb)) status = ode.advance(tb);
+            if (before(cv.t(), tb)) {
+              status = ode.advance(tb);
+              stepped = true;
+            }
           } catch (const CvodeError& e) {
             throw SolverFailure(std::string("cvode: ") + e.what());
           }
@@ -661,10 +672,20 @@ RunResult simulate(const Loop& loop, const typename Loop::PlantState& x0, const 
           }
           if (!restart) continue;
           ode.reinit(t_restart, Xs);
+          stepped = false;
           cv.set_stop_time(next_stop());
         }
         const X Xs = ode.state();
-        record(tk, Xs.template head<nx>(), live.probe(tk, Xs));
+        auto p = live.probe(tk, Xs);
+        // The F column from the interpolated rates of the friction states (not from z: see
+        // LuGre::force_at_rate); right after a restart there is no interpolant yet.
+        if constexpr (sim_detail::has_rate_force<typename Loop::PlantType>::value)
+          if (stepped) {
+            const X dX = ode.dky(tk, 1);
+            p.friction = live.plant().friction_force_at_rate(Xs.template head<nx>(), dX.template head<nx>(),
+                                                             p.out.u, p.d);
+          }
+        record(tk, Xs.template head<nx>(), p);
       }
       if (exact) solver["stick_slip"] = stick_slip.summary();
       const CvodeStats st = ode.stats();
@@ -705,10 +726,21 @@ RunResult simulate(const Loop& loop, const typename Loop::PlantState& x0, const 
       probe.out = ctrl.last_output();
       probe.measured = ym;
     };
+    // The friction states' rates where CVODE last stopped (before any restart there), for the F
+    // column (see LuGre::force_at_rate).
+    bool have_rate = false, cv_stepped = false;
+    double rate_t = 0.0;
+    PX rate = x;
     auto make_probe = [&](double t) {
       typename Loop::Probe p = probe;
       loop.reference().eval(t, p.r, p.dr);
       p.d = loop.disturbance().value(t);
+      if constexpr (sim_detail::has_rate_force<typename Loop::PlantType>::value) {
+        if (have_rate && rate_t == t) {
+          p.friction = loop.plant().friction_force_at_rate(x, rate, u, p.d);
+          return p;
+        }
+      }
       p.friction = loop.plant().friction_force(x, u, p.d);
       return p;
     };
@@ -741,17 +773,26 @@ RunResult simulate(const Loop& loop, const typename Loop::PlantState& x0, const 
         try {
           while (before(ode->t(), tb)) {
             const CvodeStatus st = ode->advance(tb);
+            cv_stepped = true;
             if (!modes || st != CvodeStatus::root) continue;
             PX xr = ode->state();
             if (!settle_friction_modes(loop.plant(), xr)) continue;
             ++mode_switches;
             ode->reinit(ode->t(), xr);
+            cv_stepped = false;
             ode->solver().set_stop_time(t_break);
           }
         } catch (const CvodeError& e) {
           throw SolverFailure(std::string("cvode: ") + e.what());
         }
         x = ode->state();
+        if constexpr (sim_detail::has_rate_force<typename Loop::PlantType>::value) {
+          have_rate = cv_stepped;
+          if (have_rate) {
+            rate = ode->dky(tb, 1);
+            rate_t = tb;
+          }
+        }
       } else if (dop) {
         // Steps up to the next sample or event; an output before it comes from the dense output.
         // Element modes (GMS) are settled after every step, once its outputs are read.
@@ -806,7 +847,10 @@ RunResult simulate(const Loop& loop, const typename Loop::PlantState& x0, const 
           ++j;
           restart = true;
         }
-        if (restart && ode) ode->reinit(t, x);
+        if (restart && ode) {
+          ode->reinit(t, x);
+          cv_stepped = false;
+        }
         if (restart && dop) dop->reinit(t, x);
       }
       if (!x.allFinite()) throw SolverFailure("state became non-finite before t = " + std::to_string(tk));
