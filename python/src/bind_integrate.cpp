@@ -12,6 +12,7 @@
 
 #include "frictionctl/integrate/cvode.hpp"
 #include "frictionctl/integrate/rk4.hpp"
+#include "frictionctl/integrate/dop853.hpp"
 #include "plant_binding.hpp"
 
 namespace py = pybind11;
@@ -202,6 +203,63 @@ py::tuple run(const Plant& plant, const Request& r) {
     stats["nonlin_conv_fails"] = s.nonlin_conv_fails;
     stats["last_step"] = s.last_step;
     stats["last_order"] = s.last_order;
+  } else if (r.method == "dop853") {
+    // Adaptive explicit steps, never past t[-1]; outputs from the dense output. GMS's element
+    // modes are settled after every step, once the outputs it covers are written.
+    State atol(x0);
+    if (!r.opt.atol_vec.empty()) {
+      if (static_cast<int>(r.opt.atol_vec.size()) != n)
+        throw py::value_error("atol has " + std::to_string(r.opt.atol_vec.size()) + " components: the plant has " +
+                              std::to_string(n) + " states");
+      for (int i = 0; i < n; ++i) atol(i) = r.opt.atol_vec[static_cast<std::size_t>(i)];
+    } else {
+      atol.setConstant(r.opt.atol);
+    }
+    fc::Dop853Options<double> o;
+    o.rtol = r.opt.rtol;
+    if (r.opt.max_step > 0.0) o.max_step = r.opt.max_step;
+    o.max_steps = r.opt.max_steps;
+    auto f = [&sys](double tt, const State& xs, State& dx) { sys(tt, xs, dx); };
+    fc::Dop853<decltype(f), State> ode(f, r.t.front(), x0, atol, o);
+    State x = x0;
+    auto settle = [&] {
+      if constexpr (modes) {
+        State xr = ode.state();
+        if (fc::settle_friction_modes(plant, xr)) {
+          ++mode_switches;
+          ode.reinit(ode.t(), xr);
+        }
+      }
+    };
+    for (std::size_t k = 1; k < nt; ++k) {
+      ode.reset_work();
+      while (ode.t() < r.t[k]) {
+        const fc::Dop853Status st = ode.step(r.t.back());
+        if (st != fc::Dop853Status::ok) {
+          const std::string why = st == fc::Dop853Status::stiff
+                                      ? "the problem became stiff at t=" + std::to_string(ode.stiff_time()) +
+                                            " (|h lambda| > 6.1 on 15 tested steps); use method='cvode'"
+                                      : std::string(fc::to_string(st)) + " at t=" + std::to_string(ode.t()) +
+                                            (st == fc::Dop853Status::too_much_work
+                                                 ? " (max_steps = " + std::to_string(r.opt.max_steps) +
+                                                       " before the output at t=" + std::to_string(r.t[k]) + ")"
+                                                 : std::string());
+          throw fc::CvodeError("DOP853: " + why, ode.t(), 0, "DOP853_FAILED");
+        }
+        if (ode.t() < r.t[k]) settle();
+      }
+      ode.interpolate(r.t[k], x);
+      put(k, x);
+      settle();
+      check_signals();
+    }
+    const fc::Dop853Stats& s = ode.stats();
+    stats["method"] = "dop853";
+    stats["steps"] = s.steps;
+    stats["accepted"] = s.accepted;
+    stats["rejected"] = s.rejected;
+    stats["rhs_evals"] = s.rhs_evals;
+    stats["total_rhs_evals"] = s.rhs_evals;
   } else {  // rk4: each output interval split into equal steps no longer than max_step
     State x = x0;
     long steps = 0;
@@ -256,8 +314,8 @@ void bind_integrate(py::module_& m) {
           if (!std::isfinite(r.t[k])) throw py::value_error("t contains non-finite values");
           if (k > 0 && !(r.t[k] > r.t[k - 1])) throw py::value_error("t must be strictly increasing");
         }
-        if (method != "cvode" && method != "rk4")
-          throw py::value_error("method = '" + method + "': must be 'cvode' or 'rk4'");
+        if (method != "cvode" && method != "rk4" && method != "dop853")
+          throw py::value_error("method = '" + method + "': must be 'cvode', 'dop853' or 'rk4'");
         if (lmm != "bdf" && lmm != "adams") throw py::value_error("lmm = '" + lmm + "': must be 'bdf' or 'adams'");
         if (jacobian != "auto" && jacobian != "analytic" && jacobian != "dq")
           throw py::value_error("jacobian = '" + jacobian + "': must be 'auto', 'analytic' or 'dq'");
@@ -304,17 +362,19 @@ t : array_like, shape (nt,)
 u, d : float, array_like of shape (nt,), or callable, default 0
     Input and disturbance: a constant, samples aligned with t (linearly interpolated), or a
     callable f(t, x) -> float (called from the solver, so slower).
-method : {'cvode', 'rk4'}, default 'cvode'
-    CVODE (variable step, BDF or Adams with dense Newton) or classical fixed-step RK4.
+method : {'cvode', 'dop853', 'rk4'}, default 'cvode'
+    CVODE (variable step, BDF or Adams with dense Newton), DOP853 (adaptive explicit order 8 with
+    dense output, for non-stiff plants; a stiff one stops with "became stiff") or classical
+    fixed-step RK4.
 rtol : float, default 1e-6
-    CVODE relative tolerance.
+    CVODE's and DOP853's relative tolerance.
 atol : float or array_like of shape (nx,), default 1e-9
-    CVODE absolute tolerance, scalar or per state.
+    CVODE's and DOP853's absolute tolerance, scalar or per state.
 max_step : float, default 0
-    CVODE: largest step (0 = unbounded). RK4: each output interval is split into equal steps
-    no longer than max_step (0 = one step per interval).
+    CVODE, DOP853: largest step (0 = unbounded). RK4: each output interval is split into equal
+    steps no longer than max_step (0 = one step per interval).
 max_steps : int, default 100000
-    CVODE: internal steps allowed between two output times (>= 1).
+    CVODE, DOP853: internal steps allowed between two output times (>= 1).
 lmm : {'bdf', 'adams'}, default 'bdf'
     CVODE's linear multistep method.
 jacobian : {'auto', 'analytic', 'dq'}, default 'auto'

@@ -121,7 +121,7 @@ def test_rk4_blow_up_is_an_error_not_garbage():
 @pytest.mark.parametrize(
     "kwargs, message",
     [
-        (dict(method="euler"), "method = 'euler': must be 'cvode' or 'rk4'"),
+        (dict(method="euler"), "method = 'euler': must be 'cvode', 'dop853' or 'rk4'"),
         (dict(lmm="rk"), "lmm = 'rk': must be 'bdf' or 'adams'"),
         (dict(jacobian="yes"), "jacobian = 'yes'"),
         (dict(rtol=-1.0), "rtol = -1: must be >= 0"),
@@ -170,3 +170,32 @@ def test_callable_input_is_evaluated_on_the_returned_states():
     t = np.linspace(0, 1, 11)
     res = fc.integrate(m, None, t, u=lambda tt, x: 2.0 + x[1])
     np.testing.assert_allclose(res.inputs, 2.0 + res.y[1], rtol=0, atol=0)
+
+
+def test_dop853_matches_the_exact_solution_and_reports_its_work():
+    t = np.linspace(0, 5, 11)
+    res = fc.integrate(decay_plant(), None, t, method="dop853", rtol=1e-10, atol=1e-12)
+    np.testing.assert_allclose(res.y, exact_decay(t), atol=1e-9)
+    st = res.stats
+    assert st["method"] == "dop853" and st["accepted"] >= 1
+    assert st["rhs_evals"] >= 12 * st["accepted"]
+    # per-state atol is used, and a wrong length is refused
+    res2 = fc.integrate(decay_plant(), None, t, method="dop853", atol=[1e-12, 1e-12], rtol=1e-10)
+    np.testing.assert_allclose(res2.y, res.y, atol=1e-12)
+    with pytest.raises(ValueError, match="atol has 3 components: the plant has 2 states"):
+        fc.integrate(decay_plant(), None, t, method="dop853", atol=[1e-9] * 3)
+
+
+def test_dop853_on_the_stiff_motor_says_so():
+    with pytest.raises(fc.IntegrationError, match=r"DOP853: the problem became stiff at t=.*use method='cvode'"):
+        fc.integrate(fc.InductionMotor(), None, np.linspace(0, 1, 11), u=6.0, d=0.8, method="dop853")
+
+
+def test_dop853_python_exception_in_an_input_propagates():
+    def u(t, x):
+        if t > 0.5:
+            raise KeyError("from the input")
+        return 1.0
+
+    with pytest.raises(KeyError, match="from the input"):
+        fc.integrate(fc.CoulombMass(), None, np.linspace(0, 1, 5), u=u, method="dop853")

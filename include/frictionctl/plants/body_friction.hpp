@@ -37,6 +37,21 @@ struct has_force_at_rate<Fr, std::void_t<decltype(std::declval<const Fr&>().forc
                                  std::declval<const typename Fr::State&>(), std::declval<const typename Fr::State&>(),
                                  typename Fr::scalar_type(0)))>> : std::true_type {};
 
+/// The friction force with the friction states' rates dz given (see LuGre::force_at_rate), for a
+/// model that has such a form; otherwise what `fallback()` (the plant's friction_force) returns.
+template <typename Friction, typename Z, typename Scalar, typename Fallback>
+Scalar force_at_rate_or(const Friction& fr, const Z& z, const Z& dz, Scalar v, Fallback&& fallback) noexcept {
+  if constexpr (has_force_at_rate<Friction>::value) {
+    return fr.force_at_rate(z, dz, v);
+  } else {
+    (void)fr;
+    (void)z;
+    (void)dz;
+    (void)v;
+    return fallback();
+  }
+}
+
 /// dF/d(f_applied): 1 while a stiction model holds the body (F cancels the applied force exactly),
 /// 0 for models whose force does not depend on the applied force.
 template <typename Friction, typename Scalar>

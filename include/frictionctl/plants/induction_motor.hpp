@@ -84,14 +84,7 @@ class InductionMotor {
   /// The friction force with the friction states' rates given (the integrator's, at an output
   /// time): see LuGre::force_at_rate. Models without a rate term give friction_force.
   Scalar friction_force_at_rate(const State& x, const State& dx, Scalar u, Scalar d) const noexcept {
-    if constexpr (detail::has_force_at_rate<Friction>::value) {
-      (void)u;
-      (void)d;
-      return fr_.force_at_rate(z_of(x), z_of(dx), x(1));
-    } else {
-      (void)dx;
-      return friction_force(x, u, d);
-    }
+    return detail::force_at_rate_or(fr_, z_of(x), z_of(dx), x(1), [&] { return friction_force(x, u, d); });
   }
 
 
