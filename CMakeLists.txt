@@ -9,6 +9,10 @@ option(FRICTIONCTL_BUILD_TESTS "Build the doctest suite and register it with cte
 option(FRICTIONCTL_BUILD_PYTHON "Build the pybind11 module frictionctl._core" OFF)
 option(FRICTIONCTL_BUILD_BENCH "Build the Google Benchmark programs under bench/" OFF)
 option(FRICTIONCTL_BUILD_CLI "Build the frictionctl command-line program" ON)
+# Linking the C++ runtime into the program halves its start (about 2 ms of symbol binding and
+# relocations in libstdc++; docs/benchmarks.md). Off under sanitizers, whose allocator hooks need
+# the shared runtime.
+option(FRICTIONCTL_STATIC_RUNTIME "Link libstdc++ and libgcc statically into the frictionctl program" ON)
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
@@ -76,6 +80,9 @@ if(FRICTIONCTL_BUILD_CLI)
   set_target_properties(frictionctl_cli PROPERTIES OUTPUT_NAME frictionctl)
   target_link_libraries(frictionctl_cli PRIVATE frictionctl::sim CLI11::CLI11)
   target_compile_options(frictionctl_cli PRIVATE ${FRICTIONCTL_WARNINGS})
+  if(FRICTIONCTL_STATIC_RUNTIME AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND NOT CMAKE_CXX_FLAGS MATCHES "-fsanitize")
+    target_link_options(frictionctl_cli PRIVATE -static-libstdc++ -static-libgcc)
+  endif()
 endif()
 
 # ---- Python module frictionctl._core -------------------------------------------------------
