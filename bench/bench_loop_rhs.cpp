@@ -11,6 +11,7 @@
 #include "frictionctl/control/switcher.hpp"
 #include "frictionctl/control/twisting.hpp"
 #include "frictionctl/friction/lugre.hpp"
+#include "frictionctl/integrate/rk4.hpp"
 #include "frictionctl/plants/induction_motor.hpp"
 #include "frictionctl/plants/pendulum.hpp"
 #include "frictionctl/sim/closed_loop.hpp"
@@ -65,8 +66,24 @@ std::array<X, kStates> states(int n) {
   return xs;
 }
 
-void BM_PendulumRhs_CompileTime(benchmark::State& state) {
-  using Sw = fc::Switcher<fc::Twisting<double, 2>, fc::Cascade<double, 2>>;
+/// A whole fixed-step run: 1 s of the preset's RK4 (dt = 1e-4, 10^4 steps, 4 x 10^4 right-hand
+/// sides) from the same initial state, so both loops take the same steps; the integrator's work on
+/// the state vectors (runtime-sized for the description) is included.
+template <typename Loop, typename X>
+void time_rk4_run(benchmark::State& state, const Loop& loop, const X& x0) {
+  for (auto _ : state) {
+    X x = x0;
+    fc::rk4_integrate([&loop](double t, const X& xx, X& dx) { loop.deriv(t, xx, dx); }, 0.0, 1.0, x, 10000);
+    benchmark::DoNotOptimize(x.data());
+  }
+  state.SetItemsProcessed(state.iterations() * 40000);
+}
+
+using PendulumSwitcher = fc::Switcher<fc::Twisting<double, 2>, fc::Cascade<double, 2>>;
+using PendulumCompileTime = fc::ClosedLoop<fc::Pendulum<double>, PendulumSwitcher>;
+using PendulumDescription = fc::DynLoop<fc::Pendulum<double>>;
+
+PendulumCompileTime pendulum_compile_time() {
   fc::SwitcherParams<double> sp;
   sp.t_switch = 1e9;  // twisting drives, the cascade tracks: the preset's first phase
   fc::SignalParams<double, 2> r, d;
@@ -75,16 +92,13 @@ void BM_PendulumRhs_CompileTime(benchmark::State& state) {
   d.amplitude << 0.5, 0.5;
   d.omega << 2.0, 5.0;
   d.phase(1) = M_PI / 2;
-  const fc::ClosedLoop<fc::Pendulum<double>, Sw> loop(
-      fc::Pendulum<double>(), Sw(fc::Twisting<double, 2>(pendulum_twisting()), fc::Cascade<double, 2>(pendulum_cascade()), sp),
+  return PendulumCompileTime(
+      fc::Pendulum<double>(),
+      PendulumSwitcher(fc::Twisting<double, 2>(pendulum_twisting()), fc::Cascade<double, 2>(pendulum_cascade()), sp),
       fc::Signal<double, 2>(r), fc::Signal<double, 2>(d));
-  using X = typename std::decay_t<decltype(loop)>::State;
-  time_rhs(state, loop, states<X>(X::RowsAtCompileTime), X());
 }
-BENCHMARK(BM_PendulumRhs_CompileTime);
 
-void BM_PendulumRhs_Description(benchmark::State& state) {
-  using Loop = fc::DynLoop<fc::Pendulum<double>>;
+PendulumDescription pendulum_description() {
   fc::Schedule<2>::Stage a, b;
   a.controller = std::make_shared<fc::ControllerModel<fc::Twisting<double, 2>>>(fc::Twisting<double, 2>(pendulum_twisting()));
   b.t_on = 1e9;
@@ -96,11 +110,35 @@ void BM_PendulumRhs_Description(benchmark::State& state) {
   d.amplitude = {0.5, 0.5};
   d.omega = {2.0, 5.0};
   d.phase = {0.0, M_PI / 2};
-  const Loop loop(fc::Pendulum<double>(), fc::Schedule<2>({a, b}), fc::SignalSum({r}), fc::SignalSum({d}));
-  using X = Loop::State;
+  return PendulumDescription(fc::Pendulum<double>(), fc::Schedule<2>({a, b}), fc::SignalSum({r}), fc::SignalSum({d}));
+}
+
+void BM_PendulumRhs_CompileTime(benchmark::State& state) {
+  const auto loop = pendulum_compile_time();
+  using X = PendulumCompileTime::State;
+  time_rhs(state, loop, states<X>(X::RowsAtCompileTime), X());
+}
+BENCHMARK(BM_PendulumRhs_CompileTime);
+
+void BM_PendulumRhs_Description(benchmark::State& state) {
+  const auto loop = pendulum_description();
+  using X = PendulumDescription::State;
   time_rhs(state, loop, states<X>(loop.n()), X(loop.n()));
 }
 BENCHMARK(BM_PendulumRhs_Description);
+
+// The same initial state for both: the pendulum at rest, the controllers' own initial states.
+void BM_PendulumRk4Run_CompileTime(benchmark::State& state) {
+  const auto loop = pendulum_compile_time();
+  time_rk4_run(state, loop, loop.initial_state(fc::Pendulum<double>().initial_state()));
+}
+BENCHMARK(BM_PendulumRk4Run_CompileTime)->Unit(benchmark::kMillisecond);
+
+void BM_PendulumRk4Run_Description(benchmark::State& state) {
+  const auto loop = pendulum_description();
+  time_rk4_run(state, loop, loop.initial_state(fc::Pendulum<double>().initial_state()));
+}
+BENCHMARK(BM_PendulumRk4Run_Description)->Unit(benchmark::kMillisecond);
 
 // ---- induction motor with LuGre, 3-loop cascade (the preset) ----
 fc::CascadeParams<double, 3> motor_cascade() {

@@ -77,6 +77,15 @@ struct Sines {
     v = k * env * base;
     dv = k * (denv * base + env * dbase);
   }
+  /// eval's v without the derivative (no cosines: the disturbance needs only its value), by the
+  /// same operations in the same order, so the two agree bit for bit.
+  [[gnu::always_inline]] inline double value(double t) const noexcept {
+    double base = offset;
+    for (std::size_t i = 0; i < amplitude.size(); ++i) base += amplitude[i] * std::sin(omega[i] * t + phase[i]);
+    const double env = envelope_omega != 0.0 ? std::sin(envelope_omega * t + envelope_phase) : 1.0;
+    const double k = (step_fraction != 0.0 && t >= t_step) ? 1.0 + step_fraction : 1.0;
+    return k * env * base;
+  }
   void events(std::vector<double>& out) const {
     if (step_fraction != 0.0) out.push_back(t_step);
   }
@@ -254,9 +263,12 @@ class SignalSum {
       dv += da;
     }
   }
+  /// The value alone (eval's v, bit for bit).
   [[gnu::always_inline]] inline double value(double t) const noexcept {
-    double v, dv;
-    eval(t, v, dv);
+    const std::size_t n = terms_.size();
+    if (n == 0) return 0.0;
+    double v = value_term(terms_[0], t);
+    for (std::size_t i = 1; i < n; ++i) v += value_term(terms_[i], t);
     return v;
   }
   /// Times where a term jumps or kinks, unsorted.
@@ -278,6 +290,12 @@ class SignalSum {
     else if (const auto* ch = std::get_if<Chirp>(&term)) ch->eval(t, v, dv);
     else if (const auto* tb = std::get_if<Table>(&term)) tb->eval(t, v, dv);
     else v = dv = 0.0;
+  }
+  [[gnu::always_inline]] static inline double value_term(const Term& term, double t) noexcept {
+    if (const auto* s = std::get_if<signal_terms::Sines>(&term)) return s->value(t);
+    double v, dv;
+    eval_term(term, t, v, dv);
+    return v;
   }
 
   std::vector<Term> terms_;
