@@ -781,3 +781,22 @@ def numba_rhs_seconds(name: str, n: int = 1_000_000) -> float:
     t0 = time.perf_counter()
     loop(X, dX, p, n)
     return (time.perf_counter() - t0) / n
+
+
+# ---- the maglev as fc.ChainedPlant (issue #12: a plant of Python callables in the compiled loop) ----
+
+def chained_maglev(P: Dict[str, dict]):
+    """Eq. (25)-(26) as f(x, d) and g(x) in plain Python (math, lists: the fastest form for scalar
+    code), for fc.ChainedPlant: x1' = x2, x2' = -delta x2 - x1 + x3 + d + u, x3' = -gamma (x3 - F)."""
+    import frictionctl as fc
+    q = P["plant"]
+    F0, delta, eps, gamma, mu1, mu2 = (float(q[k]) for k in ("F0", "delta", "eps", "gamma", "mu1", "mu2"))
+    exp = math.exp
+
+    def f(x, d):
+        x1, x2, x3 = float(x[0]), float(x[1]), float(x[2])
+        h = mu1 if x2 >= eps else -mu2 if x2 <= -eps else (mu1 - mu2) / 2.0 + (mu1 + mu2) * x2 / (2.0 * eps)
+        return [0.0, -delta * x2 - x1 + x3 + d, -gamma * (x3 - F0 * exp(-x1) * (1.0 - h))]
+
+    gains = [1.0, 1.0]
+    return fc.ChainedPlant(f, lambda x: gains, n=3, j=2, x0=[q["x10"], q["x20"], q["x30"]])

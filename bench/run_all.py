@@ -420,13 +420,21 @@ def bench_loop_rhs(lines, build):
     out = subprocess.run([str(exe), "--benchmark_format=json", "--benchmark_repetitions=5",
                           "--benchmark_report_aggregates_only=true"], capture_output=True, text=True, check=True)
     med = {b["run_name"]: b["cpu_time"] for b in json.loads(out.stdout)["benchmarks"]
-           if b.get("aggregate_name") == "median"}
+           if b.get("aggregate_name") == "median"}  # in each benchmark's unit (ns; ms for the runs)
     lines += ["| loop | compile-time [ns] | description [ns] | ratio |", "|---|---|---|---|"]
     for name in ("Pendulum", "Motor"):
         ct, de = med[f"BM_{name}Rhs_CompileTime"], med[f"BM_{name}Rhs_Description"]
         lines.append(f"| {name.lower()} | {ct:.1f} | {de:.1f} | {de / ct:.2f} |")
         print(lines[-1], flush=True)
     lines.append("")
+    # the whole RK4 run: the same 10^4 steps, the integrator's vector work included
+    ct, de = med["BM_PendulumRk4Run_CompileTime"], med["BM_PendulumRk4Run_Description"]
+    lines += ["The pendulum's whole RK4 run, 1 s of the preset's steps (dt = 1e-4: 10^4 steps, 4 x 10^4 right-hand "
+              "sides) from rest, the same steps both ways (the integrator's work on the runtime-sized state "
+              "included):", "",
+              "| run | compile-time [ms] | description [ms] | ratio |", "|---|---|---|---|",
+              f"| pendulum, RK4, 1 s | {ct:.3f} | {de:.3f} | {de / ct:.2f} |", ""]
+    print(lines[-3], flush=True)
 
 
 SWEEP = dict(loop="coulomb-mass", draws={"plant.m": "rel:0.2"}, n=200, seed=1, window=(50.0, 100.0))
@@ -623,7 +631,55 @@ def bench_memory(lines):
     lines.append("")
 
 
-SECTIONS = ("scenarios", "peers", "step", "loop-rhs", "memory", "sweep")
+def bench_chained(repeat, lines):
+    """Issue #12: a plant given as Python callables (fc.ChainedPlant) in the compiled loop."""
+    name = "maglev"
+    P = peers.params_of(fc.describe(name))
+    pre = fc.Loop.preset(name)
+    d = pre.description
+    d["plant"] = {"type": "chained", "n": 3, "j": 2, "x0": [0.0, 0.0, 0.0]}
+    chained = fc.Loop.from_description(d, plant=peers.chained_maglev(P))
+    ref = fc.simulate(pre)
+    o = ref.options
+    lines += ["### A plant of Python callables in the compiled loop (issue #12)", "",
+              f"The `{name}` preset ({o['t_end']:g} s, CVODE, rtol {o['rtol']:g}) three ways: as the preset (the plant "
+              "compiled); with the plant an `fc.ChainedPlant` whose f(x, d) and g(x) are plain Python "
+              "(`bench/peers.py: chained_maglev`), everything else (controllers, hand-over, signals, CVODE) "
+              "compiled, its Jacobian by central differences (2n plant calls); and the whole closed loop in "
+              "Python under scipy's LSODA (`bench/peers.py`, what a user wrote before: the fallback). "
+              f"Medians of {repeat} alternating runs (scipy: one run). Deviation: max |x1 - x1 of the preset| "
+              "over the preset's max |x1|.", "",
+              "| run | wall [s] | steps | RHS evals | wall / RHS eval [us] | wall / preset | deviation |",
+              "|---|---|---|---|---|---|---|"]
+    walls = {"preset": [], "chained": []}
+    traces = {}
+    for _ in range(max(repeat, 3)):
+        for key, loop in (("preset", pre), ("chained", chained)):
+            t0 = time.perf_counter()
+            traces[key] = fc.simulate(loop)
+            walls[key].append(time.perf_counter() - t0)
+    base = statistics.median(walls["preset"])
+    scale = float(np.max(np.abs(ref.x1)))
+    for key, label in (("preset", "frictionctl, the preset (compiled plant)"),
+                       ("chained", "frictionctl, fc.ChainedPlant (Python f, g)")):
+        tr, w = traces[key], statistics.median(walls[key])
+        st = tr.solver
+        dev = float(np.max(np.abs(tr.x1 - ref.x1))) / scale
+        lines.append(f"| {label} | {w:.3f} | {st['steps']} | {st['rhs_evals']} | {w / st['rhs_evals'] * 1e6:.2f} | "
+                     f"{w / base:.1f} | {dev:.1e} |")
+        print(lines[-1], flush=True)
+    t0 = time.perf_counter()
+    Y, ok, msg, evals, steps = peers.run_scipy(name, P, ref.t, o["rtol"], o["atol"], method="LSODA",
+                                              max_step=o["max_step"] if o["max_step"] > 0 else math.inf)
+    w = time.perf_counter() - t0
+    dev = f"{float(np.max(np.abs(Y[:, 0] - ref.x1))) / scale:.1e}" if ok else msg
+    lines.append(f"| scipy LSODA, the whole loop in Python | {w:.3f} | {steps} | {evals} | {w / max(evals, 1) * 1e6:.2f} | "
+                 f"{w / base:.1f} | {dev} |")
+    print(lines[-1], flush=True)
+    lines.append("")
+
+
+SECTIONS = ("scenarios", "peers", "step", "loop-rhs", "chained", "memory", "sweep")
 
 
 def main():
@@ -653,6 +709,8 @@ def main():
         bench_step(lines, Path(args.build_dir))
     if "loop-rhs" in only:
         bench_loop_rhs(lines, Path(args.build_dir))
+    if "chained" in only:
+        bench_chained(args.repeat, lines)
     if "memory" in only:
         bench_memory(lines)
     if "sweep" in only:

@@ -109,6 +109,15 @@ const std::vector<ParamType>& signal_types() {
 
 using PlantType = PlantInfo;
 
+/// The "chained" plant's runner: its f and g are Python callables, which a description cannot
+/// hold, so a description alone (the CLI, a sweep's worker) cannot run it.
+[[noreturn]] void chained_needs_python() {
+  fail("plant.type = 'chained': its f(x, d) and g(x) are Python callables, which a description cannot hold; run "
+       "it from Python with the plant: fc.simulate(fc.Loop(plant=fc.ChainedPlant(f, g, n, j), ...))");
+}
+RunResult chained_run(const json&, const RunSettings&, RunControl*) { chained_needs_python(); }
+double chained_rhs_seconds(const json&, long, RunSettings) { chained_needs_python(); }
+
 std::vector<PlantInfo>& plant_registry() {
   static std::vector<PlantInfo> t{
       {param_type<CoulombMassParams<double>>("coulomb-mass", "mass on a spring with friction, eq. (18)"), 2, false,
@@ -120,6 +129,10 @@ std::vector<PlantInfo>& plant_registry() {
        "lugre", "", loop_detail::induction_motor_runners(), {}},
       {param_type<MaglevParams<double>>("maglev", "superconducting levitation with hysteresis, eq. (25)-(26)"), 2, false,
        "", "the hysteretic levitation force of eq. (26) (plant.F0, mu1, mu2, eps)", {}, loop_detail::maglev_runner()},
+      {param_type<loop_detail::ChainedSection>(
+           "chained", "the chained form of eq. (7) with f(x, d) and g(x) in Python (fc.ChainedPlant; Python only)"),
+       2, false, "", "whatever f(x, d) contains (the plant's Python drift terms)", {},
+       Runner{&chained_run, &chained_rhs_seconds}, "j"},
   };
   return t;
 }
@@ -143,6 +156,13 @@ const ParamType& find_type(const std::vector<ParamType>& table, const std::strin
   const std::string guess = io::closest_match(name, names_of(table));
   fail(what + " = '" + name + "': unknown" + (guess.empty() ? "" : " (did you mean '" + guess + "'?)") +
        "; known: " + join(names_of(table)));
+}
+
+/// The length of a plant's chain: its type's, or the value of the parameter that sets it.
+int chain_of(const PlantType& p, const json& plant_section) {
+  if (p.chain_param.empty()) return p.n_chain;
+  const auto it = plant_section.find(p.chain_param);
+  return it != plant_section.end() && it->is_number_integer() ? it->get<int>() : p.n_chain;
 }
 
 const PlantType& find_plant(const std::string& name) {
@@ -367,6 +387,7 @@ json normalize_unchecked(const json& in) {
   }
   const PlantType& plant = find_plant(in["plant"]["type"].get<std::string>());
   out["plant"] = normalize_typed(in["plant"], "plant", {plant.params}, "plant type");
+  const int n_chain = chain_of(plant, out["plant"]);
   // friction
   if (!plant.default_friction.empty()) {
     out["friction"] = normalize_typed(in.contains("friction") ? in["friction"] : json::object(), "friction",
@@ -379,7 +400,7 @@ json normalize_unchecked(const json& in) {
            plant.builtin_friction + "); only {\"model\": \"builtin\"} applies");
   }
   // controllers
-  const auto& ctypes = controller_types_for(plant.n_chain);
+  const auto& ctypes = controller_types_for(n_chain);
   std::vector<std::string> sections;
   for (auto it = in.begin(); it != in.end(); ++it) {
     if (reserved_keys().count(it.key())) continue;
@@ -395,7 +416,7 @@ json normalize_unchecked(const json& in) {
     } catch (const std::invalid_argument& e) {
       const std::string msg = e.what();
       if (string_at(it.value(), "type") == "ihosmc" && msg.find("expected an array of") != std::string::npos)
-        fail(msg + " (plant '" + plant.params.name + "' has a chain of " + std::to_string(plant.n_chain) +
+        fail(msg + " (plant '" + plant.params.name + "' has a chain of " + std::to_string(n_chain) +
              " states: an ihosmc cascade has one loop per state)");
       throw;
     }
@@ -455,8 +476,8 @@ json normalize_unchecked(const json& in) {
   for (const char* sig : {"reference", "disturbance"})
     out[sig] = normalize_signal(in.contains(sig) ? in[sig] : json{{"type", "constant"}, {"value", 0.0}}, sig);
   // firmware: sensors per channel, the differentiator
-  if (in.contains("sensors")) out["sensors"] = normalize_sensors(in["sensors"], plant.n_chain);
-  if (in.contains("differentiator")) out["differentiator"] = normalize_differentiator(in["differentiator"], plant.n_chain);
+  if (in.contains("sensors")) out["sensors"] = normalize_sensors(in["sensors"], n_chain);
+  if (in.contains("differentiator")) out["differentiator"] = normalize_differentiator(in["differentiator"], n_chain);
   if (out.contains("sensors") && out.contains("differentiator")) {
     const int c = out["differentiator"]["channel"].get<int>(), k = out["differentiator"]["order"].get<int>();
     for (int i = c + 1; i <= c + k; ++i)
@@ -587,7 +608,7 @@ json section_defaults(const json& desc, const std::vector<std::string>& parts, c
     for (const char* k : {"inertia", "band"})
       if (desc.contains(sec) && desc[sec].contains(k)) d[k] = desc[sec][k];
   }
-  else d = find_type(controller_types_for(plant_of(desc).n_chain), type, sec + ".type").defaults();
+  else d = find_type(controller_types_for(chain_of(plant_of(desc), desc.at("plant"))), type, sec + ".type").defaults();
   d[key] = type;
   return d;
 }
@@ -745,7 +766,8 @@ json describe_description(const json& desc, const RunOptions& defaults) {
   }
   for (auto it = desc.begin(); it != desc.end(); ++it) {
     if (reserved_keys().count(it.key())) continue;
-    params[it.key()] = describe_typed(it.value(), it.key(), controller_types_for(plant.n_chain), "controller type");
+    params[it.key()] = describe_typed(it.value(), it.key(), controller_types_for(chain_of(plant, desc["plant"])),
+                                      "controller type");
   }
   json sched = json::array();
   for (std::size_t k = 0; k < desc["schedule"].size(); ++k) {

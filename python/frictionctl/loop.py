@@ -305,9 +305,11 @@ def _controller_sections(controller: Any) -> Tuple[Dict[str, dict], Optional[lis
 
 
 def _plant_sections(plant: Any, friction: Any) -> Dict[str, dict]:
-    if type(plant).__name__ == "ChainedPlant" and type(plant).__module__ == _core.__name__:
-        raise TypeError("plant: fc.ChainedPlant calls Python functions and cannot run in the compiled loop yet; "
-                        "integrate it with fc.integrate(plant, x0, t, u=...)")
+    if isinstance(plant, _core.ChainedPlant):
+        if friction is not None:
+            raise TypeError("friction: an fc.ChainedPlant has no friction model to set; its friction is part of "
+                            "its f(x, d)")
+        return {"plant": _chained_section(plant)}
     out = {"plant": _typed(plant, _PLANTS, "type", "plant")}
     if friction is None and not isinstance(plant, dict) and hasattr(plant, "friction"):
         friction = plant.friction
@@ -316,13 +318,37 @@ def _plant_sections(plant: Any, friction: Any) -> Dict[str, dict]:
     return out
 
 
+def _chained_section(plant: Any) -> dict:
+    """The description's record of an fc.ChainedPlant: its sizes and initial state (the callables stay
+    with the Loop object)."""
+    return {"type": "chained", "n": int(plant.nx), "j": int(plant.n_chain),
+            "x0": [float(v) for v in plant.initial_state()]}
+
+
+def _check_chained(desc: dict, plant: Any) -> Any:
+    """`plant` for a description, checked: an fc.ChainedPlant for a 'chained' plant section, or None."""
+    if plant is None:
+        return None
+    if not isinstance(plant, _core.ChainedPlant):
+        raise TypeError(f"plant: expected the fc.ChainedPlant whose callables a 'chained' plant section stands for, "
+                        f"got {type(plant).__name__}")
+    kind = desc.get("plant", {}).get("type")
+    if kind != "chained":
+        raise ValueError(f"plant: an fc.ChainedPlant was given for a description whose plant.type is {kind!r}, "
+                         f"not 'chained'")
+    return plant
+
+
 class Loop:
     """One closed loop as data: plant, friction, controllers, schedule, reference, disturbance, run options.
 
     Parameters
     ----------
-    plant : fc.CoulombMass, fc.Pendulum, fc.InductionMotor, fc.Maglev, or dict
+    plant : fc.CoulombMass, fc.Pendulum, fc.InductionMotor, fc.Maglev, fc.ChainedPlant, or dict
         The plant; a plant with a friction template carries its friction model (``friction=``).
+        An ``fc.ChainedPlant`` (f and g in Python, a chain of 2 or 3, at most 8 states) runs in the
+        same compiled loop, its functions called from the integrator; the description records its
+        sizes and initial state (``plant.type = "chained"``), the Loop object keeps the callables.
     friction : fc.LuGre, fc.Coulomb, ..., or dict, optional
         Overrides the plant's friction model.
     controller : controller, fc.Schedule, or None
@@ -357,6 +383,7 @@ class Loop:
         if summary is not None:
             d["summary"] = summary
         d.update(_plant_sections(plant, friction))
+        self._plant = plant if isinstance(plant, _core.ChainedPlant) else None
         sections, sched = _controller_sections(controller)
         d.update(sections)
         if sched is not None:
@@ -373,10 +400,15 @@ class Loop:
 
     # -- construction ---------------------------------------------------------------------------
     @classmethod
-    def from_description(cls, description: dict) -> "Loop":
-        """A loop from its JSON description (a dict as ``frictionctl new`` prints it)."""
+    def from_description(cls, description: dict, plant: Any = None) -> "Loop":
+        """A loop from its JSON description (a dict as ``frictionctl new`` prints it).
+
+        ``plant``: for a description whose ``plant.type`` is ``"chained"``, the ``fc.ChainedPlant``
+        whose f and g it runs with (a description records only the plant's sizes and initial state).
+        """
         self = cls.__new__(cls)
         self._desc = _normalize(copy.deepcopy(description))
+        self._plant = _check_chained(self._desc, plant)
         return self
 
     @classmethod
@@ -385,8 +417,9 @@ class Loop:
         return cls.from_description(json.loads(_core._preset(name)))
 
     @classmethod
-    def read(cls, path: Union[str, os.PathLike]) -> "Loop":
-        """A description file, or the sidecar of an earlier run (which reproduces that run)."""
+    def read(cls, path: Union[str, os.PathLike], plant: Any = None) -> "Loop":
+        """A description file, or the sidecar of an earlier run (which reproduces that run).
+        ``plant``: as in :meth:`from_description`, for a ``"chained"`` plant."""
         with open(os.fspath(path)) as f:
             d = json.load(f)
         if "parameters" in d:
@@ -396,7 +429,7 @@ class Loop:
                     d[k] = side["scenario" if k == "name" else k]
             if isinstance(side.get("options"), dict):
                 d["options"] = {k: v for k, v in side["options"].items() if k != "window_note"}
-        return cls.from_description(d)
+        return cls.from_description(d, plant)
 
     # -- the description ------------------------------------------------------------------------
     @property
@@ -422,7 +455,14 @@ class Loop:
         or a section with a dict), then checks the loop: intermediate states may be invalid."""
         from .scenarios import _overrides
         self._desc = json.loads(_core._with_values(json.dumps(self._desc), _overrides(dict(changes))))
+        if self._desc["plant"]["type"] != "chained":  # a new plant type leaves the callables behind
+            self._plant = None
         return self
+
+    @property
+    def plant(self) -> Any:
+        """The ``fc.ChainedPlant`` a ``"chained"`` plant section runs with, else None (the plant is data)."""
+        return self._plant
 
     def describe(self) -> dict:
         """Every parameter with value, unit, doc and allowed range (as ``frictionctl describe``)."""
@@ -438,7 +478,7 @@ class Loop:
         return self._desc.get("name", "loop")
 
     def __eq__(self, other: Any) -> bool:
-        return isinstance(other, Loop) and other._desc == self._desc
+        return isinstance(other, Loop) and other._desc == self._desc and other._plant is self._plant
 
     def __repr__(self) -> str:
         d = self._desc

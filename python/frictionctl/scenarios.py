@@ -35,6 +35,12 @@ def _loop_arg(name: Any):
                     f"build a loop with fc.Loop(plant=..., controller=...)")
 
 
+def _python_plant(loop: Any) -> Any:
+    """The fc.ChainedPlant a Loop runs with (its plant section is "chained"), else None."""
+    from .loop import Loop
+    return loop.plant if isinstance(loop, Loop) else None
+
+
 def describe(name: Any) -> dict:
     """Every parameter of a preset or loop with value, unit, doc and allowed range.
 
@@ -180,7 +186,7 @@ def run(name: Any, *, t_end: Optional[float] = None, integrator: Optional[str] =
         def update(t: float) -> None:
             bar.update(t - bar.n)
     try:
-        cols, meta, wall = _core._run(text, is_desc, _overrides(overrides), options, update)
+        cols, meta, wall = _core._run(text, is_desc, _overrides(overrides), options, update, _python_plant(name))
     finally:
         if bar is not None:
             bar.close()

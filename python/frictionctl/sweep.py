@@ -109,8 +109,12 @@ def sweep(loop: Any, *, grid: Optional[Dict[str, Any]] = None, draws: Optional[D
         import pandas as pd
     except ImportError:
         raise ImportError("fc.sweep returns a pandas DataFrame: pip install pandas (or \"frictionctl[sweep]\")") from None
-    from .scenarios import _loop_arg, _options
+    from .scenarios import _loop_arg, _options, _python_plant
     text, is_desc = _loop_arg(loop)
+    if _python_plant(loop) is not None:
+        raise TypeError("sweep: the loop's plant is an fc.ChainedPlant; a sweep runs in C++ worker threads (or Dask "
+                        "workers) that cannot call its Python f and g. Run the rows one at a time: for each row of "
+                        "fc.sweep_rows(...), fc.simulate(loop, **dict(row['values']))")
     desc = text if is_desc else _core._preset(text)
     rows = sweep_rows(loop, grid=grid, draws=draws, n=n, seed=seed)
     opts = _options(dict(options, window=window))

@@ -20,9 +20,14 @@
 #include <future>
 #include <thread>
 #include "params_binding.hpp"
+#include "plant_binding.hpp"
 
 namespace py = pybind11;
 namespace fc = frictionctl;
+
+// bind_loop_chained.cpp
+fc::RunResult run_chained_loop(const nlohmann::json& desc, const fc::py_bind::PyChained& c, const fc::RunSettings& opt,
+                               fc::RunControl* control);
 
 namespace {
 
@@ -104,17 +109,23 @@ void bind_sim(py::module_& m) {
   m.def(
       "_run",
       [](const std::string& name_or_desc, bool is_desc, const std::string& overrides,
-         const std::string& options_json, py::object progress) {
+         const std::string& options_json, py::object progress, py::object plant) {
         auto s = load(name_or_desc, is_desc);
         apply_overrides(*s, overrides);
         const fc::RunOptions opt = fc::options_from_json(parse_json(options_json), true);
         s->validate();
         const fc::RunSettings resolved = fc::resolve_options(opt, *s);
+        // A "chained" plant runs with the callables of the fc.ChainedPlant given (held by `plant`
+        // until the run has ended); any other plant from the description alone.
+        const fc::py_bind::PyChained* chained = plant.is_none() ? nullptr : &plant.cast<const fc::py_bind::PyChained&>();
+        const nlohmann::json desc = chained ? fc::loop_description(*s) : nlohmann::json();
         // The run goes on a worker thread without the GIL; this thread wakes every 0.1 s to report
         // the simulated time and to see a Ctrl-C, which stops the run at its next output row and
         // raises KeyboardInterrupt here.
         fc::RunControl control;
-        auto fut = std::async(std::launch::async, [&] { return s->run(resolved, &control); });
+        auto fut = std::async(std::launch::async, [&] {
+          return chained ? run_chained_loop(desc, *chained, resolved, &control) : s->run(resolved, &control);
+        });
         bool interrupted = false;
         while (true) {
           std::future_status st;
@@ -152,7 +163,7 @@ void bind_sim(py::module_& m) {
         return py::make_tuple(trace_columns(res.trace), side.dump(), res.wall_seconds);
       },
       py::arg("name_or_desc"), py::arg("is_desc"), py::arg("overrides"), py::arg("options_json"),
-      py::arg("progress") = py::none());
+      py::arg("progress") = py::none(), py::arg("plant") = py::none());
   m.def(
       "_signal",
       [](const std::string& section, py::array_t<double, py::array::c_style | py::array::forcecast> t) {

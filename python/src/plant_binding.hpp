@@ -2,6 +2,7 @@
 // bind_integrate.cpp (fc.integrate, which visits the concrete plant to integrate it in C++).
 #pragma once
 
+#include <cmath>
 #include <string>
 #include <tuple>
 #include <utility>
@@ -41,6 +42,22 @@ struct FrictionPlant {
 using PyMotor = FrictionPlant<InductionMotor>;
 using PyMass = FrictionPlant<CoulombMass>;
 
+/// The Jacobian of rhs(x, dx) by central differences, column k with the step 6e-6 (1 + |x_k|):
+/// for right-hand sides made of opaque Python callables.
+template <typename State, typename Jac, typename Rhs>
+void central_jacobian(const Rhs& rhs, const State& x, Jac& J) {
+  State xp = x, fp = x, fm = x;
+  for (int k = 0; k < static_cast<int>(x.size()); ++k) {
+    const double h = 6e-6 * (1.0 + std::abs(x(k)));
+    xp(k) = x(k) + h;
+    rhs(xp, fp);
+    xp(k) = x(k) - h;
+    rhs(xp, fm);
+    xp(k) = x(k);
+    J.col(k) = (fp - fm) / (2 * h);
+  }
+}
+
 /// The chained form of eq. (7) with f and g written in Python; state size known at run time.
 struct PyChained {
   static constexpr int nx = Eigen::Dynamic;
@@ -74,16 +91,7 @@ struct PyChained {
   /// Central differences: f and g are opaque Python callables.
   void jacobian(const State& x, double u, double d, Eigen::MatrixXd& J) const {
     J.resize(n, n);
-    State xp = x, fp(n), fm(n);
-    for (int k = 0; k < n; ++k) {
-      const double h = 6e-6 * (1.0 + std::abs(x(k)));
-      xp(k) = x(k) + h;
-      deriv(xp, u, d, fp);
-      xp(k) = x(k) - h;
-      deriv(xp, u, d, fm);
-      xp(k) = x(k);
-      J.col(k) = (fp - fm) / (2 * h);
-    }
+    central_jacobian([&](const State& xx, State& dx) { deriv(xx, u, d, dx); }, x, J);
   }
   double friction_force(const State&, double, double) const { return 0.0; }
   State initial_state() const { return x0; }

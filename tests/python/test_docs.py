@@ -34,6 +34,11 @@ def test_python_tutorial_runs(tmp_path, capsys):
     assert "IHOSMC's error on [65, 100] is below 0.01 and super-twisting's\nbelow 0.03" in DOC.read_text()
     assert "<Loop mass-lugre: plant coulomb-mass, friction lugre, controller(super-twisting)@0>" in out
     assert (tmp_path / "mass-lugre.json").exists()
+    # a plant of one's own in Python, in the compiled loop
+    m = re.search(r"own plant: max \|e\| on \[5, 10\] = ([0-9.e+-]+)", out)
+    assert m, out
+    assert float(m.group(1)) < 0.01
+    assert "Its error on [5, 10] is below 0.01" in DOC.read_text()
     # the sweep: the lighter masses fail the chapter's tuning
     m = re.search(r"(\d+) of 40 runs within 0.01 on \[60, 100\]: (\d+) of (\d+) with m >= 0.9, (\d+) of (\d+) below",
                   out)

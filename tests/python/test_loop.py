@@ -322,8 +322,7 @@ def test_python_parts_that_cannot_run_compiled_are_refused_not_ignored():
         fc.Loop(plant=fc.CoulombMass(), reference=lambda t: math.sin(t))
     with pytest.raises(TypeError, match=r"fc.Schedule\(\(0, first\), \(t_switch, second\)\)"):
         fc.Loop(plant=fc.CoulombMass(), controller=fc.Switcher(fc.NullController(2), fc.Cascade()))
-    with pytest.raises(TypeError, match=r"ChainedPlant calls Python functions"):
-        fc.Loop(plant=fc.ChainedPlant(lambda x, d: np.zeros(2), lambda x: np.ones(2), n=2))
+    # (fc.ChainedPlant runs in the compiled loop: tests/python/test_loop_chained.py)
 
 
 def test_describe_works_on_any_loop_with_units_of_the_plant():

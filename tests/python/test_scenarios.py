@@ -36,7 +36,7 @@ def test_list_names_the_presets(cli):
         "coulomb-mass", "pendulum", "induction-motor", "maglev", "induction-motor-encoder"]
     lines = dict(line.split(": ", 1) for line in parts.splitlines())
     assert lines["plant types"].split(", ") == fc.parts()["plants"] == [
-        "coulomb-mass", "pendulum", "induction-motor", "maglev"]
+        "coulomb-mass", "pendulum", "induction-motor", "maglev", "chained"]
     assert lines["friction models"].split(", ") == ["coulomb", "dahl", "stribeck", "lugre", "stick-slip",
                                                     "elasto-plastic", "maxwell-slip", "gms"]
     assert lines["controller types"].split(", ") == ["ihosmc", "twisting", "super-twisting", "pid", "none"]

@@ -160,8 +160,10 @@ struct PlantRunner {
     }
   }
 
-  static DynLoop<Plant> make_loop(const json& desc) {
-    DynLoop<Plant> loop(make_plant(desc), build_schedule<N>(desc), build_signal(desc.at("reference"), "reference"),
+  static DynLoop<Plant> make_loop(const json& desc) { return make_loop(desc, make_plant(desc)); }
+  /// The loop of a description around a plant built elsewhere (one holding Python callables).
+  static DynLoop<Plant> make_loop(const json& desc, const Plant& plant) {
+    DynLoop<Plant> loop(plant, build_schedule<N>(desc), build_signal(desc.at("reference"), "reference"),
                         build_signal(desc.at("disturbance"), "disturbance"));
     loop.set_measurement(typename DynLoop<Plant>::Sensing(build_measurement<N>(desc)));
     return loop;
@@ -172,6 +174,9 @@ struct PlantRunner {
   }
 
   static RunResult run(const json& desc, const RunSettings& opt, RunControl* control) {
+    return run_plant(desc, make_plant(desc), opt, control);
+  }
+  static RunResult run_plant(const json& desc, const Plant& plant, const RunSettings& opt, RunControl* control) {
     if (!(opt.sample_time > 0.0))  // an implicit discretisation needs samples: never ignore it silently
       for (const json& st : desc.at("schedule")) {
         const std::string c = st.at("controller").get<std::string>();
@@ -179,7 +184,7 @@ struct PlantRunner {
           throw std::invalid_argument(c + ".implicit = true: the implicit discretisation is a sampled controller's "
                                           "(sample_time > 0); a continuous run has no samples to solve it on");
       }
-    const auto loop = make_loop(desc);
+    const auto loop = make_loop(desc, plant);
     return simulate(loop, loop.plant().initial_state(), opt, spec(loop.plant(), control));
   }
 
@@ -271,6 +276,33 @@ std::vector<ModelRunner> library_model_runners() {
   return r;
 }
 
+/// Most states of a "chained" plant in a compiled loop: its runner is compiled for every size
+/// up to this one.
+inline constexpr int kMaxChainedStates = 8;
+
+/// The plant section of a loop whose plant is a chained form of eq. (7) with f(x, d) and g(x)
+/// given as Python callables (fc.ChainedPlant). A description records the sizes and the initial
+/// state; the callables cannot be data, so only Python runs such a loop (python/src/bind_loop_chained.cpp).
+struct ChainedSection {
+  int n = 2;                        ///< states
+  int j = 2;                        ///< chained states the controllers measure
+  std::vector<double> x0{0.0, 0.0};  ///< initial state, n values
+  template <typename Self, typename F>
+  static void fields(Self& s, F&& f) {
+    f(field::closed("n", "-", "number of states (chain first, then internal states)", 2, kMaxChainedStates), s.n);
+    f(field::closed("j", "-", "chained states x_1..x_j the controllers measure (2 or 3)", 2, 3), s.j);
+    f(field::real("x0", "-", "initial state, n values"), s.x0);
+  }
+  ParamError validate() const noexcept {
+    ParamError e = check_fields(*this);
+    if (!e.ok()) return e;
+    if (j > n) return {"j", "must be <= n =", static_cast<double>(j), static_cast<double>(n)};
+    if (static_cast<int>(x0.size()) != n)
+      return {"x0", "must have n values: has", static_cast<double>(x0.size()), static_cast<double>(n)};
+    return {};
+  }
+};
+
 const std::vector<ModelRunner>& coulomb_mass_runners();
 const std::vector<ModelRunner>& induction_motor_runners();
 Runner pendulum_runner();
@@ -289,6 +321,9 @@ struct PlantInfo {
   std::string builtin_friction;    ///< what that built-in friction is (for the message refusing a model)
   std::vector<loop_detail::ModelRunner> runners;  ///< per friction model, for a plant with a friction template
   loop_detail::Runner builtin_runner;             ///< for a plant with built-in friction
+  /// The plant parameter that sets the chain's length, for a plant whose chain is a parameter (the
+  /// chained plant's "j"); empty: n_chain.
+  std::string chain_param{};
 };
 
 /// Adds a plant type; throws std::invalid_argument if the name is taken or the chain is not 2 or 3.
