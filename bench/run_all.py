@@ -434,7 +434,7 @@ def bench_loop_rhs(lines, build):
               "included):", "",
               "| run | compile-time [ms] | description [ms] | ratio |", "|---|---|---|---|",
               f"| pendulum, RK4, 1 s | {ct:.3f} | {de:.3f} | {de / ct:.2f} |", ""]
-    print(lines[-3], flush=True)
+    print(lines[-2], flush=True)
 
 
 SWEEP = dict(loop="coulomb-mass", draws={"plant.m": "rel:0.2"}, n=200, seed=1, window=(50.0, 100.0))

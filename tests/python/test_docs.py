@@ -45,3 +45,16 @@ def test_python_tutorial_runs(tmp_path, capsys):
     assert m, out
     assert m.group(2) == m.group(3) and int(m.group(3)) > 0          # every m >= 0.9 passes
     assert int(m.group(4)) < 0.5 * int(m.group(5))                    # most below fail
+
+
+def test_readme_python_blocks_run():
+    # the README's Python, as a new user pastes it: its blocks in order, in one namespace
+    readme = DOC.parents[1] / "README.md"
+    blocks = re.findall(r"```python\n(.*?)```", readme.read_text(), flags=re.S)
+    assert len(blocks) >= 2
+    ns = {"__name__": "__readme__"}
+    for i, code in enumerate(blocks):
+        exec(compile(code, f"README.md block {i + 1}", "exec"), ns)
+    tr = ns["tr"]  # the last block: the Python plant follows the step
+    assert tr.metrics_over(4.0, 6.0)["max_abs_error"] < 1e-3
+
