@@ -66,6 +66,7 @@ nlohmann::json description_of_sidecar(const nlohmann::json& side) {
   if (side.contains("options") && side["options"].is_object()) {
     nlohmann::json o = side["options"];
     o.erase("window_note");
+    o.erase("saturation_note");
     d["options"] = o;
   }
   return d;
@@ -112,6 +113,7 @@ RunOptions apply_config(const nlohmann::json& cfg, Scenario& s) {
     params = cfg["parameters"];
     if (cfg.contains("options")) options = cfg["options"];
     options.erase("window_note");
+    options.erase("saturation_note");
   } else {
     for (auto it = cfg.begin(); it != cfg.end(); ++it) {
       if (it.key() == "scenario") continue;
@@ -158,6 +160,7 @@ RunOptions options_given(const ScenarioCommands& cmd, const CLI::App& r) {
   if (given("--integrator")) o.integrator = a.integrator;
   if (given("--kernels")) o.kernels = a.kernels;
   if (given("--stick-slip")) o.stick_slip = a.stick_slip;
+  if (given("--saturation")) o.saturation = a.saturation;
   if (given("--window")) parse_window(a.window, o);
   return o;
 }
@@ -177,6 +180,7 @@ void print_summary(const Scenario& s, const RunResult& r, double write_seconds, 
                 100.0 * m["saturated_fraction"].get<double>());
   os << buf;
   if (r.options.contains("window_note")) os << "  (" << r.options["window_note"].get<std::string>() << ")\n";
+  if (r.options.contains("saturation_note")) os << "  (" << r.options["saturation_note"].get<std::string>() << ")\n";
 }
 
 void print_describe(const nlohmann::json& d) {
@@ -361,6 +365,9 @@ void add_loop_options(CLI::App& r, ScenarioCommands& cmd, const char* what) {
                "CVODE vector and dense-LU code: eigen (default) or sundials (the linked library's own)");
   r.add_option("--stick-slip", a.stick_slip,
                "Stiction: band (Karnopp band, default) or events (exact stick/slip by root finding; CVODE)");
+  r.add_option("--saturation", a.saturation,
+               "Actuator limits: switch (by the sign of u_unsat - limit) or events (located crossings, Filippov "
+               "sliding along a limit; CVODE); default: the loop's (events for maglev, else switch)");
   r.add_option("--window", a.window, "Metrics window T0:T1 [s] (either end may be left out), e.g. 55:100");
   r.add_flag("--quiet,-q", cmd.quiet, "Print nothing on success");
 }

@@ -519,6 +519,7 @@ RunOptions generic_defaults() {
   o.max_steps = 100000;
   o.kernels = "eigen";
   o.stick_slip = "band";
+  o.saturation = "switch";
   return o;
 }
 
@@ -654,7 +655,7 @@ json with_value(const json& desc, const std::string& dotted, const json& value) 
   }
   if (parts.size() == 2 && parts[0] == "options") {  // a run option the loop does not set yet
     const auto& keys = option_keys();
-    if (std::find(keys.begin(), keys.end(), leaf) == keys.end() || leaf == "window_note") {
+    if (std::find(keys.begin(), keys.end(), leaf) == keys.end() || leaf == "window_note" || leaf == "saturation_note") {
       const std::string guess = io::closest_match(leaf, keys);
       throw io::UnknownKey("unknown run option '" + dotted + "'" + (guess.empty() ? "" : " (did you mean 'options." + guess + "'?)"),
                            keys);

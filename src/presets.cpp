@@ -29,7 +29,7 @@ const char* const kCoulombMass = R"json({
                   "t_step": 75.0, "step_fraction": 0.2},
   "options": {"t_end": 100.0, "integrator": "cvode", "rtol": 1e-6, "atol": 1e-8, "dt": 1e-3, "dt_out": 0.01,
               "sample_time": 0.0, "max_step": 0.01, "max_steps": 100000, "kernels": "eigen",
-              "stick_slip": "band", "window": [50.0, null]}
+              "stick_slip": "band", "saturation": "switch", "window": [50.0, null]}
 })json";
 
 // Sec. 4.2. Twisting: r1 - r2 must exceed the worst-case drift |g/l sin x1| + |tau_d| + ... ~ 12.5.
@@ -48,7 +48,7 @@ const char* const kPendulum = R"json({
   "disturbance": {"type": "sines", "amplitude": [0.5, 0.5], "omega": [2.0, 5.0], "phase": [0.0, 1.5707963267948966]},
   "options": {"t_end": 30.0, "integrator": "rk4", "rtol": 1e-6, "atol": 1e-8, "dt": 1e-4, "dt_out": 0.001,
               "sample_time": 0.0, "max_step": 0.001, "max_steps": 100000, "kernels": "eigen",
-              "stick_slip": "band"}
+              "stick_slip": "band", "saturation": "switch"}
 })json";
 
 // Sec. 4.3. Outer loop: the chapter's 25 / 2.3; each inner loop faster than the loop it serves
@@ -68,11 +68,13 @@ const char* const kInductionMotor = R"json({
   "disturbance": {"type": "constant", "value": 0.8},
   "options": {"t_end": 100.0, "integrator": "cvode", "rtol": 1e-6, "atol": 1e-9, "dt": 2e-6, "dt_out": 0.01,
               "sample_time": 0.0, "max_step": 0.0, "max_steps": 100000, "kernels": "eigen",
-              "stick_slip": "band"}
+              "stick_slip": "band", "saturation": "switch"}
 })json";
 
 // Sec. 4.4. Holding the gap at 0 takes u ~ -F0 = -2, so the limits +-3 exceed it and the input
-// saturates only while the oscillation is caught.
+// saturates only while the oscillation is caught. saturation = events: about 0.9 s after the
+// hand-over the anti-windup holds the state on u = u_min for 0.03 s (a sliding motion), which only
+// the located limit crossings with their Filippov mode resolve as the tolerance tightens.
 const char* const kMaglev = R"json({
   "name": "maglev",
   "summary": "Sec. 4.4: superconducting levitation with hysteresis, eq. (25)-(26), periodic excitation; 2-loop IHOSMC on at t = 100 regulates the gap to 0, saturating early",
@@ -86,7 +88,7 @@ const char* const kMaglev = R"json({
   "disturbance": {"type": "sines", "amplitude": [0.5], "omega": [1.2], "phase": [0.0]},
   "options": {"t_end": 200.0, "integrator": "cvode", "rtol": 1e-6, "atol": 1e-8, "dt": 1e-3, "dt_out": 0.01,
               "sample_time": 0.0, "max_step": 0.01, "max_steps": 100000, "kernels": "eigen",
-              "stick_slip": "band", "window": [100.0, null]}
+              "stick_slip": "band", "saturation": "events", "window": [100.0, null]}
 })json";
 
 // The motor of section 4.3 as firmware would run it (issue 19), as a JSON merge patch (RFC 7386) of

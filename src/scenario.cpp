@@ -31,6 +31,7 @@ RunOptions& RunOptions::merge(const RunOptions& o) {
   take(max_steps, o.max_steps);
   take(kernels, o.kernels);
   take(stick_slip, o.stick_slip);
+  take(saturation, o.saturation);
   take(window_t0, o.window_t0);
   take(window_t1, o.window_t1);
   return *this;
@@ -59,6 +60,7 @@ RunSettings resolve_options(const RunOptions& request, const RunOptions& default
   r.max_steps = need(o.max_steps, "max_steps");
   r.kernels = o.kernels.value_or("eigen");
   r.stick_slip = o.stick_slip.value_or("band");
+  r.saturation = o.saturation.value_or("switch");
 
   require_range(std::isfinite(r.t_end) && r.t_end > 0.0, "t_end", r.t_end, "> 0");
   require_range(r.t_end <= 1e7, "t_end", r.t_end, "in (0, 1e7]");
@@ -97,6 +99,21 @@ RunSettings resolve_options(const RunOptions& request, const RunOptions& default
   if (r.stick_slip == "events" && r.sample_time > 0.0)
     throw std::invalid_argument("stick_slip = 'events': needs a continuous controller (sample_time = 0), got " +
                                 num(r.sample_time));
+  if (r.saturation != "switch" && r.saturation != "events")
+    throw std::invalid_argument("saturation = '" + r.saturation + "': must be one of switch, events");
+  // A loop's default of events (the maglev preset's) that this run cannot use gives way to switch
+  // and says so; a user's own request for events is used or refused.
+  if (r.saturation == "events" && !request.saturation && (r.integrator != "cvode" || r.sample_time > 0.0)) {
+    r.saturation_note = "the default saturation = events needs a continuous CVODE run (root finding); this " +
+                        (r.sample_time > 0.0 ? std::string("sampled") : r.integrator) + " run uses switch";
+    r.saturation = "switch";
+  }
+  if (r.saturation == "events" && r.integrator != "cvode")
+    throw std::invalid_argument("saturation = 'events': needs integrator = cvode (root finding), got '" +
+                                r.integrator + "'");
+  if (r.saturation == "events" && r.sample_time > 0.0)
+    throw std::invalid_argument("saturation = 'events': needs a continuous controller (sample_time = 0), got " +
+                                num(r.sample_time) + "; a sampled law holds u for a whole sample");
 
   // Metrics window: what the user asked for must fit the run; a default that does not fit t_end
   // (e.g. a preset's window starting at its hand-over, in a shorter run) widens to the whole run,
@@ -123,8 +140,9 @@ nlohmann::json options_to_json(const RunSettings& o) {
                       {"atol", o.atol},     {"dt", o.dt},                 {"dt_out", o.dt_out},
                       {"sample_time", o.sample_time}, {"max_step", o.max_step}, {"max_steps", o.max_steps},
                       {"kernels", o.kernels},   {"stick_slip", o.stick_slip},
-                      {"window", {o.window_t0, o.window_t1}}};
+                      {"saturation", o.saturation}, {"window", {o.window_t0, o.window_t1}}};
   if (!o.window_note.empty()) j["window_note"] = o.window_note;
+  if (!o.saturation_note.empty()) j["saturation_note"] = o.saturation_note;
   return j;
 }
 
@@ -144,6 +162,7 @@ nlohmann::json options_to_json(const RunOptions& o) {
   put("max_steps", o.max_steps);
   put("kernels", o.kernels);
   put("stick_slip", o.stick_slip);
+  put("saturation", o.saturation);
   if (o.window_t0 || o.window_t1)
     j["window"] = {o.window_t0 ? nlohmann::json(*o.window_t0) : nlohmann::json(),
                    o.window_t1 ? nlohmann::json(*o.window_t1) : nlohmann::json()};
@@ -153,7 +172,7 @@ nlohmann::json options_to_json(const RunOptions& o) {
 const std::vector<std::string>& option_keys() {
   static const std::vector<std::string> keys{"t_end",    "integrator", "rtol",      "atol",       "dt",
                                              "dt_out",   "sample_time", "max_step", "max_steps",  "kernels",
-                                             "stick_slip", "window",   "window_note"};
+                                             "stick_slip", "saturation", "saturation_note", "window", "window_note"};
   return keys;
 }
 
@@ -188,6 +207,7 @@ RunOptions options_from_json(const nlohmann::json& obj, bool strict) {
   text("integrator", "\"cvode\" or \"rk4\"", o.integrator);
   text("kernels", "\"eigen\" or \"sundials\"", o.kernels);
   text("stick_slip", "\"band\" or \"events\"", o.stick_slip);
+  text("saturation", "\"switch\" or \"events\"", o.saturation);
   if (obj.contains("window")) {
     const auto& w = obj["window"];
     const bool ok = w.is_array() && w.size() == 2 && (w[0].is_number() || w[0].is_null()) &&

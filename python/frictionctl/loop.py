@@ -428,7 +428,7 @@ class Loop:
                 if isinstance(side.get("scenario" if k == "name" else k), str):
                     d[k] = side["scenario" if k == "name" else k]
             if isinstance(side.get("options"), dict):
-                d["options"] = {k: v for k, v in side["options"].items() if k != "window_note"}
+                d["options"] = {k: v for k, v in side["options"].items() if k not in ("window_note", "saturation_note")}
         return cls.from_description(d, plant)
 
     # -- the description ------------------------------------------------------------------------

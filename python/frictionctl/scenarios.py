@@ -53,7 +53,7 @@ def describe(name: Any) -> dict:
 
 _NUMBER_OPTIONS = ("t_end", "rtol", "atol", "dt", "dt_out", "sample_time", "max_step")
 _TEXT_OPTIONS = {"integrator": '"cvode", "dop853" or "rk4"', "kernels": '"eigen" or "sundials"',
-                 "stick_slip": '"band" or "events"'}
+                 "stick_slip": '"band" or "events"', "saturation": '"switch" or "events"'}
 
 
 def _options(options: Dict[str, Any]) -> str:
@@ -132,7 +132,8 @@ def run(name: Any, *, t_end: Optional[float] = None, integrator: Optional[str] =
         rtol: Optional[float] = None, atol: Optional[float] = None, dt: Optional[float] = None,
         dt_out: Optional[float] = None, sample_time: Optional[float] = None,
         max_step: Optional[float] = None, max_steps: Optional[int] = None, kernels: Optional[str] = None,
-        stick_slip: Optional[str] = None, window: Optional[Tuple[Optional[float], Optional[float]]] = None,
+        stick_slip: Optional[str] = None, saturation: Optional[str] = None,
+        window: Optional[Tuple[Optional[float], Optional[float]]] = None,
         progress: bool = False, **overrides: Any) -> Trace:
     """Runs a preset or a loop and returns its trace.
 
@@ -141,13 +142,17 @@ def run(name: Any, *, t_end: Optional[float] = None, integrator: Optional[str] =
     name : str, Loop or dict
         A preset (``fc.scenarios()``: ``"coulomb-mass"``, ``"pendulum"``, ``"induction-motor"``,
         ``"maglev"``), an :class:`fc.Loop`, or a loop description dict.
-    t_end, integrator, rtol, atol, dt, dt_out, sample_time, max_step, max_steps, kernels, stick_slip : optional
+    t_end, integrator, rtol, atol, dt, dt_out, sample_time, max_step, max_steps, kernels, stick_slip, saturation : optional
         Run options, as the CLI's ``--t-end``, ``--integrator`` (``"cvode"``, ``"dop853"`` or ``"rk4"``) etc.;
         unset ones take the loop's defaults (see ``describe(name)["run_defaults"]``).
         ``kernels`` picks CVODE's vector and dense-LU code: ``"eigen"`` (default) or
         ``"sundials"`` (the linked library's own; same equations, slower here). ``stick_slip``:
         ``"band"`` (default: stiction by the Karnopp band) or ``"events"`` (stick and slide phases
         tracked exactly by CVODE root finding; continuous controller, Coulomb stiction only).
+        ``saturation``: ``"switch"`` (default: the actuator limits and the anti-windup act by the
+        sign of ``u_unsat - limit``) or ``"events"`` (the limit crossings located by CVODE root
+        finding, and a state that both sides push onto a limit slides along it, Filippov's
+        solution; continuous controller, CVODE). See docs/control.md.
     window : (t0, t1), optional
         Metrics window [s]; either end may be None (the loop's default, or t_end).
     progress : bool
@@ -173,7 +178,7 @@ def run(name: Any, *, t_end: Optional[float] = None, integrator: Optional[str] =
     text, is_desc = _loop_arg(name)
     options = _options(dict(t_end=t_end, integrator=integrator, rtol=rtol, atol=atol, dt=dt, dt_out=dt_out,
                             sample_time=sample_time, max_step=max_step, max_steps=max_steps, kernels=kernels,
-                            stick_slip=stick_slip, window=window))
+                            stick_slip=stick_slip, saturation=saturation, window=window))
     bar, update = None, None
     if progress:
         try:

@@ -126,7 +126,7 @@ class Trace:
         from .loop import Loop
         d = dict(self.description)
         if self.options:
-            d["options"] = {k: v for k, v in self.options.items() if k != "window_note"}
+            d["options"] = {k: v for k, v in self.options.items() if k not in ("window_note", "saturation_note")}
         return Loop.from_description(d)
 
     def metrics_over(self, t0: float, t1: float) -> dict:

@@ -180,3 +180,45 @@ TEST_CASE("control: inner-loop feed-forward from the derivative-free estimate im
   CHECK(on2.rms_err < 0.8 * off2.rms_err);
   CHECK(on3.rms_err < 0.85 * off3.rms_err);
 }
+
+TEST_CASE("control: limit modes fix the side of the limits: free runs every integral, at_min scales the winding ones") {
+  fc::CascadeParams<double, 2> p;
+  p.u_min = -1.0;
+  p.u_max = 1.0;
+  const fc::Cascade<double, 2> c(p);
+  using CS = fc::Cascade<double, 2>::CState;
+  const CS xc = CS::Zero();
+  const fc::Vec<double, 2> y(5.0, 0.0), known = fc::Vec<double, 2>::Zero();
+  CS d_auto, d_default, d_free, d_sat, d_slide;
+  const auto o_auto = c.evaluate(0.0, xc, y, 0.0, 0.0, d_auto, known, fc::LimitMode<double>{});
+  const auto o_default = c.evaluate(0.0, xc, y, 0.0, 0.0, d_default);
+  REQUIRE(o_auto.u_unsat < -1.0);  // far below the lower limit, both integrals winding it further
+  CHECK(o_auto.u == -1.0);
+  CHECK(o_auto.u == o_default.u);
+  CHECK((d_auto.array() == d_default.array()).all());
+  CHECK(d_auto(0) == 0.0);
+  CHECK(d_auto(1) == 0.0);
+
+  const auto o_free = c.evaluate(0.0, xc, y, 0.0, 0.0, d_free, known, {fc::LimitSide::free, 1.0});
+  CHECK(o_free.u == o_free.u_unsat);  // the law extended past the limit
+  CHECK(d_free(0) == doctest::Approx(std::sqrt(5.0)));
+  CHECK(d_free(1) > 0.0);
+
+  const auto o_sat = c.evaluate(0.0, xc, y, 0.0, 0.0, d_sat, known, {fc::LimitSide::at_min, 0.0});
+  CHECK(o_sat.u == -1.0);
+  CHECK((d_sat.array() == d_auto.array()).all());
+
+  // sliding: the winding integrals at a fraction of their rate, the observers as in either field
+  const auto o_slide = c.evaluate(0.0, xc, y, 0.0, 0.0, d_slide, known, {fc::LimitSide::at_min, 0.25});
+  CHECK(o_slide.u == -1.0);
+  CHECK(d_slide(0) == doctest::Approx(0.25 * d_free(0)));
+  CHECK(d_slide(1) == doctest::Approx(0.25 * d_free(1)));
+  CHECK(d_slide(2) == d_sat(2));
+  CHECK(d_slide(3) == d_sat(3));
+  // an integral that would unwind the command runs at its full rate at the limit
+  CS d_up;
+  const fc::Vec<double, 2> y_up(-5.0, 0.0);
+  const auto o_up = c.evaluate(0.0, xc, y_up, 0.0, 0.0, d_up, known, {fc::LimitSide::at_min, 0.0});
+  CHECK(o_up.u == -1.0);
+  CHECK(d_up(0) == doctest::Approx(-std::sqrt(5.0)));
+}

@@ -30,15 +30,15 @@ def test_dop853_agrees_with_scipys_dop853_on_the_same_loop(name):
     assert np.max(np.abs(Y[:, 0] - ours.x1)) / scale < 5e-6
 
 
-@pytest.mark.parametrize("name,step_ratio,bdf_error", [("coulomb-mass", 2.6, 2e-5), ("maglev", 2.5, 6e-5)])
+@pytest.mark.parametrize("name,step_ratio,bdf_error", [("coulomb-mass", 2.6, 2e-5), ("maglev", 2.35, 6e-6)])
 def test_dop853_is_closer_to_a_tight_reference_than_cvode_at_the_same_tolerances(name, step_ratio, bdf_error):
     # The table of docs/integrators.md ("When it is the better choice"): at the presets' rtol and atol,
     # without a maximum step, DOP853 lands within 2e-6 of the amplitude of a tight run, CVODE at 2e-5
-    # (coulomb-mass) and 6e-5 (maglev), with 2.6 and 2.5 times DOP853's steps. maglev's tight
-    # reference is DOP853 at 1e-8: tighter runs of either method stop in the sliding motion on the
-    # saturation boundary after the hand-over (issue #13).
+    # (coulomb-mass) and 6e-6 (maglev), with 2.6 and 2.35 times DOP853's steps. maglev's tight
+    # reference is CVODE at 1e-11 with the preset's saturation = events (the sliding motion on u_min
+    # after the hand-over resolved); its DOP853 runs use saturation = switch (saturation_note).
     if name == "maglev":
-        tight = fc.run(name, integrator="dop853", rtol=1e-8, atol=1e-10, max_step=0.0)
+        tight = fc.run(name, rtol=1e-11, atol=1e-13, max_step=0.0)
     else:
         tight = fc.run(name, rtol=1e-10, atol=1e-12, max_step=0.0)
     scale = np.max(np.abs(tight.x1))

@@ -127,8 +127,13 @@ class Cascade : public SampledForm<Cascade<Scalar, N>, Scalar, N, 2 * N, Cascade
     return evaluate(t, xc, y, r, dr, dxc, Known::Zero());
   }
   /// The same with known parts `known` of the loops' drifts (model-based compensation).
-  Output evaluate(Scalar /*t*/, const CState& xc, const Measurement& y, Scalar r, Scalar dr, CState& dxc,
+  Output evaluate(Scalar t, const CState& xc, const Measurement& y, Scalar r, Scalar dr, CState& dxc,
                   const Known& known) const noexcept {
+    return evaluate(t, xc, y, r, dr, dxc, known, LimitMode<Scalar>{});
+  }
+  /// The same under a limit mode fixed by a hybrid simulator (see LimitMode).
+  Output evaluate(Scalar /*t*/, const CState& xc, const Measurement& y, Scalar r, Scalar dr, CState& dxc,
+                  const Known& known, const LimitMode<Scalar>& lm) const noexcept {
     Output out;
     Scalar ri = r, dri = dr;
     for (int i = 0; i < N; ++i) {
@@ -154,12 +159,16 @@ class Cascade : public SampledForm<Cascade<Scalar, N>, Scalar, N, 2 * N, Cascade
         out.u_unsat = v;
       }
     }
-    out.u = saturate(out.u_unsat, p_.u_min, p_.u_max);
-    out.saturated = out.u != out.u_unsat;
+    out.u = limited(out.u_unsat, p_.u_min, p_.u_max, lm);
+    out.saturated = lm.side == LimitSide::automatic ? out.u != out.u_unsat
+                                                     : lm.side != LimitSide::free;
     dxc(2 * N - 1) = p_.observer ? obs_[N - 1].dw(xc(2 * N - 1), y(N - 1), out.u) - known(N - 1) : Scalar(0);
-    if (p_.anti_windup && out.saturated) {
+    if (p_.anti_windup && lm.side == LimitSide::automatic && out.saturated) {
       for (int i = 0; i < N; ++i)
         if (winds_up(out.u_unsat, p_.u_min, p_.u_max, du_dsigma_(i) * dxc(i))) dxc(i) = Scalar(0);
+    } else if (p_.anti_windup && out.saturated) {
+      for (int i = 0; i < N; ++i)
+        dxc(i) *= integration_factor(out.u_unsat, p_.u_min, p_.u_max, du_dsigma_(i) * dxc(i), lm);
     }
     return out;
   }

@@ -66,15 +66,25 @@ class Pid : public SampledForm<Pid<Scalar, N>, Scalar, N, 1, PidOutput<Scalar>> 
   const Params& params() const noexcept { return p_; }
   ParamError validate() const noexcept { return p_.validate(); }
 
-  Output evaluate(Scalar, const CState& xc, const Measurement& y, Scalar r, Scalar dr, CState& dxc) const noexcept {
+  Output evaluate(Scalar t, const CState& xc, const Measurement& y, Scalar r, Scalar dr, CState& dxc) const noexcept {
+    return evaluate(t, xc, y, r, dr, dxc, LimitMode<Scalar>{});
+  }
+  /// The same under a limit mode fixed by a hybrid simulator (see LimitMode).
+  Output evaluate(Scalar, const CState& xc, const Measurement& y, Scalar r, Scalar dr, CState& dxc,
+                  const LimitMode<Scalar>& lm) const noexcept {
     Output out;
     out.err = y(0) - r;
     out.derr = y(1) - dr;
     out.u_unsat = -(p_.kp * out.err + p_.ki * xc(0) + p_.kd * out.derr);
-    out.u = saturate(out.u_unsat, p_.u_min, p_.u_max);
-    out.saturated = out.u != out.u_unsat;
-    const bool freeze = p_.anti_windup && winds_up(out.u_unsat, p_.u_min, p_.u_max, -p_.ki * out.err);
-    dxc(0) = freeze ? Scalar(0) : out.err;
+    out.u = limited(out.u_unsat, p_.u_min, p_.u_max, lm);
+    out.saturated = lm.side == LimitSide::automatic ? out.u != out.u_unsat : lm.side != LimitSide::free;
+    if (lm.side == LimitSide::automatic) {
+      const bool freeze = p_.anti_windup && winds_up(out.u_unsat, p_.u_min, p_.u_max, -p_.ki * out.err);
+      dxc(0) = freeze ? Scalar(0) : out.err;
+    } else {
+      dxc(0) = p_.anti_windup ? out.err * integration_factor(out.u_unsat, p_.u_min, p_.u_max, -p_.ki * out.err, lm)
+                              : out.err;
+    }
     return out;
   }
   CState initial_state(const Measurement&, Scalar) const noexcept { return CState::Zero(); }

@@ -24,4 +24,44 @@ constexpr bool winds_up(Scalar u_unsat, Scalar u_min, Scalar u_max, Scalar du_dt
   return (u_unsat > u_max && du_dt > Scalar(0)) || (u_unsat < u_min && du_dt < Scalar(0));
 }
 
+/// Which side of its actuator limits a controller is on, when a hybrid simulator decides it instead
+/// of the sign of u_unsat - limit (options.saturation = "events", sim/simulate.hpp). In `automatic`
+/// (the default, and the only mode of the embedded and sampled forms) the limits act as written
+/// above. A fixed side makes the law smooth up to the next located crossing:
+/// - `free`: u = u_unsat (the law extended past the limits) and every integral runs;
+/// - `at_min`, `at_max`: u at that limit, and the integrals that would wind it further run at
+///   `windup_scale` times their rate: 0 while saturated, the Filippov fraction in (0, 1) while the
+///   state slides along the limit (the rate that keeps u_unsat on it).
+enum class LimitSide : signed char { automatic, free, at_min, at_max };
+
+template <typename Scalar>
+struct LimitMode {
+  LimitSide side = LimitSide::automatic;
+  Scalar windup_scale = Scalar(0);
+};
+
+/// The input the plant gets under limit mode m.
+template <typename Scalar>
+constexpr Scalar limited(Scalar u_unsat, Scalar u_min, Scalar u_max, const LimitMode<Scalar>& m) noexcept {
+  switch (m.side) {
+    case LimitSide::free: return u_unsat;
+    case LimitSide::at_min: return u_min;
+    case LimitSide::at_max: return u_max;
+    default: return saturate(u_unsat, u_min, u_max);
+  }
+}
+
+/// The factor on an integral's rate under conditional integration and limit mode m: 1 (runs),
+/// 0 (frozen) or, at a limit, windup_scale for an integral whose contribution du_dt winds it up.
+template <typename Scalar>
+constexpr Scalar integration_factor(Scalar u_unsat, Scalar u_min, Scalar u_max, Scalar du_dt,
+                                    const LimitMode<Scalar>& m) noexcept {
+  switch (m.side) {
+    case LimitSide::free: return Scalar(1);
+    case LimitSide::at_min: return du_dt < Scalar(0) ? m.windup_scale : Scalar(1);
+    case LimitSide::at_max: return du_dt > Scalar(0) ? m.windup_scale : Scalar(1);
+    default: return winds_up(u_unsat, u_min, u_max, du_dt) ? Scalar(0) : Scalar(1);
+  }
+}
+
 }  // namespace frictionctl

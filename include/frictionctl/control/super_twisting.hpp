@@ -79,14 +79,22 @@ class SuperTwisting : public SampledForm<SuperTwisting<Scalar, N>, Scalar, N, 1,
   const Params& params() const noexcept { return p_; }
   ParamError validate() const noexcept { return p_.validate(); }
 
-  Output evaluate(Scalar, const CState& xc, const Measurement& y, Scalar r, Scalar dr, CState& dxc) const noexcept {
+  Output evaluate(Scalar t, const CState& xc, const Measurement& y, Scalar r, Scalar dr, CState& dxc) const noexcept {
+    return evaluate(t, xc, y, r, dr, dxc, LimitMode<Scalar>{});
+  }
+  /// The same under a limit mode fixed by a hybrid simulator (see LimitMode).
+  Output evaluate(Scalar, const CState& xc, const Measurement& y, Scalar r, Scalar dr, CState& dxc,
+                  const LimitMode<Scalar>& lm) const noexcept {
     Output out;
     out.s = surface(y, r, dr);
     out.u_unsat = proportional(out.s) + xc(0);
-    out.u = saturate(out.u_unsat, p_.u_min, p_.u_max);
-    out.saturated = out.u != out.u_unsat;
+    out.u = limited(out.u_unsat, p_.u_min, p_.u_max, lm);
+    out.saturated = lm.side == LimitSide::automatic ? out.u != out.u_unsat : lm.side != LimitSide::free;
     const Scalar rate = -p_.k2 * sign(out.s);
-    dxc(0) = p_.anti_windup && winds_up(out.u_unsat, p_.u_min, p_.u_max, rate) ? Scalar(0) : rate;
+    if (lm.side == LimitSide::automatic)
+      dxc(0) = p_.anti_windup && winds_up(out.u_unsat, p_.u_min, p_.u_max, rate) ? Scalar(0) : rate;
+    else
+      dxc(0) = p_.anti_windup ? rate * integration_factor(out.u_unsat, p_.u_min, p_.u_max, rate, lm) : rate;
     return out;
   }
   /// One sample: explicit (the law at the sample, Euler for v) or implicit (see the header comment).

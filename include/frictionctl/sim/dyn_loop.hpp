@@ -20,6 +20,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <memory>
 #include <stdexcept>
 #include <string>
@@ -29,6 +30,7 @@
 
 #include <Eigen/Core>
 
+#include "frictionctl/control/saturation.hpp"
 #include "frictionctl/control/sensor.hpp"
 #include "frictionctl/control/switcher.hpp"
 #include "frictionctl/core/types.hpp"
@@ -63,9 +65,12 @@ class AnyController {
   /// Has observers that can follow the plant while another controller drives it.
   virtual bool can_track() const noexcept = 0;
   /// `known`: the known parts of the loops' drifts (model-based compensation; zeros for none),
-  /// used by controllers that can cancel them (the cascade), ignored by the others.
+  /// used by controllers that can cancel them (the cascade), ignored by the others. `limit`: the
+  /// side of the actuator limits a hybrid simulator has fixed (LimitSide::automatic: none).
   virtual void evaluate(double t, const double* xc, const Measurement& y, double r, double dr, double* dxc,
-                        AnyOutput<N>& out, const Measurement& known) const noexcept = 0;
+                        AnyOutput<N>& out, const Measurement& known, const LimitMode<double>& limit) const noexcept = 0;
+  /// The actuator limits [u_min, u_max] (infinite for a controller without them).
+  virtual void limits(double& u_min, double& u_max) const noexcept = 0;
   virtual void track(const double* xc, const Measurement& y, double u_applied, double* dxc,
                      const Measurement& known) const noexcept = 0;
   virtual void initial_state(const Measurement& y0, double r0, double* xc) const noexcept = 0;
@@ -131,6 +136,22 @@ struct takes_known<C, std::void_t<decltype(std::declval<const C&>().evaluate(
                           0.0, std::declval<const typename C::CState&>(), std::declval<const typename C::Measurement&>(),
                           0.0, 0.0, std::declval<typename C::CState&>(), std::declval<const typename C::Measurement&>()))>>
     : std::true_type {};
+/// Controllers with integrals under conditional integration, whose evaluate() takes a LimitMode
+/// (the cascade takes it after `known`).
+template <typename C, typename = void>
+struct takes_limit_mode : std::false_type {};
+template <typename C>
+struct takes_limit_mode<C, std::void_t<decltype(std::declval<const C&>().evaluate(
+                               0.0, std::declval<const typename C::CState&>(),
+                               std::declval<const typename C::Measurement&>(), 0.0, 0.0,
+                               std::declval<typename C::CState&>(), std::declval<const LimitMode<double>&>()))>>
+    : std::true_type {};
+/// Controllers with actuator limits.
+template <typename C, typename = void>
+struct has_limits : std::false_type {};
+template <typename C>
+struct has_limits<C, std::void_t<decltype(std::declval<const C&>().params().u_min),
+                                 decltype(std::declval<const C&>().params().u_max)>> : std::true_type {};
 }  // namespace dyn_detail
 
 /// Any library controller C (Cascade, Twisting, SuperTwisting, Pid, NullController) as an AnyController.
@@ -155,15 +176,30 @@ class ControllerModel final : public AnyController<C::ny> {
 
   bool uses_known() const noexcept override { return dyn_detail::takes_known<C>::value; }
   void evaluate(double t, const double* xc, const Measurement& y, double r, double dr, double* dxc,
-                AnyOutput<N>& out, const Measurement& known) const noexcept override {
+                AnyOutput<N>& out, const Measurement& known, const LimitMode<double>& limit) const noexcept override {
     const CS x = state(xc);
     CS d;
     if constexpr (dyn_detail::takes_known<C>::value) {
-      copy_output(c_.evaluate(t, x, y, r, dr, d, known), out);
+      copy_output(c_.evaluate(t, x, y, r, dr, d, known, limit), out);
+    } else if constexpr (dyn_detail::takes_limit_mode<C>::value) {
+      copy_output(c_.evaluate(t, x, y, r, dr, d, limit), out);
     } else {
       copy_output(c_.evaluate(t, x, y, r, dr, d), out);
+      // No integrals to freeze (twisting): the limit mode only decides the input.
+      if constexpr (dyn_detail::has_limits<C>::value)
+        if (limit.side != LimitSide::automatic)
+          out.u = limited(out.u_unsat, double(c_.params().u_min), double(c_.params().u_max), limit);
     }
     store(d, dxc);
+  }
+  void limits(double& u_min, double& u_max) const noexcept override {
+    if constexpr (dyn_detail::has_limits<C>::value) {
+      u_min = c_.params().u_min;
+      u_max = c_.params().u_max;
+    } else {
+      u_min = -std::numeric_limits<double>::infinity();
+      u_max = std::numeric_limits<double>::infinity();
+    }
   }
   void track(const double* xc, const Measurement& y, double u_applied, double* dxc,
              const Measurement& known) const noexcept override {
@@ -272,15 +308,32 @@ class Schedule {
   void set_feedforward(FrictionFeedforward ff) noexcept { ff_ = std::move(ff); }
   const FrictionFeedforward& feedforward() const noexcept { return ff_; }
 
+  /// The actuator-limit mode of the active stage (LimitSide::automatic unless a hybrid simulator
+  /// sets it, options.saturation = "events"); a hand-over resets it to automatic.
+  const LimitMode<double>& limit_mode() const noexcept { return limit_; }
+  /// While sliding along a limit, the loop computes the Filippov fraction at every evaluation.
+  bool sliding() const noexcept { return sliding_; }
+  void set_limit_mode(const LimitMode<double>& m, bool sliding) noexcept {
+    limit_ = m;
+    sliding_ = sliding;
+  }
+  /// The active stage's actuator limits.
+  void limits(double& u_min, double& u_max) const noexcept { stages_[active_].controller->limits(u_min, u_max); }
+
   /// Continuous form on raw state pointers (nc() doubles each): the active stage's law, the later
   /// stages tracking where they can, the others still.
   Output evaluate(double t, const double* xc, const Measurement& y, double r, double dr,
                   double* dxc) const noexcept {
+    return evaluate(t, xc, y, r, dr, dxc, limit_);
+  }
+  /// The same under limit mode `limit` instead of the stored one.
+  Output evaluate(double t, const double* xc, const Measurement& y, double r, double dr, double* dxc,
+                  const LimitMode<double>& limit) const noexcept {
     Output out;
     const int k = active_;
     for (int i = 0; i < offset_[k]; ++i) dxc[i] = 0.0;
     const Measurement known = ff_.known<N>(y);
-    stages_[k].controller->evaluate(t, xc + offset_[k], y, r, dr, dxc + offset_[k], out, known);
+    stages_[k].controller->evaluate(t, xc + offset_[k], y, r, dr, dxc + offset_[k], out, known, limit);
     out.stage = k;
     for (std::size_t j = static_cast<std::size_t>(k) + 1; j < stages_.size(); ++j)
       stages_[j].controller->track(xc + offset_[j], y, out.u, dxc + offset_[j], known);  // zeros if it cannot
@@ -304,7 +357,7 @@ class Schedule {
     CState scratch(nc_);
     const int k = active_;
     stages_[k].controller->evaluate(t, xc.data() + offset_[k], y, r, dr, scratch.data() + offset_[k], prev,
-                                    ff_.known<N>(y));
+                                    ff_.known<N>(y), limit_);
     return prev.u;
   }
 
@@ -321,6 +374,7 @@ class Schedule {
     if (!in.controller->can_track()) in.controller->initial_state(y, r, xb);
     const bool matched = in.bumpless && in.controller->match_output(xb, y, r, dr, u_applied, ff_.known<N>(y));
     active_ = k + 1;
+    set_limit_mode({}, false);
     return matched;
   }
 
@@ -375,6 +429,8 @@ class Schedule {
   int nc_ = 0;
   int loops_ = 0;
   int active_ = 0;
+  LimitMode<double> limit_{};
+  bool sliding_ = false;
   FrictionFeedforward ff_{};
   // sampled form
   CState xs_;
@@ -438,16 +494,84 @@ class DynLoop {
   void deriv(double t, const State& X, State& dX) const
       noexcept(noexcept(std::declval<const Plant&>().deriv(std::declval<const PlantState&>(), 0.0, 0.0,
                                                              std::declval<PlantState&>()))) {
+    if (ctrl_.sliding()) {
+      sliding_deriv(t, X, dX);
+      return;
+    }
+    field(t, X, ctrl_.limit_mode(), dX);
+  }
+
+  /// The closed loop's vector field under limit mode `limit` (what deriv() uses off a sliding motion).
+  void field(double t, const State& X, const LimitMode<double>& limit, State& dX) const
+      noexcept(noexcept(std::declval<const Plant&>().deriv(std::declval<const PlantState&>(), 0.0, 0.0,
+                                                             std::declval<PlantState&>()))) {
     double r, dr;
     ref_.eval(t, r, dr);
     const double d = dist_.value(t);
     const PlantState x = X.template head<nx>();
     dX.resize(n());  // X and dX are distinct vectors (the integrators' stage buffers)
-    const Output out = ctrl_.evaluate(t, X.data() + nx, measure(x), r, dr, dX.data() + nx);
+    const Output out = ctrl_.evaluate(t, X.data() + nx, measure(x), r, dr, dX.data() + nx, limit);
     PlantState dx;
     plant_.deriv(x, out.u, d, dx);
     dX.template head<nx>() = dx;
   }
+
+  // ---- actuator limits as events (options.saturation = "events", sim/simulate.hpp) ----
+
+  /// The active stage's law before its limits, at (t, X).
+  double u_unsat_at(double t, const State& X) const noexcept {
+    double r, dr;
+    ref_.eval(t, r, dr);
+    double dxc[Controller::max_nc];
+    return ctrl_.evaluate(t, X.data() + nx, measure(X.template head<nx>()), r, dr, dxc).u_unsat;
+  }
+
+  /// How fast the state moves away from the limit of the stored limit mode (at_min or at_max),
+  /// measured as s = u_unsat - u_min (or u_max - u_unsat), positive on the unsaturated side:
+  /// ds/dt along the saturated field (the winding integrals frozen) and along the free one (all
+  /// integrals running). A sliding motion along the limit needs sat > 0 > free (each field pushes
+  /// the state onto the limit from its side); its Filippov field is the blend with ds/dt = 0.
+  struct LimitRates {
+    double sat = 0.0, free = 0.0;
+    /// The fraction of the winding integrals' rate that keeps s' = 0, within [0, 1].
+    double fraction() const noexcept {
+      const double den = sat - free;
+      if (!(den > 0.0)) return sat > 0.0 ? 1.0 : 0.0;
+      return std::min(1.0, std::max(0.0, sat / den));
+    }
+  };
+  LimitRates limit_rates(double t, const State& X) const {
+    LimitMode<double> m = ctrl_.limit_mode();
+    State F0, F1;
+    m.windup_scale = 0.0;
+    field(t, X, m, F0);
+    m.windup_scale = 1.0;
+    field(t, X, m, F1);
+    return {limit_rate(t, X, F0), limit_rate(t, X, F1)};
+  }
+
+ private:
+  /// ds/dt along the field F at (t, X), by a central difference of the law along the trajectory.
+  double limit_rate(double t, const State& X, const State& F) const noexcept {
+    const double sgn = ctrl_.limit_mode().side == LimitSide::at_max ? -1.0 : 1.0;
+    const double h = 1e-7 * std::max(1.0, std::abs(t));
+    const State Xp = X + h * F, Xm = X - h * F;
+    return sgn * (u_unsat_at(t + h, Xp) - u_unsat_at(t - h, Xm)) / (2.0 * h);
+  }
+  /// The Filippov field while sliding along a limit: the saturated field with the winding
+  /// integrals at the fraction of their rate that keeps u_unsat on the limit.
+  void sliding_deriv(double t, const State& X, State& dX) const {
+    LimitMode<double> m = ctrl_.limit_mode();
+    State F1;
+    m.windup_scale = 0.0;
+    field(t, X, m, dX);
+    m.windup_scale = 1.0;
+    field(t, X, m, F1);
+    const double a = LimitRates{limit_rate(t, X, dX), limit_rate(t, X, F1)}.fraction();
+    dX += a * (F1 - dX);
+  }
+
+ public:
 
   Probe probe(double t, const State& X) const
       noexcept(noexcept(std::declval<const Plant&>().friction_force(std::declval<const PlantState&>(), 0.0, 0.0))) {

@@ -28,6 +28,9 @@ struct RunOptions {
   std::optional<long> max_steps;      ///< CVODE internal steps allowed per output interval
   std::optional<std::string> kernels;     ///< CVODE linear algebra: "eigen" or "sundials" (see CvodeKernels)
   std::optional<std::string> stick_slip;  ///< stiction: "band" (Karnopp band) or "events" (exact, CVODE, continuous)
+  /// actuator limits: "switch" (by the sign of u_unsat - limit) or "events" (located crossings and
+  /// Filippov sliding along a limit; CVODE, continuous)
+  std::optional<std::string> saturation;
   std::optional<double> window_t0;    ///< metrics window start [s]
   std::optional<double> window_t1;    ///< metrics window end [s] (default: t_end)
 
@@ -41,9 +44,10 @@ struct RunSettings {
   std::string integrator;
   double rtol = 0.0, atol = 0.0, dt = 0.0, dt_out = 0.0, sample_time = 0.0, max_step = 0.0;
   long max_steps = 0;
-  std::string kernels, stick_slip;
+  std::string kernels, stick_slip, saturation;
   double window_t0 = 0.0, window_t1 = 0.0;
   std::string window_note;  ///< set when the loop's default window did not fit t_end and was widened
+  std::string saturation_note;  ///< set when the loop's default saturation = events did not fit the run
 };
 
 struct RunResult {

@@ -108,11 +108,18 @@ void closed_loop_jacobian(const Loop& loop, double t, const typename Loop::State
   }
 }
 
-/// The continuous closed loop as CVODE's right-hand side, with its Jacobian.
+/// The continuous closed loop as CVODE's right-hand side, with its Jacobian, and which sets of
+/// root functions (loop_roots) the run locates, in this order.
 template <typename Loop>
 struct LoopRhs {
   using State = typename Loop::State;
   const Loop* loop;
+  bool stick_slip_roots = false;  ///< 2: exact stick/slip (stick_slip = "events")
+  int mode_roots = 0;             ///< the friction model's element modes (GMS)
+  bool limit_roots = false;       ///< 2: actuator limits (saturation = "events")
+  int count() const noexcept { return (stick_slip_roots ? 2 : 0) + mode_roots + (limit_roots ? 2 : 0); }
+  int mode_offset() const noexcept { return stick_slip_roots ? 2 : 0; }
+  int limit_offset() const noexcept { return mode_offset() + mode_roots; }
   void operator()(double t, const State& x, State& dx) const { loop->deriv(t, x, dx); }
   void jacobian(double t, const State& x, typename Loop::Jacobian& J) const {
     closed_loop_jacobian(*loop, t, x, J);
@@ -142,13 +149,10 @@ double applied_force_at(const Loop& L, double t, const typename Loop::State& X) 
 /// and Fs + F_applied (breakaway either way); while sliding in direction s, s v (and a constant, so
 /// that there are always two). A body that starts to slide has s v rising from 0: no false root.
 template <typename Loop>
-int stick_slip_roots(double t, const double* x, double* g, void* user) {
-  using Ode = CvodeOde<LoopRhs<Loop>>;
-  const Loop& L = *static_cast<Ode*>(user)->system().loop;
-  const Eigen::Map<const typename Loop::State> X(x, L.n());
+void stick_slip_roots(const Loop& L, double t, const typename Loop::State& X, double* g) {
   const auto& fr = L.plant().friction();
   if (fr.mode() == StictionMode::stick) {
-    const double fa = applied_force_at(L, t, typename Loop::State(X));
+    const double fa = applied_force_at(L, t, X);
     g[0] = fr.params().Fs - fa;
     g[1] = fr.params().Fs + fa;
   } else {
@@ -156,7 +160,6 @@ int stick_slip_roots(double t, const double* x, double* g, void* user) {
     g[0] = sgn * X(Loop::PlantType::velocity_index);
     g[1] = 1.0;
   }
-  return 0;
 }
 
 inline const char* mode_name(StictionMode m) {
@@ -255,6 +258,156 @@ class StickSlipTracker<Loop, false> {
   nlohmann::json summary() const { return nullptr; }
 };
 
+// ---- actuator limits as events (saturation = "events") ----
+
+/// The hybrid modes of the active stage's actuator limits.
+enum class LimitPhase { free, sat_min, sat_max, slide_min, slide_max };
+
+inline const char* limit_phase_name(LimitPhase m) {
+  switch (m) {
+    case LimitPhase::free: return "free";
+    case LimitPhase::sat_min: return "at u_min";
+    case LimitPhase::sat_max: return "at u_max";
+    case LimitPhase::slide_min: return "sliding on u_min";
+    default: return "sliding on u_max";
+  }
+}
+
+/// A limit that can be reached (the controllers' "no limit" defaults are +-1e9, finite).
+inline bool has_limit(double u) { return std::isfinite(u) && std::abs(u) < 1e300; }
+
+/// Root functions of the limit mode the loop's schedule is in, each crossing zero downwards at its
+/// transition. Free: u_unsat - u_min and u_max - u_unsat. Saturated: the distance back inside
+/// (and a constant). Sliding: ds/dt along the saturated field, and minus ds/dt along the free one
+/// (LimitRates), positive while both fields push onto the limit.
+template <typename Loop>
+void limit_roots(const Loop& L, double t, const typename Loop::State& X, double* g) {
+  const auto& ctrl = L.controller();
+  double lo, hi;
+  ctrl.limits(lo, hi);
+  if (ctrl.sliding()) {
+    const auto rates = L.limit_rates(t, X);
+    g[0] = rates.sat;
+    g[1] = -rates.free;
+    return;
+  }
+  const double u = L.u_unsat_at(t, X);
+  g[1] = 1.0;
+  switch (ctrl.limit_mode().side) {
+    case LimitSide::at_min: g[0] = lo - u; break;
+    case LimitSide::at_max: g[0] = u - hi; break;
+    default:
+      g[0] = has_limit(lo) ? u - lo : 1.0;
+      g[1] = has_limit(hi) ? hi - u : 1.0;
+  }
+}
+
+/// The actuator-limit mode of the loop the solver integrates (saturation = "events"): decided at
+/// the start, at every hand-over and where CVODE locates a limit root, and the log of transitions.
+///
+/// A crossing into saturation that both sides' fields push back onto the limit (conditional
+/// integration running on the free side, frozen on the saturated one) becomes a sliding motion
+/// along the limit: the Filippov solution, whose winding integrals run at the fraction of their
+/// rate that keeps u_unsat on the limit. It ends where that fraction reaches 0 (the saturated
+/// field holds the state in saturation) or 1 (the free field takes it back inside).
+template <typename Loop>
+class LimitTracker {
+ public:
+  using X = typename Loop::State;
+  /// rtol: the run's relative tolerance; a state this close to a limit (relative to the limit)
+  /// at a restart counts as on it, since a sliding motion stays on the limit only to the tolerance.
+  LimitTracker(Loop& live, double rtol) : live_(live), rtol_(rtol) {}
+
+  /// Sets the mode at (t, Xs); at_root: CVODE located a limit root of the current mode there
+  /// (else: the start, a hand-over or another restart). Returns whether the mode changed.
+  bool settle(double t, const X& Xs, bool at_root) {
+    auto& ctrl = live_.controller();
+    double lo, hi;
+    ctrl.limits(lo, hi);
+    const LimitPhase old = phase_;
+    const double u = live_.u_unsat_at(t, Xs);
+    LimitPhase m;
+    if (!at_root) {  // by the side of u; near a limit, by the fields there
+      auto near = [&](double lim) { return has_limit(lim) && std::abs(u - lim) <= 10.0 * rtol_ * std::max(1.0, std::abs(lim)); };
+      if (near(lo))
+        m = on_limit(t, Xs, LimitSide::at_min, old == LimitPhase::sat_min ? old : LimitPhase::free);
+      else if (near(hi))
+        m = on_limit(t, Xs, LimitSide::at_max, old == LimitPhase::sat_max ? old : LimitPhase::free);
+      else
+        m = has_limit(lo) && u < lo   ? LimitPhase::sat_min
+            : has_limit(hi) && u > hi ? LimitPhase::sat_max
+                                      : LimitPhase::free;
+    } else if (old == LimitPhase::free) {  // u_unsat reached a limit
+      const bool lower = !has_limit(hi) || (has_limit(lo) && std::abs(u - lo) <= std::abs(hi - u));
+      m = on_limit(t, Xs, lower ? LimitSide::at_min : LimitSide::at_max, LimitPhase::free);
+    } else if (old == LimitPhase::sat_min || old == LimitPhase::sat_max) {  // back at the limit from outside
+      m = on_limit(t, Xs, old == LimitPhase::sat_min ? LimitSide::at_min : LimitSide::at_max, old);
+    } else {  // a sliding motion ends: the free field leaves inwards, or the saturated one outwards
+      const LimitSide side = old == LimitPhase::slide_min ? LimitSide::at_min : LimitSide::at_max;
+      const auto rates = live_.limit_rates(t, Xs);
+      m = rates.free >= 0.0 ? LimitPhase::free
+          : rates.sat <= 0.0 ? (side == LimitSide::at_min ? LimitPhase::sat_min : LimitPhase::sat_max)
+                             : old;
+    }
+    apply(t, Xs, m);
+    if (m == old && at_root) return false;
+    if (m != old) log(t, m);
+    return true;
+  }
+
+  nlohmann::json summary() const {
+    return {{"transitions", n_}, {"log", log_}, {"log_truncated", n_ > static_cast<long>(log_.size())}};
+  }
+
+ private:
+  /// The mode at a point on the limit `side`, coming from `from` (free or saturated).
+  LimitPhase on_limit(double t, const X& Xs, LimitSide side, LimitPhase from) {
+    const LimitPhase sat = side == LimitSide::at_min ? LimitPhase::sat_min : LimitPhase::sat_max;
+    const LimitPhase slide = side == LimitSide::at_min ? LimitPhase::slide_min : LimitPhase::slide_max;
+    live_.controller().set_limit_mode({side, 0.0}, false);
+    const auto rates = live_.limit_rates(t, Xs);
+    if (rates.sat > 0.0 && rates.free < 0.0) return slide;
+    if (from == LimitPhase::free) return rates.free < 0.0 ? sat : LimitPhase::free;
+    return rates.sat > 0.0 ? LimitPhase::free : sat;
+  }
+
+  void apply(double t, const X& Xs, LimitPhase m) {
+    auto& ctrl = live_.controller();
+    phase_ = m;
+    switch (m) {
+      case LimitPhase::free: ctrl.set_limit_mode({LimitSide::free, 1.0}, false); break;
+      case LimitPhase::sat_min: ctrl.set_limit_mode({LimitSide::at_min, 0.0}, false); break;
+      case LimitPhase::sat_max: ctrl.set_limit_mode({LimitSide::at_max, 0.0}, false); break;
+      default: {
+        const LimitSide side = m == LimitPhase::slide_min ? LimitSide::at_min : LimitSide::at_max;
+        ctrl.set_limit_mode({side, 0.0}, false);
+        // The fraction at the start, for the Jacobian and the trace; the right-hand side
+        // recomputes it at every evaluation.
+        const double a = live_.limit_rates(t, Xs).fraction();
+        ctrl.set_limit_mode({side, a}, true);
+      }
+    }
+  }
+
+  void log(double t, LimitPhase m) {
+    ++n_;
+    at_same_time_ = (t - t_last_ <= 1e-12 * std::max(1.0, std::abs(t))) ? at_same_time_ + 1 : 0;
+    t_last_ = t;
+    if (at_same_time_ > 50 || n_ > 1000000)
+      throw SolverFailure("cvode: actuator-limit events accumulate at t = " + io::format_number(t) + " (" +
+                          std::to_string(n_) + " transitions, the last to " + limit_phase_name(m) +
+                          "); use saturation = switch");
+    if (log_.size() < 10000) log_.push_back({t, limit_phase_name(m)});
+  }
+
+  Loop& live_;
+  double rtol_;
+  LimitPhase phase_ = LimitPhase::free;
+  nlohmann::json log_ = nlohmann::json::array();
+  long n_ = 0, at_same_time_ = 0;
+  double t_last_ = -1.0;
+};
+
 // ---- friction element modes (GMS): switched at CVODE roots, or after every fixed step ----
 
 /// CVODE root function of the friction model's element modes, for an Ode whose system has a
@@ -288,6 +441,28 @@ struct HeldRhs {
   const double* u;
   void operator()(double t, const State& x, State& dx) const { loop->held_deriv(t, x, *u, dx); }
 };
+
+/// CVODE root function of a continuous run: the sets LoopRhs names, one after the other.
+template <typename Loop>
+int loop_roots(double t, const double* x, double* g, void* user) {
+  const LoopRhs<Loop>& sys = static_cast<CvodeOde<LoopRhs<Loop>>*>(user)->system();
+  const Loop& L = *sys.loop;
+  const typename Loop::State X = Eigen::Map<const typename Loop::State>(x, L.n());
+  if constexpr (StickSlipTracker<Loop>::available)
+    if (sys.stick_slip_roots) stick_slip_roots(L, t, X, g);
+  if (sys.mode_roots > 0) friction_mode_roots(L.plant(), X.template head<Loop::nx>(), g + sys.mode_offset());
+  if (sys.limit_roots) limit_roots(L, t, X, g + sys.limit_offset());
+  return 0;
+}
+
+/// Whether CVODE's last root return found a root among roots [offset, offset + n).
+inline bool root_in(const Cvode& cv, CvodeStatus status, int offset, int n) {
+  if (status != CvodeStatus::root) return false;
+  const std::vector<int>& found = cv.roots_found();
+  for (int i = offset; i < offset + n; ++i)
+    if (found[static_cast<std::size_t>(i)] != 0) return true;
+  return false;
+}
 
 template <typename Plant, typename = void>
 struct has_rate_force : std::false_type {};
@@ -525,6 +700,8 @@ RunResult simulate(const Loop& loop, const typename Loop::PlantState& x0, const 
       }
     };
     const bool exact = opt.stick_slip == "events";
+    const bool limit_events = opt.saturation == "events";
+    sim_detail::LimitTracker<Loop> limits(live, opt.rtol);
     // Element modes of the friction model (GMS): settled at the start, after every RK4 step and at
     // the CVODE roots where one changes.
     constexpr bool modes = has_friction_modes<typename Loop::PlantType>::value;
@@ -537,6 +714,10 @@ RunResult simulate(const Loop& loop, const typename Loop::PlantState& x0, const 
             "stick_slip = 'events': this scenario's friction has no stiction to track (only 'band' applies)");
       if (opt.integrator != "cvode") throw std::invalid_argument("stick_slip = 'events': needs integrator = cvode");
       stick_slip.settle(0.0, X0, false);
+    }
+    if (limit_events) {
+      if (opt.integrator != "cvode") throw std::invalid_argument("saturation = 'events': needs integrator = cvode");
+      limits.settle(0.0, X0, false);
     }
     record(0.0, X0.template head<nx>(), live.probe(0.0, X0));
     std::size_t ev = 0;
@@ -626,19 +807,20 @@ RunResult simulate(const Loop& loop, const typename Loop::PlantState& x0, const 
     } else {
       CvodeOptions co = sim_detail::cvode_options(opt);
       co.atol_vec = sim_detail::atol_vector(loop.plant(), opt.atol, static_cast<int>(X0.size()));
-      CvodeOde<sim_detail::LoopRhs<Loop>> ode(sim_detail::LoopRhs<Loop>{&live}, 0.0, X0, co);
+      sim_detail::LoopRhs<Loop> rhs{&live};
+      rhs.stick_slip_roots = exact;
+      rhs.mode_roots = friction_mode_root_count<typename Loop::PlantType>();
+      rhs.limit_roots = limit_events;
+      CvodeOde<sim_detail::LoopRhs<Loop>> ode(rhs, 0.0, X0, co);
       auto& cv = ode.solver();
       // Output times are interpolated (CV_NORMAL); only discontinuities stop the solver: the stop
       // time is always the next event (or t_end), so no step ever straddles a switch.
       auto next_stop = [&] { return ev < events.size() ? events[ev] : opt.t_end; };
       cv.set_stop_time(next_stop());
-      if constexpr (sim_detail::StickSlipTracker<Loop>::available) {
-        if (exact) {
-          static const int falling[2] = {-1, -1};
-          cv.set_roots(2, &sim_detail::stick_slip_roots<Loop>, falling);
-        }
+      if (rhs.count() > 0) {  // every root set crosses zero downwards at its transition
+        const std::vector<int> falling(static_cast<std::size_t>(rhs.count()), -1);
+        cv.set_roots(rhs.count(), &sim_detail::loop_roots<Loop>, falling.data());
       }
-      sim_detail::set_friction_mode_roots<decltype(ode), typename Loop::PlantType>(ode);
       bool stepped = false;  // a step since the last (re)start: the interpolant exists
       for (std::size_t k = 1; k <= n_out; ++k) {
         const double tk = out_time(k);
@@ -658,14 +840,18 @@ RunResult simulate(const Loop& loop, const typename Loop::PlantState& x0, const 
           // A root at a known event is the event's business: the root functions there already
           // see the next controller, whose state handle_event has not set yet.
           const bool transition =
-              exact && !event_due && (status == CvodeStatus::root || stick_slip.broke_away(cv.t(), ode.state()));
-          const bool mode_root = modes && status == CvodeStatus::root;
-          if (!event_due && !transition && !mode_root) continue;
+              exact && !event_due &&
+              (sim_detail::root_in(cv, status, 0, 2) || stick_slip.broke_away(cv.t(), ode.state()));
+          const bool mode_root = modes && sim_detail::root_in(cv, status, rhs.mode_offset(), rhs.mode_roots);
+          const bool limit_root = limit_events && !event_due && sim_detail::root_in(cv, status, rhs.limit_offset(), 2);
+          if (!event_due && !transition && !mode_root && !limit_root) continue;
           X Xs = ode.state();
           const double t_restart = event_due ? tb : cv.t();
           if (event_due) handle_event(events[ev++], Xs);
           if (exact) stick_slip.settle(t_restart, Xs, transition);
           bool restart = event_due || transition;
+          // A new stage has its own limits: decided afresh after a hand-over.
+          if (limit_events && (event_due || limit_root) && limits.settle(t_restart, Xs, !event_due)) restart = true;
           if (settle_friction_modes(live.plant(), Xs)) {  // a root where no mode changes needs no restart
             ++mode_switches;
             restart = true;
@@ -688,6 +874,7 @@ RunResult simulate(const Loop& loop, const typename Loop::PlantState& x0, const 
         record(tk, Xs.template head<nx>(), p);
       }
       if (exact) solver["stick_slip"] = stick_slip.summary();
+      if (limit_events) solver["saturation"] = limits.summary();
       const CvodeStats st = ode.stats();
       solver["stats"] = sim_detail::stats_json(st);
       solver["steps"] = st.steps;

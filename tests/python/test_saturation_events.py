@@ -1,0 +1,140 @@
+"""Actuator limits as events (options.saturation = "events", issue #13 item 2).
+
+Conditional integration freezes an integral that would wind the command further into saturation.
+When the free side's field pushes the state into saturation and the frozen side's field pushes it
+back, the state slides along the limit: Filippov's solution, with the integral running at the
+fraction of its rate that keeps u_unsat on the limit. "switch" (the law as written) makes CVODE chase
+the switches; "events" locates the crossings and integrates that sliding motion.
+
+Truths used here, none chosen by this project: the closed form of a PID on a double integrator
+sliding along its limit; the convergence of the maglev run as the tolerance tightens; the sampled
+controller (Euler, holding u for a sample), which converges at first order in the sample time to the
+Filippov solution; and the unchanged trace of a loop that never reaches its limits.
+"""
+
+import json
+import math
+
+import numpy as np
+import pytest
+
+import frictionctl as fc
+
+# ---- a closed form ---------------------------------------------------------------------------------
+#
+# x1'' = u, u = sat(u_unsat) with |u| <= 1, u_unsat = -(kp e + ki z + kd e'), z' = e, e = x1 (r = 0),
+# kp = kd = 1, ki = 2, x1(0) = 10 (or -10: the mirror image at u_max). Saturated from the start with z
+# frozen, x1 = 10 - t^2/2; u_unsat reaches -1 at t1 = sqrt(19) - 1, where the free field (z running)
+# would take it back below -1: it slides, z = (1 - kp e - kd e')/ki keeps u_unsat = -1, and z' = a e
+# with a = (kp t + kd)/(ki x1), which is 1/2 at t1 and reaches 1 at t2 = (sqrt(77) - 1)/2.
+T1 = math.sqrt(19.0) - 1.0
+T2 = (math.sqrt(77.0) - 1.0) / 2.0
+
+
+def double_integrator(x10):
+    plant = fc.ChainedPlant(lambda x, d: [0.0, 0.0], lambda x: [1.0, 1.0], n=2, x0=[x10, 0.0])
+    return fc.Loop(plant=plant, controller=fc.Pid(kp=1.0, ki=2.0, kd=1.0, u_min=-1.0, u_max=1.0),
+                   reference=fc.Constant(0.0))
+
+
+@pytest.mark.parametrize("sign", [1.0, -1.0])
+def test_pid_slides_along_its_limit_as_the_closed_form(sign):
+    tr = fc.simulate(double_integrator(10.0 * sign), t_end=4.5, dt_out=1e-3, saturation="events",
+                     rtol=1e-10, atol=1e-12)
+    side = "u_min" if sign > 0 else "u_max"
+    log = tr.solver["saturation"]["log"]
+    assert [m for _, m in log[:3]] == [f"at {side}", f"sliding on {side}", "free"]
+    assert log[0][0] == 0.0
+    assert abs(log[1][0] - T1) < 1e-8 and abs(log[2][0] - T2) < 1e-8
+    limit = -sign
+    before = tr.t < T2 - 1e-3
+    assert np.all(tr.u[before] == limit)                               # at the limit throughout
+    assert np.abs(tr.x1[before] - sign * (10.0 - tr.t[before] ** 2 / 2)).max() < 1e-8
+    sliding = (tr.t > T1 + 1e-3) & (tr.t < T2 - 1e-3)
+    assert np.abs(tr.u_unsat[sliding] - limit).max() < 1e-9           # held on the limit by the integral
+    saturated = tr.t < T1 - 1e-3
+    assert np.all(sign * (tr.u_unsat[saturated] - limit) < -1e-4)      # beyond it before t1
+    assert np.all(np.abs(tr.u[(tr.t > T2 + 1e-3) & (tr.t < 4.6)]) < 1.0)  # inside after t2, to the next limit
+
+
+def test_pid_sliding_motion_is_too_much_work_for_the_switching_law():
+    # The law as written: CVODE resolves switch after switch at t1 until its step budget runs out.
+    with pytest.raises(fc.SolverError, match=r"CV_TOO_MUCH_WORK") as err:
+        fc.simulate(double_integrator(10.0), t_end=4.5, dt_out=1e-3, saturation="switch", rtol=1e-6, atol=1e-12)
+    t = float(str(err.value).split("at t=")[1].split(":")[0])
+    assert abs(t - T1) < 1e-4
+
+
+# ---- the maglev preset --------------------------------------------------------------------------------
+
+def test_maglev_sliding_motion_holds_u_unsat_on_u_min():
+    # The numbers of the maglev's limits are docs/scenarios.md's, asserted in test_claims.py; here
+    # the motion itself, at a tolerance where the trace has rows inside it.
+    tr = fc.run("maglev", rtol=1e-10, atol=1e-12, t_end=102.0, dt_out=1e-3)
+    log = tr.solver["saturation"]["log"]
+    i = [m for _, m in log].index("sliding on u_min")
+    t_in, t_out = log[i][0], log[i + 1][0]
+    assert log[i + 1][1] == "free"
+    rows = (tr.t > t_in) & (tr.t < t_out)
+    assert rows.sum() >= 25
+    assert np.all(tr.u[rows] == -3.0) and np.abs(tr.u_unsat[rows] + 3.0).max() < 1e-8
+    assert np.all(tr.u_unsat[(tr.t > t_out) & (tr.t < t_out + 0.01)] > -3.0)
+
+
+# ---- what events leave alone, and what they refuse --------------------------------------------------
+
+def test_events_leave_a_loop_that_never_saturates_unchanged():
+    a = fc.run("induction-motor", t_end=20.0, saturation="switch")
+    b = fc.run("induction-motor", t_end=20.0, saturation="events")
+    assert b.solver["saturation"]["transitions"] == 0
+    assert np.array_equal(a.x1, b.x1) and np.array_equal(a.u, b.u)
+    assert a.solver["steps"] == b.solver["steps"]
+
+
+def test_events_with_exact_stick_slip():
+    # The coulomb-mass reaches its +-10 limit during its catch-up after t = 50: both sets of roots at once.
+    both = fc.run("coulomb-mass", stick_slip="events", saturation="events", rtol=1e-9, atol=1e-11)
+    alone = fc.run("coulomb-mass", stick_slip="events", rtol=1e-9, atol=1e-11)
+    assert both.solver["saturation"]["transitions"] >= 2
+    assert both.solver["stick_slip"]["transitions"] == alone.solver["stick_slip"]["transitions"]
+    assert np.abs(both.u).max() <= 10.0
+    assert np.abs(both.x1 - alone.x1).max() < 1e-5
+
+
+@pytest.mark.parametrize("kw, message", [
+    (dict(integrator="rk4"), r"saturation = 'events': needs integrator = cvode \(root finding\), got 'rk4'"),
+    (dict(integrator="dop853"), r"saturation = 'events': needs integrator = cvode \(root finding\), got 'dop853'"),
+    (dict(sample_time=1e-3), r"saturation = 'events': needs a continuous controller \(sample_time = 0\), got 0.001"),
+])
+def test_asked_events_that_cannot_apply_are_refused(kw, message):
+    with pytest.raises(ValueError, match=message):
+        fc.run("coulomb-mass", saturation="events", **kw)
+
+
+def test_the_presets_default_gives_way_and_says_so():
+    tr = fc.run("maglev", integrator="dop853", max_step=0.0)
+    assert tr.options["saturation"] == "switch"
+    assert tr.options["saturation_note"] == ("the default saturation = events needs a continuous CVODE run "
+                                             "(root finding); this dop853 run uses switch")
+    # the trace's own loop replays what ran
+    assert tr.loop.description["options"]["saturation"] == "switch"
+    with pytest.raises(ValueError, match=r"saturation = 'clamp': must be one of switch, events"):
+        fc.run("maglev", saturation="clamp")
+
+
+def test_cli_saturation(cli, tmp_path):
+    out = tmp_path / "m.csv"
+    code, _, err = cli("run", "maglev", "--saturation", "events", "--rtol", "1e-10", "--atol", "1e-12", "-q",
+                       "-o", out)
+    assert code == 0, err
+    side = json.loads(out.with_suffix(".json").read_text())
+    assert side["options"]["saturation"] == "events"
+    assert "sliding on u_min" in [m for _, m in side["solver"]["saturation"]["log"]]
+    bad = tmp_path / "bad.csv"
+    code, _, err = cli("run", "maglev", "--saturation", "clamp", "-o", bad)
+    assert code == 2 and not bad.exists()
+    assert err.strip().splitlines() == ["frictionctl: error: saturation = 'clamp': must be one of switch, events"]
+    # a preset's default that the run cannot use: the summary says what was used
+    code, so, err = cli("run", "maglev", "--integrator", "rk4", "-o", bad)
+    assert code == 0, err
+    assert "(the default saturation = events needs a continuous CVODE run (root finding); this rk4 run uses switch)" in so
