@@ -131,8 +131,10 @@ class Cascade : public SampledForm<Cascade<Scalar, N>, Scalar, N, 2 * N, Cascade
                   const Known& known) const noexcept {
     return evaluate(t, xc, y, r, dr, dxc, known, LimitMode<Scalar>{});
   }
-  /// The same under a limit mode fixed by a hybrid simulator (see LimitMode).
-  Output evaluate(Scalar /*t*/, const CState& xc, const Measurement& y, Scalar r, Scalar dr, CState& dxc,
+  /// The same under a limit mode fixed by a hybrid simulator (see LimitMode). DX: CState, or a
+  /// map of nc scalars (a runtime-composed loop writes the rates in place).
+  template <typename DX>
+  Output evaluate(Scalar /*t*/, const CState& xc, const Measurement& y, Scalar r, Scalar dr, DX& dxc,
                   const Known& known, const LimitMode<Scalar>& lm) const noexcept {
     Output out;
     Scalar ri = r, dri = dr;
@@ -200,7 +202,8 @@ class Cascade : public SampledForm<Cascade<Scalar, N>, Scalar, N, 2 * N, Cascade
   void track(const CState& xc, const Measurement& y, Scalar u_applied, CState& dxc) const noexcept {
     track(xc, y, u_applied, dxc, Known::Zero());
   }
-  void track(const CState& xc, const Measurement& y, Scalar u_applied, CState& dxc, const Known& known) const noexcept {
+  template <typename DX>
+  void track(const CState& xc, const Measurement& y, Scalar u_applied, DX& dxc, const Known& known) const noexcept {
     for (int i = 0; i < N; ++i) {
       dxc(i) = Scalar(0);
       const Scalar ui = i + 1 < N ? y(i + 1) : u_applied;

@@ -178,19 +178,24 @@ class ControllerModel final : public AnyController<C::ny> {
   void evaluate(double t, const double* xc, const Measurement& y, double r, double dr, double* dxc,
                 AnyOutput<N>& out, const Measurement& known, const LimitMode<double>& limit) const noexcept override {
     const CS x = state(xc);
-    CS d;
     if constexpr (dyn_detail::takes_known<C>::value) {
+      // The cascade writes its rates in place: through a local copy, its element-wise stores
+      // followed by the copy's wide loads stall store forwarding (measured: 2/3 of track()).
+      Eigen::Map<CS> d(dxc);
       copy_output(c_.evaluate(t, x, y, r, dr, d, known, limit), out);
-    } else if constexpr (dyn_detail::takes_limit_mode<C>::value) {
-      copy_output(c_.evaluate(t, x, y, r, dr, d, limit), out);
     } else {
-      copy_output(c_.evaluate(t, x, y, r, dr, d), out);
-      // No integrals to freeze (twisting): the limit mode only decides the input.
-      if constexpr (dyn_detail::has_limits<C>::value)
-        if (limit.side != LimitSide::automatic)
-          out.u = limited(out.u_unsat, double(c_.params().u_min), double(c_.params().u_max), limit);
+      CS d;
+      if constexpr (dyn_detail::takes_limit_mode<C>::value) {
+        copy_output(c_.evaluate(t, x, y, r, dr, d, limit), out);
+      } else {
+        copy_output(c_.evaluate(t, x, y, r, dr, d), out);
+        // No integrals to freeze (twisting): the limit mode only decides the input.
+        if constexpr (dyn_detail::has_limits<C>::value)
+          if (limit.side != LimitSide::automatic)
+            out.u = limited(out.u_unsat, double(c_.params().u_min), double(c_.params().u_max), limit);
+      }
+      store(d, dxc);
     }
-    store(d, dxc);
   }
   void limits(double& u_min, double& u_max) const noexcept override {
     if constexpr (dyn_detail::has_limits<C>::value) {
@@ -204,10 +209,14 @@ class ControllerModel final : public AnyController<C::ny> {
   void track(const double* xc, const Measurement& y, double u_applied, double* dxc,
              const Measurement& known) const noexcept override {
     if constexpr (detail::has_track<C>::value) {
-      CS d;
-      if constexpr (dyn_detail::takes_known<C>::value) c_.track(state(xc), y, u_applied, d, known);
-      else c_.track(state(xc), y, u_applied, d);
-      store(d, dxc);
+      if constexpr (dyn_detail::takes_known<C>::value) {
+        Eigen::Map<CS> d(dxc);  // in place, as in evaluate()
+        c_.track(state(xc), y, u_applied, d, known);
+      } else {
+        CS d;
+        c_.track(state(xc), y, u_applied, d);
+        store(d, dxc);
+      }
     } else {
       (void)known;
       for (int i = 0; i < C::nc; ++i) dxc[i] = 0.0;
