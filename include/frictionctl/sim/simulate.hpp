@@ -162,6 +162,31 @@ void stick_slip_roots(const Loop& L, double t, const typename Loop::State& X, do
   }
 }
 
+/// The transitions of a hybrid mode (exact stick/slip, actuator limits): how many, the first
+/// 10 000 with their times, and a guard against transitions that pile up at one instant.
+class TransitionLog {
+ public:
+  /// Records a transition to `mode` at t. False when more than 50 fall on one instant (or more
+  /// than 1e6 in all): the caller stops the run, naming what accumulates.
+  bool add(double t, const char* mode) {
+    ++n_;
+    at_same_time_ = (t - t_last_ <= 1e-12 * std::max(1.0, std::abs(t))) ? at_same_time_ + 1 : 0;
+    t_last_ = t;
+    if (at_same_time_ > 50 || n_ > 1000000) return false;
+    if (log_.size() < 10000) log_.push_back({t, mode});
+    return true;
+  }
+  long count() const noexcept { return n_; }
+  nlohmann::json summary() const {
+    return {{"transitions", n_}, {"log", log_}, {"log_truncated", n_ > static_cast<long>(log_.size())}};
+  }
+
+ private:
+  nlohmann::json log_ = nlohmann::json::array();
+  long n_ = 0, at_same_time_ = 0;
+  double t_last_ = -1.0;
+};
+
 inline const char* mode_name(StictionMode m) {
   switch (m) {
     case StictionMode::stick: return "stick";
@@ -224,28 +249,18 @@ class StickSlipTracker {
            std::abs(applied_force_at(live_, t, Xs)) > fr.params().Fs * (1.0 + 1e-9);
   }
 
-  nlohmann::json summary() const {
-    return {{"transitions", n_},
-            {"log", log_},
-            {"log_truncated", n_ > static_cast<long>(log_.size())}};
-  }
+  nlohmann::json summary() const { return log_.summary(); }
 
  private:
   void log(double t, StictionMode m) {
-    ++n_;
-    at_same_time_ = (t - t_last_ <= 1e-12 * std::max(1.0, std::abs(t))) ? at_same_time_ + 1 : 0;
-    t_last_ = t;
-    if (at_same_time_ > 50 || n_ > 1000000)
+    if (!log_.add(t, mode_name(m)))
       throw SolverFailure("cvode: stick/slip events accumulate at t = " + std::to_string(t) + " (" +
-                          std::to_string(n_) +
+                          std::to_string(log_.count()) +
                           " transitions; the applied force stays at the breakaway level Fs?); use stick_slip = band");
-    if (log_.size() < 10000) log_.push_back({t, mode_name(m)});
   }
 
   Loop& live_;
-  nlohmann::json log_ = nlohmann::json::array();
-  long n_ = 0, at_same_time_ = 0;
-  double t_last_ = -1.0;
+  TransitionLog log_;
 };
 
 template <typename Loop>
@@ -355,9 +370,7 @@ class LimitTracker {
     return true;
   }
 
-  nlohmann::json summary() const {
-    return {{"transitions", n_}, {"log", log_}, {"log_truncated", n_ > static_cast<long>(log_.size())}};
-  }
+  nlohmann::json summary() const { return log_.summary(); }
 
  private:
   /// The mode at a point on the limit `side`, coming from `from` (free or saturated).
@@ -390,22 +403,16 @@ class LimitTracker {
   }
 
   void log(double t, LimitPhase m) {
-    ++n_;
-    at_same_time_ = (t - t_last_ <= 1e-12 * std::max(1.0, std::abs(t))) ? at_same_time_ + 1 : 0;
-    t_last_ = t;
-    if (at_same_time_ > 50 || n_ > 1000000)
+    if (!log_.add(t, limit_phase_name(m)))
       throw SolverFailure("cvode: actuator-limit events accumulate at t = " + io::format_number(t) + " (" +
-                          std::to_string(n_) + " transitions, the last to " + limit_phase_name(m) +
+                          std::to_string(log_.count()) + " transitions, the last to " + limit_phase_name(m) +
                           "); use saturation = switch");
-    if (log_.size() < 10000) log_.push_back({t, limit_phase_name(m)});
   }
 
   Loop& live_;
   double rtol_;
   LimitPhase phase_ = LimitPhase::free;
-  nlohmann::json log_ = nlohmann::json::array();
-  long n_ = 0, at_same_time_ = 0;
-  double t_last_ = -1.0;
+  TransitionLog log_;
 };
 
 // ---- friction element modes (GMS): switched at CVODE roots, or after every fixed step ----
