@@ -63,6 +63,11 @@ def test_pid_sliding_motion_is_too_much_work_for_the_switching_law():
         fc.simulate(double_integrator(10.0), t_end=4.5, dt_out=1e-3, saturation="switch", rtol=1e-6, atol=1e-12)
     t = float(str(err.value).split("at t=")[1].split(":")[0])
     assert abs(t - T1) < 1e-4
+    # the message names the likely cause and the remedy, on its one line
+    assert "\n" not in str(err.value)
+    assert str(err.value).endswith("): if the anti-windup holds the state on the limit, saturation = events "
+                                   "integrates that sliding motion")
+    assert "the input is at its limit there (u = -1, u_unsat = -1" in str(err.value)
 
 
 # ---- the maglev preset --------------------------------------------------------------------------------

@@ -462,6 +462,18 @@ int loop_roots(double t, const double* x, double* g, void* user) {
   return 0;
 }
 
+/// For a CVODE failure of a continuous run under saturation = switch: if the input sits at a limit
+/// there, the likely cause (a sliding motion along it) and the remedy, else nothing.
+template <typename Loop>
+std::string limit_hint(const Loop& live, double t, const typename Loop::State& X, const RunSettings& opt) {
+  if (opt.saturation != "switch") return {};
+  const auto p = live.probe(t, X);
+  if (p.out.u == p.out.u_unsat || !std::isfinite(p.out.u_unsat)) return {};
+  return "; the input is at its limit there (u = " + io::format_number(p.out.u) +
+         ", u_unsat = " + io::format_number(p.out.u_unsat) +
+         "): if the anti-windup holds the state on the limit, saturation = events integrates that sliding motion";
+}
+
 /// Whether CVODE's last root return found a root among roots [offset, offset + n).
 inline bool root_in(const Cvode& cv, CvodeStatus status, int offset, int n) {
   if (status != CvodeStatus::root) return false;
@@ -841,7 +853,7 @@ RunResult simulate(const Loop& loop, const typename Loop::PlantState& x0, const 
               stepped = true;
             }
           } catch (const CvodeError& e) {
-            throw SolverFailure(std::string("cvode: ") + e.what());
+            throw SolverFailure(std::string("cvode: ") + e.what() + sim_detail::limit_hint(live, cv.t(), ode.state(), opt));
           }
           const bool event_due = at_event && !before(cv.t(), tb);
           // A root at a known event is the event's business: the root functions there already
