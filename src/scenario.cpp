@@ -101,10 +101,11 @@ RunSettings resolve_options(const RunOptions& request, const RunOptions& default
                                 num(r.sample_time));
   if (r.saturation != "switch" && r.saturation != "events")
     throw std::invalid_argument("saturation = '" + r.saturation + "': must be one of switch, events");
-  // A loop's default of events (the maglev preset's) that this run cannot use gives way to switch
-  // and says so; a user's own request for events is used or refused.
+  // The loop's own events (its description's options, e.g. the maglev preset's), which are its
+  // defaults, give way to switch where this run cannot use them, and say so; events asked for as a
+  // run option are used or refused.
   if (r.saturation == "events" && !request.saturation && (r.integrator != "cvode" || r.sample_time > 0.0)) {
-    r.saturation_note = "the default saturation = events needs a continuous CVODE run (root finding); this " +
+    r.saturation_note = "the loop's saturation = events needs a continuous CVODE run (root finding); this " +
                         (r.sample_time > 0.0 ? std::string("sampled") : r.integrator) + " run uses switch";
     r.saturation = "switch";
   }

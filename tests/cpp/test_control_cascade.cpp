@@ -200,7 +200,8 @@ TEST_CASE("control: limit modes fix the side of the limits: free runs every inte
   CHECK(d_auto(1) == 0.0);
 
   const auto o_free = c.evaluate(0.0, xc, y, 0.0, 0.0, d_free, known, {fc::LimitSide::free, 1.0});
-  CHECK(o_free.u == o_free.u_unsat);  // the law extended past the limit
+  CHECK(o_free.u == -1.0);  // clamped as usual; only the integrals run
+  CHECK(!o_free.saturated);
   CHECK(d_free(0) == doctest::Approx(std::sqrt(5.0)));
   CHECK(d_free(1) > 0.0);
 

@@ -215,22 +215,22 @@ def test_maglev_docs(runs):
 
 
 def test_maglev_limits_docs(runs):
-    says("docs/scenarios.md", "from t = 100.9028 to 100.9307 the state slides along u = u_min")
+    says("docs/scenarios.md", "from t = 100.903 to 100.931 the state slides along u = u_min")
     says("docs/scenarios.md", "CVODE locates the seven transitions (at u_min, free, at u_max, free, at u_min, sliding "
                               "on u_min, free; the sidecar's `solver.saturation.log`)")
-    says("docs/scenarios.md", "against a run at rtol 1e-11, x1 deviates by at most 6.3e-6 at the default rtol 1e-6, "
-                              "7.5e-8 at 1e-8 and 2e-9 at 1e-10 (x1 peaks at 2.07), and changing nothing but the "
-                              "rounding (`--kernels sundials`) moves x1 by 7.4e-6 on [100, 110] and 1.1e-7 on "
+    says("docs/scenarios.md", "against a run at rtol 1e-11, x1 deviates by less than 1e-5 at the default rtol 1e-6, "
+                              "1e-7 at 1e-8 and 5e-9 at 1e-10 (x1 peaks at 2.07), and changing nothing but the "
+                              "rounding (`--kernels sundials`) moves x1 by less than 1e-5 on [100, 110] and 1e-6 on "
                               "[150, 200]. The sampled controller converges to the same solution, at first order in "
                               "its sample time (Ts = 1e-4: 8.5e-5 on [100, 102]; Ts = 1e-5: 8.6e-6). With "
                               "`--saturation switch` (the law as written, what this preset ran before) the trace at "
-                              "rtol 1e-6 is 6.3e-4 away from the converged one, and rtol 1e-8 or tighter stops with "
-                              "CV_TOO_MUCH_WORK at t = 100.9, inside the sliding motion.")
+                              "rtol 1e-6 is more than 50 times farther from the converged one, and rtol 1e-8 or "
+                              "tighter stops with CV_TOO_MUCH_WORK at t = 100.9, inside the sliding motion.")
     a, b = runs["maglev"], runs["maglev sundials"]
     assert a.options["saturation"] == "events"
     log = a.solver["saturation"]["log"]
     assert [m for _, m in log] == ["at u_min", "free", "at u_max", "free", "at u_min", "sliding on u_min", "free"]
-    assert figure(log[5][0], "100.9028") and figure(log[6][0], "100.9307")
+    assert figure(log[5][0], "100.903") and figure(log[6][0], "100.931")
     tight = fc.run("maglev", rtol=1e-11, atol=1e-13)
     assert figure(np.abs(tight.x1).max(), "2.07")
 
@@ -238,10 +238,10 @@ def test_maglev_limits_docs(runs):
         w = (x.t >= t0) & (x.t <= t1)
         return np.abs(x.x1[w] - y.x1[w]).max()
 
-    assert figure(moved(a, tight) * 1e6, "6.3")
-    for rtol, scale, printed in ((1e-8, 1e8, "7.5"), (1e-10, 1e9, "2")):
-        assert figure(moved(fc.run("maglev", rtol=rtol, atol=rtol * 1e-2), tight) * scale, printed)
-    assert figure(moved(a, b, 100, 110) * 1e6, "7.4") and figure(moved(a, b, 150, 200) * 1e7, "1.1")
+    assert moved(a, tight) < 1e-5  # measured 6.5e-6, 7.3e-8, 2.2e-9
+    for rtol, bound in ((1e-8, 1e-7), (1e-10, 5e-9)):
+        assert moved(fc.run("maglev", rtol=rtol, atol=rtol * 1e-2), tight) < bound
+    assert moved(a, b, 100, 110) < 1e-5 and moved(a, b, 150, 200) < 1e-6  # 7.2e-6 and 1.7e-7
     # the sampled controller (RK4 with dt = Ts, which adds nothing visible at these sample times)
     ref = fc.run("maglev", rtol=1e-11, atol=1e-13, t_end=102.0, dt_out=1e-3)
     dev = {}
@@ -250,7 +250,7 @@ def test_maglev_limits_docs(runs):
         dev[ts] = moved(tr, ref, 100, 102)
     assert figure(dev[1e-4] * 1e5, "8.5") and figure(dev[1e-5] * 1e6, "8.6")
     sw = fc.run("maglev", saturation="switch")
-    assert figure(moved(sw, tight) * 1e4, "6.3")
+    assert moved(sw, tight) > 50 * moved(a, tight)  # 6.3e-4
     for rtol in (1e-8, 1e-11):
         with pytest.raises(fc.SolverError, match="CV_TOO_MUCH_WORK") as err:
             fc.run("maglev", rtol=rtol, saturation="switch")

@@ -57,6 +57,72 @@ def test_pid_slides_along_its_limit_as_the_closed_form(sign):
     assert np.all(np.abs(tr.u[(tr.t > T2 + 1e-3) & (tr.t < 4.6)]) < 1.0)  # inside after t2, to the next limit
 
 
+@pytest.mark.parametrize("sign", [1.0, -1.0])
+def test_pid_starting_on_its_limit_slides_from_the_start(sign):
+    # x1(0) = 1: u_unsat(0) = -kp x1 is exactly -1. The fraction a = (kp t + kd)/(ki x1) is 1/2 at
+    # t = 0 and reaches 1 where t^2 + t - 1 = 0, t = (sqrt(5) - 1)/2.
+    tr = fc.simulate(double_integrator(sign), t_end=1.0, dt_out=1e-3, saturation="events", rtol=1e-10, atol=1e-12)
+    side = "u_min" if sign > 0 else "u_max"
+    log = tr.solver["saturation"]["log"]
+    assert [m for _, m in log[:2]] == [f"sliding on {side}", "free"]
+    assert log[0][0] == 0.0 and abs(log[1][0] - (math.sqrt(5.0) - 1.0) / 2.0) < 1e-8
+    sliding = tr.t < log[1][0] - 1e-3
+    assert np.abs(tr.u_unsat[sliding] + sign).max() < 1e-9
+
+
+def test_limits_of_a_law_without_integrals_stay_as_written():
+    # Twisting (no integral to freeze): the limits only clamp, with or without events, and the input
+    # never leaves them, also where u_unsat jumps across both.
+    plant = fc.ChainedPlant(lambda x, d: [0.0, 0.0], lambda x: [1.0, 1.0], n=2, x0=[1.0, 0.0])
+    loop = fc.Loop(plant=plant, controller=fc.Twisting(r1=2.0, r2=1.0, u_min=-0.5, u_max=0.5), reference=fc.Constant(0.0))
+    a = fc.simulate(loop, t_end=4.0, saturation="events", rtol=1e-8, atol=1e-10)
+    b = fc.simulate(loop, t_end=4.0, saturation="switch", rtol=1e-8, atol=1e-10)
+    assert np.abs(a.u).max() <= 0.5
+    assert a.solver["saturation"]["transitions"] == 0
+    assert np.array_equal(a.x1, b.x1)
+
+
+def test_a_sliding_motion_is_decided_again_when_the_mass_sticks():
+    # PID on a Coulomb mass that starts on u_min, sliding, and sticks at t = 1/3 (|u| <= 1 < Fs):
+    # the stuck mass changes the field the sliding rests on. The reference: the same loop by
+    # explicit Euler steps (conditional integration as written, the mass held once it stops),
+    # which converges at first order to the Filippov solution.
+    plant = fc.CoulombMass(friction=fc.Coulomb(Fc=0.5, Fs=1.5), m=1.0, alpha=0.0, x10=0.8, x20=0.5)
+    loop = fc.Loop(plant=plant, controller=fc.Pid(kp=1.0, ki=5.0, kd=1.0, u_min=-1.0, u_max=1.0),
+                   reference=fc.Sines(amplitude=[0.3], omega=[1.0], phase=[math.pi / 2]))
+    tr = fc.simulate(loop, t_end=7.0, dt_out=1e-3, saturation="events", stick_slip="events", rtol=1e-10, atol=1e-12)
+    x1, x2, z, h = 0.8, 0.5, 0.0, 2e-5
+    ref = {}
+    for k in range(int(round(7.0 / h)) + 1):
+        t = k * h
+        e, de = x1 - 0.3 * math.cos(t), x2 + 0.3 * math.sin(t)
+        uu = -(e + 5.0 * z + de)
+        if k % 50000 == 0:
+            ref[round(t, 6)] = uu
+        u = min(1.0, max(-1.0, uu))
+        frozen = (uu < -1.0 and -5.0 * e < 0.0) or (uu > 1.0 and -5.0 * e > 0.0)
+        z += 0.0 if frozen else h * e
+        if x2 != 0.0:
+            v = x2 + h * (u - 0.5 * math.copysign(1.0, x2))
+            x1 += h * x2
+            x2 = 0.0 if v * x2 <= 0.0 and abs(u) <= 1.5 else v
+    for t, uu in ref.items():
+        if t >= 1.0:
+            i = int(np.argmin(np.abs(tr.t - t)))
+            assert abs(tr.u_unsat[i] - uu) < 2e-3, (t, tr.u_unsat[i], uu)
+    assert np.all(tr.u >= -1.0) and np.all(tr.x2[tr.t > 0.34] == 0.0)
+
+
+def test_stick_slip_breakaway_sees_the_limited_input():
+    # A step in the reference at t = 1 asks for u far above 1, but the mass (Fs = 1.5) stays stuck.
+    plant = fc.CoulombMass(friction=fc.Coulomb(Fc=0.5, Fs=1.5), m=1.0, alpha=0.0, x10=0.0, x20=0.0)
+    loop = fc.Loop(plant=plant, controller=fc.Pid(kp=1.0, ki=1.0, kd=1.0, u_min=-1.0, u_max=1.0),
+                   reference=fc.Step(t=1.0, height=5.0))
+    tr = fc.simulate(loop, t_end=3.0, saturation="events", stick_slip="events", rtol=1e-10, atol=1e-12)
+    assert tr.solver["stick_slip"]["log"] == [[0.0, "stick"]]
+    assert np.all(tr.x1 == 0.0)
+
+
 def test_pid_sliding_motion_is_too_much_work_for_the_switching_law():
     # The law as written: CVODE resolves switch after switch at t1 until its step budget runs out.
     with pytest.raises(fc.SolverError, match=r"CV_TOO_MUCH_WORK") as err:
@@ -119,7 +185,7 @@ def test_asked_events_that_cannot_apply_are_refused(kw, message):
 def test_the_presets_default_gives_way_and_says_so():
     tr = fc.run("maglev", integrator="dop853", max_step=0.0)
     assert tr.options["saturation"] == "switch"
-    assert tr.options["saturation_note"] == ("the default saturation = events needs a continuous CVODE run "
+    assert tr.options["saturation_note"] == ("the loop's saturation = events needs a continuous CVODE run "
                                              "(root finding); this dop853 run uses switch")
     # the trace's own loop replays what ran
     assert tr.loop.description["options"]["saturation"] == "switch"
@@ -142,4 +208,4 @@ def test_cli_saturation(cli, tmp_path):
     # a preset's default that the run cannot use: the summary says what was used
     code, so, err = cli("run", "maglev", "--integrator", "rk4", "-o", bad)
     assert code == 0, err
-    assert "(the default saturation = events needs a continuous CVODE run (root finding); this rk4 run uses switch)" in so
+    assert "(the loop's saturation = events needs a continuous CVODE run (root finding); this rk4 run uses switch)" in so

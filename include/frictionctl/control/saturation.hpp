@@ -28,7 +28,8 @@ constexpr bool winds_up(Scalar u_unsat, Scalar u_min, Scalar u_max, Scalar du_dt
 /// of the sign of u_unsat - limit (options.saturation = "events", sim/simulate.hpp). In `automatic`
 /// (the default, and the only mode of the embedded and sampled forms) the limits act as written
 /// above. A fixed side makes the law smooth up to the next located crossing:
-/// - `free`: u = u_unsat (the law extended past the limits) and every integral runs;
+/// - `free`: every integral runs, and u is clamped as usual (it leaves the limits only in a step
+///   that CVODE cuts back at the located crossing);
 /// - `at_min`, `at_max`: u at that limit, and the integrals that would wind it further run at
 ///   `windup_scale` times their rate: 0 while saturated, the Filippov fraction in (0, 1) while the
 ///   state slides along the limit (the rate that keeps u_unsat on it).
@@ -44,7 +45,6 @@ struct LimitMode {
 template <typename Scalar>
 constexpr Scalar limited(Scalar u_unsat, Scalar u_min, Scalar u_max, const LimitMode<Scalar>& m) noexcept {
   switch (m.side) {
-    case LimitSide::free: return u_unsat;
     case LimitSide::at_min: return u_min;
     case LimitSide::at_max: return u_max;
     default: return saturate(u_unsat, u_min, u_max);

@@ -71,6 +71,10 @@ class AnyController {
                         AnyOutput<N>& out, const Measurement& known, const LimitMode<double>& limit) const noexcept = 0;
   /// The actuator limits [u_min, u_max] (infinite for a controller without them).
   virtual void limits(double& u_min, double& u_max) const noexcept = 0;
+  /// Integrals under conditional integration at the limits (anti_windup on): what makes the limits
+  /// switch the vector field, and what saturation = "events" handles. A law without (twisting,
+  /// the null controller, anti_windup off) keeps its limits as written.
+  virtual bool conditional_integration() const noexcept = 0;
   virtual void track(const double* xc, const Measurement& y, double u_applied, double* dxc,
                      const Measurement& known) const noexcept = 0;
   virtual void initial_state(const Measurement& y0, double r0, double* xc) const noexcept = 0;
@@ -196,6 +200,12 @@ class ControllerModel final : public AnyController<C::ny> {
       }
       store(d, dxc);
     }
+  }
+  bool conditional_integration() const noexcept override {
+    if constexpr (dyn_detail::takes_known<C>::value || dyn_detail::takes_limit_mode<C>::value)
+      return c_.params().anti_windup;
+    else
+      return false;
   }
   void limits(double& u_min, double& u_max) const noexcept override {
     if constexpr (dyn_detail::has_limits<C>::value) {
@@ -328,6 +338,7 @@ class Schedule {
   }
   /// The active stage's actuator limits.
   void limits(double& u_min, double& u_max) const noexcept { stages_[active_].controller->limits(u_min, u_max); }
+  bool conditional_integration() const noexcept { return stages_[active_].controller->conditional_integration(); }
 
   /// Continuous form on raw state pointers (nc() doubles each): the active stage's law, the later
   /// stages tracking where they can, the others still.
@@ -560,12 +571,13 @@ class DynLoop {
   }
 
  private:
-  /// ds/dt along the field F at (t, X), by a central difference of the law along the trajectory.
+  /// ds/dt along the field F at (t, X), by a second-order forward difference of the law along
+  /// the field (forward: at a restart the time before it may lie across a signal's event).
   double limit_rate(double t, const State& X, const State& F) const noexcept {
     const double sgn = ctrl_.limit_mode().side == LimitSide::at_max ? -1.0 : 1.0;
     const double h = 1e-7 * std::max(1.0, std::abs(t));
-    const State Xp = X + h * F, Xm = X - h * F;
-    return sgn * (u_unsat_at(t + h, Xp) - u_unsat_at(t - h, Xm)) / (2.0 * h);
+    const State X1 = X + h * F, X2 = X + (2.0 * h) * F;
+    return sgn * (-3.0 * u_unsat_at(t, X) + 4.0 * u_unsat_at(t + h, X1) - u_unsat_at(t + 2.0 * h, X2)) / (2.0 * h);
   }
   /// The Filippov field while sliding along a limit: the saturated field with the winding
   /// integrals at the fraction of their rate that keeps u_unsat on the limit.

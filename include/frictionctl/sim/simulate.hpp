@@ -207,7 +207,8 @@ class StickSlipTracker {
 
   /// Sets the mode after a (re)start at (t, Xs); at_root: CVODE located a transition of the
   /// current mode there. May set the velocity to exactly 0 (a stick phase begins or ends at rest).
-  void settle(double t, X& Xs, bool at_root) {
+  /// Returns whether the mode changed.
+  bool settle(double t, X& Xs, bool at_root) {
     constexpr int vi = Loop::PlantType::velocity_index;
     auto& fr = live_.plant().friction();
     const double Fs = fr.params().Fs;
@@ -240,6 +241,7 @@ class StickSlipTracker {
     }
     fr.set_mode(m);
     if (m != old) log(t, m);
+    return m != old;
   }
 
   /// A stick phase whose breakaway root was masked (the force already at Fs at a restart).
@@ -268,7 +270,7 @@ class StickSlipTracker<Loop, false> {
  public:
   static constexpr bool available = false;
   explicit StickSlipTracker(Loop&) {}
-  void settle(double, typename Loop::State&, bool) {}
+  bool settle(double, typename Loop::State&, bool) { return false; }
   bool broke_away(double, const typename Loop::State&) const { return false; }
   nlohmann::json summary() const { return nullptr; }
 };
@@ -276,10 +278,11 @@ class StickSlipTracker<Loop, false> {
 // ---- actuator limits as events (saturation = "events") ----
 
 /// The hybrid modes of the active stage's actuator limits.
-enum class LimitPhase { free, sat_min, sat_max, slide_min, slide_max };
+enum class LimitPhase { as_written, free, sat_min, sat_max, slide_min, slide_max };
 
 inline const char* limit_phase_name(LimitPhase m) {
   switch (m) {
+    case LimitPhase::as_written: return "law as written";
     case LimitPhase::free: return "free";
     case LimitPhase::sat_min: return "at u_min";
     case LimitPhase::sat_max: return "at u_max";
@@ -309,6 +312,7 @@ void limit_roots(const Loop& L, double t, const typename Loop::State& X, double*
   const double u = L.u_unsat_at(t, X);
   g[1] = 1.0;
   switch (ctrl.limit_mode().side) {
+    case LimitSide::automatic: g[0] = 1.0; break;  // a stage without conditional integration
     case LimitSide::at_min: g[0] = lo - u; break;
     case LimitSide::at_max: g[0] = u - hi; break;
     default:
@@ -337,13 +341,24 @@ class LimitTracker {
   /// (else: the start, a hand-over or another restart). Returns whether the mode changed.
   bool settle(double t, const X& Xs, bool at_root) {
     auto& ctrl = live_.controller();
-    double lo, hi;
-    ctrl.limits(lo, hi);
     const LimitPhase old = phase_;
-    const double u = live_.u_unsat_at(t, Xs);
     LimitPhase m;
-    if (!at_root) {  // by the side of u; near a limit, by the fields there
-      auto near = [&](double lim) { return has_limit(lim) && std::abs(u - lim) <= 10.0 * rtol_ * std::max(1.0, std::abs(lim)); };
+    if (!ctrl.conditional_integration()) {
+      m = LimitPhase::as_written;  // no integrals switched at the limits: nothing to locate
+    } else if (at_root && (old == LimitPhase::slide_min || old == LimitPhase::slide_max)) {
+      // a sliding motion ends: the free field leaves inwards, or the saturated one outwards
+      const LimitSide side = old == LimitPhase::slide_min ? LimitSide::at_min : LimitSide::at_max;
+      const auto rates = live_.limit_rates(t, Xs);
+      m = rates.free >= 0.0 ? LimitPhase::free
+          : rates.sat <= 0.0 ? (side == LimitSide::at_min ? LimitPhase::sat_min : LimitPhase::sat_max)
+                             : old;
+    } else {  // by the side of u; on a limit (a root, or within the tolerance) by the fields there
+      double lo, hi;
+      ctrl.limits(lo, hi);
+      const double u = live_.u_unsat_at(t, Xs);
+      auto near = [&](double lim) {
+        return has_limit(lim) && std::abs(u - lim) <= 10.0 * rtol_ * std::max(1.0, std::abs(lim));
+      };
       if (near(lo))
         m = on_limit(t, Xs, LimitSide::at_min, old == LimitPhase::sat_min ? old : LimitPhase::free);
       else if (near(hi))
@@ -352,21 +367,12 @@ class LimitTracker {
         m = has_limit(lo) && u < lo   ? LimitPhase::sat_min
             : has_limit(hi) && u > hi ? LimitPhase::sat_max
                                       : LimitPhase::free;
-    } else if (old == LimitPhase::free) {  // u_unsat reached a limit
-      const bool lower = !has_limit(hi) || (has_limit(lo) && std::abs(u - lo) <= std::abs(hi - u));
-      m = on_limit(t, Xs, lower ? LimitSide::at_min : LimitSide::at_max, LimitPhase::free);
-    } else if (old == LimitPhase::sat_min || old == LimitPhase::sat_max) {  // back at the limit from outside
-      m = on_limit(t, Xs, old == LimitPhase::sat_min ? LimitSide::at_min : LimitSide::at_max, old);
-    } else {  // a sliding motion ends: the free field leaves inwards, or the saturated one outwards
-      const LimitSide side = old == LimitPhase::slide_min ? LimitSide::at_min : LimitSide::at_max;
-      const auto rates = live_.limit_rates(t, Xs);
-      m = rates.free >= 0.0 ? LimitPhase::free
-          : rates.sat <= 0.0 ? (side == LimitSide::at_min ? LimitPhase::sat_min : LimitPhase::sat_max)
-                             : old;
     }
     apply(t, Xs, m);
     if (m == old && at_root) return false;
-    if (m != old) log(t, m);
+    // The log keeps the limits' news: not a stage without conditional integration taking over,
+    // nor one with it starting inside its limits (both are in solver.switches).
+    if (m != old && m != LimitPhase::as_written && !(old == LimitPhase::as_written && m == LimitPhase::free)) log(t, m);
     return true;
   }
 
@@ -388,6 +394,7 @@ class LimitTracker {
     auto& ctrl = live_.controller();
     phase_ = m;
     switch (m) {
+      case LimitPhase::as_written: ctrl.set_limit_mode({}, false); break;
       case LimitPhase::free: ctrl.set_limit_mode({LimitSide::free, 1.0}, false); break;
       case LimitPhase::sat_min: ctrl.set_limit_mode({LimitSide::at_min, 0.0}, false); break;
       case LimitPhase::sat_max: ctrl.set_limit_mode({LimitSide::at_max, 0.0}, false); break;
@@ -411,7 +418,7 @@ class LimitTracker {
 
   Loop& live_;
   double rtol_;
-  LimitPhase phase_ = LimitPhase::free;
+  LimitPhase phase_ = LimitPhase::as_written;
   TransitionLog log_;
 };
 
@@ -466,7 +473,7 @@ int loop_roots(double t, const double* x, double* g, void* user) {
 /// there, the likely cause (a sliding motion along it) and the remedy, else nothing.
 template <typename Loop>
 std::string limit_hint(const Loop& live, double t, const typename Loop::State& X, const RunSettings& opt) {
-  if (opt.saturation != "switch") return {};
+  if (opt.saturation != "switch" || !live.controller().conditional_integration()) return {};
   const auto p = live.probe(t, X);
   if (p.out.u == p.out.u_unsat || !std::isfinite(p.out.u_unsat)) return {};
   return "; the input is at its limit there (u = " + io::format_number(p.out.u) +
@@ -843,6 +850,7 @@ RunResult simulate(const Loop& loop, const typename Loop::PlantState& x0, const 
       bool stepped = false;  // a step since the last (re)start: the interpolant exists
       for (std::size_t k = 1; k <= n_out; ++k) {
         const double tk = out_time(k);
+        long roots_here = 0;
         while (before(cv.t(), tk)) {
           const bool at_event = ev < events.size() && !before(tk, events[ev]);
           const double tb = at_event ? events[ev] : tk;
@@ -864,17 +872,27 @@ RunResult simulate(const Loop& loop, const typename Loop::PlantState& x0, const 
           const bool mode_root = modes && sim_detail::root_in(cv, status, rhs.mode_offset(), rhs.mode_roots);
           const bool limit_root = limit_events && !event_due && sim_detail::root_in(cv, status, rhs.limit_offset(), 2);
           if (!event_due && !transition && !mode_root && !limit_root) continue;
+          // Root returns that change nothing still end CVODE's call, and with it its step budget:
+          // count them, so that root functions crossing zero again and again cannot run forever.
+          if (status == CvodeStatus::root && ++roots_here > opt.max_steps)
+            throw SolverFailure("cvode: " + std::to_string(roots_here) + " root returns at t = " +
+                                io::format_number(cv.t()) + " before the output at t = " + io::format_number(tk) +
+                                " (max_steps); root functions cross zero again and again there");
           X Xs = ode.state();
           const double t_restart = event_due ? tb : cv.t();
           if (event_due) handle_event(events[ev++], Xs);
-          if (exact) stick_slip.settle(t_restart, Xs, transition);
           bool restart = event_due || transition;
-          // A new stage has its own limits: decided afresh after a hand-over.
-          if (limit_events && (event_due || limit_root) && limits.settle(t_restart, Xs, !event_due)) restart = true;
-          if (settle_friction_modes(live.plant(), Xs)) {  // a root where no mode changes needs no restart
+          // The limits first (a new stage has its own; the stick/slip decision looks at the applied
+          // force), and again after a friction mode change, which changes the fields they rest on.
+          if (limit_events && (event_due || limit_root) && limits.settle(t_restart, Xs, limit_root && !event_due))
+            restart = true;
+          const bool stuck_or_freed = exact && stick_slip.settle(t_restart, Xs, transition);
+          const bool modes_switched = settle_friction_modes(live.plant(), Xs);
+          if (modes_switched) {  // a root where no mode changes needs no restart
             ++mode_switches;
             restart = true;
           }
+          if (limit_events && (stuck_or_freed || modes_switched) && limits.settle(t_restart, Xs, false)) restart = true;
           if (!restart) continue;
           ode.reinit(t_restart, Xs);
           stepped = false;
