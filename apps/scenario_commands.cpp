@@ -10,6 +10,7 @@
 #include <fstream>
 #include <iostream>
 #include <iterator>
+#include <map>
 #include <system_error>
 
 #include "frictionctl/io/output.hpp"
@@ -162,6 +163,21 @@ RunOptions options_given(const ScenarioCommands& cmd, const CLI::App& r) {
   if (given("--stick-slip")) o.stick_slip = a.stick_slip;
   if (given("--saturation")) o.saturation = a.saturation;
   if (given("--window")) parse_window(a.window, o);
+  if (given("--atol-state")) {
+    std::map<std::string, double> m;
+    for (const auto& item : a.atol_states) {
+      const auto eq = item.find('=');
+      if (eq == std::string::npos || eq == 0)
+        throw InputError("--atol-state '" + item + "': expected NAME=VALUE, e.g. x2=1e-6");
+      const std::string state = item.substr(0, eq);
+      try {
+        m[state] = io::parse_number(item.substr(eq + 1), ("atol_states." + state).c_str());
+      } catch (const std::invalid_argument& e) {
+        throw InputError(e.what());
+      }
+    }
+    o.atol_states = std::move(m);
+  }
   return o;
 }
 
@@ -356,6 +372,10 @@ void add_loop_options(CLI::App& r, ScenarioCommands& cmd, const char* what) {
   r.add_option("--integrator", a.integrator, "cvode (BDF, stiff loops), dop853 (explicit order 8, non-stiff loops) or rk4 (fixed step)");
   r.add_option("--rtol", a.rtol, "CVODE relative tolerance");
   r.add_option("--atol", a.atol, "CVODE absolute tolerance");
+  r.add_option("--atol-state", a.atol_states,
+               "Absolute tolerance of one plant state NAME=VALUE (repeatable; cvode, dop853), e.g. x2=1e-6, "
+               "used as given in place of atol")
+      ->allow_extra_args(false);
   r.add_option("--dt", a.dt, "RK4 step [s] (at most dt_out)");
   r.add_option("--dt-out", a.dt_out, "Trace output spacing [s]");
   r.add_option("--sample-time", a.sample_time, "Controller sample time Ts [s]; 0 = continuous controller");

@@ -21,6 +21,7 @@ struct OptionArgs {
   double t_end = 0, rtol = 0, atol = 0, dt = 0, dt_out = 0, sample_time = 0, max_step = 0;
   long max_steps = 0;
   std::string integrator, kernels, stick_slip, saturation, window;
+  std::vector<std::string> atol_states;  ///< --atol-state NAME=VALUE, repeatable
 };
 
 struct ScenarioCommands {

@@ -24,6 +24,7 @@ RunOptions& RunOptions::merge(const RunOptions& o) {
   take(integrator, o.integrator);
   take(rtol, o.rtol);
   take(atol, o.atol);
+  take(atol_states, o.atol_states);
   take(dt, o.dt);
   take(dt_out, o.dt_out);
   take(sample_time, o.sample_time);
@@ -58,6 +59,7 @@ RunSettings resolve_options(const RunOptions& request, const RunOptions& default
   r.sample_time = need(o.sample_time, "sample_time");
   r.max_step = need(o.max_step, "max_step");
   r.max_steps = need(o.max_steps, "max_steps");
+  r.atol_states = o.atol_states.value_or(std::map<std::string, double>{});
   r.kernels = o.kernels.value_or("eigen");
   r.stick_slip = o.stick_slip.value_or("band");
   r.saturation = o.saturation.value_or("switch");
@@ -69,6 +71,13 @@ RunSettings resolve_options(const RunOptions& request, const RunOptions& default
   require_range(std::isfinite(r.rtol) && r.rtol >= 1e-14 && r.rtol < 1.0, "rtol", r.rtol, "in [1e-14, 1)");
   require_range(std::isfinite(r.atol) && r.atol > 0.0, "atol", r.atol, "> 0");
   require_range(r.atol < 1.0, "atol", r.atol, "in (0, 1)");
+  for (const auto& [state, a] : r.atol_states) {
+    const std::string what = "atol_states." + state;
+    require_range(std::isfinite(a) && a > 0.0 && a < 1.0, what.c_str(), a, "in (0, 1)");
+  }
+  if (!r.atol_states.empty() && r.integrator == "rk4")
+    throw std::invalid_argument("atol_states: rk4 takes fixed steps and has no tolerances; use integrator = cvode or "
+                                "dop853, or drop atol_states");
   require_range(std::isfinite(r.dt_out) && r.dt_out > 0.0, "dt_out", r.dt_out, "> 0");
   require_range(r.dt_out <= r.t_end, "dt_out", r.dt_out, "in (0, t_end]");
   require_range(r.t_end / r.dt_out <= 1e8, "dt_out", r.dt_out, ">= t_end / 1e8 (at most 1e8 trace rows)");
@@ -142,6 +151,7 @@ nlohmann::json options_to_json(const RunSettings& o) {
                       {"sample_time", o.sample_time}, {"max_step", o.max_step}, {"max_steps", o.max_steps},
                       {"kernels", o.kernels},   {"stick_slip", o.stick_slip},
                       {"saturation", o.saturation}, {"window", {o.window_t0, o.window_t1}}};
+  if (!o.atol_states.empty()) j["atol_states"] = o.atol_states;
   if (!o.window_note.empty()) j["window_note"] = o.window_note;
   if (!o.saturation_note.empty()) j["saturation_note"] = o.saturation_note;
   return j;
@@ -156,6 +166,7 @@ nlohmann::json options_to_json(const RunOptions& o) {
   put("integrator", o.integrator);
   put("rtol", o.rtol);
   put("atol", o.atol);
+  put("atol_states", o.atol_states);
   put("dt", o.dt);
   put("dt_out", o.dt_out);
   put("sample_time", o.sample_time);
@@ -171,7 +182,7 @@ nlohmann::json options_to_json(const RunOptions& o) {
 }
 
 const std::vector<std::string>& option_keys() {
-  static const std::vector<std::string> keys{"t_end",    "integrator", "rtol",      "atol",       "dt",
+  static const std::vector<std::string> keys{"t_end",    "integrator", "rtol",      "atol",       "atol_states", "dt",
                                              "dt_out",   "sample_time", "max_step", "max_steps",  "kernels",
                                              "stick_slip", "saturation", "saturation_note", "window", "window_note"};
   return keys;
@@ -191,6 +202,20 @@ RunOptions options_from_json(const nlohmann::json& obj, bool strict) {
   number("atol", o.atol);
   number("dt", o.dt);
   number("dt_out", o.dt_out);
+  if (obj.contains("atol_states")) {
+    const auto& v = obj["atol_states"];
+    if (!v.is_object())
+      throw std::invalid_argument("atol_states: expected an object of state names and tolerances, e.g. {\"x2\": 1e-6}, got " +
+                                  io::detail::short_dump(v));
+    std::map<std::string, double> m;
+    for (auto it = v.begin(); it != v.end(); ++it) {
+      if (!it.value().is_number())
+        throw std::invalid_argument("atol_states." + it.key() + ": expected a number, got " +
+                                    io::detail::short_dump(it.value()));
+      m[it.key()] = it.value().get<double>();
+    }
+    o.atol_states = std::move(m);
+  }
   number("sample_time", o.sample_time);
   number("max_step", o.max_step);
   if (obj.contains("max_steps")) {

@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import json
-from typing import Any, Dict, List, Optional, Tuple
+from typing import Any, Dict, List, Mapping, Optional, Tuple
 
 import numpy as np
 
@@ -75,6 +75,20 @@ def _options(options: Dict[str, Any]) -> str:
         elif key in _TEXT_OPTIONS:
             if not isinstance(v, str):
                 raise ValueError(f"{key}: expected {_TEXT_OPTIONS[key]}, got {v!r}")
+        elif key == "atol_states":
+            if not isinstance(v, Mapping):
+                raise ValueError(f"atol_states: expected a dict of state names and tolerances, e.g. "
+                                 f"{{'x2': 1e-6}}, got {v!r}")
+            checked = {}
+            for state, a in v.items():
+                if not isinstance(state, str):
+                    raise ValueError(f"atol_states: state names are strings, got {state!r}")
+                if isinstance(a, bool) or not isinstance(a, (int, float, np.integer, np.floating)) or np.ndim(a) != 0:
+                    raise ValueError(f"atol_states.{state}: expected a number, got {a!r}")
+                if not np.isfinite(a):
+                    raise ValueError(f"atol_states.{state} = {float(a):g}: must be in (0, 1)")
+                checked[state] = float(a)
+            v = checked
         elif key == "window":
             if not (isinstance(v, (tuple, list)) and len(v) == 2):
                 raise ValueError(f"window: expected (t0, t1) (either may be None), got {v!r}")
@@ -129,7 +143,8 @@ def _overrides(overrides: Dict[str, Any]) -> str:
 
 
 def run(name: Any, *, t_end: Optional[float] = None, integrator: Optional[str] = None,
-        rtol: Optional[float] = None, atol: Optional[float] = None, dt: Optional[float] = None,
+        rtol: Optional[float] = None, atol: Optional[float] = None,
+        atol_states: Optional[Mapping[str, float]] = None, dt: Optional[float] = None,
         dt_out: Optional[float] = None, sample_time: Optional[float] = None,
         max_step: Optional[float] = None, max_steps: Optional[int] = None, kernels: Optional[str] = None,
         stick_slip: Optional[str] = None, saturation: Optional[str] = None,
@@ -153,6 +168,10 @@ def run(name: Any, *, t_end: Optional[float] = None, integrator: Optional[str] =
         sign of ``u_unsat - limit``) or ``"events"`` (the limit crossings located by CVODE root
         finding, and a state that both sides push onto a limit slides along it, Filippov's
         solution; continuous controller, CVODE). See docs/control.md.
+    atol_states : dict, optional
+        Absolute tolerances of named plant states (the trace's state columns), used as given in
+        place of ``atol``, e.g. ``{"x2": 1e-6}``; cvode and dop853 only. The tolerances a run used
+        are ``trace.solver["atol_per_state"]``. See docs/integrators.md.
     window : (t0, t1), optional
         Metrics window [s]; either end may be None (the loop's default, or t_end).
     progress : bool
@@ -176,7 +195,8 @@ def run(name: Any, *, t_end: Optional[float] = None, integrator: Optional[str] =
         The integrator failed; the message says when and why.
     """
     text, is_desc = _loop_arg(name)
-    options = _options(dict(t_end=t_end, integrator=integrator, rtol=rtol, atol=atol, dt=dt, dt_out=dt_out,
+    options = _options(dict(t_end=t_end, integrator=integrator, rtol=rtol, atol=atol, atol_states=atol_states,
+                            dt=dt, dt_out=dt_out,
                             sample_time=sample_time, max_step=max_step, max_steps=max_steps, kernels=kernels,
                             stick_slip=stick_slip, saturation=saturation, window=window))
     bar, update = None, None

@@ -13,6 +13,7 @@
 #include "frictionctl/integrate/cvode.hpp"
 #include "frictionctl/integrate/rk4.hpp"
 #include "frictionctl/integrate/dop853.hpp"
+#include "frictionctl/integrate/dop853_failure.hpp"
 #include "plant_binding.hpp"
 
 namespace py = pybind11;
@@ -236,15 +237,8 @@ py::tuple run(const Plant& plant, const Request& r) {
       while (ode.t() < r.t[k]) {
         const fc::Dop853Status st = ode.step(r.t.back());
         if (st != fc::Dop853Status::ok) {
-          const std::string why = st == fc::Dop853Status::stiff
-                                      ? "the problem became stiff at t=" + std::to_string(ode.stiff_time()) +
-                                            " (|h lambda| > 6.1 on 15 tested steps); use method='cvode'"
-                                      : std::string(fc::to_string(st)) + " at t=" + std::to_string(ode.t()) +
-                                            (st == fc::Dop853Status::too_much_work
-                                                 ? " (max_steps = " + std::to_string(r.opt.max_steps) +
-                                                       " before the output at t=" + std::to_string(r.t[k]) + ")"
-                                                 : std::string());
-          throw fc::CvodeError("DOP853: " + why, ode.t(), 0, "DOP853_FAILED");
+          throw fc::CvodeError(fc::dop853_failure(st, ode, r.t[k], r.opt.max_steps, "method='cvode'"), ode.t(), 0,
+                               "DOP853_FAILED");
         }
         if (ode.t() < r.t[k]) settle();
       }

@@ -87,3 +87,24 @@ TEST_CASE("sim: closed-loop Jacobian sees that a saturated input does not depend
   CHECK(J(2, 4) == 0.0);
   CHECK(J(2, 2) == doctest::Approx(-100.0));
 }
+
+TEST_CASE("sim: the transition log stops transitions that pile up at one instant, and says so") {
+  fc::sim_detail::TransitionLog log;
+  // 51 transitions at t = 2 (within 1e-12 relative) are accepted, the 52nd is refused
+  for (int k = 0; k <= 50; ++k) CHECK(log.add(2.0 + k * 1e-13, k % 2 ? "stick" : "slide+"));
+  CHECK_FALSE(log.add(2.0, "stick"));
+  CHECK(log.count() == 52);
+  CHECK(log.accumulation_failure("stick/slip", 2.0, "; detail", "use stick_slip = band") ==
+        "cvode: stick/slip events accumulate at t = 2 (52 transitions, 51 at this instant; detail); "
+        "use stick_slip = band");
+  // transitions spread in time never trip the instant guard; the log keeps the first 10 000
+  fc::sim_detail::TransitionLog spread;
+  for (int k = 0; k < 20000; ++k) REQUIRE(spread.add(1e-3 * k, "free"));
+  const auto s = spread.summary();
+  CHECK(s["transitions"] == 20000);
+  CHECK(s["log"].size() == 10000);
+  CHECK(s["log_truncated"] == true);
+  CHECK(spread.accumulation_failure("actuator-limit", 20.0, ", the last to free", "use saturation = switch") ==
+        "cvode: actuator-limit events accumulate at t = 20 (20000 transitions, the last to free); "
+        "use saturation = switch");
+}

@@ -69,7 +69,7 @@ def test_dop853_keeps_the_chapters_claims_on_the_coulomb_mass():
 @pytest.mark.parametrize("name,kwargs", [("induction-motor", {}),
                                          ("coulomb-mass", {"friction": {"model": "lugre"}})])
 def test_stiff_loops_are_refused_with_the_time_and_the_way_out(name, kwargs):
-    with pytest.raises(fc.SolverError, match=r"dop853: the loop became stiff at t = [0-9.]+ .*use integrator = cvode"):
+    with pytest.raises(fc.SolverError, match=r"dop853: the system became stiff at t = [0-9.]+ .*use integrator = cvode"):
         fc.run(name, integrator="dop853", **kwargs)
 
 

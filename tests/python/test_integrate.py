@@ -1,4 +1,6 @@
 """fc.integrate: methods, inputs, statistics and the documented errors."""
+import re
+
 import numpy as np
 import pytest
 
@@ -187,8 +189,21 @@ def test_dop853_matches_the_exact_solution_and_reports_its_work():
 
 
 def test_dop853_on_the_stiff_motor_says_so():
-    with pytest.raises(fc.IntegrationError, match=r"DOP853: the problem became stiff at t=.*use method='cvode'"):
+    with pytest.raises(fc.IntegrationError, match=r"dop853: the system became stiff at t = .*use method='cvode'"):
         fc.integrate(fc.InductionMotor(), None, np.linspace(0, 1, 11), u=6.0, d=0.8, method="dop853")
+
+
+def test_dop853_out_of_steps_names_the_budget_and_the_next_output():
+    # 3 steps cannot cover an output interval of 1 s at rtol 1e-10: the message says how many
+    # steps were allowed, where it stopped and which output it was heading for
+    t = np.linspace(0, 5, 6)
+    with pytest.raises(fc.IntegrationError,
+                       match=r"dop853: too much work at t = [0-9.e-]+: 3 steps \(max_steps\) did not reach "
+                             r"the next output at t = 1 \(next step [0-9.e-]+\); raise max_steps, or use "
+                             r"method='cvode' if the system is stiff") as err:
+        fc.integrate(decay_plant(), None, t, method="dop853", rtol=1e-10, atol=1e-12, max_steps=3)
+    stopped = float(re.search(r"at t = ([0-9.e-]+):", str(err.value)).group(1))
+    assert 0.0 < stopped < 1.0
 
 
 def test_dop853_python_exception_in_an_input_propagates():

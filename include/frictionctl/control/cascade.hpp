@@ -162,8 +162,7 @@ class Cascade : public SampledForm<Cascade<Scalar, N>, Scalar, N, 2 * N, Cascade
       }
     }
     out.u = limited(out.u_unsat, p_.u_min, p_.u_max, lm);
-    out.saturated = lm.side == LimitSide::automatic ? out.u != out.u_unsat
-                                                     : lm.side != LimitSide::free;
+    out.saturated = is_saturated(out.u, out.u_unsat, lm);
     dxc(2 * N - 1) = p_.observer ? obs_[N - 1].dw(xc(2 * N - 1), y(N - 1), out.u) - known(N - 1) : Scalar(0);
     if (p_.anti_windup && lm.side == LimitSide::automatic && out.saturated) {
       for (int i = 0; i < N; ++i)

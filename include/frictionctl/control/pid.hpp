@@ -77,7 +77,7 @@ class Pid : public SampledForm<Pid<Scalar, N>, Scalar, N, 1, PidOutput<Scalar>> 
     out.derr = y(1) - dr;
     out.u_unsat = -(p_.kp * out.err + p_.ki * xc(0) + p_.kd * out.derr);
     out.u = limited(out.u_unsat, p_.u_min, p_.u_max, lm);
-    out.saturated = lm.side == LimitSide::automatic ? out.u != out.u_unsat : lm.side != LimitSide::free;
+    out.saturated = is_saturated(out.u, out.u_unsat, lm);
     if (lm.side == LimitSide::automatic) {
       const bool freeze = p_.anti_windup && winds_up(out.u_unsat, p_.u_min, p_.u_max, -p_.ki * out.err);
       dxc(0) = freeze ? Scalar(0) : out.err;

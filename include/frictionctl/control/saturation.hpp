@@ -51,6 +51,13 @@ constexpr Scalar limited(Scalar u_unsat, Scalar u_min, Scalar u_max, const Limit
   }
 }
 
+/// Whether a controller reports its input as saturated: under `automatic`, when the limits changed
+/// u; under a fixed side, when the simulator holds it at a limit (not while `free`).
+template <typename Scalar>
+constexpr bool is_saturated(Scalar u, Scalar u_unsat, const LimitMode<Scalar>& m) noexcept {
+  return m.side == LimitSide::automatic ? u != u_unsat : m.side != LimitSide::free;
+}
+
 /// The factor on an integral's rate under conditional integration and limit mode m: 1 (runs),
 /// 0 (frozen) or, at a limit, windup_scale for an integral whose contribution du_dt winds it up.
 template <typename Scalar>

@@ -89,7 +89,7 @@ class SuperTwisting : public SampledForm<SuperTwisting<Scalar, N>, Scalar, N, 1,
     out.s = surface(y, r, dr);
     out.u_unsat = proportional(out.s) + xc(0);
     out.u = limited(out.u_unsat, p_.u_min, p_.u_max, lm);
-    out.saturated = lm.side == LimitSide::automatic ? out.u != out.u_unsat : lm.side != LimitSide::free;
+    out.saturated = is_saturated(out.u, out.u_unsat, lm);
     const Scalar rate = -p_.k2 * sign(out.s);
     if (lm.side == LimitSide::automatic)
       dxc(0) = p_.anti_windup && winds_up(out.u_unsat, p_.u_min, p_.u_max, rate) ? Scalar(0) : rate;

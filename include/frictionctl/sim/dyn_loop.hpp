@@ -561,16 +561,27 @@ class DynLoop {
     }
   };
   LimitRates limit_rates(double t, const State& X) const {
-    LimitMode<double> m = ctrl_.limit_mode();
     State F0, F1;
-    m.windup_scale = 0.0;
-    field(t, X, m, F0);
-    m.windup_scale = 1.0;
-    field(t, X, m, F1);
+    limit_fields(t, X, F0, F1);
     return {limit_rate(t, X, F0), limit_rate(t, X, F1)};
   }
 
  private:
+  /// The fields at the stored limit side with the winding integrals frozen (F0) and running (F1).
+  /// u is the limit in both, so the plant's rates are computed once and only the controller's
+  /// differ.
+  void limit_fields(double t, const State& X, State& F0, State& F1) const
+      noexcept(noexcept(std::declval<const Plant&>().deriv(std::declval<const PlantState&>(), 0.0, 0.0,
+                                                             std::declval<PlantState&>()))) {
+    LimitMode<double> m = ctrl_.limit_mode();
+    m.windup_scale = 0.0;
+    field(t, X, m, F0);
+    F1 = F0;
+    m.windup_scale = 1.0;
+    double r, dr;
+    ref_.eval(t, r, dr);
+    ctrl_.evaluate(t, X.data() + nx, measure(X.template head<nx>()), r, dr, F1.data() + nx, m);
+  }
   /// ds/dt along the field F at (t, X), by a second-order forward difference of the law along
   /// the field (forward: at a restart the time before it may lie across a signal's event).
   double limit_rate(double t, const State& X, const State& F) const noexcept {
@@ -581,13 +592,11 @@ class DynLoop {
   }
   /// The Filippov field while sliding along a limit: the saturated field with the winding
   /// integrals at the fraction of their rate that keeps u_unsat on the limit.
-  void sliding_deriv(double t, const State& X, State& dX) const {
-    LimitMode<double> m = ctrl_.limit_mode();
+  void sliding_deriv(double t, const State& X, State& dX) const
+      noexcept(noexcept(std::declval<const Plant&>().deriv(std::declval<const PlantState&>(), 0.0, 0.0,
+                                                             std::declval<PlantState&>()))) {
     State F1;
-    m.windup_scale = 0.0;
-    field(t, X, m, dX);
-    m.windup_scale = 1.0;
-    field(t, X, m, F1);
+    limit_fields(t, X, dX, F1);
     const double a = LimitRates{limit_rate(t, X, dX), limit_rate(t, X, F1)}.fraction();
     dX += a * (F1 - dX);
   }

@@ -4,6 +4,7 @@
 
 #include <atomic>
 #include <memory>
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -21,6 +22,9 @@ struct RunOptions {
   std::optional<std::string> integrator;  ///< "cvode", "dop853" or "rk4"
   std::optional<double> rtol;         ///< CVODE relative tolerance
   std::optional<double> atol;         ///< CVODE absolute tolerance (all components)
+  /// Absolute tolerances of named plant states (cvode, dop853), used as given in place of atol
+  /// (and of the friction states' scaling of it); the other states keep theirs.
+  std::optional<std::map<std::string, double>> atol_states;
   std::optional<double> dt;           ///< RK4 step [s] (at most; steps end at output and event times)
   std::optional<double> dt_out;       ///< output grid spacing of the trace [s]
   std::optional<double> sample_time;  ///< controller sample time Ts [s]; 0 = continuous controller
@@ -44,6 +48,7 @@ struct RunSettings {
   std::string integrator;
   double rtol = 0.0, atol = 0.0, dt = 0.0, dt_out = 0.0, sample_time = 0.0, max_step = 0.0;
   long max_steps = 0;
+  std::map<std::string, double> atol_states;  ///< named plant states' absolute tolerances (none: empty)
   std::string kernels, stick_slip, saturation;
   double window_t0 = 0.0, window_t1 = 0.0;
   std::string window_note;  ///< set when the loop's default window did not fit t_end and was widened

@@ -29,6 +29,7 @@
 #include "frictionctl/friction/coulomb.hpp"
 #include "frictionctl/integrate/cvode.hpp"
 #include "frictionctl/integrate/dop853.hpp"
+#include "frictionctl/integrate/dop853_failure.hpp"
 #include "frictionctl/integrate/rk4.hpp"
 #include "frictionctl/io/params_io.hpp"
 #include "frictionctl/io/trace.hpp"
@@ -177,6 +178,14 @@ class TransitionLog {
     return true;
   }
   long count() const noexcept { return n_; }
+  /// The run's failure after add() returned false: when, how many, and `detail` (what the
+  /// transitions were) and `remedy` (what to do).
+  std::string accumulation_failure(const std::string& what, double t, const std::string& detail,
+                                   const std::string& remedy) const {
+    return "cvode: " + what + " events accumulate at t = " + io::format_number(t) + " (" + std::to_string(n_) +
+           " transitions" + (at_same_time_ > 50 ? ", " + std::to_string(at_same_time_) + " at this instant" : "") +
+           detail + "); " + remedy;
+  }
   nlohmann::json summary() const {
     return {{"transitions", n_}, {"log", log_}, {"log_truncated", n_ > static_cast<long>(log_.size())}};
   }
@@ -256,9 +265,8 @@ class StickSlipTracker {
  private:
   void log(double t, StictionMode m) {
     if (!log_.add(t, mode_name(m)))
-      throw SolverFailure("cvode: stick/slip events accumulate at t = " + std::to_string(t) + " (" +
-                          std::to_string(log_.count()) +
-                          " transitions; the applied force stays at the breakaway level Fs?); use stick_slip = band");
+      throw SolverFailure(log_.accumulation_failure("stick/slip", t, "; the applied force stays at the breakaway level Fs?",
+                                                    "use stick_slip = band"));
   }
 
   Loop& live_;
@@ -411,9 +419,9 @@ class LimitTracker {
 
   void log(double t, LimitPhase m) {
     if (!log_.add(t, limit_phase_name(m)))
-      throw SolverFailure("cvode: actuator-limit events accumulate at t = " + io::format_number(t) + " (" +
-                          std::to_string(log_.count()) + " transitions, the last to " + limit_phase_name(m) +
-                          "); use saturation = switch");
+      throw SolverFailure(log_.accumulation_failure("actuator-limit", t,
+                                                    std::string(", the last to ") + limit_phase_name(m),
+                                                    "use saturation = switch"));
   }
 
   Loop& live_;
@@ -518,28 +526,6 @@ inline nlohmann::json dop853_stats_json(const Dop853Stats& st) {
           {"rhs_evals", st.rhs_evals}, {"dense_steps", st.dense_steps}, {"restarts", st.restarts}};
 }
 
-/// A DOP853 failure as one line: when, what, and what to do.
-template <typename Solver>
-std::string dop853_failure(Dop853Status st, const Solver& ode, double t_next, const RunSettings& opt) {
-  const std::string at = "dop853: " + std::string(to_string(st)) + " at t = " + io::format_number(ode.t());
-  switch (st) {
-    case Dop853Status::too_much_work:
-      return at + ": " + std::to_string(opt.max_steps) + " steps (max_steps) did not reach the next output at t = " +
-             io::format_number(t_next) + " (next step " + io::format_number(ode.next_step()) +
-             "); raise max_steps, or use integrator = cvode if the loop is stiff";
-    case Dop853Status::stiff:
-      return "dop853: the loop became stiff at t = " + io::format_number(ode.stiff_time()) + " (|h lambda| = " +
-             io::format_number(ode.stiffness_estimate()) +
-             " > 6.1 on 15 tested steps: an explicit method would need tiny steps); use integrator = cvode";
-    case Dop853Status::non_finite:
-      return at + ": the right-hand side stayed non-finite while the step shrank to " +
-             io::format_number(ode.next_step());
-    default:
-      return at + ": the step shrank below the resolution of t (a discontinuity or a singularity of the "
-                  "loop there?); use integrator = cvode, or rk4 with a fixed step";
-  }
-}
-
 inline nlohmann::json stats_json(const CvodeStats& s) {
   return {{"steps", s.steps},
           {"rhs_evals", s.rhs_evals},
@@ -618,11 +604,30 @@ RunResult simulate(const Loop& loop, const typename Loop::PlantState& x0, const 
   std::vector<std::string> names{"t"};
   // A state named "" has no column: the unused element states of a multi-element friction model.
   bool column[nx];
+  std::vector<std::string> state_name(static_cast<std::size_t>(nx));
   for (int i = 0; i < nx; ++i) {
     const std::string n = i < static_cast<int>(spec.state_names.size()) ? spec.state_names[i] : "x" + std::to_string(i + 1);
     column[i] = !n.empty();
     if (column[i]) names.push_back(n);
+    state_name[static_cast<std::size_t>(i)] = n;
   }
+  // Named plant states' absolute tolerances (options.atol_states): checked before anything runs.
+  std::vector<std::pair<std::size_t, double>> atol_set;
+  for (const auto& [state, a] : opt.atol_states) {
+    const auto it = state.empty() ? state_name.end() : std::find(state_name.begin(), state_name.end(), state);
+    if (it == state_name.end()) {
+      std::string known;
+      for (std::size_t j = 1; j < names.size(); ++j) known += (j > 1 ? ", " : "") + names[j];
+      throw std::invalid_argument("atol_states." + state + ": not a state of this plant; its states are " + known);
+    }
+    atol_set.emplace_back(static_cast<std::size_t>(it - state_name.begin()), a);
+  }
+  // CVODE's and DOP853's absolute tolerance per state, for a state vector of n (the plant's first).
+  auto atol_for = [&](int n) {
+    std::vector<double> a = sim_detail::atol_vector(loop.plant(), opt.atol, n);
+    for (const auto& [k, value] : atol_set) a[k] = value;
+    return a;
+  };
   for (const char* c : {"r", "e", "u", "u_unsat", "F", "d", "active"}) names.emplace_back(c);
   for (int i = 1; i < nl; ++i) names.push_back("r" + std::to_string(i + 1));
   for (int i = 0; i < nl; ++i) names.push_back("eta" + std::to_string(i + 1));
@@ -789,7 +794,7 @@ RunResult simulate(const Loop& loop, const typename Loop::PlantState& x0, const 
       // event time ends a step exactly: the outputs before it come from the step's dense output,
       // the event is handled, and the integrator restarts there.
       auto f = [&live](double t, const X& x, X& dx) { live.deriv(t, x, dx); };
-      const auto atol = sim_detail::dop853_atol<X>(sim_detail::atol_vector(loop.plant(), opt.atol, static_cast<int>(X0.size())));
+      const auto atol = sim_detail::dop853_atol<X>(atol_for(static_cast<int>(X0.size())));
       Dop853<decltype(f), X> ode(f, 0.0, X0, atol, sim_detail::dop853_options(opt));
       auto next_stop = [&] { return ev < events.size() ? events[ev] : opt.t_end; };
       std::size_t k = 1;
@@ -808,7 +813,8 @@ RunResult simulate(const Loop& loop, const typename Loop::PlantState& x0, const 
       while (k <= n_out) {
         const double stop = next_stop();
         const Dop853Status st = ode.step(stop);
-        if (st != Dop853Status::ok) throw SolverFailure(sim_detail::dop853_failure(st, ode, out_time(k), opt));
+        if (st != Dop853Status::ok)
+          throw SolverFailure(dop853_failure(st, ode, out_time(k), opt.max_steps, "integrator = cvode"));
         flush(false);
         bool restart = false;
         X Xs = ode.state();
@@ -829,10 +835,10 @@ RunResult simulate(const Loop& loop, const typename Loop::PlantState& x0, const 
       solver["stats"] = sim_detail::dop853_stats_json(st);
       solver["rtol"] = opt.rtol;
       solver["atol"] = opt.atol;
-      solver["atol_per_state"] = sim_detail::atol_vector(loop.plant(), opt.atol, static_cast<int>(X0.size()));
+      solver["atol_per_state"] = atol_for(static_cast<int>(X0.size()));
     } else {
       CvodeOptions co = sim_detail::cvode_options(opt);
-      co.atol_vec = sim_detail::atol_vector(loop.plant(), opt.atol, static_cast<int>(X0.size()));
+      co.atol_vec = atol_for(static_cast<int>(X0.size()));
       sim_detail::LoopRhs<Loop> rhs{&live};
       rhs.stick_slip_roots = exact;
       rhs.mode_roots = friction_mode_root_count<typename Loop::PlantType>();
@@ -981,11 +987,11 @@ RunResult simulate(const Loop& loop, const typename Loop::PlantState& x0, const 
     if (settle_friction_modes(loop.plant(), x)) ++mode_switches;
     if (opt.integrator == "cvode") {
       CvodeOptions co = sim_detail::cvode_options(opt);
-      co.atol_vec = sim_detail::atol_vector(loop.plant(), opt.atol, static_cast<int>(x.size()));
+      co.atol_vec = atol_for(static_cast<int>(x.size()));
       ode.emplace(sim_detail::HeldRhs<Loop>{&loop, &u}, 0.0, x, co);
       sim_detail::set_friction_mode_roots<CvodeOde<sim_detail::HeldRhs<Loop>>, typename Loop::PlantType>(*ode);
     } else if (opt.integrator == "dop853") {
-      const auto atol = sim_detail::dop853_atol<PX>(sim_detail::atol_vector(loop.plant(), opt.atol, static_cast<int>(x.size())));
+      const auto atol = sim_detail::dop853_atol<PX>(atol_for(static_cast<int>(x.size())));
       dop.emplace(sim_detail::HeldRhs<Loop>{&loop, &u}, 0.0, x, atol, sim_detail::dop853_options(opt));
     }
     double t = 0.0;
@@ -1031,7 +1037,8 @@ RunResult simulate(const Loop& loop, const typename Loop::PlantState& x0, const 
         dop->reset_work();
         while (before(dop->t(), tb)) {
           const Dop853Status st = dop->step(t_break);
-          if (st != Dop853Status::ok) throw SolverFailure(sim_detail::dop853_failure(st, *dop, tb, opt));
+          if (st != Dop853Status::ok)
+            throw SolverFailure(dop853_failure(st, *dop, tb, opt.max_steps, "integrator = cvode"));
           if (before(dop->t(), tb)) settle();
         }
         dop->interpolate(std::min(tb, dop->t()), x);
@@ -1079,6 +1086,11 @@ RunResult simulate(const Loop& loop, const typename Loop::PlantState& x0, const 
       }
       if (!x.allFinite()) throw SolverFailure("state became non-finite before t = " + std::to_string(tk));
       record(tk, x, make_probe(tk));
+    }
+    if (ode || dop) {  // the plant's tolerances between samples (the controller's states are held)
+      solver["rtol"] = opt.rtol;
+      solver["atol"] = opt.atol;
+      solver["atol_per_state"] = atol_for(static_cast<int>(x.size()));
     }
     if (ode) {
       const CvodeStats st = ode->stats();
