@@ -679,7 +679,61 @@ def bench_chained(repeat, lines):
     lines.append("")
 
 
-SECTIONS = ("scenarios", "peers", "step", "loop-rhs", "chained", "memory", "sweep")
+def bench_precision(repeat, lines):
+    """Issue #17, "same accuracy": the motor's work against its error, ours and the numba LSODA peer's,
+    over a range of tolerances, so that the two are compared where their errors are equal rather
+    than at equal settings."""
+    name = "induction-motor"
+    P = peers.params_of(fc.describe(name))
+    nb = peers.numba_peer()
+    ref = fc.run(name, rtol=1e-11, atol=1e-14)
+    t = np.asarray(ref.t)
+    scale = float(np.max(np.abs(ref.x1)))
+    Yr, ok_r, msg_r, _ = peers.run_numba(name, P, t, 1e-11, 1e-14, nb=nb)
+    ref_check = f"{float(np.max(np.abs(Yr[:, 0] - ref.x1))) / scale:.1e}" if ok_r else msg_r
+    lines += ["### Work against error: the motor (issue #17)", "",
+              f"`{name}`, 100 s, at rtol 1e-5 ... 1e-8 with atol = rtol / 1000: frictionctl as the preset "
+              "(the LuGre state's atol scaled by Fs/sigma0), frictionctl with the velocity's atol at rtol "
+              "(`atol_states={'x2': rtol}`), and the numba peer under numbalsoda's LSODA (one scalar atol). "
+              "Error: max |x1 - x1_ref| on the output grid over max |x1_ref|, against frictionctl at rtol 1e-11, "
+              f"atol 1e-14 (the peer at those tolerances is {ref_check} from that reference). Wall times: "
+              f"medians of at least {repeat} alternating rounds. The last column is the peer's wall time at our "
+              "row's error, interpolated log-log between the two peer rows that bracket it (blank outside "
+              "their range), over ours.", "",
+              "| rtol | frictionctl [s] | error | with x2 atol = rtol [s] | error | numbalsoda LSODA [s] | error | "
+              "LSODA at our error / ours (preset, x2) |",
+              "|---|---|---|---|---|---|---|---|"]
+    rows = []
+    for rtol in (1e-5, 1e-6, 1e-7, 1e-8):
+        atol = rtol * 1e-3
+        res = _alternate([("ours", lambda: fc.run(name, rtol=rtol, atol=atol)),
+                          ("x2", lambda: fc.run(name, rtol=rtol, atol=atol, atol_states={"x2": rtol})),
+                          ("lsoda", lambda: peers.run_numba(name, P, t, rtol, atol, nb=nb))], repeat)
+        err = {k: float(np.max(np.abs(res[k][1].x1 - ref.x1))) / scale for k in ("ours", "x2")}
+        Y, ok, msg, _ = res["lsoda"][1]
+        err["lsoda"] = float(np.max(np.abs(Y[:, 0] - ref.x1))) / scale if ok else math.nan
+        rows.append((rtol, {k: res[k][0] for k in res}, err))
+    peer = [(r[2]["lsoda"], r[1]["lsoda"]) for r in rows if math.isfinite(r[2]["lsoda"])]
+
+    def peer_wall_at(e):
+        for (e0, w0), (e1, w1) in zip(peer, peer[1:]):
+            if min(e0, e1) <= e <= max(e0, e1) and e0 != e1:
+                f = (math.log(e) - math.log(e0)) / (math.log(e1) - math.log(e0))
+                return math.exp(math.log(w0) + f * (math.log(w1) - math.log(w0)))
+        return None
+
+    for rtol, w, e in rows:
+        ratios = []
+        for k in ("ours", "x2"):
+            pw = peer_wall_at(e[k])
+            ratios.append(f"{pw / w[k]:.2f}x" if pw else "")
+        lines.append(f"| {rtol:g} | {w['ours']:.4f} | {e['ours']:.1e} | {w['x2']:.4f} | {e['x2']:.1e} | "
+                     f"{w['lsoda']:.4f} | {e['lsoda']:.1e} | {', '.join(r or '-' for r in ratios)} |")
+        print(lines[-1], flush=True)
+    lines.append("")
+
+
+SECTIONS = ("scenarios", "peers", "step", "loop-rhs", "chained", "memory", "sweep", "precision")
 
 
 def main():
@@ -715,6 +769,8 @@ def main():
         bench_memory(lines)
     if "sweep" in only:
         bench_sweep(args.repeat, lines)
+    if "precision" in only:
+        bench_precision(args.repeat, lines)
     text = "\n".join(lines)
     print("\n" + text)
     if write:
