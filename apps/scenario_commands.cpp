@@ -168,8 +168,9 @@ RunOptions options_given(const ScenarioCommands& cmd, const CLI::App& r) {
     for (const auto& item : a.atol_states) {
       const auto eq = item.find('=');
       if (eq == std::string::npos || eq == 0)
-        throw InputError("--atol-state '" + item + "': expected NAME=VALUE, e.g. x2=1e-6");
+        throw InputError("--atol-state expects NAME=VALUE (e.g. x2=1e-6), got '" + item + "'");
       const std::string state = item.substr(0, eq);
+      if (m.count(state)) throw InputError("--atol-state: state '" + state + "' given twice");
       try {
         m[state] = io::parse_number(item.substr(eq + 1), ("atol_states." + state).c_str());
       } catch (const std::invalid_argument& e) {
@@ -254,7 +255,7 @@ int run_sweep_command(const ScenarioCommands& cmd, Scenario& s) {
       cmd.sweep->count("--jobs") ? cmd.jobs : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   try {
     s.validate();
-    (void)resolve_options(opt, s);
+    (void)atol_state_indices(resolve_options(opt, s).atol_states, s.state_names());
     desc = loop_description(s);
     for (const auto& g : cmd.grids) {
       const auto [k, v] = key_value(g, "--grid");

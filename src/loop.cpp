@@ -117,6 +117,10 @@ using PlantType = PlantInfo;
 }
 RunResult chained_run(const json&, const RunSettings&, RunControl*) { chained_needs_python(); }
 double chained_rhs_seconds(const json&, long, RunSettings) { chained_needs_python(); }
+std::vector<std::string> chained_state_names(const json& desc) {
+  const int n = desc.at("plant").at("n").get<int>();
+  return loop_detail::state_names(n, n, 0);
+}
 
 std::vector<PlantInfo>& plant_registry() {
   static std::vector<PlantInfo> t{
@@ -132,7 +136,7 @@ std::vector<PlantInfo>& plant_registry() {
       {param_type<loop_detail::ChainedSection>(
            "chained", "the chained form of eq. (7) with f(x, d) and g(x) in Python (fc.ChainedPlant; Python only)"),
        2, false, "", "whatever f(x, d) contains (the plant's Python drift terms)", {},
-       Runner{&chained_run, &chained_rhs_seconds}, "j"},
+       Runner{&chained_run, &chained_rhs_seconds, &chained_state_names}, "j"},
   };
   return t;
 }
@@ -872,6 +876,10 @@ class LoopScenario final : public Scenario {
   double rhs_seconds(long n, const RunOptions& opt) const override {
     const json d = normalize(desc_);
     return runner_for(d).rhs_seconds(d, n, resolve_options(opt, defaults()));
+  }
+  std::vector<std::string> state_names() const override {
+    const json d = normalize(desc_);
+    return runner_for(d).state_names(d);
   }
 
  private:

@@ -24,7 +24,10 @@ RunOptions& RunOptions::merge(const RunOptions& o) {
   take(integrator, o.integrator);
   take(rtol, o.rtol);
   take(atol, o.atol);
-  take(atol_states, o.atol_states);
+  if (o.atol_states) {  // per state: a later source sets its states and keeps the others'
+    if (!atol_states) atol_states.emplace();
+    for (const auto& [state, a] : *o.atol_states) (*atol_states)[state] = a;
+  }
   take(dt, o.dt);
   take(dt_out, o.dt_out);
   take(sample_time, o.sample_time);
@@ -143,6 +146,24 @@ RunSettings resolve_options(const RunOptions& request, const RunOptions& default
     throw std::invalid_argument("window = " + wtext + ": must be [t0, t1] with 0 <= t0 < t1 <= t_end = " +
                                 num(r.t_end));
   return r;
+}
+
+std::vector<std::pair<std::size_t, double>> atol_state_indices(const std::map<std::string, double>& atol_states,
+                                                               const std::vector<std::string>& names) {
+  std::vector<std::pair<std::size_t, double>> out;
+  for (const auto& [state, a] : atol_states) {
+    const auto it = state.empty() ? names.end() : std::find(names.begin(), names.end(), state);
+    if (it == names.end()) {
+      std::string known;
+      for (const auto& n : names)
+        if (!n.empty()) known += (known.empty() ? "" : ", ") + n;
+      throw std::invalid_argument(state.empty() ? "atol_states: a state name is empty; the states are " + known
+                                                : "atol_states." + state +
+                                                      ": not a state of this plant; its states are " + known);
+    }
+    out.emplace_back(static_cast<std::size_t>(it - names.begin()), a);
+  }
+  return out;
 }
 
 nlohmann::json options_to_json(const RunSettings& o) {

@@ -3044,6 +3044,8 @@ class Sensor:
         """
         seed of the noise generator (an integer) [-]
         """
+def _check_run_options(description: str, options: str) -> None:
+    ...
 def _describe(name_or_desc: str, is_desc: bool = False) -> str:
     ...
 def _normalize(arg0: str) -> str:

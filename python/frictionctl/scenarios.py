@@ -85,9 +85,13 @@ def _options(options: Dict[str, Any]) -> str:
                     raise ValueError(f"atol_states: state names are strings, got {state!r}")
                 if isinstance(a, bool) or not isinstance(a, (int, float, np.integer, np.floating)) or np.ndim(a) != 0:
                     raise ValueError(f"atol_states.{state}: expected a number, got {a!r}")
+                try:
+                    a = float(a)
+                except OverflowError:
+                    a = float("inf")
                 if not np.isfinite(a):
-                    raise ValueError(f"atol_states.{state} = {float(a):g}: must be in (0, 1)")
-                checked[state] = float(a)
+                    raise ValueError(f"atol_states.{state} = {a:g}: must be in (0, 1)")
+                checked[state] = a
             v = checked
         elif key == "window":
             if not (isinstance(v, (tuple, list)) and len(v) == 2):

@@ -183,6 +183,16 @@ void bind_sim(py::module_& m) {
     return fc::parse_condition(text).holds(parse_json(metrics));
   });
   m.def(
+      "_check_run_options",
+      [](const std::string& desc, const std::string& options_json) {
+        // A sweep's run options hold for every row: refused before any row runs, as the CLI does.
+        const auto s = fc::make_loop(parse_json(desc));
+        s->validate();
+        const fc::RunSettings r = fc::resolve_options(fc::options_from_json(parse_json(options_json), true), *s);
+        (void)fc::atol_state_indices(r.atol_states, s->state_names());
+      },
+      py::arg("description"), py::arg("options"));
+  m.def(
       "_sweep_expand",
       [](const std::string& desc, const std::string& spec_json) {
         const nlohmann::json j = parse_json(spec_json);

@@ -81,6 +81,8 @@ def test_sidecar_round_trip_and_sweep(tmp_path):
     ({"x2": 0.0}, "atol_states.x2 = 0: must be in (0, 1)"),
     ({"x2": float("nan")}, "atol_states.x2 = nan: must be in (0, 1)"),
     ({"x2": "small"}, "atol_states.x2: expected a number, got 'small'"),
+    ({"x2": 10 ** 400}, "atol_states.x2 = inf: must be in (0, 1)"),
+    ({"": 1e-6}, "atol_states: a state name is empty; the states are x1, x2, x3, z"),
     (1e-6, "atol_states: expected a dict of state names and tolerances"),
 ])
 def test_wrong_values_are_refused_naming_the_field(value, message):
@@ -111,7 +113,9 @@ def test_cli(cli, tmp_path):
     assert json.loads(again.with_suffix(".json").read_text())["options"]["atol_states"] == {"x2": 1e-6, "z": 1e-12}
     assert again.read_text() == out.read_text()
     for args, line in [
-        (["--atol-state", "x2"], "frictionctl: error: --atol-state 'x2': expected NAME=VALUE, e.g. x2=1e-6"),
+        (["--atol-state", "x2"], "frictionctl: error: --atol-state expects NAME=VALUE (e.g. x2=1e-6), got 'x2'"),
+        (["--atol-state", "x2=1e-6", "--atol-state", "x2=1e-7"],
+         "frictionctl: error: --atol-state: state 'x2' given twice"),
         (["--atol-state", "v=1e-6"],
          "frictionctl: error: atol_states.v: not a state of this plant; its states are x1, x2, x3, z"),
         (["--atol-state", "x2=2"], "frictionctl: error: atol_states.x2 = 2: must be in (0, 1)"),
@@ -120,3 +124,34 @@ def test_cli(cli, tmp_path):
         code, _, err = cli("run", "induction-motor", "--t-end", "0.1", *args, "-o", bad)
         assert code == 2 and not bad.exists() and not bad.with_suffix(".json").exists()
         assert err.strip().splitlines() == [line]
+
+
+def test_a_later_source_sets_its_states_and_keeps_the_others(cli, tmp_path):
+    # the loop's options (here from a trace) and the run's: merged per state
+    tr = fc.run("induction-motor", t_end=0.5, atol_states={"x2": 1e-6})
+    both = fc.run(tr.loop, t_end=0.5, atol_states={"z": 1e-12})
+    assert both.options["atol_states"] == {"x2": 1e-6, "z": 1e-12}
+    assert both.solver["atol_per_state"][1] == 1e-6 and both.solver["atol_per_state"][3] == 1e-12
+    over = fc.run(tr.loop, t_end=0.5, atol_states={"x2": 1e-7})
+    assert over.options["atol_states"] == {"x2": 1e-7}
+    # the CLI: a --config's and the command line's
+    out = tmp_path / "a.csv"
+    assert cli("run", "induction-motor", "--t-end", "0.5", "--atol-state", "x2=1e-6", "-q", "-o", out)[0] == 0
+    again = tmp_path / "b.csv"
+    code, _, err = cli("run", "induction-motor", "--config", out.with_suffix(".json"), "--atol-state", "z=1e-12",
+                       "-q", "-o", again)
+    assert code == 0, err
+    assert json.loads(again.with_suffix(".json").read_text())["options"]["atol_states"] == {"x2": 1e-6, "z": 1e-12}
+
+
+def test_a_sweep_refuses_an_unknown_state_before_any_run(cli, tmp_path):
+    out = tmp_path / "s.csv"
+    code, _, err = cli("sweep", "coulomb-mass", "--grid", "plant.m=0.9,1.1", "--t-end", "1", "--atol-state", "v=1e-6",
+                       "-o", out)
+    assert code == 2 and not out.exists() and not out.with_suffix(".json").exists()
+    assert err.strip().splitlines() == ["frictionctl: error: atol_states.v: not a state of this plant; its states are x1, x2"]
+    # fc.sweep too, as it refuses every run option that no row could use
+    with pytest.raises(ValueError, match=r"^atol_states.v: not a state of this plant; its states are x1, x2$"):
+        fc.sweep("coulomb-mass", grid={"plant.m": [0.9, 1.1]}, t_end=1.0, atol_states={"v": 1e-6}, jobs=1)
+    with pytest.raises(ValueError, match=r"^integrator = 'rk5': must be one of cvode, dop853, rk4$"):
+        fc.sweep("coulomb-mass", grid={"plant.m": [0.9, 1.1]}, t_end=1.0, integrator="rk5", jobs=1)

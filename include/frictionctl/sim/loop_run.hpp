@@ -169,6 +169,8 @@ struct PlantRunner {
     return loop;
   }
 
+  static std::vector<std::string> state_names(const json& desc) { return plant_state_names(make_plant(desc)); }
+
   static SimSpec spec(const Plant& plant, RunControl* control = nullptr) {
     return SimSpec{plant_state_names(plant), {}, control};
   }
@@ -209,11 +211,12 @@ struct PlantRunner {
 struct Runner {
   RunResult (*run)(const json& desc, const RunSettings& opt, RunControl* control) = nullptr;
   double (*rhs_seconds)(const json& desc, long n, RunSettings opt) = nullptr;
+  std::vector<std::string> (*state_names)(const json& desc) = nullptr;
 };
 
 template <typename Plant>
 Runner runner_of() {
-  return Runner{&PlantRunner<Plant>::run, &PlantRunner<Plant>::rhs_seconds};
+  return Runner{&PlantRunner<Plant>::run, &PlantRunner<Plant>::rhs_seconds, &PlantRunner<Plant>::state_names};
 }
 
 /// A runner per friction model name, for a plant with a friction template.

@@ -106,7 +106,15 @@ class Scenario {
   /// the continuous controller; up to 128 Ki calls in blocks spread over the run): the unit by
   /// which benchmarks measure integrator overhead.
   virtual double rhs_seconds(long n, const RunOptions& opt) const = 0;
+  /// The plant's state names, in state order ("" for a state without a trace column).
+  virtual std::vector<std::string> state_names() const = 0;
 };
+
+/// Where each state of options.atol_states sits in the plant state: `names` as SimSpec's (one per
+/// state, "" for one without a column). Throws std::invalid_argument for a name that is empty or
+/// not a state, listing the states.
+std::vector<std::pair<std::size_t, double>> atol_state_indices(const std::map<std::string, double>& atol_states,
+                                                               const std::vector<std::string>& names);
 
 /// Names of the built-in scenarios, in the chapter's order.
 std::vector<std::string> scenario_names();

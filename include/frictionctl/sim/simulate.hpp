@@ -612,16 +612,7 @@ RunResult simulate(const Loop& loop, const typename Loop::PlantState& x0, const 
     state_name[static_cast<std::size_t>(i)] = n;
   }
   // Named plant states' absolute tolerances (options.atol_states): checked before anything runs.
-  std::vector<std::pair<std::size_t, double>> atol_set;
-  for (const auto& [state, a] : opt.atol_states) {
-    const auto it = state.empty() ? state_name.end() : std::find(state_name.begin(), state_name.end(), state);
-    if (it == state_name.end()) {
-      std::string known;
-      for (std::size_t j = 1; j < names.size(); ++j) known += (j > 1 ? ", " : "") + names[j];
-      throw std::invalid_argument("atol_states." + state + ": not a state of this plant; its states are " + known);
-    }
-    atol_set.emplace_back(static_cast<std::size_t>(it - state_name.begin()), a);
-  }
+  const auto atol_set = atol_state_indices(opt.atol_states, state_name);
   // CVODE's and DOP853's absolute tolerance per state, for a state vector of n (the plant's first).
   auto atol_for = [&](int n) {
     std::vector<double> a = sim_detail::atol_vector(loop.plant(), opt.atol, n);
