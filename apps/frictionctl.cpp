@@ -40,10 +40,9 @@ template <typename Model>
 typename Model::Params params_from_sets(const std::vector<std::string>& sets) {
   typename Model::Params p{};
   for (const auto& kv : sets) {
-    const auto eq = kv.find('=');
-    if (eq == std::string::npos || eq == 0) throw InputError("--set expects key=value, got '" + kv + "'");
+    const auto [key, value] = frictionctl::cli::key_value(kv, "--set", "key=value");
     try {
-      fc::io::set_field_text(p, kv.substr(0, eq), kv.substr(eq + 1));
+      fc::io::set_field_text(p, key, value);
     } catch (const std::invalid_argument& e) {
       throw InputError(e.what());
     }

@@ -27,6 +27,12 @@
 
 namespace frictionctl::cli {
 
+std::pair<std::string, std::string> key_value(const std::string& a, const char* flag, const char* form) {
+  const auto eq = a.find('=');
+  if (eq == std::string::npos || eq == 0) throw InputError(std::string(flag) + " expects " + form + ", got '" + a + "'");
+  return {a.substr(0, eq), a.substr(eq + 1)};
+}
+
 namespace {
 
 bool is_option_key(const std::string& k) {
@@ -88,11 +94,7 @@ std::unique_ptr<Scenario> load(const std::string& name) {
 /// --set key=value in order, except that type/model changes go first (they reset their section).
 void apply_sets(Scenario& s, const std::vector<std::string>& sets) {
   std::vector<std::pair<std::string, std::string>> kv;
-  for (const auto& a : sets) {
-    const auto eq = a.find('=');
-    if (eq == std::string::npos || eq == 0) throw InputError("--set expects section.key=value, got '" + a + "'");
-    kv.emplace_back(a.substr(0, eq), a.substr(eq + 1));
-  }
+  for (const auto& a : sets) kv.push_back(key_value(a, "--set", "section.key=value"));
   order_changes(kv);
   for (const auto& [key, value] : kv) {
     try {
@@ -166,13 +168,10 @@ RunOptions options_given(const ScenarioCommands& cmd, const CLI::App& r) {
   if (given("--atol-state")) {
     std::map<std::string, double> m;
     for (const auto& item : a.atol_states) {
-      const auto eq = item.find('=');
-      if (eq == std::string::npos || eq == 0)
-        throw InputError("--atol-state expects NAME=VALUE (e.g. x2=1e-6), got '" + item + "'");
-      const std::string state = item.substr(0, eq);
+      const auto [state, value] = key_value(item, "--atol-state", "NAME=VALUE (e.g. x2=1e-6)");
       if (m.count(state)) throw InputError("--atol-state: state '" + state + "' given twice");
       try {
-        m[state] = io::parse_number(item.substr(eq + 1), ("atol_states." + state).c_str());
+        m[state] = io::parse_number(value, ("atol_states." + state).c_str());
       } catch (const std::invalid_argument& e) {
         throw InputError(e.what());
       }
@@ -232,12 +231,6 @@ std::vector<SweepResult> fc_run_sweep(const nlohmann::json& d, const std::vector
   return frictionctl::run_sweep(d, rows, o, jobs, done);
 }
 
-std::pair<std::string, std::string> key_value(const std::string& a, const char* flag) {
-  const auto eq = a.find('=');
-  if (eq == std::string::npos || eq == 0) throw InputError(std::string(flag) + " expects key=spec, got '" + a + "'");
-  return {a.substr(0, eq), a.substr(eq + 1)};
-}
-
 /// `frictionctl sweep`: the rows of fc.sweep as a numeric CSV (status 0 ok, 1 solver failed,
 /// 2 invalid; the failures' reasons and the sweep's definition in the sidecar).
 int run_sweep_command(const ScenarioCommands& cmd, Scenario& s) {
@@ -258,11 +251,11 @@ int run_sweep_command(const ScenarioCommands& cmd, Scenario& s) {
     (void)atol_state_indices(resolve_options(opt, s).atol_states, s.state_names());
     desc = loop_description(s);
     for (const auto& g : cmd.grids) {
-      const auto [k, v] = key_value(g, "--grid");
+      const auto [k, v] = key_value(g, "--grid", "key=spec");
       spec.grid.emplace_back(k, parse_grid(k, v));
     }
     for (const auto& d : cmd.draws) {
-      const auto [k, v] = key_value(d, "--draw");
+      const auto [k, v] = key_value(d, "--draw", "key=spec");
       spec.draws.push_back(parse_draw(k, v));
     }
     spec.n = cmd.n;

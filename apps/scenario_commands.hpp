@@ -3,6 +3,7 @@
 
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <CLI/CLI.hpp>
@@ -15,6 +16,10 @@ namespace frictionctl::cli {
 struct InputError : std::invalid_argument {
   using std::invalid_argument::invalid_argument;
 };
+
+/// KEY=VALUE of a command-line flag split at the first '='; InputError "FLAG expects FORM, got '...'"
+/// without one or with an empty key.
+std::pair<std::string, std::string> key_value(const std::string& a, const char* flag, const char* form);
 
 /// Run options as typed on the command line; only those given (count() > 0) are used.
 struct OptionArgs {
