@@ -378,10 +378,10 @@ void add_loop_options(CLI::App& r, ScenarioCommands& cmd, const char* what) {
   r.add_option("--kernels", a.kernels,
                "CVODE vector and dense-LU code: eigen (default) or sundials (the linked library's own)");
   r.add_option("--stick-slip", a.stick_slip,
-               "Stiction: band (Karnopp band, default) or events (exact stick/slip by root finding; CVODE)");
+               "Stiction: band (Karnopp band, default) or events (exact stick/slip by root finding; CVODE or DOP853)");
   r.add_option("--saturation", a.saturation,
                "Actuator limits: switch (by the sign of u_unsat - limit) or events (located crossings, Filippov "
-               "sliding along a limit; CVODE); default: the loop's (events for maglev, else switch)");
+               "sliding along a limit; CVODE or DOP853); default: the loop's (events for maglev, else switch)");
   r.add_option("--window", a.window, "Metrics window T0:T1 [s] (either end may be left out), e.g. 55:100");
   r.add_flag("--quiet,-q", cmd.quiet, "Print nothing on success");
 }

@@ -507,6 +507,20 @@ def bench_sweep(repeat, lines):
     dd = float(np.nanmax(np.abs(dfd["max_abs_error"].to_numpy() - df["max_abs_error"].to_numpy())))
     lines.append(f"| fc.sweep, jobs = 2, DOP853, no max_step (the peer's method and settings) | {wd:.2f} | "
                  f"{n / wd:.0f} | {cpud:.2f} | {n / cpud:.0f} | {int((dfd.status != 'ok').sum())} | {dd:.1e} |")
+    # exact stick/slip, located on DOP853's dense output: a sharper model than the peer's band (no
+    # jumps to step across), so not like for like; what a user who wants speed would run
+    walls_e, cpus_e = [], []
+    for _ in range(repeat):
+        c0, t0 = os.times(), time.perf_counter()
+        dfe = fc.sweep(name, jobs=2, integrator="dop853", max_step=0.0, stick_slip="events", **kw)
+        walls_e.append(time.perf_counter() - t0)
+        c1 = os.times()
+        cpus_e.append(c1.user - c0.user + c1.system - c0.system)
+    we, cpue = statistics.median(walls_e), statistics.median(cpus_e)
+    de = float(np.nanmax(np.abs(dfe["max_abs_error"].to_numpy() - df["max_abs_error"].to_numpy())))
+    lines.append(f"| fc.sweep, jobs = 2, DOP853, no max_step, exact stick/slip (stick_slip = events; not the peer's "
+                 f"band) | {we:.2f} | {n / we:.0f} | {cpue:.2f} | {n / cpue:.0f} | {int((dfe.status != 'ok').sum())} | "
+                 f"{de:.1e} |")
     peer_rate = {}
     if have_peer:
         P = peers.params_of(fc.describe(name))
@@ -547,11 +561,14 @@ def bench_sweep(repeat, lines):
                           for m, (rate, failed, per_cpu) in peer_rate.items())
               + ("; fc.sweep with DOP853 and no max_step (jobs = 2) against the DOP853 peer in Pool(2): "
                  f"{(n / wd) / peer_rate['dop853'][0]:.2f}x its runs/s, "
-                 f"{(n / cpud) / peer_rate['dop853'][2]:.2f}x its runs per CPU second" if "dop853" in peer_rate else "")
+                 f"{(n / cpud) / peer_rate['dop853'][2]:.2f}x its runs per CPU second; with exact stick/slip as well: "
+                 f"{(n / we) / peer_rate['dop853'][0]:.2f}x its runs/s, "
+                 f"{(n / cpue) / peer_rate['dop853'][2]:.2f}x its runs per CPU second" if "dop853" in peer_rate else "")
               + f". Load average (1 min) at the start and the end: {load0:.1f} / {os.getloadavg()[0]:.1f}.", ""]
     dask = bench_dask(lines)
     mem = bench_sweep_memory(lines)
-    return dict(speedup=w1 / w2, ours_rate=n / w2, ours_rate_dop853=n / wd, peer_rate=peer_rate, dask=dask,
+    return dict(speedup=w1 / w2, ours_rate=n / w2, ours_rate_dop853=n / wd, ours_rate_events=n / we,
+                peer_rate=peer_rate, dask=dask,
                 memory=mem, cpu_ratio=c2_ / c1_)
 
 

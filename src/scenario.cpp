@@ -105,9 +105,8 @@ RunSettings resolve_options(const RunOptions& request, const RunOptions& default
     throw std::invalid_argument("kernels = '" + r.kernels + "': must be one of eigen, sundials");
   if (r.stick_slip != "band" && r.stick_slip != "events")
     throw std::invalid_argument("stick_slip = '" + r.stick_slip + "': must be one of band, events");
-  if (r.stick_slip == "events" && r.integrator != "cvode")
-    throw std::invalid_argument("stick_slip = 'events': needs integrator = cvode (root finding), got '" +
-                                r.integrator + "'");
+  if (r.stick_slip == "events" && r.integrator == "rk4")
+    throw std::invalid_argument("stick_slip = 'events': needs integrator = cvode or dop853 (root finding), got 'rk4'");
   if (r.stick_slip == "events" && r.sample_time > 0.0)
     throw std::invalid_argument("stick_slip = 'events': needs a continuous controller (sample_time = 0), got " +
                                 num(r.sample_time));
@@ -116,14 +115,13 @@ RunSettings resolve_options(const RunOptions& request, const RunOptions& default
   // The loop's own events (its description's options, e.g. the maglev preset's), which are its
   // defaults, give way to switch where this run cannot use them, and say so; events asked for as a
   // run option are used or refused.
-  if (r.saturation == "events" && !request.saturation && (r.integrator != "cvode" || r.sample_time > 0.0)) {
-    r.saturation_note = "the loop's saturation = events needs a continuous CVODE run (root finding); this " +
+  if (r.saturation == "events" && !request.saturation && (r.integrator == "rk4" || r.sample_time > 0.0)) {
+    r.saturation_note = "the loop's saturation = events needs a continuous CVODE or DOP853 run (root finding); this " +
                         (r.sample_time > 0.0 ? std::string("sampled") : r.integrator) + " run uses switch";
     r.saturation = "switch";
   }
-  if (r.saturation == "events" && r.integrator != "cvode")
-    throw std::invalid_argument("saturation = 'events': needs integrator = cvode (root finding), got '" +
-                                r.integrator + "'");
+  if (r.saturation == "events" && r.integrator == "rk4")
+    throw std::invalid_argument("saturation = 'events': needs integrator = cvode or dop853 (root finding), got 'rk4'");
   if (r.saturation == "events" && r.sample_time > 0.0)
     throw std::invalid_argument("saturation = 'events': needs a continuous controller (sample_time = 0), got " +
                                 num(r.sample_time) + "; a sampled law holds u for a whole sample");

@@ -167,11 +167,12 @@ def run(name: Any, *, t_end: Optional[float] = None, integrator: Optional[str] =
         ``kernels`` picks CVODE's vector and dense-LU code: ``"eigen"`` (default) or
         ``"sundials"`` (the linked library's own; same equations, slower here). ``stick_slip``:
         ``"band"`` (default: stiction by the Karnopp band) or ``"events"`` (stick and slide phases
-        tracked exactly by CVODE root finding; continuous controller, Coulomb stiction only).
+        tracked exactly by root finding, under CVODE or DOP853; continuous controller, Coulomb
+        stiction only).
         ``saturation``: ``"switch"`` (default: the actuator limits and the anti-windup act by the
-        sign of ``u_unsat - limit``) or ``"events"`` (the limit crossings located by CVODE root
-        finding, and a state that both sides push onto a limit slides along it, Filippov's
-        solution; continuous controller, CVODE). See docs/control.md.
+        sign of ``u_unsat - limit``) or ``"events"`` (the limit crossings located by root finding,
+        and a state that both sides push onto a limit slides along it, Filippov's solution;
+        continuous controller, CVODE or DOP853). See docs/control.md.
     atol_states : dict, optional
         Absolute tolerances of named plant states (the trace's state columns), used as given in
         place of ``atol``, e.g. ``{"x2": 1e-6}``; cvode and dop853 only. The tolerances a run used

@@ -1,13 +1,17 @@
 // DOP853 against truths nobody here chose: closed-form solutions, the method's orders (8 for the
-// step, 7 for the dense output), the periodicity of the Arenstorf orbit, and Hairer's stiffness test.
+// step, 7 for the dense output), the periodicity of the Arenstorf orbit, Hairer's stiffness test, and
+// the root finder on the dense output against the closed-form crossing times.
 #include <cmath>
 #include <stdexcept>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include <doctest/doctest.h>
 
 #include "frictionctl/core/types.hpp"
 #include "frictionctl/integrate/dop853.hpp"
+#include "frictionctl/integrate/dop853_roots.hpp"
 
 namespace {
 using V1 = frictionctl::Vec<double, 1>;
@@ -180,4 +184,106 @@ TEST_CASE("dop853: float") {
   F2 x = F2::Zero();
   REQUIRE(s.advance(2.0f, 2.0f, x) == Dop853Status::ok);
   CHECK(std::hypot(x(0) - std::cos(2.0f), x(1) + std::sin(2.0f)) < 1e-4f);
+}
+
+// ---- root finding on the dense output (Dop853Roots) ----
+
+namespace {
+using frictionctl::Dop853Roots;
+const double kPi = std::acos(-1.0);
+
+// Steps the oscillator x = (cos t, -sin t) from 0 and returns the times of the first `n`
+// crossings `roots` reports, going on after each (no restart: resume() looks at the rest of the
+// step), with the indices found there.
+std::vector<double> steps;  // the ends of the steps the last crossings() call took
+
+template <typename G>
+std::vector<std::pair<double, int>> crossings(G g, int n_fn, int n, double rtol, double t_end = 20.0) {
+  Osc s(oscillator, 0.0, V2(1.0, 0.0), V2::Constant(rtol), with_tol(rtol));
+  Dop853Roots<V2, 4> roots(n_fn);
+  roots.start(0.0, V2(1.0, 0.0), g);
+  std::vector<std::pair<double, int>> out;
+  steps.clear();
+  while (static_cast<int>(out.size()) < n && s.t() < t_end) {
+    REQUIRE(s.step(t_end) == Dop853Status::ok);
+    steps.push_back(s.t());
+    for (bool crossed = roots.check(s, g); crossed; crossed = roots.resume(s, g)) {
+      int which = 0;
+      for (int i = 0; i < n_fn; ++i)
+        if (roots.found(i)) which |= 1 << i;
+      // the state reported is the interpolant's there, which is the closed form to the tolerance
+      CHECK(std::abs(roots.state()(0) - std::cos(roots.t())) < 100 * rtol);
+      CHECK(roots.t() > s.t_old());
+      CHECK(roots.t() <= s.t());
+      out.emplace_back(roots.t(), which);
+    }
+  }
+  return out;
+}
+}  // namespace
+
+TEST_CASE("dop853 roots: falling crossings of cos t and -cos t, at their closed-form times") {
+  // g0 = x0 = cos t falls through 0 at pi/2 + 2 pi k; g1 = -cos t at 3 pi/2 + 2 pi k. The rising
+  // crossings in between are not roots.
+  auto g = [](double, const V2& x, double* out) {
+    out[0] = x(0);
+    out[1] = -x(0);
+  };
+  const auto c = crossings(g, 2, 4, 1e-10);
+  REQUIRE(c.size() == 4);
+  const double expect[] = {kPi / 2, 3 * kPi / 2, 5 * kPi / 2, 7 * kPi / 2};
+  const int which[] = {1, 2, 1, 2};
+  for (int i = 0; i < 4; ++i) {
+    CHECK(std::abs(c[i].first - expect[i]) < 1e-9);
+    CHECK(c[i].second == which[i]);
+  }
+}
+
+TEST_CASE("dop853 roots: the earliest of two crossings in a step, then the other") {
+  // cos t - 0.5 falls at pi/3, cos t - 0.2 at acos(0.2): with a loose tolerance one step covers
+  // both, and the earlier one comes first.
+  auto g = [](double, const V2& x, double* out) {
+    out[0] = x(0) - 0.2;
+    out[1] = x(0) - 0.5;
+  };
+  const auto c = crossings(g, 2, 2, 1e-5);
+  REQUIRE(c.size() == 2);
+  // one step covers both crossings (what this case is about)
+  std::size_t in_one = 0;
+  for (std::size_t i = 1; i < steps.size(); ++i)
+    if (steps[i - 1] < c[0].first && c[1].first <= steps[i]) in_one = i;
+  CHECK(in_one > 0);
+  CHECK(std::abs(c[0].first - kPi / 3) < 1e-4);
+  CHECK(c[0].second == 2);
+  CHECK(std::abs(c[1].first - std::acos(0.2)) < 1e-4);
+  CHECK(c[1].second == 1);
+}
+
+TEST_CASE("dop853 roots: a function that starts at 0 is masked until it leaves 0") {
+  // x1 = -sin t starts at exactly 0 and falls: no root at t = 0; it rises through 0 at pi (not a
+  // root) and falls through 0 at 2 pi, the first one reported.
+  auto g = [](double, const V2& x, double* out) { out[0] = x(1); };
+  const auto c = crossings(g, 1, 1, 1e-10);
+  REQUIRE(c.size() == 1);
+  CHECK(std::abs(c[0].first - 2 * kPi) < 1e-9);
+}
+
+TEST_CASE("dop853 roots: none, and float") {
+  auto g = [](double, const V2& x, double* out) { out[0] = x(0) + 2.0; };  // never reaches 0
+  CHECK(crossings(g, 1, 1, 1e-8).empty());
+  using F2 = frictionctl::Vec<float, 2>;
+  auto f = [](float, const F2& x, F2& dx) noexcept { dx << x(1), -x(0); };
+  Dop853Options<float> o;
+  o.rtol = 1e-5f;
+  Dop853<decltype(f), F2> s(f, 0.0f, F2(1.0f, 0.0f), F2::Constant(1e-5f), o);
+  auto gf = [](float, const F2& x, float* out) noexcept { out[0] = x(0); };
+  Dop853Roots<F2, 1> roots(1);
+  roots.start(0.0f, F2(1.0f, 0.0f), gf);
+  bool found = false;
+  while (!found && s.t() < 3.0f) {
+    REQUIRE(s.step(3.0f) == Dop853Status::ok);
+    found = roots.check(s, gf);
+  }
+  REQUIRE(found);
+  CHECK(std::abs(roots.t() - 0.5f * static_cast<float>(kPi)) < 1e-4f);
 }

@@ -30,13 +30,13 @@ def test_dop853_agrees_with_scipys_dop853_on_the_same_loop(name):
     assert np.max(np.abs(Y[:, 0] - ours.x1)) / scale < 5e-6
 
 
-@pytest.mark.parametrize("name,step_ratio,bdf_error", [("coulomb-mass", 2.6, 2e-5), ("maglev", 2.35, 6e-6)])
+@pytest.mark.parametrize("name,step_ratio,bdf_error", [("coulomb-mass", 2.6, 2e-5), ("maglev", 3.03, 6e-6)])
 def test_dop853_is_closer_to_a_tight_reference_than_cvode_at_the_same_tolerances(name, step_ratio, bdf_error):
     # The table of docs/integrators.md ("When it is the better choice"): at the presets' rtol and atol,
     # without a maximum step, DOP853 lands within 2e-6 of the amplitude of a tight run, CVODE at 2e-5
-    # (coulomb-mass) and 6e-6 (maglev), with 2.6 and 2.35 times DOP853's steps. maglev's tight
-    # reference is CVODE at 1e-11 with the preset's saturation = events (the sliding motion on u_min
-    # after the hand-over resolved); its DOP853 runs use saturation = switch (saturation_note).
+    # (coulomb-mass) and 6e-6 (maglev), with 2.6 and 3.03 times DOP853's steps. maglev's runs all
+    # use the preset's saturation = events (the sliding motion on u_min after the hand-over located:
+    # by CVODE's root finder, or on DOP853's dense output); the tight reference is CVODE at 1e-11.
     if name == "maglev":
         tight = fc.run(name, rtol=1e-11, atol=1e-13, max_step=0.0)
     else:
@@ -51,6 +51,8 @@ def test_dop853_is_closer_to_a_tight_reference_than_cvode_at_the_same_tolerances
     st = dop.solver["stats"]
     assert st["accepted"] + st["rejected"] <= st["steps"]
     assert dop.solver["rhs_evals"] == st["rhs_evals"] > 12 * st["accepted"]
+    if name == "maglev":
+        assert dop.options["saturation"] == "events" and "saturation_note" not in dop.options
 
 
 def test_dop853_keeps_the_chapters_claims_on_the_coulomb_mass():
@@ -90,9 +92,20 @@ def test_dop853_with_hand_overs_restarts_at_each_event():
     assert r.solver["switches"][0]["t"] == 50.0
 
 
-def test_stick_slip_events_need_cvode():
-    with pytest.raises(ValueError, match=r"stick_slip = 'events': needs integrator = cvode .*'dop853'"):
-        fc.run("coulomb-mass", integrator="dop853", stick_slip="events")
+def test_stick_slip_events_under_dop853_agree_with_cvode():
+    # the chapter's run with exact stick/slip: DOP853 locates the transitions on its dense output
+    # where CVODE locates them with its own root finder; at tight tolerances the two agree
+    kw = dict(stick_slip="events", rtol=1e-10, atol=1e-12)
+    a = fc.run("coulomb-mass", integrator="dop853", max_step=0.0, **kw)
+    b = fc.run("coulomb-mass", integrator="cvode", **kw)
+    la, lb = a.solver["stick_slip"]["log"], b.solver["stick_slip"]["log"]
+    assert a.solver["stick_slip"]["transitions"] == b.solver["stick_slip"]["transitions"] > 10
+    assert [m for _, m in la] == [m for _, m in lb]
+    assert max(abs(ta - tb) for (ta, _), (tb, _) in zip(la, lb)) < 1e-8
+    assert np.max(np.abs(a.x1 - b.x1)) < 1e-8
+    # stuck rows hold the velocity at exactly 0 under DOP853 too
+    stuck = sum(1 for _, m in la if m == "stick")
+    assert stuck > 3 and np.count_nonzero(a.x2 == 0.0) > 100
 
 
 def test_dop853_budget_and_unknown_integrator_messages():
@@ -134,3 +147,23 @@ def test_a_bare_sign_where_the_body_sticks_stops_the_explicit_steps_with_a_messa
     with pytest.raises(fc.SolverError, match=r"dop853: too much work at t = 3\.1[0-9]*: 100000 steps"):
         fc.simulate(loop("pendulum", None, "ihosmc"), t_end=5.0, dt_out=0.01, integrator="dop853", max_step=0.0,
                     rtol=1e-8, atol=1e-10)
+
+
+def test_located_transitions_spare_dop853_the_band_jumps():
+    # docs/integrators.md: exact stick/slip takes about half the right-hand sides of the band run
+    # (19 492 against 36 589, 395 rejected steps against 1 277); the maglev's located sliding motion
+    # 50 191 against 62 606 with saturation = switch
+    band = fc.run("coulomb-mass", integrator="dop853", max_step=0.0)
+    exact = fc.run("coulomb-mass", integrator="dop853", max_step=0.0, stick_slip="events")
+    assert band.solver["rhs_evals"] == pytest.approx(36589, rel=0.02)
+    assert exact.solver["rhs_evals"] == pytest.approx(19492, rel=0.02)
+    assert band.solver["stats"]["rejected"] == pytest.approx(1277, rel=0.05)
+    assert exact.solver["stats"]["rejected"] == pytest.approx(395, rel=0.05)
+    assert exact.solver["stick_slip"]["transitions"] == 40
+    # the same tracking: the metrics move by less than the model's difference explains
+    assert exact.metrics["max_abs_error"] == pytest.approx(band.metrics["max_abs_error"], rel=0.01)
+    sw = fc.run("maglev", integrator="dop853", max_step=0.0, saturation="switch")
+    ev = fc.run("maglev", integrator="dop853", max_step=0.0)
+    assert sw.solver["rhs_evals"] == pytest.approx(62606, rel=0.02)
+    assert ev.solver["rhs_evals"] == pytest.approx(50191, rel=0.02)
+    assert ev.solver["saturation"]["transitions"] >= 2

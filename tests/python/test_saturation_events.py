@@ -37,10 +37,16 @@ def double_integrator(x10):
                    reference=fc.Constant(0.0))
 
 
+# CVODE locates the roots with its own root finder, DOP853 on its dense output: the same truths hold.
+INTEGRATORS = ("cvode", "dop853")
+
+
+@pytest.mark.parametrize("integ", INTEGRATORS)
 @pytest.mark.parametrize("sign", [1.0, -1.0])
-def test_pid_slides_along_its_limit_as_the_closed_form(sign):
+def test_pid_slides_along_its_limit_as_the_closed_form(sign, integ):
     tr = fc.simulate(double_integrator(10.0 * sign), t_end=4.5, dt_out=1e-3, saturation="events",
-                     rtol=1e-10, atol=1e-12)
+                     rtol=1e-10, atol=1e-12, integrator=integ)
+    assert tr.solver["integrator"] == integ
     side = "u_min" if sign > 0 else "u_max"
     log = tr.solver["saturation"]["log"]
     assert [m for _, m in log[:3]] == [f"at {side}", f"sliding on {side}", "free"]
@@ -51,7 +57,9 @@ def test_pid_slides_along_its_limit_as_the_closed_form(sign):
     assert np.all(tr.u[before] == limit)                               # at the limit throughout
     assert np.abs(tr.x1[before] - sign * (10.0 - tr.t[before] ** 2 / 2)).max() < 1e-8
     sliding = (tr.t > T1 + 1e-3) & (tr.t < T2 - 1e-3)
-    assert np.abs(tr.u_unsat[sliding] - limit).max() < 1e-9           # held on the limit by the integral
+    # held on the limit by the integral, to the tolerance (DOP853's error in the invariant grows
+    # with the time it slides: 2.1e-9 measured at the end, CVODE's stays below 1e-9)
+    assert np.abs(tr.u_unsat[sliding] - limit).max() < (1e-9 if integ == "cvode" else 5e-9)
     saturated = tr.t < T1 - 1e-3
     assert np.all(sign * (tr.u_unsat[saturated] - limit) < -1e-4)      # beyond it before t1
     assert np.all(np.abs(tr.u[(tr.t > T2 + 1e-3) & (tr.t < 4.6)]) < 1.0)  # inside after t2, to the next limit
@@ -138,10 +146,12 @@ def test_pid_sliding_motion_is_too_much_work_for_the_switching_law():
 
 # ---- the maglev preset --------------------------------------------------------------------------------
 
-def test_maglev_sliding_motion_holds_u_unsat_on_u_min():
+@pytest.mark.parametrize("integ", INTEGRATORS)
+def test_maglev_sliding_motion_holds_u_unsat_on_u_min(integ):
     # The numbers of the maglev's limits are docs/scenarios.md's, asserted in test_claims.py; here
     # the motion itself, at a tolerance where the trace has rows inside it.
-    tr = fc.run("maglev", rtol=1e-10, atol=1e-12, t_end=102.0, dt_out=1e-3)
+    tr = fc.run("maglev", rtol=1e-10, atol=1e-12, t_end=102.0, dt_out=1e-3, integrator=integ)
+    assert tr.options["saturation"] == "events"
     log = tr.solver["saturation"]["log"]
     i = [m for _, m in log].index("sliding on u_min")
     t_in, t_out = log[i][0], log[i + 1][0]
@@ -162,10 +172,12 @@ def test_events_leave_a_loop_that_never_saturates_unchanged():
     assert a.solver["steps"] == b.solver["steps"]
 
 
-def test_events_with_exact_stick_slip():
+@pytest.mark.parametrize("integ", INTEGRATORS)
+def test_events_with_exact_stick_slip(integ):
     # The coulomb-mass reaches its +-10 limit during its catch-up after t = 50: both sets of roots at once.
-    both = fc.run("coulomb-mass", stick_slip="events", saturation="events", rtol=1e-9, atol=1e-11)
-    alone = fc.run("coulomb-mass", stick_slip="events", rtol=1e-9, atol=1e-11)
+    kw = dict(rtol=1e-9, atol=1e-11, integrator=integ)
+    both = fc.run("coulomb-mass", stick_slip="events", saturation="events", **kw)
+    alone = fc.run("coulomb-mass", stick_slip="events", **kw)
     assert both.solver["saturation"]["transitions"] >= 2
     assert both.solver["stick_slip"]["transitions"] == alone.solver["stick_slip"]["transitions"]
     assert np.abs(both.u).max() <= 10.0
@@ -173,8 +185,7 @@ def test_events_with_exact_stick_slip():
 
 
 @pytest.mark.parametrize("kw, message", [
-    (dict(integrator="rk4"), r"saturation = 'events': needs integrator = cvode \(root finding\), got 'rk4'"),
-    (dict(integrator="dop853"), r"saturation = 'events': needs integrator = cvode \(root finding\), got 'dop853'"),
+    (dict(integrator="rk4"), r"saturation = 'events': needs integrator = cvode or dop853 \(root finding\), got 'rk4'"),
     (dict(sample_time=1e-3), r"saturation = 'events': needs a continuous controller \(sample_time = 0\), got 0.001"),
 ])
 def test_asked_events_that_cannot_apply_are_refused(kw, message):
@@ -183,10 +194,10 @@ def test_asked_events_that_cannot_apply_are_refused(kw, message):
 
 
 def test_the_presets_default_gives_way_and_says_so():
-    tr = fc.run("maglev", integrator="dop853", max_step=0.0)
+    tr = fc.run("maglev", integrator="rk4")
     assert tr.options["saturation"] == "switch"
-    assert tr.options["saturation_note"] == ("the loop's saturation = events needs a continuous CVODE run "
-                                             "(root finding); this dop853 run uses switch")
+    assert tr.options["saturation_note"] == ("the loop's saturation = events needs a continuous CVODE or DOP853 run "
+                                             "(root finding); this rk4 run uses switch")
     # the trace's own loop replays what ran
     assert tr.loop.description["options"]["saturation"] == "switch"
     with pytest.raises(ValueError, match=r"saturation = 'clamp': must be one of switch, events"):
@@ -208,4 +219,5 @@ def test_cli_saturation(cli, tmp_path):
     # a preset's default that the run cannot use: the summary says what was used
     code, so, err = cli("run", "maglev", "--integrator", "rk4", "-o", bad)
     assert code == 0, err
-    assert "(the loop's saturation = events needs a continuous CVODE run (root finding); this rk4 run uses switch)" in so
+    assert ("(the loop's saturation = events needs a continuous CVODE or DOP853 run (root finding); this rk4 run "
+            "uses switch)") in so

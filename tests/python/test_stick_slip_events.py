@@ -119,13 +119,20 @@ def case(request):
     kw = dict(t_end=T_END, rtol=1e-10, atol=1e-12, disturbance={"amplitude": [amp]},
               plant={"x10": x10, "x20": x20}, friction=fr)
     # tight tolerances, so that the comparison measures the event handling, not rtol = 1e-6
-    ours = fc.run("coulomb-mass", stick_slip="events", **kw)
+    # under both integrators that locate roots: CVODE's own root finder, DOP853's on its dense output
+    ours = {integ: fc.run("coulomb-mass", stick_slip="events", integrator=integ, **kw) for integ in INTEGRATORS}
     band = fc.run("coulomb-mass", **kw)
     return request.param, pieces, transitions, ours, band
 
 
-def test_transitions_match_the_hybrid_reference(case):
-    name, _, ref, ours, _ = case
+INTEGRATORS = ("cvode", "dop853")
+
+
+@pytest.mark.parametrize("integ", INTEGRATORS)
+def test_transitions_match_the_hybrid_reference(case, integ):
+    name, _, ref, runs, _ = case
+    ours = runs[integ]
+    assert ours.solver["integrator"] == integ
     log = collapse([tuple(e) for e in ours.solver["stick_slip"]["log"]])
     ref = collapse(ref)
     assert [m for _, m in log] == [m for _, m in ref]
@@ -138,8 +145,10 @@ def test_transitions_match_the_hybrid_reference(case):
         assert ref[0] == (0.0, "slide+")
 
 
-def test_trace_matches_the_hybrid_reference_and_sticks_exactly(case):
-    _, pieces, _, ours, band = case
+@pytest.mark.parametrize("integ", INTEGRATORS)
+def test_trace_matches_the_hybrid_reference_and_sticks_exactly(case, integ):
+    _, pieces, _, runs, band = case
+    ours = runs[integ]
     x_ref, v_ref = evaluate(pieces, ours.t)
     assert np.max(np.abs(ours["x1"] - x_ref)) < 5e-10  # docs/scenarios.md: "the trace to 5e-10"
     assert np.max(np.abs(ours["x2"] - v_ref)) < 5e-10

@@ -30,6 +30,7 @@
 #include "frictionctl/integrate/cvode.hpp"
 #include "frictionctl/integrate/dop853.hpp"
 #include "frictionctl/integrate/dop853_failure.hpp"
+#include "frictionctl/integrate/dop853_roots.hpp"
 #include "frictionctl/integrate/rk4.hpp"
 #include "frictionctl/io/params_io.hpp"
 #include "frictionctl/io/trace.hpp"
@@ -167,6 +168,8 @@ void stick_slip_roots(const Loop& L, double t, const typename Loop::State& X, do
 /// 10 000 with their times, and a guard against transitions that pile up at one instant.
 class TransitionLog {
  public:
+  /// integrator: the solver that locates the transitions, named in the failure message.
+  explicit TransitionLog(std::string integrator = "cvode") : integrator_(std::move(integrator)) {}
   /// Records a transition to `mode` at t. False when more than 50 fall on one instant (or more
   /// than 1e6 in all): the caller stops the run, naming what accumulates.
   bool add(double t, const char* mode) {
@@ -182,7 +185,7 @@ class TransitionLog {
   /// transitions were) and `remedy` (what to do).
   std::string accumulation_failure(const std::string& what, double t, const std::string& detail,
                                    const std::string& remedy) const {
-    return "cvode: " + what + " events accumulate at t = " + io::format_number(t) + " (" + std::to_string(n_) +
+    return integrator_ + ": " + what + " events accumulate at t = " + io::format_number(t) + " (" + std::to_string(n_) +
            " transitions" + (at_same_time_ > 50 ? ", " + std::to_string(at_same_time_) + " at this instant" : "") +
            detail + "); " + remedy;
   }
@@ -191,6 +194,7 @@ class TransitionLog {
   }
 
  private:
+  std::string integrator_;
   nlohmann::json log_ = nlohmann::json::array();
   long n_ = 0, at_same_time_ = 0;
   double t_last_ = -1.0;
@@ -212,9 +216,9 @@ class StickSlipTracker {
  public:
   static constexpr bool available = true;
   using X = typename Loop::State;
-  explicit StickSlipTracker(Loop& live) : live_(live) {}
+  StickSlipTracker(Loop& live, const std::string& integrator) : live_(live), log_(integrator) {}
 
-  /// Sets the mode after a (re)start at (t, Xs); at_root: CVODE located a transition of the
+  /// Sets the mode after a (re)start at (t, Xs); at_root: the solver located a transition of the
   /// current mode there. May set the velocity to exactly 0 (a stick phase begins or ends at rest).
   /// Returns whether the mode changed.
   bool settle(double t, X& Xs, bool at_root) {
@@ -277,7 +281,7 @@ template <typename Loop>
 class StickSlipTracker<Loop, false> {
  public:
   static constexpr bool available = false;
-  explicit StickSlipTracker(Loop&) {}
+  StickSlipTracker(Loop&, const std::string&) {}
   bool settle(double, typename Loop::State&, bool) { return false; }
   bool broke_away(double, const typename Loop::State&) const { return false; }
   nlohmann::json summary() const { return nullptr; }
@@ -343,9 +347,10 @@ class LimitTracker {
   using X = typename Loop::State;
   /// rtol: the run's relative tolerance; a state this close to a limit (relative to the limit)
   /// at a restart counts as on it, since a sliding motion stays on the limit only to the tolerance.
-  LimitTracker(Loop& live, double rtol) : live_(live), rtol_(rtol) {}
+  LimitTracker(Loop& live, double rtol, const std::string& integrator)
+      : live_(live), rtol_(rtol), log_(integrator) {}
 
-  /// Sets the mode at (t, Xs); at_root: CVODE located a limit root of the current mode there
+  /// Sets the mode at (t, Xs); at_root: the solver located a limit root of the current mode there
   /// (else: the start, a hand-over or another restart). Returns whether the mode changed.
   bool settle(double t, const X& Xs, bool at_root) {
     auto& ctrl = live_.controller();
@@ -464,16 +469,22 @@ struct HeldRhs {
   void operator()(double t, const State& x, State& dx) const { loop->held_deriv(t, x, *u, dx); }
 };
 
-/// CVODE root function of a continuous run: the sets LoopRhs names, one after the other.
+/// The root functions of a continuous run: the sets `sys` names, one after the other.
 template <typename Loop>
-int loop_roots(double t, const double* x, double* g, void* user) {
-  const LoopRhs<Loop>& sys = static_cast<CvodeOde<LoopRhs<Loop>>*>(user)->system();
+void loop_root_values(const LoopRhs<Loop>& sys, double t, const typename Loop::State& X, double* g) {
   const Loop& L = *sys.loop;
-  const typename Loop::State X = Eigen::Map<const typename Loop::State>(x, L.n());
   if constexpr (StickSlipTracker<Loop>::available)
     if (sys.stick_slip_roots) stick_slip_roots(L, t, X, g);
   if (sys.mode_roots > 0) friction_mode_roots(L.plant(), X.template head<Loop::nx>(), g + sys.mode_offset());
   if (sys.limit_roots) limit_roots(L, t, X, g + sys.limit_offset());
+}
+
+/// CVODE's root function of a continuous run (loop_root_values).
+template <typename Loop>
+int loop_roots(double t, const double* x, double* g, void* user) {
+  const LoopRhs<Loop>& sys = static_cast<CvodeOde<LoopRhs<Loop>>*>(user)->system();
+  const typename Loop::State X = Eigen::Map<const typename Loop::State>(x, sys.loop->n());
+  loop_root_values(sys, t, X, g);
   return 0;
 }
 
@@ -723,26 +734,46 @@ RunResult simulate(const Loop& loop, const typename Loop::PlantState& x0, const 
     };
     const bool exact = opt.stick_slip == "events";
     const bool limit_events = opt.saturation == "events";
-    sim_detail::LimitTracker<Loop> limits(live, opt.rtol);
+    sim_detail::LimitTracker<Loop> limits(live, opt.rtol, opt.integrator);
     // Element modes of the friction model (GMS): settled at the start, after every RK4 step and at
     // the CVODE roots where one changes.
     constexpr bool modes = has_friction_modes<typename Loop::PlantType>::value;
     long mode_switches = 0;
     if (settle_friction_modes(live.plant(), X0)) ++mode_switches;
-    sim_detail::StickSlipTracker<Loop> stick_slip(live);
+    sim_detail::StickSlipTracker<Loop> stick_slip(live, opt.integrator);
     if (exact) {
       if (!stick_slip.available)
         throw std::invalid_argument(
             "stick_slip = 'events': this scenario's friction has no stiction to track (only 'band' applies)");
-      if (opt.integrator != "cvode") throw std::invalid_argument("stick_slip = 'events': needs integrator = cvode");
+      if (opt.integrator == "rk4")
+        throw std::invalid_argument("stick_slip = 'events': needs integrator = cvode or dop853");
       stick_slip.settle(0.0, X0, false);
     }
     if (limit_events) {
-      if (opt.integrator != "cvode") throw std::invalid_argument("saturation = 'events': needs integrator = cvode");
+      if (opt.integrator == "rk4") throw std::invalid_argument("saturation = 'events': needs integrator = cvode or dop853");
       limits.settle(0.0, X0, false);
     }
     record(0.0, X0.template head<nx>(), live.probe(0.0, X0));
     std::size_t ev = 0;
+    // Where an adaptive solver stops inside the run, at (t_at, Xs): a known event due there, a
+    // located stick/slip transition, an actuator-limit root, or a root that changes nothing.
+    // Settles every hybrid mode there and says whether the integrator restarts.
+    auto settle_stop = [&](double t_at, X& Xs, bool event_due, bool transition, bool limit_root) {
+      if (event_due) handle_event(events[ev++], Xs);
+      bool restart = event_due || transition;
+      // The limits first (a new stage has its own; the stick/slip decision looks at the applied
+      // force), and again after a friction mode change, which changes the fields they rest on.
+      if (limit_events && (event_due || limit_root) && limits.settle(t_at, Xs, limit_root && !event_due))
+        restart = true;
+      const bool stuck_or_freed = exact && stick_slip.settle(t_at, Xs, transition);
+      const bool modes_switched = settle_friction_modes(live.plant(), Xs);
+      if (modes_switched) {  // a root where no mode changes needs no restart
+        ++mode_switches;
+        restart = true;
+      }
+      if (limit_events && (stuck_or_freed || modes_switched) && limits.settle(t_at, Xs, false)) restart = true;
+      return restart;
+    };
     if (opt.integrator == "rk4") {
       X Xs = X0;
       long steps = 0;
@@ -783,18 +814,28 @@ RunResult simulate(const Loop& loop, const typename Loop::PlantState& x0, const 
     } else if (opt.integrator == "dop853") {
       // Adaptive explicit steps; outputs from the dense output of the step that covers them. An
       // event time ends a step exactly: the outputs before it come from the step's dense output,
-      // the event is handled, and the integrator restarts there.
+      // the event is handled, and the integrator restarts there. The transitions of the hybrid
+      // modes (exact stick/slip, actuator limits) are located on the dense output, with the root
+      // functions CVODE gets, and cut the step there; the element modes (GMS) are settled after
+      // every accepted step.
       auto f = [&live](double t, const X& x, X& dx) { live.deriv(t, x, dx); };
       const auto atol = sim_detail::dop853_atol<X>(atol_for(static_cast<int>(X0.size())));
       Dop853<decltype(f), X> ode(f, 0.0, X0, atol, sim_detail::dop853_options(opt));
+      sim_detail::LoopRhs<Loop> hybrid{&live};
+      hybrid.stick_slip_roots = exact;
+      hybrid.limit_roots = limit_events;
+      Dop853Roots<X, 4> roots(hybrid.count());
+      auto g = [&hybrid](double t, const X& x, double* out) { sim_detail::loop_root_values(hybrid, t, x, out); };
+      roots.start(0.0, X0, g);
       auto next_stop = [&] { return ev < events.size() ? events[ev] : opt.t_end; };
       std::size_t k = 1;
       X xo = X0;
-      // Records the outputs up to (strictly before, or also at) the end of the last step.
-      auto flush = [&](bool at_end) {
+      // Records the outputs before tb (inclusive: up to tb) from the last step, or from the
+      // state a restart at tb set.
+      auto flush = [&](double tb, bool inclusive) {
         while (k <= n_out) {
           const double tk = out_time(k);
-          if (at_end ? before(ode.t(), tk) : !before(tk, ode.t())) break;
+          if (inclusive ? before(tb, tk) : !before(tk, tb)) break;
           ode.interpolate(std::min(tk, ode.t()), xo);
           record(tk, xo.template head<nx>(), live.probe(tk, xo));
           ode.reset_work();
@@ -806,19 +847,36 @@ RunResult simulate(const Loop& loop, const typename Loop::PlantState& x0, const 
         const Dop853Status st = ode.step(stop);
         if (st != Dop853Status::ok)
           throw SolverFailure(dop853_failure(st, ode, out_time(k), opt.max_steps, "integrator = cvode"));
-        flush(false);
-        bool restart = false;
-        X Xs = ode.state();
-        if (ev < events.size() && !before(ode.t(), stop)) {
-          handle_event(events[ev++], Xs);
-          restart = true;
+        // Every crossing in the step, earliest first, until one restarts the integrator.
+        for (bool crossed = roots.check(ode, g);;) {
+          const bool reached = ev < events.size() && !before(ode.t(), stop);
+          // A crossing at a known event is the event's business (as under CVODE); one before it
+          // cuts the step there.
+          const bool cut = crossed && (!reached || before(roots.t(), stop));
+          const double t_at = cut ? roots.t() : ode.t();
+          X Xs = cut ? roots.state() : ode.state();
+          const bool event_due = reached && !cut;
+          const bool transition =
+              exact && !event_due && ((cut && roots.found_in(0, 2)) || stick_slip.broke_away(t_at, Xs));
+          const bool limit_root = limit_events && cut && roots.found_in(hybrid.limit_offset(), 2);
+          flush(t_at, false);
+          bool restart = false;
+          if (event_due || transition || limit_root) {
+            restart = settle_stop(t_at, Xs, event_due, transition, limit_root);
+          } else if (!cut && settle_friction_modes(live.plant(), Xs)) {
+            ++mode_switches;
+            restart = true;
+            if (limit_events) limits.settle(t_at, Xs, false);
+          }
+          if (restart) {
+            ode.reinit(t_at, Xs);
+            roots.start(t_at, Xs, g);
+            break;
+          }
+          if (!cut) break;
+          crossed = roots.resume(ode, g);  // nothing changed there: the rest of the step
         }
-        if (settle_friction_modes(live.plant(), Xs)) {
-          ++mode_switches;
-          restart = true;
-        }
-        if (restart) ode.reinit(ode.t(), Xs);
-        flush(true);
+        flush(ode.t(), true);
       }
       const Dop853Stats& st = ode.stats();
       solver["steps"] = st.steps;
@@ -877,20 +935,7 @@ RunResult simulate(const Loop& loop, const typename Loop::PlantState& x0, const 
                                 " (max_steps); root functions cross zero again and again there");
           X Xs = ode.state();
           const double t_restart = event_due ? tb : cv.t();
-          if (event_due) handle_event(events[ev++], Xs);
-          bool restart = event_due || transition;
-          // The limits first (a new stage has its own; the stick/slip decision looks at the applied
-          // force), and again after a friction mode change, which changes the fields they rest on.
-          if (limit_events && (event_due || limit_root) && limits.settle(t_restart, Xs, limit_root && !event_due))
-            restart = true;
-          const bool stuck_or_freed = exact && stick_slip.settle(t_restart, Xs, transition);
-          const bool modes_switched = settle_friction_modes(live.plant(), Xs);
-          if (modes_switched) {  // a root where no mode changes needs no restart
-            ++mode_switches;
-            restart = true;
-          }
-          if (limit_events && (stuck_or_freed || modes_switched) && limits.settle(t_restart, Xs, false)) restart = true;
-          if (!restart) continue;
+          if (!settle_stop(t_restart, Xs, event_due, transition, limit_root)) continue;
           ode.reinit(t_restart, Xs);
           stepped = false;
           cv.set_stop_time(next_stop());
@@ -907,8 +952,6 @@ RunResult simulate(const Loop& loop, const typename Loop::PlantState& x0, const 
           }
         record(tk, Xs.template head<nx>(), p);
       }
-      if (exact) solver["stick_slip"] = stick_slip.summary();
-      if (limit_events) solver["saturation"] = limits.summary();
       const CvodeStats st = ode.stats();
       solver["stats"] = sim_detail::stats_json(st);
       solver["steps"] = st.steps;
@@ -917,6 +960,8 @@ RunResult simulate(const Loop& loop, const typename Loop::PlantState& x0, const 
       solver["atol"] = opt.atol;
       solver["atol_per_state"] = co.atol_vec;  // friction states scaled to their range
     }
+    if (exact) solver["stick_slip"] = stick_slip.summary();
+    if (limit_events) solver["saturation"] = limits.summary();
     if (!switches.empty()) solver["switches"] = switches;
     if (modes) solver["friction_mode_switches"] = mode_switches;
   } else {
