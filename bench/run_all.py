@@ -495,32 +495,28 @@ def bench_sweep(repeat, lines):
     d0 = float(np.nanmax(np.abs(df0["max_abs_error"].to_numpy() - df["max_abs_error"].to_numpy())))
     lines.append(f"| fc.sweep, jobs = 2, no max_step (as the peer) | {w0:.2f} | {n / w0:.0f} | {cpu0:.2f} | "
                  f"{n / cpu0:.0f} | {int((df0.status != 'ok').sum())} | {d0:.1e} |")
+    def timed(label, **options):
+        """Median wall and CPU seconds of `repeat` jobs = 2 sweeps with these run options, and its row."""
+        walls, cpus = [], []
+        for _ in range(repeat):
+            c0, t0 = os.times(), time.perf_counter()
+            out = fc.sweep(name, jobs=2, **options, **kw)
+            walls.append(time.perf_counter() - t0)
+            c1 = os.times()
+            cpus.append(c1.user - c0.user + c1.system - c0.system)
+        w, c = statistics.median(walls), statistics.median(cpus)
+        d = float(np.nanmax(np.abs(out["max_abs_error"].to_numpy() - df["max_abs_error"].to_numpy())))
+        lines.append(f"| {label} | {w:.2f} | {n / w:.0f} | {c:.2f} | {n / c:.0f} | {int((out.status != 'ok').sum())} | "
+                     f"{d:.1e} |")
+        return w, c
+
     # the same method as the DOP853 peer, with its settings
-    walls_d, cpus_d = [], []
-    for _ in range(repeat):
-        c0, t0 = os.times(), time.perf_counter()
-        dfd = fc.sweep(name, jobs=2, integrator="dop853", max_step=0.0, **kw)
-        walls_d.append(time.perf_counter() - t0)
-        c1 = os.times()
-        cpus_d.append(c1.user - c0.user + c1.system - c0.system)
-    wd, cpud = statistics.median(walls_d), statistics.median(cpus_d)
-    dd = float(np.nanmax(np.abs(dfd["max_abs_error"].to_numpy() - df["max_abs_error"].to_numpy())))
-    lines.append(f"| fc.sweep, jobs = 2, DOP853, no max_step (the peer's method and settings) | {wd:.2f} | "
-                 f"{n / wd:.0f} | {cpud:.2f} | {n / cpud:.0f} | {int((dfd.status != 'ok').sum())} | {dd:.1e} |")
+    wd, cpud = timed("fc.sweep, jobs = 2, DOP853, no max_step (the peer's method and settings)",
+                     integrator="dop853", max_step=0.0)
     # exact stick/slip, located on DOP853's dense output: a sharper model than the peer's band (no
     # jumps to step across), so not like for like; what a user who wants speed would run
-    walls_e, cpus_e = [], []
-    for _ in range(repeat):
-        c0, t0 = os.times(), time.perf_counter()
-        dfe = fc.sweep(name, jobs=2, integrator="dop853", max_step=0.0, stick_slip="events", **kw)
-        walls_e.append(time.perf_counter() - t0)
-        c1 = os.times()
-        cpus_e.append(c1.user - c0.user + c1.system - c0.system)
-    we, cpue = statistics.median(walls_e), statistics.median(cpus_e)
-    de = float(np.nanmax(np.abs(dfe["max_abs_error"].to_numpy() - df["max_abs_error"].to_numpy())))
-    lines.append(f"| fc.sweep, jobs = 2, DOP853, no max_step, exact stick/slip (stick_slip = events; not the peer's "
-                 f"band) | {we:.2f} | {n / we:.0f} | {cpue:.2f} | {n / cpue:.0f} | {int((dfe.status != 'ok').sum())} | "
-                 f"{de:.1e} |")
+    we, cpue = timed("fc.sweep, jobs = 2, DOP853, no max_step, exact stick/slip (stick_slip = events; not the "
+                     "peer's band)", integrator="dop853", max_step=0.0, stick_slip="events")
     peer_rate = {}
     if have_peer:
         P = peers.params_of(fc.describe(name))
