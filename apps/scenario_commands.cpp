@@ -378,7 +378,8 @@ void add_loop_options(CLI::App& r, ScenarioCommands& cmd, const char* what) {
   r.add_option("--kernels", a.kernels,
                "CVODE vector and dense-LU code: eigen (default) or sundials (the linked library's own)");
   r.add_option("--stick-slip", a.stick_slip,
-               "Stiction: band (Karnopp band, default) or events (exact stick/slip by root finding; CVODE or DOP853)");
+               "Stiction: band (Karnopp band, default), events (exact stick/slip by root finding) or band-events (the "
+               "band's phases by root finding); the events need CVODE or DOP853");
   r.add_option("--saturation", a.saturation,
                "Actuator limits: switch (by the sign of u_unsat - limit) or events (located crossings, Filippov "
                "sliding along a limit; CVODE or DOP853); default: the loop's (events for maglev, else switch)");

@@ -513,8 +513,12 @@ def bench_sweep(repeat, lines):
     # the same method as the DOP853 peer, with its settings
     wd, cpud = timed("fc.sweep, jobs = 2, DOP853, no max_step (the peer's method and settings)",
                      integrator="dop853", max_step=0.0)
+    # the peer's band law with its jumps located (stick_slip = band-events): the same law, another way
+    # of integrating it
+    wb, cpub = timed("fc.sweep, jobs = 2, DOP853, no max_step, the band by events (stick_slip = band-events; the "
+                     "peer's law)", integrator="dop853", max_step=0.0, stick_slip="band-events")
     # exact stick/slip, located on DOP853's dense output: a sharper model than the peer's band (no
-    # jumps to step across), so not like for like; what a user who wants speed would run
+    # jumps to step across), so not like for like
     we, cpue = timed("fc.sweep, jobs = 2, DOP853, no max_step, exact stick/slip (stick_slip = events; not the "
                      "peer's band)", integrator="dop853", max_step=0.0, stick_slip="events")
     peer_rate = {}
@@ -557,13 +561,15 @@ def bench_sweep(repeat, lines):
                           for m, (rate, failed, per_cpu) in peer_rate.items())
               + ("; fc.sweep with DOP853 and no max_step (jobs = 2) against the DOP853 peer in Pool(2): "
                  f"{(n / wd) / peer_rate['dop853'][0]:.2f}x its runs/s, "
-                 f"{(n / cpud) / peer_rate['dop853'][2]:.2f}x its runs per CPU second; with exact stick/slip as well: "
+                 f"{(n / cpud) / peer_rate['dop853'][2]:.2f}x its runs per CPU second; with the band by events: "
+                 f"{(n / wb) / peer_rate['dop853'][0]:.2f}x its runs/s, "
+                 f"{(n / cpub) / peer_rate['dop853'][2]:.2f}x its runs per CPU second; with exact stick/slip: "
                  f"{(n / we) / peer_rate['dop853'][0]:.2f}x its runs/s, "
                  f"{(n / cpue) / peer_rate['dop853'][2]:.2f}x its runs per CPU second" if "dop853" in peer_rate else "")
               + f". Load average (1 min) at the start and the end: {load0:.1f} / {os.getloadavg()[0]:.1f}.", ""]
     dask = bench_dask(lines)
     mem = bench_sweep_memory(lines)
-    return dict(speedup=w1 / w2, ours_rate=n / w2, ours_rate_dop853=n / wd, ours_rate_events=n / we,
+    return dict(speedup=w1 / w2, ours_rate=n / w2, ours_rate_dop853=n / wd, ours_rate_band_events=n / wb, ours_rate_events=n / we,
                 peer_rate=peer_rate, dask=dask,
                 memory=mem, cpu_ratio=c2_ / c1_)
 

@@ -103,13 +103,14 @@ RunSettings resolve_options(const RunOptions& request, const RunOptions& default
   if (r.max_steps < 1) throw std::invalid_argument("max_steps = " + std::to_string(r.max_steps) + ": must be > 0");
   if (r.kernels != "eigen" && r.kernels != "sundials")
     throw std::invalid_argument("kernels = '" + r.kernels + "': must be one of eigen, sundials");
-  if (r.stick_slip != "band" && r.stick_slip != "events")
-    throw std::invalid_argument("stick_slip = '" + r.stick_slip + "': must be one of band, events");
-  if (r.stick_slip == "events" && r.integrator == "rk4")
-    throw std::invalid_argument("stick_slip = 'events': needs integrator = cvode or dop853 (root finding), got 'rk4'");
-  if (r.stick_slip == "events" && r.sample_time > 0.0)
-    throw std::invalid_argument("stick_slip = 'events': needs a continuous controller (sample_time = 0), got " +
-                                num(r.sample_time));
+  if (r.stick_slip != "band" && r.stick_slip != "events" && r.stick_slip != "band-events")
+    throw std::invalid_argument("stick_slip = '" + r.stick_slip + "': must be one of band, events, band-events");
+  if (r.stick_slip != "band" && r.integrator == "rk4")
+    throw std::invalid_argument("stick_slip = '" + r.stick_slip +
+                                "': needs integrator = cvode or dop853 (root finding), got 'rk4'");
+  if (r.stick_slip != "band" && r.sample_time > 0.0)
+    throw std::invalid_argument("stick_slip = '" + r.stick_slip +
+                                "': needs a continuous controller (sample_time = 0), got " + num(r.sample_time));
   if (r.saturation != "switch" && r.saturation != "events")
     throw std::invalid_argument("saturation = '" + r.saturation + "': must be one of switch, events");
   // The loop's own events (its description's options, e.g. the maglev preset's), which are its

@@ -53,7 +53,7 @@ def describe(name: Any) -> dict:
 
 _NUMBER_OPTIONS = ("t_end", "rtol", "atol", "dt", "dt_out", "sample_time", "max_step")
 _TEXT_OPTIONS = {"integrator": '"cvode", "dop853" or "rk4"', "kernels": '"eigen" or "sundials"',
-                 "stick_slip": '"band" or "events"', "saturation": '"switch" or "events"'}
+                 "stick_slip": '"band", "events" or "band-events"', "saturation": '"switch" or "events"'}
 
 
 def _options(options: Dict[str, Any]) -> str:
@@ -166,9 +166,10 @@ def run(name: Any, *, t_end: Optional[float] = None, integrator: Optional[str] =
         unset ones take the loop's defaults (see ``describe(name)["run_defaults"]``).
         ``kernels`` picks CVODE's vector and dense-LU code: ``"eigen"`` (default) or
         ``"sundials"`` (the linked library's own; same equations, slower here). ``stick_slip``:
-        ``"band"`` (default: stiction by the Karnopp band) or ``"events"`` (stick and slide phases
-        tracked exactly by root finding, under CVODE or DOP853; continuous controller, Coulomb
-        stiction only).
+        ``"band"`` (default: stiction by the Karnopp band), ``"events"`` (stick and slide phases
+        tracked exactly by root finding) or ``"band-events"`` (the Karnopp band's own phases by root
+        finding: the same law as ``"band"``, without stepping across its jumps); the events need
+        CVODE or DOP853, a continuous controller and Coulomb stiction.
         ``saturation``: ``"switch"`` (default: the actuator limits and the anti-windup act by the
         sign of ``u_unsat - limit``) or ``"events"`` (the limit crossings located by root finding,
         and a state that both sides push onto a limit slides along it, Filippov's solution;

@@ -211,7 +211,7 @@ def test_events_where_they_cannot_apply_are_value_errors(kwargs, message):
 
 def test_cli_stick_slip_option(cli, tmp_path):
     code, _, err = cli("run", "coulomb-mass", "--stick-slip", "exact", "--out", tmp_path / "t.csv")
-    assert code == 2 and "stick_slip = 'exact': must be one of band, events" in err
+    assert code == 2 and "stick_slip = 'exact': must be one of band, events, band-events" in err
     assert list(tmp_path.iterdir()) == []
     code, _, err = cli("run", "induction-motor", "--stick-slip", "events", "--t-end", "1", "--out", tmp_path / "t.csv")
     assert code == 2 and "has no stiction" in err and len(err.strip().splitlines()) == 1

@@ -40,13 +40,15 @@ struct CoulombParams {
 };
 
 /// How a stiction model decides between sticking and sliding. `band` (the default, fixed-step
-/// friendly): from the velocity, with the Karnopp band |v| <= dv as rest. The other three are set
-/// by a simulator that tracks stick and slip exactly by events (the continuous CVODE loop with
-/// stick_slip = "events"): `stick` holds the body (F cancels the applied force, smoothly, also in
-/// a trial step past the breakaway level; the simulator ends the phase where |F_applied| = Fs),
+/// friendly): from the velocity, with the Karnopp band |v| <= dv as rest. The others are set by a
+/// simulator that tracks the phases by events (a continuous CVODE or DOP853 loop with stick_slip =
+/// "events" or "band-events"): `stick` holds the body (F cancels the applied force, smoothly, also
+/// in a trial step past the breakaway level; the simulator ends the phase where |F_applied| = Fs),
 /// `slide_positive` / `slide_negative` slide in that direction (F = +-Fc + Fv v, smooth whatever
-/// the sign of v in a trial step). See docs/friction.md.
-enum class StictionMode : signed char { band, stick, slide_positive, slide_negative };
+/// the sign of v in a trial step), and `band_move` (band-events only) is the Karnopp band's
+/// motion inside the band past the breakaway level (F = clamp(F_applied, -Fs, Fs) whatever v).
+/// See docs/friction.md.
+enum class StictionMode : signed char { band, stick, slide_positive, slide_negative, band_move };
 
 /// Static Coulomb/stiction model (no internal state). Needs the applied force at rest.
 template <typename Scalar = double>
@@ -78,7 +80,7 @@ class Coulomb {
   /// mode; in the event-tracked modes, whether the mode is `stick`.
   bool at_rest(Scalar v) const noexcept {
     using std::abs;
-    if (mode_ != StictionMode::band) return mode_ == StictionMode::stick;
+    if (mode_ != StictionMode::band) return mode_ == StictionMode::stick || mode_ == StictionMode::band_move;
     return abs(v) <= p_.dv;
   }
 
@@ -93,7 +95,7 @@ class Coulomb {
   /// feels no net force. q does not enter this model.
   Scalar force(const State& /*z*/, Scalar v, Scalar /*q*/ = Scalar(0), Scalar f_applied = Scalar(0)) const noexcept {
     if (mode_ == StictionMode::stick) return f_applied;
-    if (at_rest(v)) return clamp(f_applied, -p_.Fs, p_.Fs);
+    if (at_rest(v)) return clamp(f_applied, -p_.Fs, p_.Fs);  // band_move too
     if (mode_ == StictionMode::slide_positive) return p_.Fc + p_.Fv * v;
     if (mode_ == StictionMode::slide_negative) return -p_.Fc + p_.Fv * v;
     return sliding_force(v);

@@ -31,7 +31,7 @@ struct RunOptions {
   std::optional<double> max_step;     ///< CVODE max step [s]; 0 = unlimited
   std::optional<long> max_steps;      ///< CVODE internal steps allowed per output interval
   std::optional<std::string> kernels;     ///< CVODE linear algebra: "eigen" or "sundials" (see CvodeKernels)
-  std::optional<std::string> stick_slip;  ///< stiction: "band" (Karnopp band) or "events" (exact, CVODE, continuous)
+  std::optional<std::string> stick_slip;  ///< stiction: "band" (Karnopp band), "events" (exact) or "band-events" (the band by events); events need CVODE or DOP853, continuous
   /// actuator limits: "switch" (by the sign of u_unsat - limit) or "events" (located crossings and
   /// Filippov sliding along a limit; CVODE, continuous)
   std::optional<std::string> saturation;

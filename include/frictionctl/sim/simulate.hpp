@@ -116,7 +116,8 @@ template <typename Loop>
 struct LoopRhs {
   using State = typename Loop::State;
   const Loop* loop;
-  bool stick_slip_roots = false;  ///< 2: exact stick/slip (stick_slip = "events")
+  bool stick_slip_roots = false;  ///< 2: stick/slip by events (stick_slip = "events" or "band-events")
+  bool band_edges = false;        ///< the stick/slip roots are the Karnopp band's (band-events)
   int mode_roots = 0;             ///< the friction model's element modes (GMS)
   bool limit_roots = false;       ///< 2: actuator limits (saturation = "events")
   int count() const noexcept { return (stick_slip_roots ? 2 : 0) + mode_roots + (limit_roots ? 2 : 0); }
@@ -148,18 +149,25 @@ double applied_force_at(const Loop& L, double t, const typename Loop::State& X) 
 }
 
 /// Root functions by mode, each crossing zero downwards at its transition: while stuck, Fs - F_applied
-/// and Fs + F_applied (breakaway either way); while sliding in direction s, s v (and a constant, so
-/// that there are always two). A body that starts to slide has s v rising from 0: no false root.
+/// and Fs + F_applied (breakaway either way); while sliding in direction s, s v - dv_edge (and a
+/// constant, so that there are always two), where dv_edge is 0 for exact stick/slip and the band's
+/// dv for band-events; moving inside the band (band-events), dv - |v| (an edge reached) and
+/// |F_applied| - Fs (the push falls below the breakaway level). A body that starts to slide has
+/// s v - dv_edge rising from 0: no false root.
 template <typename Loop>
-void stick_slip_roots(const Loop& L, double t, const typename Loop::State& X, double* g) {
+void stick_slip_roots(const Loop& L, double t, const typename Loop::State& X, double* g, bool band_edges) {
   const auto& fr = L.plant().friction();
+  const double v = X(Loop::PlantType::velocity_index);
   if (fr.mode() == StictionMode::stick) {
     const double fa = applied_force_at(L, t, X);
     g[0] = fr.params().Fs - fa;
     g[1] = fr.params().Fs + fa;
+  } else if (fr.mode() == StictionMode::band_move) {
+    g[0] = fr.params().dv - std::abs(v);
+    g[1] = std::abs(applied_force_at(L, t, X)) - fr.params().Fs;
   } else {
     const double sgn = fr.mode() == StictionMode::slide_negative ? -1.0 : 1.0;
-    g[0] = sgn * X(Loop::PlantType::velocity_index);
+    g[0] = sgn * v - (band_edges ? fr.params().dv : 0.0);
     g[1] = 1.0;
   }
 }
@@ -205,6 +213,7 @@ inline const char* mode_name(StictionMode m) {
     case StictionMode::stick: return "stick";
     case StictionMode::slide_positive: return "slide+";
     case StictionMode::slide_negative: return "slide-";
+    case StictionMode::band_move: return "band-move";
     default: return "band";
   }
 }
@@ -216,12 +225,15 @@ class StickSlipTracker {
  public:
   static constexpr bool available = true;
   using X = typename Loop::State;
-  StickSlipTracker(Loop& live, const std::string& integrator) : live_(live), log_(integrator) {}
+  /// band_edges: the Karnopp band by events (stick_slip = "band-events") rather than exact stick/slip.
+  StickSlipTracker(Loop& live, const std::string& integrator, bool band_edges = false)
+      : live_(live), log_(integrator), band_(band_edges) {}
 
   /// Sets the mode after a (re)start at (t, Xs); at_root: the solver located a transition of the
   /// current mode there. May set the velocity to exactly 0 (a stick phase begins or ends at rest).
   /// Returns whether the mode changed.
   bool settle(double t, X& Xs, bool at_root) {
+    if (band_) return settle_band(t, Xs, at_root);
     constexpr int vi = Loop::PlantType::velocity_index;
     auto& fr = live_.plant().friction();
     const double Fs = fr.params().Fs;
@@ -257,16 +269,58 @@ class StickSlipTracker {
     return m != old;
   }
 
-  /// A stick phase whose breakaway root was masked (the force already at Fs at a restart).
+  /// A transition whose root was masked (its function already at 0 at a restart): a stick phase
+  /// past the breakaway level; under band-events also a motion in the band below it, or a slide
+  /// inside the band.
   bool broke_away(double t, const X& Xs) const {
     const auto& fr = live_.plant().friction();
-    return fr.mode() == StictionMode::stick &&
-           std::abs(applied_force_at(live_, t, Xs)) > fr.params().Fs * (1.0 + 1e-9);
+    const double Fs = fr.params().Fs;
+    if (fr.mode() == StictionMode::stick) return std::abs(applied_force_at(live_, t, Xs)) > Fs * (1.0 + 1e-9);
+    if (!band_) return false;
+    const double v = Xs(Loop::PlantType::velocity_index), dv = fr.params().dv;
+    if (fr.mode() == StictionMode::band_move) return std::abs(applied_force_at(live_, t, Xs)) < Fs * (1.0 - 1e-9);
+    const double s = fr.mode() == StictionMode::slide_negative ? -1.0 : 1.0;
+    return s * v < dv * (1.0 - 1e-9);
   }
 
   nlohmann::json summary() const { return log_.summary(); }
 
  private:
+  /// The Karnopp band by events: the same law as `band` (rest, F = clamp(F_applied, -Fs, Fs), for
+  /// |v| <= dv; sliding outside), integrated phase by phase. Stuck (|F_applied| <= Fs in the band) the
+  /// velocity is held where it is; past Fs the body moves inside the band (band_move) until an edge,
+  /// where it slides on, or until the push falls below Fs, where it sticks again.
+  bool settle_band(double t, X& Xs, bool at_root) {
+    constexpr int vi = Loop::PlantType::velocity_index;
+    auto& fr = live_.plant().friction();
+    const double Fs = fr.params().Fs, dv = fr.params().dv;
+    const StictionMode old = fr.mode();
+    const double v = Xs(vi);
+    const double tol = 1e-9 * std::max(dv, 1e-300);
+    const double fa = applied_force_at(live_, t, Xs);
+    const bool above = v >= dv - tol, below = v <= -dv + tol;  // on or past an edge
+    StictionMode m = old;
+    // In the band: stuck up to Fs (past it, or at a breakaway root, the body moves), and at an edge
+    // with the push outwards it slides on.
+    auto in_band = [&](bool breaking) {
+      if (!breaking && std::abs(fa) <= Fs) return StictionMode::stick;
+      if (above && fa > 0.0) return StictionMode::slide_positive;
+      if (below && fa < 0.0) return StictionMode::slide_negative;
+      return StictionMode::band_move;
+    };
+    if (old == StictionMode::band || old == StictionMode::stick || old == StictionMode::band_move) {
+      if (std::abs(v) > dv + tol)
+        m = v > 0.0 ? StictionMode::slide_positive : StictionMode::slide_negative;  // outside (a start)
+      else
+        m = in_band(at_root && old == StictionMode::stick);
+    } else if (at_root || broke_away(t, Xs)) {  // sliding, and an edge reached from outside
+      m = std::abs(fa) <= Fs ? StictionMode::stick : StictionMode::band_move;
+    }
+    fr.set_mode(m);
+    if (m != old) log(t, m);
+    return m != old;
+  }
+
   void log(double t, StictionMode m) {
     if (!log_.add(t, mode_name(m)))
       throw SolverFailure(log_.accumulation_failure("stick/slip", t, "; the applied force stays at the breakaway level Fs?",
@@ -275,13 +329,14 @@ class StickSlipTracker {
 
   Loop& live_;
   TransitionLog log_;
+  bool band_ = false;
 };
 
 template <typename Loop>
 class StickSlipTracker<Loop, false> {
  public:
   static constexpr bool available = false;
-  StickSlipTracker(Loop&, const std::string&) {}
+  StickSlipTracker(Loop&, const std::string&, bool = false) {}
   bool settle(double, typename Loop::State&, bool) { return false; }
   bool broke_away(double, const typename Loop::State&) const { return false; }
   nlohmann::json summary() const { return nullptr; }
@@ -474,7 +529,7 @@ template <typename Loop>
 void loop_root_values(const LoopRhs<Loop>& sys, double t, const typename Loop::State& X, double* g) {
   const Loop& L = *sys.loop;
   if constexpr (StickSlipTracker<Loop>::available)
-    if (sys.stick_slip_roots) stick_slip_roots(L, t, X, g);
+    if (sys.stick_slip_roots) stick_slip_roots(L, t, X, g, sys.band_edges);
   if (sys.mode_roots > 0) friction_mode_roots(L.plant(), X.template head<Loop::nx>(), g + sys.mode_offset());
   if (sys.limit_roots) limit_roots(L, t, X, g + sys.limit_offset());
 }
@@ -732,7 +787,9 @@ RunResult simulate(const Loop& loop, const typename Loop::PlantState& x0, const 
         ++next_switch;
       }
     };
-    const bool exact = opt.stick_slip == "events";
+    // Stick/slip by events: exact ("events"), or the Karnopp band's phases ("band-events").
+    const bool exact = opt.stick_slip == "events" || opt.stick_slip == "band-events";
+    const bool band_edges = opt.stick_slip == "band-events";
     const bool limit_events = opt.saturation == "events";
     sim_detail::LimitTracker<Loop> limits(live, opt.rtol, opt.integrator);
     // Element modes of the friction model (GMS): settled at the start, after every RK4 step and at
@@ -740,13 +797,13 @@ RunResult simulate(const Loop& loop, const typename Loop::PlantState& x0, const 
     constexpr bool modes = has_friction_modes<typename Loop::PlantType>::value;
     long mode_switches = 0;
     if (settle_friction_modes(live.plant(), X0)) ++mode_switches;
-    sim_detail::StickSlipTracker<Loop> stick_slip(live, opt.integrator);
+    sim_detail::StickSlipTracker<Loop> stick_slip(live, opt.integrator, band_edges);
     if (exact) {
       if (!stick_slip.available)
-        throw std::invalid_argument(
-            "stick_slip = 'events': this scenario's friction has no stiction to track (only 'band' applies)");
+        throw std::invalid_argument("stick_slip = '" + opt.stick_slip +
+                                    "': this scenario's friction has no stiction to track (only 'band' applies)");
       if (opt.integrator == "rk4")
-        throw std::invalid_argument("stick_slip = 'events': needs integrator = cvode or dop853");
+        throw std::invalid_argument("stick_slip = '" + opt.stick_slip + "': needs integrator = cvode or dop853");
       stick_slip.settle(0.0, X0, false);
     }
     if (limit_events) {
@@ -823,6 +880,7 @@ RunResult simulate(const Loop& loop, const typename Loop::PlantState& x0, const 
       Dop853<decltype(f), X> ode(f, 0.0, X0, atol, sim_detail::dop853_options(opt));
       sim_detail::LoopRhs<Loop> hybrid{&live};
       hybrid.stick_slip_roots = exact;
+      hybrid.band_edges = band_edges;
       hybrid.limit_roots = limit_events;
       Dop853Roots<X, 4> roots(hybrid.count());
       auto g = [&hybrid](double t, const X& x, double* out) { sim_detail::loop_root_values(hybrid, t, x, out); };
@@ -890,6 +948,7 @@ RunResult simulate(const Loop& loop, const typename Loop::PlantState& x0, const 
       co.atol_vec = atol_for(static_cast<int>(X0.size()));
       sim_detail::LoopRhs<Loop> rhs{&live};
       rhs.stick_slip_roots = exact;
+      rhs.band_edges = band_edges;
       rhs.mode_roots = friction_mode_root_count<typename Loop::PlantType>();
       rhs.limit_roots = limit_events;
       CvodeOde<sim_detail::LoopRhs<Loop>> ode(rhs, 0.0, X0, co);
