@@ -117,3 +117,19 @@ def test_cli_band_events(cli, tmp_path):
     sw = fc.sweep(NAME, draws={"plant.m": "rel:0.2"}, n=4, seed=1, integrator="dop853", max_step=0.0,
                   stick_slip="band-events")
     assert list(sw.status) == ["ok"] * 4
+
+
+@pytest.mark.parametrize("ctrl", ["ihosmc", "pid", "none"])
+def test_band_events_on_the_motor_with_coulomb_stiction(ctrl):
+    # the other plant with Coulomb stiction: the band by events agrees with the stepped band run
+    # (tight CVODE) under both integrators, 4e-8 of the amplitude at most measured
+    from test_loop import loop  # the combinations of tests/python/test_loop.py
+
+    lp = loop("induction-motor", "coulomb", ctrl)
+    kw = dict(t_end=5.0, dt_out=0.01, max_step=0.0, rtol=1e-10, atol=1e-12)
+    ref = fc.simulate(lp, **kw)
+    scale = max(np.max(np.abs(ref.x1)), 1e-3)
+    for integ in ("cvode", "dop853"):
+        tr = fc.simulate(lp, integrator=integ, stick_slip="band-events", **kw)
+        assert tr.solver["stick_slip"]["transitions"] >= 1
+        assert np.max(np.abs(tr.x1 - ref.x1)) / scale < 2e-7
