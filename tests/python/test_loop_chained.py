@@ -4,6 +4,7 @@ integrators; Python errors reach the caller unchanged; what cannot run is refuse
 
 import copy
 import json
+import math
 import numpy as np
 import pytest
 
@@ -19,11 +20,13 @@ def chained_loop(desc, chain):
 
 
 def pendulum_chain(pend):
-    """Eq. (20) as f and g: the same arithmetic as the compiled plant."""
+    """Eq. (20) as f and g: the same arithmetic as the compiled plant. The elementary functions
+    are math's, the C library's that the compiled plants call: numpy's own (SIMD) versions may
+    differ from it in the last bit, on some processors, and the loops here amplify that."""
     J = pend.inertia
 
     def f(x, d):
-        return [0.0, -pend.g * np.sin(x[0]) / pend.l - (pend.v_s * x[1] + pend.p_s * np.sign(x[1])) / J + d]
+        return [0.0, -pend.g * math.sin(x[0]) / pend.l - (pend.v_s * x[1] + pend.p_s * np.sign(x[1])) / J + d]
 
     return fc.ChainedPlant(f, lambda x: [1.0, 1.0 / J], n=2, x0=pend.initial_state())
 
@@ -45,7 +48,7 @@ def motor_chain(desc):
 
     def f(x, d):
         v, z = x[1], x[3]
-        g = fr["Fc"] + (fr["Fs"] - fr["Fc"]) * np.exp(-(v / fr["vs"]) ** 2)
+        g = fr["Fc"] + (fr["Fs"] - fr["Fc"]) * math.exp(-(v / fr["vs"]) ** 2)
         dz = v - fr["sigma0"] * abs(v) * z / g
         F = fr["sigma0"] * z + fr["sigma1"] * dz + fr["sigma2"] * v
         return [0.0, (-d - F) / p["J"], p["a1"] * x[1] + p["a2"] * x[2], dz]
@@ -88,7 +91,7 @@ def test_pendulum_as_callables_sampled_and_dop853():
 
     def f(x, d):
         return [0.0, -mp["delta"] * x[1] - x[0] + x[2] + d,
-                -mp["gamma"] * (x[2] - mp["F0"] * np.exp(-x[0]) * (1 - h(x[1])))]
+                -mp["gamma"] * (x[2] - mp["F0"] * math.exp(-x[0]) * (1 - h(x[1])))]
 
     chained = chained_loop(pre.description, fc.ChainedPlant(f, lambda x: [1.0, 1.0], n=3, j=2))
     opts = dict(t_end=5.0, integrator="dop853", max_step=0.0)
