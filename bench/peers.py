@@ -96,7 +96,8 @@ def equations(jit: Callable = _identity) -> SimpleNamespace:
     @jit
     def cascade(X, xo, dX, p, r, dr):
         """Cascade::evaluate, eq. (12)-(17): y_i = X[i], controller states X[xo:xo + 2N]
-        ([sigma_0..sigma_N-1, w_0..w_N-1]); writes their derivatives, returns the saturated u."""
+        ([sigma_0..sigma_N-1, w_0..w_N-1]); writes their derivatives, returns the saturated u and
+        the law's unsaturated value v."""
         co = P_CTRL
         n = int(p[co])
         umin = p[co + 1]
@@ -133,7 +134,7 @@ def equations(jit: Callable = _identity) -> SimpleNamespace:
                 du = p[co + 5 + CSTRIDE * i + 7] * dX[xo + i]
                 if (v > umax and du > 0.0) or (v < umin and du < 0.0):
                     dX[xo + i] = 0.0
-        return u
+        return u, v
 
     @jit
     def cascade_track(X, xo, dX, p, u_applied):
@@ -165,7 +166,7 @@ def equations(jit: Callable = _identity) -> SimpleNamespace:
             u = 0.0
             cascade_track(X, 2, dX, p, u)
         else:
-            u = cascade(X, 2, dX, p, r, dr)
+            u, _ = cascade(X, 2, dX, p, r, dr)
         o = P_PLANT
         m, alpha, Fc, Fs, Fv, dv = p[o], p[o + 1], p[o + 2], p[o + 3], p[o + 4], p[o + 5]
         v = X[1]
@@ -187,7 +188,7 @@ def equations(jit: Callable = _identity) -> SimpleNamespace:
             u = twisting(X, p, r, dr)
             cascade_track(X, 2, dX, p, u)
         else:
-            u = cascade(X, 2, dX, p, r, dr)
+            u, _ = cascade(X, 2, dX, p, r, dr)
         o = P_PLANT
         m, l, g, v_s, p_s = p[o], p[o + 1], p[o + 2], p[o + 3], p[o + 4]
         J = m * l * l
@@ -200,7 +201,7 @@ def equations(jit: Callable = _identity) -> SimpleNamespace:
         p[P_COUNT] += 1.0
         r, dr = signal(t, p, P_REF)
         d, _ = signal(t, p, P_DIST)
-        u = cascade(X, 4, dX, p, r, dr)
+        u, _ = cascade(X, 4, dX, p, r, dr)
         o = P_PLANT
         J, KT, a1, a2, b = p[o], p[o + 1], p[o + 2], p[o + 3], p[o + 4]
         s0, s1, s2, Fc, Fs, vs = p[o + 5], p[o + 6], p[o + 7], p[o + 8], p[o + 9], p[o + 10]
@@ -224,7 +225,7 @@ def equations(jit: Callable = _identity) -> SimpleNamespace:
             u = 0.0
             cascade_track(X, 3, dX, p, u)
         else:
-            u = cascade(X, 3, dX, p, r, dr)
+            u, _ = cascade(X, 3, dX, p, r, dr)
         o = P_PLANT
         delta, gamma, F0, mu1, mu2, eps = p[o], p[o + 1], p[o + 2], p[o + 3], p[o + 4], p[o + 5]
         v = X[1]
@@ -238,7 +239,51 @@ def equations(jit: Callable = _identity) -> SimpleNamespace:
         dX[1] = -delta * v - X[0] + X[2] + d + u
         dX[2] = -gamma * (X[2] - F0 * math.exp(-X[0]) * (1.0 - h))
 
+    @jit
+    def metrics_coulomb_mass(Y, t, p, w0, w1, t_on):
+        """MetricsAccumulator (sim/metrics.hpp) over the rows t in [w0, w1] of the coulomb-mass's
+        states Y: [iae, ise, itae, rms, max |e|, chattering, control energy, saturated fraction],
+        the input from the cascade at each row (none, u = 0, before the hand-over at t_on)."""
+        dX = np.empty(Y.shape[1])
+        iae = ise = itae = energy = tv = sat_time = emax = 0.0
+        t_first = t_prev = e_prev = u_prev = 0.0
+        sat_prev = False
+        n = 0
+        for j in range(t.shape[0]):
+            tj = t[j]
+            if tj < w0 or tj > w1:
+                continue
+            r, dr = signal(tj, p, P_REF)
+            e = Y[j, 0] - r
+            u = 0.0
+            v = 0.0
+            if tj >= t_on:
+                u, v = cascade(Y[j], 2, dX, p, r, dr)
+            if n > 0:
+                h = tj - t_prev
+                iae += h * (abs(e) + abs(e_prev)) / 2.0
+                ise += h * (e * e + e_prev * e_prev) / 2.0
+                itae += h * ((tj - t_first) * abs(e) + (t_prev - t_first) * abs(e_prev)) / 2.0
+                energy += h * (u * u + u_prev * u_prev) / 2.0
+                tv += abs(u - u_prev)
+                if sat_prev:
+                    sat_time += h
+            else:
+                t_first = tj
+            emax = max(emax, abs(e))
+            t_prev, e_prev, u_prev, sat_prev = tj, e, u, u != v
+            n += 1
+        span = t_prev - t_first
+        out = np.zeros(8)
+        out[0], out[1], out[2], out[4], out[6] = iae, ise, itae, emax, energy
+        if span > 0.0:
+            out[3] = math.sqrt(ise / span)
+            out[5] = tv / span
+            out[7] = sat_time / span
+        return out
+
     return SimpleNamespace(signal=signal, sigma_rate=sigma_rate, cascade=cascade, cascade_track=cascade_track, twisting=twisting,
+                           metrics_coulomb_mass=metrics_coulomb_mass,
                            rhs={"coulomb-mass": rhs_coulomb_mass, "pendulum": rhs_pendulum,
                                 "induction-motor": rhs_induction_motor, "maglev": rhs_maglev})
 
@@ -644,16 +689,19 @@ _SWEEP: Dict[str, object] = {}
 
 
 def sweep_setup(name: str, P: Dict[str, dict], t_grid: np.ndarray, rtol: float, atol: float,
-                window: Tuple[float, float], method: str) -> None:
+                window: Tuple[float, float], method: str, every_metric: bool = False) -> None:
     """Compiles (in the parent, before the pool forks, so the workers inherit the machine code)
-    and stores what each run needs."""
+    and stores what each run needs. every_metric: each run computes the eight metrics of a
+    sweep's row (the input from the cascade at every row of the window), not only max |e|."""
+    assert not every_metric or name == "coulomb-mass", "every_metric: the coulomb-mass only"
+    t_on = schedule_of(P)[1]["t"] if every_metric else math.inf
     _SWEEP.update(name=name, P=P, t_grid=t_grid, rtol=rtol, atol=atol, window=window, method=method,
-                  nb=numba_peer())
+                  nb=numba_peer(), every_metric=every_metric, t_on=t_on)
 
 
-def sweep_one(m: float) -> Tuple[float, float, bool, float]:
-    """(m, max |e| over the window, ok, CPU seconds): one peer run of the swept loop (what a pool
-    worker does)."""
+def sweep_one(m: float) -> Tuple[float, float, bool, float, Optional[np.ndarray]]:
+    """(m, max |e| over the window, ok, CPU seconds, the eight metrics or None): one peer run of
+    the swept loop (what a pool worker does)."""
     import time
     c0 = time.process_time()
     S = _SWEEP
@@ -661,11 +709,14 @@ def sweep_one(m: float) -> Tuple[float, float, bool, float]:
     p = pack(name, P, m=m)
     Y, ok, _, _ = run_numba(name, P, t, S["rtol"], S["atol"], method=S["method"], p=p, nb=S["nb"])
     if not ok:
-        return m, math.nan, False, time.process_time() - c0
-    r = _reference(p, t)
+        return m, math.nan, False, time.process_time() - c0, None
     w0, w1 = S["window"]
+    if S["every_metric"]:
+        mt = S["nb"].eq.metrics_coulomb_mass(Y, t, p, w0, w1, S["t_on"])
+        return m, float(mt[4]), True, time.process_time() - c0, mt
+    r = _reference(p, t)
     sel = (t >= w0) & (t <= w1)
-    return m, float(np.max(np.abs(Y[sel, 0] - r[sel]))), True, time.process_time() - c0
+    return m, float(np.max(np.abs(Y[sel, 0] - r[sel]))), True, time.process_time() - c0, None
 
 
 def _reference(p: np.ndarray, t: np.ndarray) -> np.ndarray:

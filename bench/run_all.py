@@ -454,7 +454,10 @@ def bench_sweep(repeat, lines):
               f"median of {repeat}. Peer: the same masses (`fc.sweep_rows`) run by the numba cfunc of "
               "`bench/peers.py` under numbalsoda in a `multiprocessing` pool of 2 (fork, workers started and warm "
               "before the clock starts, which favours the peer), each run computing max |e| over the window from "
-              "its states on the output grid; DOP853 (the numba peer that finishes this loop) and LSODA.", ""]
+              "its states on the output grid's points inside the window (its only outputs besides the start, "
+              "the end and the stops: the whole run is integrated, the states are interpolated only where the "
+              "metric needs them, as `fc.sweep`'s runs, which keep no trace, compute only the window's rows); "
+              "DOP853 (the numba peer that finishes this loop) and LSODA.", ""]
     try:
         import numba  # noqa: F401
         import numbalsoda  # noqa: F401
@@ -508,18 +511,18 @@ def bench_sweep(repeat, lines):
         d = float(np.nanmax(np.abs(out["max_abs_error"].to_numpy() - df["max_abs_error"].to_numpy())))
         lines.append(f"| {label} | {w:.2f} | {n / w:.0f} | {c:.2f} | {n / c:.0f} | {int((out.status != 'ok').sum())} | "
                      f"{d:.1e} |")
-        return w, c
+        return w, c, out
 
     # the same method as the DOP853 peer, with its settings
-    wd, cpud = timed("fc.sweep, jobs = 2, DOP853, no max_step (the peer's method and settings)",
+    wd, cpud, _ = timed("fc.sweep, jobs = 2, DOP853, no max_step (the peer's method and settings)",
                      integrator="dop853", max_step=0.0)
     # the peer's band law with its jumps located (stick_slip = band-events): the same law, another way
     # of integrating it
-    wb, cpub = timed("fc.sweep, jobs = 2, DOP853, no max_step, the band by events (stick_slip = band-events; the "
+    wb, cpub, df_band = timed("fc.sweep, jobs = 2, DOP853, no max_step, the band by events (stick_slip = band-events; the "
                      "peer's law)", integrator="dop853", max_step=0.0, stick_slip="band-events")
     # exact stick/slip, located on DOP853's dense output: a sharper model than the peer's band (no
     # jumps to step across), so not like for like
-    we, cpue = timed("fc.sweep, jobs = 2, DOP853, no max_step, exact stick/slip (stick_slip = events; not the "
+    we, cpue, _ = timed("fc.sweep, jobs = 2, DOP853, no max_step, exact stick/slip (stick_slip = events; not the "
                      "peer's band)", integrator="dop853", max_step=0.0, stick_slip="events")
     peer_rate = {}
     if have_peer:
@@ -527,10 +530,29 @@ def bench_sweep(repeat, lines):
         ref = fc.run(name)
         ms = [r["values"][0][1] for r in fc.sweep_rows(name, draws=S["draws"], n=n, seed=S["seed"])]
         ours_err = df["max_abs_error"].to_numpy()
-        for method in ("dop853", "lsoda"):
-            peers.sweep_setup(name, P, ref.t, ref.options["rtol"], ref.options["atol"], S["window"], method)
-            label = f"numba + numbalsoda {method.upper()}"
-            if method == "dop853":
+        # The peer's output grid: the start, its stops and the window's points (what its max |e|
+        # needs), as our runs without a trace compute only the window's rows; the rest of the run
+        # is integrated all the same
+        t = np.asarray(ref.t)
+        win0, win1 = S["window"]
+        _, stops = peers.events(name, P, float(t[-1]))
+        keep = (t >= win0) & (t <= win1) | (t == t[0]) | (t == t[-1])
+        for ts in stops:
+            keep[int(np.argmin(np.abs(t - ts)))] = True
+        t_peer = t[keep]
+        # The same sweep: every run computes the eight metrics of our rows (the input from its
+        # cascade at each row of the window); "max |e| only" computes the one metric, less than
+        # our rows hold
+        metrics = ["iae", "ise", "itae", "rms_error", "max_abs_error", "chattering", "control_energy",
+                   "saturated_fraction"]
+        ours_metrics = np.column_stack([df_band[k].to_numpy() for k in metrics])
+        worst = {}
+        for key, method, every in (("dop853", "dop853", True), ("dop853, max |e| only", "dop853", False),
+                                   ("lsoda", "lsoda", True)):
+            peers.sweep_setup(name, P, t_peer, ref.options["rtol"], ref.options["atol"], S["window"], method,
+                              every_metric=every)
+            label = f"numba + numbalsoda {method.upper()}" + ("" if every else ", max |e| only")
+            if key == "dop853":
                 t0 = time.perf_counter()
                 res = [peers.sweep_one(m) for m in ms]
                 serial = time.perf_counter() - t0
@@ -551,13 +573,18 @@ def bench_sweep(repeat, lines):
             diff = float(np.nanmax(np.abs(err - ours_err))) if failed < n else math.nan
             lines.append(f"| {label}, Pool(2) | {wall:.2f} | {n / wall:.0f} | {cpu:.2f} | {n / cpu:.0f} | {failed} | "
                          f"{'-' if math.isnan(diff) else f'{diff:.1e}'} |")
-            peer_rate[method] = (n / wall, failed, n / cpu)
+            peer_rate[key] = (n / wall, failed, n / cpu)
+            if key == "dop853":  # the peer's metrics against ours (the band by events), metric by metric
+                pm = np.array([r[4] for r in res])
+                worst = {k: float(np.max(np.abs(pm[:, i] - ours_metrics[:, i]) /
+                                         np.maximum(np.abs(ours_metrics[:, i]), 1e-300)))
+                         for i, k in enumerate(metrics)}
             print(lines[-1], flush=True)
     lines += ["", f"Speed-up from 1 to 2 jobs: {w1 / w2:.2f}x. "
               + f"CPU seconds of jobs = 2 over jobs = 1: {c2_ / c1_:.2f}. "
-              + "; ".join(f"fc.sweep (jobs = 2) against the {m.upper()} peer in Pool(2): "
-                          f"{(n / w2) / rate:.2f}x its runs/s, {(n / c2_) / per_cpu:.2f}x its runs per CPU second"
-                          + (f" ({failed} of its {n} runs fail)" if failed else "")
+              + "; ".join(f"fc.sweep (jobs = 2) against the {m.replace('dop853', 'DOP853').replace('lsoda', 'LSODA')} "
+                          f"peer in Pool(2): {(n / w2) / rate:.2f}x its runs/s, {(n / c2_) / per_cpu:.2f}x its runs per "
+                          "CPU second" + (f" ({failed} of its {n} runs fail)" if failed else "")
                           for m, (rate, failed, per_cpu) in peer_rate.items())
               + ("; fc.sweep with DOP853 and no max_step (jobs = 2) against the DOP853 peer in Pool(2): "
                  f"{(n / wd) / peer_rate['dop853'][0]:.2f}x its runs/s, "
@@ -565,7 +592,11 @@ def bench_sweep(repeat, lines):
                  f"{(n / wb) / peer_rate['dop853'][0]:.2f}x its runs/s, "
                  f"{(n / cpub) / peer_rate['dop853'][2]:.2f}x its runs per CPU second; with exact stick/slip: "
                  f"{(n / we) / peer_rate['dop853'][0]:.2f}x its runs/s, "
-                 f"{(n / cpue) / peer_rate['dop853'][2]:.2f}x its runs per CPU second" if "dop853" in peer_rate else "")
+                 f"{(n / cpue) / peer_rate['dop853'][2]:.2f}x its runs per CPU second; the band by events against the "
+                 f"DOP853 peer computing max |e| only: {(n / wb) / peer_rate['dop853, max |e| only'][0]:.2f}x its runs/s, "
+                 f"{(n / cpub) / peer_rate['dop853, max |e| only'][2]:.2f}x its runs per CPU second. The DOP853 peer's "
+                 "metrics against those of the band by events, largest relative difference over the runs: "
+                 + ", ".join(f"{k} {v:.1e}" for k, v in worst.items()) if "dop853" in peer_rate else "")
               + f". Load average (1 min) at the start and the end: {load0:.1f} / {os.getloadavg()[0]:.1f}.", ""]
     dask = bench_dask(lines)
     mem = bench_sweep_memory(lines)

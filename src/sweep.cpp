@@ -196,7 +196,9 @@ std::vector<SweepResult> run_sweep(const nlohmann::json& base_description, const
         auto s = make_loop(base_description);
         for (const auto& [key, v] : row.values) s->update(nlohmann::json{{key, v}});
         s->validate();
-        const RunResult res = s->run(resolve_options(options, *s));
+        RunControl control;
+        control.keep_trace = false;  // the row keeps the metrics: only the window's outputs are computed
+        const RunResult res = s->run(resolve_options(options, *s), &control);
         r.status = "ok";
         r.metrics = res.metrics;
         r.steps = res.solver.value("steps", 0L);

@@ -3,7 +3,8 @@
 ``fc.sweep`` runs every variation of a loop in C++ worker threads (the GIL released) and returns
 one row per run: the varied parameters, the run's seed, its status and, for a failed run, its
 one-line reason, every metric, and whether it meets an optional spec. Traces are not kept, so
-memory stays flat in the number of runs. The same expansion (``frictionctl sweep``) gives the same
+memory stays flat in the number of runs; a run computes only the output rows inside its metrics
+window (the metrics are those of ``fc.run`` for the same run, bit for bit). The same expansion (``frictionctl sweep``) gives the same
 rows whatever the job count or executor.
 """
 

@@ -50,3 +50,23 @@ def test_bench_dependencies_agree():
     extra = tomllib.loads((root / "pyproject.toml").read_text())["project"]["optional-dependencies"]["bench"]
     assert {"numba", "numbalsoda"} <= {re.split(r"[<>=\[]", d)[0] for d in make_deps}
     assert set(make_deps) <= set(extra)
+
+
+def test_peer_metrics_are_ours():
+    # the sweep peer's eight metrics (MetricsAccumulator written out, the input from the peer's
+    # cascade at each row) on its own trace against fc.run's, over a window across the hand-over;
+    # limits that the kick reaches, so that the saturated rows count (DOP853 on both sides: LSODA
+    # grinds on the sliding motion along the limit)
+    loop = fc.Loop.preset("coulomb-mass").set("schedule.1.t", 2.0).set("disturbance.t_step", 3.0)
+    loop.set("controller.u_max", 3.0).set("controller.u_min", -3.0)
+    P = peers.params_of(fc.describe(loop))
+    window = (1.5, 4.0)
+    tr = fc.simulate(loop, t_end=4.0, rtol=1e-8, atol=1e-10, window=window, integrator="dop853", max_step=0.0)
+    Y, ok, msg, _, _ = peers.run_scipy("coulomb-mass", P, tr.t, 1e-8, 1e-10, method="DOP853", budget=60)
+    assert ok, msg
+    m = peers.PLAIN.metrics_coulomb_mass(Y, np.asarray(tr.t), peers.pack("coulomb-mass", P), *window, 2.0)
+    names = ["iae", "ise", "itae", "rms_error", "max_abs_error", "chattering", "control_energy", "saturated_fraction"]
+    ours = tr.meta["metrics"]
+    assert ours["saturated_fraction"] > 0.05
+    for i, k in enumerate(names):
+        assert m[i] == pytest.approx(ours[k], rel=1e-6), k

@@ -139,3 +139,31 @@ def test_a_dask_local_cluster_gives_the_local_rows():
         remote = fc.sweep("coulomb-mass", executor=client, batch_size=3, **kw)
     for col in ("index", "plant.m", "max_abs_error", "steps", "status"):
         assert list(remote[col]) == list(local[col]), col
+
+
+METRICS = ("iae", "ise", "itae", "rms_error", "max_abs_error", "chattering", "control_energy", "saturated_fraction")
+
+
+@pytest.mark.parametrize("name, param, opts", [
+    ("coulomb-mass", "plant.m", {}),  # CVODE, the disturbance step at t = 75 inside the window
+    ("coulomb-mass", "plant.m", dict(integrator="dop853", max_step=0.0, stick_slip="band-events")),
+    ("coulomb-mass", "plant.m", dict(stick_slip="events")),  # CVODE, exact stick/slip
+    ("coulomb-mass", "plant.m", dict(integrator="rk4")),
+    ("coulomb-mass", "plant.m", dict(sample_time=1e-3)),  # sampled, CVODE between samples
+    ("induction-motor", "plant.J", dict(t_end=30.0)),  # LuGre: F from the interpolated rates
+    ("maglev", "plant.gamma", dict(integrator="dop853", max_step=0.0)),  # hand-over, saturation events
+])
+def test_a_row_holds_the_metrics_of_its_run_bit_for_bit(name, param, opts):
+    # A sweep's runs keep no trace and compute only the output rows inside the metrics window;
+    # what they report must be what fc.run (which computes every row) reports for the same run.
+    t_end = opts.get("t_end", 100.0 if name != "maglev" else 200.0)
+    window = (0.45 * t_end, 0.9 * t_end)  # both ends inside the run
+    value = fc.Loop.preset(name).description["plant"][param.split(".")[1]]
+    df = fc.sweep(name, grid={param: [value, 1.1 * value]}, window=window, **opts)
+    assert list(df["status"]) == ["ok", "ok"]
+    for i, v in enumerate((value, 1.1 * value)):
+        tr = fc.run(name, window=window, **{param: v}, **opts)
+        assert tr.metrics["window"][0] >= window[0] and tr.metrics["window"][1] <= window[1]
+        for m in METRICS:
+            assert df[m].iloc[i] == tr.metrics[m], (m, df[m].iloc[i], tr.metrics[m])
+        assert df["steps"].iloc[i] == tr.meta["solver"]["steps"]

@@ -64,10 +64,13 @@ struct RunResult {
 };
 
 /// Watches and stops a run from another thread: the simulated time reached (updated at every
-/// output row) and a request to stop, seen at the next output row.
+/// output row) and a request to stop, seen at the next output row. `keep_trace`, set before the
+/// run starts, says whether the run records its trace; a run without one (a sweep's) computes
+/// only the output rows its metrics window holds, the same metrics bit for bit.
 struct RunControl {
   std::atomic<double> t{0.0};
   std::atomic<bool> cancel{false};
+  bool keep_trace = true;
 };
 
 /// Raised by a run stopped through RunControl::cancel.

@@ -707,40 +707,61 @@ RunResult simulate(const Loop& loop, const typename Loop::PlantState& x0, const 
                                 std::to_string(n_out + 1) + " rows of " + std::to_string(names.size()) +
                                 " columns (" + io::format_number(bytes / 1073741824.0) +
                                 " GiB), more than the 4 GiB limit; raise dt_out or shorten t_end");
-  res.trace.reserve(n_out + 2);
+  // A run without a trace (RunControl::keep_trace = false: a sweep's) computes only the output rows
+  // its metrics need, those inside the window, as a run with a trace computes them (the same
+  // metrics, bit for bit); the others it passes: progress, a stop request, a finite state.
+  const bool keep_trace = !spec.control || spec.control->keep_trace;
+  if (keep_trace) res.trace.reserve(n_out + 2);
   std::vector<double> row(names.size());
   MetricsAccumulator<double> acc(opt.window_t0, opt.window_t1);
-
-  auto record = [&](double t, const typename Loop::PlantState& x, const typename Loop::Probe& p) {
-    std::size_t j = 0;
-    row[j++] = t;
-    for (int i = 0; i < nx; ++i)
-      if (column[i]) row[j++] = x(i);
-    const double e = x(0) - p.r;
-    row[j++] = p.r;
-    row[j++] = e;
-    row[j++] = p.out.u;
-    row[j++] = p.out.u_unsat;
-    row[j++] = p.friction;
-    row[j++] = p.d;
-    row[j++] = static_cast<double>(p.out.stage);
-    if (nl > 0) {
-      double refs[max_loops], etas[max_loops];
-      sim_detail::loop_columns(p.out, refs, etas, nl);
-      for (int i = 0; i + 1 < nl; ++i) row[j++] = refs[i];
-      for (int i = 0; i < nl; ++i) row[j++] = etas[i];
-    }
-    if (firmware)
-      for (int i = 0; i < Loop::ny; ++i) row[j++] = p.measured(i);
-    res.trace.add_row(row.data());
+  auto wanted = [&](double t) { return keep_trace || (t >= opt.window_t0 && t <= opt.window_t1); };
+  auto progress = [&](double t) {
     if (spec.control) {
       spec.control->t.store(t, std::memory_order_relaxed);
       if (spec.control->cancel.load(std::memory_order_relaxed))
         throw RunInterrupted("interrupted at t = " + std::to_string(t));
     }
+  };
+  auto pass = [&](double t, const typename Loop::PlantState& x) {
+    progress(t);
+    if (!x.allFinite()) throw SolverFailure("state became non-finite at t = " + std::to_string(t));
+  };
+
+  auto record = [&](double t, const typename Loop::PlantState& x, const typename Loop::Probe& p) {
+    const double e = x(0) - p.r;
+    if (keep_trace) {
+      std::size_t j = 0;
+      row[j++] = t;
+      for (int i = 0; i < nx; ++i)
+        if (column[i]) row[j++] = x(i);
+      row[j++] = p.r;
+      row[j++] = e;
+      row[j++] = p.out.u;
+      row[j++] = p.out.u_unsat;
+      row[j++] = p.friction;
+      row[j++] = p.d;
+      row[j++] = static_cast<double>(p.out.stage);
+      if (nl > 0) {
+        double refs[max_loops], etas[max_loops];
+        sim_detail::loop_columns(p.out, refs, etas, nl);
+        for (int i = 0; i + 1 < nl; ++i) row[j++] = refs[i];
+        for (int i = 0; i < nl; ++i) row[j++] = etas[i];
+      }
+      if (firmware)
+        for (int i = 0; i < Loop::ny; ++i) row[j++] = p.measured(i);
+      res.trace.add_row(row.data());
+    }
+    progress(t);
     if (!std::isfinite(e) || !std::isfinite(p.out.u))
       throw SolverFailure("state became non-finite at t = " + std::to_string(t));
     acc.add(t, e, p.out.u, p.out.u != p.out.u_unsat);
+  };
+  // The output row at t: recorded from probe() where it is wanted, passed elsewhere.
+  auto output = [&](double t, const typename Loop::PlantState& x, auto&& probe) {
+    if (wanted(t))
+      record(t, x, probe());
+    else
+      pass(t, x);
   };
 
   // ---- breakpoints: output grid, events, samples ----
@@ -810,7 +831,7 @@ RunResult simulate(const Loop& loop, const typename Loop::PlantState& x0, const 
       if (opt.integrator == "rk4") throw std::invalid_argument("saturation = 'events': needs integrator = cvode or dop853");
       limits.settle(0.0, X0, false);
     }
-    record(0.0, X0.template head<nx>(), live.probe(0.0, X0));
+    output(0.0, X0.template head<nx>(), [&] { return live.probe(0.0, X0); });
     std::size_t ev = 0;
     // Where an adaptive solver stops inside the run, at (t_at, Xs): a known event due there, a
     // located stick/slip transition, an actuator-limit root, or a root that changes nothing.
@@ -862,7 +883,7 @@ RunResult simulate(const Loop& loop, const typename Loop::PlantState& x0, const 
         if (!Xs.allFinite())
           throw SolverFailure("rk4: state became non-finite before t = " + std::to_string(tk) +
                               " (step dt = " + std::to_string(opt.dt) + " too large for this stiffness?)");
-        record(tk, Xs.template head<nx>(), live.probe(tk, Xs));
+        output(tk, Xs.template head<nx>(), [&] { return live.probe(tk, Xs); });
       }
       solver["steps"] = steps;
       solver["rhs_evals"] = 4 * steps;
@@ -894,8 +915,12 @@ RunResult simulate(const Loop& loop, const typename Loop::PlantState& x0, const 
         while (k <= n_out) {
           const double tk = out_time(k);
           if (inclusive ? before(tb, tk) : !before(tk, tb)) break;
-          ode.interpolate(std::min(tk, ode.t()), xo);
-          record(tk, xo.template head<nx>(), live.probe(tk, xo));
+          if (wanted(tk)) {  // the dense output only where a row is wanted
+            ode.interpolate(std::min(tk, ode.t()), xo);
+            record(tk, xo.template head<nx>(), live.probe(tk, xo));
+          } else {
+            pass(tk, ode.state().template head<nx>());
+          }
           ode.reset_work();
           ++k;
         }
@@ -1000,16 +1025,18 @@ RunResult simulate(const Loop& loop, const typename Loop::PlantState& x0, const 
           cv.set_stop_time(next_stop());
         }
         const X Xs = ode.state();
-        auto p = live.probe(tk, Xs);
-        // The F column from the interpolated rates of the friction states (not from z: see
-        // LuGre::force_at_rate); right after a restart there is no interpolant yet.
-        if constexpr (sim_detail::has_rate_force<typename Loop::PlantType>::value)
-          if (stepped) {
-            const X dX = ode.dky(tk, 1);
-            p.friction = live.plant().friction_force_at_rate(Xs.template head<nx>(), dX.template head<nx>(),
-                                                             p.out.u, p.d);
-          }
-        record(tk, Xs.template head<nx>(), p);
+        output(tk, Xs.template head<nx>(), [&] {
+          auto p = live.probe(tk, Xs);
+          // The F column from the interpolated rates of the friction states (not from z: see
+          // LuGre::force_at_rate); right after a restart there is no interpolant yet.
+          if constexpr (sim_detail::has_rate_force<typename Loop::PlantType>::value)
+            if (stepped) {
+              const X dX = ode.dky(tk, 1);
+              p.friction = live.plant().friction_force_at_rate(Xs.template head<nx>(), dX.template head<nx>(),
+                                                               p.out.u, p.d);
+            }
+          return p;
+        });
       }
       const CvodeStats st = ode.stats();
       solver["stats"] = sim_detail::stats_json(st);
@@ -1073,7 +1100,7 @@ RunResult simulate(const Loop& loop, const typename Loop::PlantState& x0, const 
     std::size_t ev = 0, j = 1;
     auto next_sample = [&]() { return static_cast<double>(j) * Ts; };
     sample(0.0);
-    record(0.0, x, make_probe(0.0));
+    output(0.0, x, [&] { return make_probe(0.0); });
     std::optional<CvodeOde<sim_detail::HeldRhs<Loop>>> ode;
     std::optional<Dop853<sim_detail::HeldRhs<Loop>, PX>> dop;
     long rk_steps = 0;
@@ -1180,7 +1207,7 @@ RunResult simulate(const Loop& loop, const typename Loop::PlantState& x0, const 
         if (restart && dop) dop->reinit(t, x);
       }
       if (!x.allFinite()) throw SolverFailure("state became non-finite before t = " + std::to_string(tk));
-      record(tk, x, make_probe(tk));
+      output(tk, x, [&] { return make_probe(tk); });
     }
     if (ode || dop) {  // the plant's tolerances between samples (the controller's states are held)
       solver["rtol"] = opt.rtol;
