@@ -917,6 +917,11 @@ std::unique_ptr<Scenario> make_loop(const nlohmann::json& description) {
   return std::make_unique<LoopScenario>(description);
 }
 
+std::unique_ptr<Scenario> copy_loop(const Scenario& s) {
+  if (const auto* l = dynamic_cast<const LoopScenario*>(&s)) return std::make_unique<LoopScenario>(*l);
+  throw std::invalid_argument("not a loop description");
+}
+
 nlohmann::json loop_description(const Scenario& s) {
   if (const auto* l = dynamic_cast<const LoopScenario*>(&s)) return l->description();
   throw std::invalid_argument("not a loop description");

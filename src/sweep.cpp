@@ -181,6 +181,13 @@ std::vector<SweepResult> run_sweep(const nlohmann::json& base_description, const
   if (jobs < 1 || jobs > 1024) fail("jobs = " + std::to_string(jobs) + ": must be in [1, 1024]");
   std::vector<SweepResult> out(rows.size());
   std::vector<char> finished(rows.size(), 0);
+  // The base loop, checked once; every row starts from a copy of it. A base that does not build
+  // makes every row "invalid" with its reason, as building it per row would.
+  std::unique_ptr<Scenario> base;
+  try {
+    base = make_loop(base_description);
+  } catch (const std::exception&) {
+  }
   std::atomic<std::size_t> next{0};
   auto worker = [&] {
     while (!(stop && stop->load())) {
@@ -193,7 +200,7 @@ std::vector<SweepResult> run_sweep(const nlohmann::json& base_description, const
       r.values = row.values;
       const auto t0 = std::chrono::steady_clock::now();
       try {
-        auto s = make_loop(base_description);
+        auto s = base ? copy_loop(*base) : make_loop(base_description);
         for (const auto& [key, v] : row.values) s->update(nlohmann::json{{key, v}});
         s->validate();
         RunControl control;

@@ -38,6 +38,10 @@ namespace frictionctl {
 /// parameter takes its type's default); throws std::invalid_argument naming the first bad field.
 std::unique_ptr<Scenario> make_loop(const nlohmann::json& description);
 
+/// A copy of a loop made by make_loop, without checking its description again (what a sweep's
+/// rows start from); throws std::invalid_argument for another kind of scenario.
+std::unique_ptr<Scenario> copy_loop(const Scenario& s);
+
 /// The description of a built-in preset (the chapter's scenarios); throws for an unknown name.
 nlohmann::json preset(const std::string& name);
 
