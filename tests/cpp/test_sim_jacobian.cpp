@@ -3,6 +3,7 @@
 // disagrees with its own ODE is wrong. States are chosen away from the law's kinks (e_i = 0,
 // where sig(e, 1/2) has an infinite slope, and v = 0 in LuGre), where both must agree.
 #include <cmath>
+#include <utility>
 
 #include <doctest/doctest.h>
 
@@ -107,4 +108,23 @@ TEST_CASE("sim: the transition log stops transitions that pile up at one instant
   CHECK(spread.accumulation_failure("actuator-limit", 20.0, ", the last to free", "use saturation = switch") ==
         "cvode: actuator-limit events accumulate at t = 20 (20000 transitions, the last to free); "
         "use saturation = switch");
+}
+
+TEST_CASE("sim: deriv_remembering is deriv to the bit, for repeated and new times alike") {
+  // RK4's right-hand side remembers the signals at the last t asked for; the state may differ
+  // between two calls at the same t (the two midpoint stages), the time between any two.
+  const Loop loop = motor_loop(100.0);
+  const Loop live = loop;
+  Loop::State A(10), B(10);
+  A << 0.3, 1.2, -0.4, 8e-6, 0.05, -0.2, 0.1, -1.0, 2.0, -3.0;
+  B << -1.1, -0.6, 2.5, -9e-6, -0.3, 0.4, -0.02, 0.5, -40.0, 7.0;
+  const std::pair<double, const Loop::State*> calls[] = {
+      {1.7, &A}, {1.7, &B}, {1.7, &A}, {2.3, &B}, {1.7, &B}, {0.0, &A}, {-0.0, &B}, {23.4, &A}, {23.4, &A}};
+  for (const auto& [t, X] : calls) {
+    Loop::State fast, plain;
+    live.deriv_remembering(t, *X, fast);
+    loop.deriv(t, *X, plain);
+    REQUIRE(fast.size() == plain.size());
+    for (int i = 0; i < plain.size(); ++i) CHECK(fast(i) == plain(i));
+  }
 }

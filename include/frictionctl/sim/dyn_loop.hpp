@@ -521,6 +521,27 @@ class DynLoop {
     field(t, X, ctrl_.limit_mode(), dX);
   }
 
+  /// deriv(), remembering the reference and the disturbance at the last t it was asked for. RK4
+  /// evaluates its two midpoint stages at the same t, and the signals' trigonometric functions
+  /// are a large part of a right-hand side; the values are those computed at that t, so the run
+  /// is the same to the bit. For one thread's own copy of the loop (simulate's `live` in an RK4
+  /// run): the memo is written from a const method. (DOP853 and CVODE repeat a t too rarely for
+  /// it to pay; measured in docs/benchmarks.md.)
+  void deriv_remembering(double t, const State& X, State& dX) const
+      noexcept(noexcept(std::declval<const Plant&>().deriv(std::declval<const PlantState&>(), 0.0, 0.0,
+                                                             std::declval<PlantState&>()))) {
+    if (ctrl_.sliding()) {
+      sliding_deriv(t, X, dX);
+      return;
+    }
+    if (!(t == memo_.t)) {
+      ref_.eval(t, memo_.r, memo_.dr);
+      memo_.d = dist_.value(t);
+      memo_.t = t;
+    }
+    field_given(t, memo_.r, memo_.dr, memo_.d, X, ctrl_.limit_mode(), dX);
+  }
+
   /// The closed loop's vector field under limit mode `limit` (what deriv() uses off a sliding motion).
   void field(double t, const State& X, const LimitMode<double>& limit, State& dX) const
       noexcept(noexcept(std::declval<const Plant&>().deriv(std::declval<const PlantState&>(), 0.0, 0.0,
@@ -528,12 +549,7 @@ class DynLoop {
     double r, dr;
     ref_.eval(t, r, dr);
     const double d = dist_.value(t);
-    const PlantState x = X.template head<nx>();
-    dX.resize(n());  // X and dX are distinct vectors (the integrators' stage buffers)
-    const Output out = ctrl_.evaluate(t, X.data() + nx, measure(x), r, dr, dX.data() + nx, limit);
-    PlantState dx;
-    plant_.deriv(x, out.u, d, dx);
-    dX.template head<nx>() = dx;
+    field_given(t, r, dr, d, X, limit, dX);
   }
 
   // ---- actuator limits as events (options.saturation = "events", sim/simulate.hpp) ----
@@ -631,11 +647,28 @@ class DynLoop {
   }
 
  private:
+  // field() with the signals at t given (r, r' of the reference, d of the disturbance).
+  [[gnu::always_inline]] inline void field_given(double t, double r, double dr, double d, const State& X,
+                                                 const LimitMode<double>& limit, State& dX) const
+      noexcept(noexcept(std::declval<const Plant&>().deriv(std::declval<const PlantState&>(), 0.0, 0.0,
+                                                             std::declval<PlantState&>()))) {
+    const PlantState x = X.template head<nx>();
+    dX.resize(n());  // X and dX are distinct vectors (the integrators' stage buffers)
+    const Output out = ctrl_.evaluate(t, X.data() + nx, measure(x), r, dr, dX.data() + nx, limit);
+    PlantState dx;
+    plant_.deriv(x, out.u, d, dx);
+    dX.template head<nx>() = dx;
+  }
+
   Plant plant_;
   Controller ctrl_;
   SignalSum ref_;
   SignalSum dist_;
   Sensing meas_{};
+  // deriv_remembering's signals at memo_.t (NaN: none yet)
+  mutable struct {
+    double t = std::numeric_limits<double>::quiet_NaN(), r = 0.0, dr = 0.0, d = 0.0;
+  } memo_;
 };
 
 }  // namespace frictionctl

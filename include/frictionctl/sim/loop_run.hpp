@@ -121,14 +121,18 @@ struct RhsRecorder : Loop {
       x.resize(j);
       blk.resize(j);
     }
-    double replay_seconds(const Loop& loop, long n) const {
+    double replay_seconds(const Loop& loop, long n, bool remembering) const {
       if (x.empty()) return 0.0;
       X dx = X::Zero(loop.n()), acc = X::Zero(loop.n());
       const std::size_t m = x.size();
+      const Loop live = loop;  // a copy of its own, as the run's (simulate's `live`)
       const auto t0 = std::chrono::steady_clock::now();
       for (long k = 0; k < n; ++k) {
         const std::size_t i = static_cast<std::size_t>(k) % m;
-        loop.Loop::deriv(t[i], x[i], dx);
+        if (remembering)
+          live.Loop::deriv_remembering(t[i], x[i], dx);
+        else
+          live.Loop::deriv(t[i], x[i], dx);
         acc += dx;
       }
       const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -141,6 +145,10 @@ struct RhsRecorder : Loop {
   void deriv(double t, const X& x, X& dx) const {
     log->add(t, x);
     Loop::deriv(t, x, dx);
+  }
+  void deriv_remembering(double t, const X& x, X& dx) const {
+    log->add(t, x);
+    Loop::deriv_remembering(t, x, dx);
   }
   std::shared_ptr<Log> log;  // shared: simulate() works on copies
 };
@@ -203,7 +211,7 @@ struct PlantRunner {
       // a run that fails part-way still recorded the calls up to there
     }
     if (rec.log->x.empty()) throw SolverFailure("rhs_seconds: the run failed before its first RHS call");
-    return rec.log->replay_seconds(static_cast<const Loop&>(rec), n);
+    return rec.log->replay_seconds(static_cast<const Loop&>(rec), n, opt.integrator == "rk4");
   }
 };
 

@@ -29,9 +29,12 @@ class MetricsAccumulator {
   MetricsAccumulator() = default;
   MetricsAccumulator(Scalar t_begin, Scalar t_end) noexcept : w0_(t_begin), w1_(t_end) {}
 
+  /// Whether a sample at t is inside the window (add() ignores the others).
+  bool covers(Scalar t) const noexcept { return !(t < w0_ || t > w1_); }
+
   void add(Scalar t, Scalar e, Scalar u, bool saturated) noexcept {
     using std::abs;
-    if (t < w0_ || t > w1_) return;
+    if (!covers(t)) return;
     if (n_ > 0) {
       const Scalar h = t - t_prev_;
       m_.iae += h * (abs(e) + abs(e_prev_)) / Scalar(2);

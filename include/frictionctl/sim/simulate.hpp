@@ -714,7 +714,7 @@ RunResult simulate(const Loop& loop, const typename Loop::PlantState& x0, const 
   if (keep_trace) res.trace.reserve(n_out + 2);
   std::vector<double> row(names.size());
   MetricsAccumulator<double> acc(opt.window_t0, opt.window_t1);
-  auto wanted = [&](double t) { return keep_trace || (t >= opt.window_t0 && t <= opt.window_t1); };
+  auto wanted = [&](double t) { return keep_trace || acc.covers(t); };
   auto progress = [&](double t) {
     if (spec.control) {
       spec.control->t.store(t, std::memory_order_relaxed);
@@ -856,7 +856,7 @@ RunResult simulate(const Loop& loop, const typename Loop::PlantState& x0, const 
       X Xs = X0;
       long steps = 0;
       double h_max = 0.0;  // the longest step taken: dt, or less where an output or event time ends a step
-      auto f = [&live](double t, const X& x, X& dx) { live.deriv(t, x, dx); };
+      auto f = [&live](double t, const X& x, X& dx) { live.deriv_remembering(t, x, dx); };
       double t = 0.0;
       for (std::size_t k = 1; k <= n_out; ++k) {
         const double tk = out_time(k);
