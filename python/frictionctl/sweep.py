@@ -13,7 +13,7 @@ from __future__ import annotations
 import json
 import os
 import warnings
-from typing import Any, Callable, Dict, List, Optional, Sequence, Union
+from typing import Any, Callable, Dict, List, Optional, Sequence, Tuple, Union
 
 import numpy as np
 
@@ -66,7 +66,8 @@ def _run_batch(desc: str, rows: str, options: str, jobs: int) -> str:
 
 def sweep(loop: Any, *, grid: Optional[Dict[str, Any]] = None, draws: Optional[Dict[str, Any]] = None,
           n: int = 1, seed: int = 0, jobs: Optional[int] = None, spec: Union[str, Callable, None] = None,
-          window: Optional[Sequence[Optional[float]]] = None, executor: Any = None, batch_size: int = 64,
+          window: Optional[Sequence[Optional[float]]] = None, executor: Any = None,
+          batch_size: Optional[int] = None,
           progress: bool = False, **options: Any):
     """Runs a loop over a grid and/or random draws of its parameters; one row per run.
 
@@ -92,7 +93,12 @@ def sweep(loop: Any, *, grid: Optional[Dict[str, Any]] = None, draws: Optional[D
     window : (t0, t1), optional
         Metrics window (as :func:`fc.run`).
     executor : dask.distributed.Client, optional
-        Runs the sweep as Dask tasks of ``batch_size`` rows (each task on one worker's threads).
+        Runs the sweep as Dask tasks, each a batch of rows on one worker thread.
+    batch_size : int, optional
+        Rows per Dask task. By default the batches shrink as the sweep proceeds (each a share
+        ``1 / (2 * threads)`` of the rows left, at most 64, at least 1, from the cluster's thread
+        count at the call), so every worker gets work and they finish together; the sizes used are
+        ``df.attrs["batches"]``.
     progress : bool
         A tqdm progress bar.
     **options
@@ -124,6 +130,9 @@ def sweep(loop: Any, *, grid: Optional[Dict[str, Any]] = None, draws: Optional[D
         jobs = os.cpu_count() or 1
     if isinstance(jobs, bool) or not isinstance(jobs, (int, np.integer)) or jobs < 1:
         raise ValueError(f"jobs = {jobs!r}: must be an integer >= 1")
+    if batch_size is not None and executor is None:
+        raise ValueError(f"batch_size = {batch_size!r}: sizes the Dask tasks of an executor= sweep; "
+                         "a local sweep (jobs=) takes its rows one at a time")
     cond = None
     if isinstance(spec, str):
         cond = _parse_spec(spec)
@@ -144,7 +153,7 @@ def sweep(loop: Any, *, grid: Optional[Dict[str, Any]] = None, draws: Optional[D
                                                 bar.update if bar is not None else None)
             results = json.loads(out)
         else:
-            results = _run_on(executor, desc, rows, opts, batch_size, bar)
+            results, batches = _run_on(executor, desc, rows, opts, batch_size, bar)
     finally:
         if bar is not None:
             bar.close()
@@ -158,17 +167,45 @@ def sweep(loop: Any, *, grid: Optional[Dict[str, Any]] = None, draws: Optional[D
     df.attrs.update({"grid": grid or {}, "draws": {k: _draw_text(k, v) for k, v in (draws or {}).items()},
                      "n": n, "seed": seed, "options": json.loads(opts), "interrupted": bool(interrupted),
                      "runs": len(rows), "description": json.loads(desc)})
+    if executor is not None:
+        df.attrs["batches"] = batches
     return df
 
 
-def _run_on(client: Any, desc: str, rows: List[dict], opts: str, batch_size: int, bar: Any) -> List[dict]:
+def _batch_sizes(n_rows: int, threads: int, batch_size: Optional[int] = None) -> List[int]:
+    """Row counts of a Dask sweep's tasks, in the order they are submitted.
+
+    ``batch_size`` given: that many rows a task (the last one takes the rest). Otherwise guided
+    self-scheduling: each task takes ceil(left / (2 * threads)) of the rows left, at most 64 and at
+    least 1. Large tasks go first and the last ones are single rows, so no worker waits long for
+    another at the end, and a sweep smaller than 64 rows a thread still reaches every thread (a
+    fixed 64 would give a 200-row sweep four tasks, whatever the cluster's size).
+    """
+    if isinstance(batch_size, bool) or (batch_size is not None and (
+            not isinstance(batch_size, (int, np.integer)) or batch_size < 1)):
+        raise ValueError(f"batch_size = {batch_size!r}: must be an integer >= 1 (or None: sized from the cluster)")
+    if isinstance(threads, bool) or not isinstance(threads, (int, np.integer)) or threads < 1:
+        raise ValueError(f"threads = {threads!r}: must be an integer >= 1")
+    sizes: List[int] = []
+    left = int(n_rows)
+    while left > 0:
+        b = int(batch_size) if batch_size is not None else min(64, -(-left // (2 * int(threads))))
+        b = min(b, left)
+        sizes.append(b)
+        left -= b
+    return sizes
+
+
+def _run_on(client: Any, desc: str, rows: List[dict], opts: str, batch_size: Optional[int],
+            bar: Any) -> Tuple[List[dict], List[int]]:
     try:
         from distributed import as_completed
     except ImportError:
         raise ImportError("executor= needs dask.distributed: pip install \"dask[distributed]\"") from None
-    if isinstance(batch_size, bool) or not isinstance(batch_size, (int, np.integer)) or batch_size < 1:
-        raise ValueError(f"batch_size = {batch_size!r}: must be an integer >= 1")
-    batches = [rows[i:i + batch_size] for i in range(0, len(rows), batch_size)]
+    threads = max(1, sum(client.nthreads().values())) if batch_size is None else 1
+    sizes = _batch_sizes(len(rows), threads, batch_size)
+    starts = np.cumsum([0] + sizes[:-1]).tolist()
+    batches = [rows[a:a + b] for a, b in zip(starts, sizes)]
     futures = [client.submit(_run_batch, desc, json.dumps(b), opts, 1, pure=False) for b in batches]
     results: List[dict] = []
     for fut in as_completed(futures):
@@ -176,7 +213,7 @@ def _run_on(client: Any, desc: str, rows: List[dict], opts: str, batch_size: int
         results.extend(part)
         if bar is not None:
             bar.update(len(part))
-    return sorted(results, key=lambda r: r["index"])
+    return sorted(results, key=lambda r: r["index"]), sizes
 
 
 def _frame(pd: Any, results: List[dict], rows: List[dict]):

@@ -137,8 +137,66 @@ def test_a_dask_local_cluster_gives_the_local_rows():
     with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None) as cl, \
             distributed.Client(cl) as client:
         remote = fc.sweep("coulomb-mass", executor=client, batch_size=3, **kw)
+        guided = fc.sweep("coulomb-mass", executor=client, **kw)
+    for df in (remote, guided):
+        for col in ("index", "plant.m", "max_abs_error", "steps", "status"):
+            assert list(df[col]) == list(local[col]), col
+    assert remote.attrs["batches"] == [3, 3, 3, 1]
+    # two threads: a quarter of what is left per task, the last ones single rows
+    assert guided.attrs["batches"] == [3, 2, 2, 1, 1, 1]
+
+
+def test_a_dask_worker_lost_mid_sweep_is_replaced_and_its_runs_rerun():
+    # A worker process killed while it runs one of the sweep's tasks: its nanny starts a new one,
+    # the scheduler runs the lost tasks again, and the sweep returns every row, the local ones.
+    distributed = pytest.importorskip("distributed")
+    import os
+    import threading
+    import time
+    kw = dict(draws={"plant.m": "rel:0.2"}, n=48, seed=3, t_end=8.0)
+    local = fc.sweep("pendulum", **kw)
+    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None) as cl, \
+            distributed.Client(cl) as client:
+        fc.sweep("pendulum", executor=client, **dict(kw, n=2))  # workers up, frictionctl imported
+        pids = client.run(os.getpid)
+        out = {}
+        th = threading.Thread(target=lambda: out.update(df=fc.sweep("pendulum", executor=client, batch_size=2, **kw)))
+        th.start()
+        victim, deadline = None, time.time() + 60
+        while victim is None and time.time() < deadline:
+            victim = next((a for a, keys in client.processing().items() if keys), None)
+            time.sleep(0.01)
+        assert victim is not None, "no task of the sweep reached a worker"
+        time.sleep(0.05)
+        assert th.is_alive()  # the sweep is still running when its worker goes
+        os.kill(pids[victim], signal.SIGKILL)
+        th.join(120)
+        assert not th.is_alive(), "the sweep did not finish after losing a worker"
+        assert victim not in client.run(os.getpid)  # the killed worker was replaced
+    df = out["df"]
     for col in ("index", "plant.m", "max_abs_error", "steps", "status"):
-        assert list(remote[col]) == list(local[col]), col
+        assert list(df[col]) == list(local[col]), col
+
+
+def test_dask_batches_shrink_so_every_thread_gets_work_and_none_waits_long():
+    from frictionctl.sweep import _batch_sizes
+    for n, threads in ((1, 1), (10, 2), (200, 32), (1000, 2), (5000, 8), (77, 3)):
+        sizes = _batch_sizes(n, threads)
+        assert sum(sizes) == n and all(1 <= b <= 64 for b in sizes)
+        assert sizes == sorted(sizes, reverse=True)  # the large tasks first
+        assert len(sizes) >= min(n, threads)  # every thread can have one
+        # when a task starts, the tasks after it hold at least 2 * threads - 1 times its rows
+        # (or it is a single row): the others can keep busy while it runs
+        for i, b in enumerate(sizes):
+            assert b == 1 or sum(sizes[i + 1:]) >= (2 * threads - 1) * (b - 1), (n, threads, i)
+    assert _batch_sizes(1000, 2)[:12] == [64] * 12 and _batch_sizes(1000, 2)[-1] == 1
+    assert _batch_sizes(200, 32)[0] == 4  # a fixed 64 would give 4 tasks for 32 threads
+    assert _batch_sizes(10, 4, batch_size=4) == [4, 4, 2]
+    for bad in (0, -1, 2.5, True):
+        with pytest.raises(ValueError, match="batch_size"):
+            _batch_sizes(10, 2, batch_size=bad)
+    with pytest.raises(ValueError, match="batch_size = 8: sizes the Dask tasks"):
+        fc.sweep("coulomb-mass", n=2, batch_size=8)
 
 
 METRICS = ("iae", "ise", "itae", "rms_error", "max_abs_error", "chattering", "control_energy", "saturated_fraction")
