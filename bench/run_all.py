@@ -617,7 +617,8 @@ def bench_dask(lines):
               f"{D['n']} runs of `{D['loop']}` cut to t_end = {D['t_end']:g} s (RK4, dt 1e-4: "
               f"{int(round(D['t_end'] / 1e-4))} steps a run), `plant.m` drawn within +-20 %, seed {D['seed']}: "
               "`fc.sweep(..., jobs=2)` against `fc.sweep(..., executor=Client(LocalCluster(n_workers=2, "
-              "threads_per_worker=1)))` (batches of 64 runs, each a Dask task), alternately, twice each; the "
+              "threads_per_worker=1)))` (its default batches, each a Dask task: 64 runs a task while more than 256 "
+              "are left, then a quarter of what is left, down to single runs), alternately, twice each; the "
               "cluster is started and its workers have imported frictionctl (a 4-run sweep) before the clock starts.",
               ""]
     load0 = os.getloadavg()[0]
