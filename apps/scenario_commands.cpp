@@ -363,11 +363,11 @@ void add_loop_options(CLI::App& r, ScenarioCommands& cmd, const char* what) {
                "Parameter override section.key=value (repeatable), e.g. controller.delta1=25,10 or friction.model=lugre")
       ->allow_extra_args(false);
   r.add_option("--config", cmd.config, "JSON file with parameters and options (a sidecar of an earlier run works)");
-  r.add_option("--integrator", a.integrator, "cvode (BDF, stiff loops), dop853 (explicit order 8, non-stiff loops) or rk4 (fixed step)");
+  r.add_option("--integrator", a.integrator, "cvode (BDF, stiff loops), dop853 (explicit order 8, non-stiff loops), dopri5 (explicit order 5, non-stiff loops with kinks) or rk4 (fixed step)");
   r.add_option("--rtol", a.rtol, "CVODE relative tolerance");
   r.add_option("--atol", a.atol, "CVODE absolute tolerance");
   r.add_option("--atol-state", a.atol_states,
-               "Absolute tolerance of one plant state NAME=VALUE (repeatable; cvode, dop853), e.g. x2=1e-6, "
+               "Absolute tolerance of one plant state NAME=VALUE (repeatable; cvode, dop853, dopri5), e.g. x2=1e-6, "
                "used as given in place of atol")
       ->allow_extra_args(false);
   r.add_option("--dt", a.dt, "RK4 step [s] (at most dt_out)");

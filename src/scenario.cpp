@@ -69,8 +69,8 @@ RunSettings resolve_options(const RunOptions& request, const RunOptions& default
 
   require_range(std::isfinite(r.t_end) && r.t_end > 0.0, "t_end", r.t_end, "> 0");
   require_range(r.t_end <= 1e7, "t_end", r.t_end, "in (0, 1e7]");
-  if (r.integrator != "cvode" && r.integrator != "rk4" && r.integrator != "dop853")
-    throw std::invalid_argument("integrator = '" + r.integrator + "': must be one of cvode, dop853, rk4");
+  if (r.integrator != "cvode" && r.integrator != "rk4" && r.integrator != "dop853" && r.integrator != "dopri5")
+    throw std::invalid_argument("integrator = '" + r.integrator + "': must be one of cvode, dop853, dopri5, rk4");
   require_range(std::isfinite(r.rtol) && r.rtol >= 1e-14 && r.rtol < 1.0, "rtol", r.rtol, "in [1e-14, 1)");
   require_range(std::isfinite(r.atol) && r.atol > 0.0, "atol", r.atol, "> 0");
   require_range(r.atol < 1.0, "atol", r.atol, "in (0, 1)");
@@ -79,8 +79,8 @@ RunSettings resolve_options(const RunOptions& request, const RunOptions& default
     require_range(std::isfinite(a) && a > 0.0 && a < 1.0, what.c_str(), a, "in (0, 1)");
   }
   if (!r.atol_states.empty() && r.integrator == "rk4")
-    throw std::invalid_argument("atol_states: rk4 takes fixed steps and has no tolerances; use integrator = cvode or "
-                                "dop853, or drop atol_states");
+    throw std::invalid_argument("atol_states: rk4 takes fixed steps and has no tolerances; use integrator = cvode, "
+                                "dop853 or dopri5, or drop atol_states");
   require_range(std::isfinite(r.dt_out) && r.dt_out > 0.0, "dt_out", r.dt_out, "> 0");
   require_range(r.dt_out <= r.t_end, "dt_out", r.dt_out, "in (0, t_end]");
   require_range(r.t_end / r.dt_out <= 1e8, "dt_out", r.dt_out, ">= t_end / 1e8 (at most 1e8 trace rows)");
@@ -107,7 +107,7 @@ RunSettings resolve_options(const RunOptions& request, const RunOptions& default
     throw std::invalid_argument("stick_slip = '" + r.stick_slip + "': must be one of band, events, band-events");
   if (r.stick_slip != "band" && r.integrator == "rk4")
     throw std::invalid_argument("stick_slip = '" + r.stick_slip +
-                                "': needs integrator = cvode or dop853 (root finding), got 'rk4'");
+                                "': needs integrator = cvode, dop853 or dopri5 (root finding), got 'rk4'");
   if (r.stick_slip != "band" && r.sample_time > 0.0)
     throw std::invalid_argument("stick_slip = '" + r.stick_slip +
                                 "': needs a continuous controller (sample_time = 0), got " + num(r.sample_time));
@@ -117,12 +117,13 @@ RunSettings resolve_options(const RunOptions& request, const RunOptions& default
   // defaults, give way to switch where this run cannot use them, and say so; events asked for as a
   // run option are used or refused.
   if (r.saturation == "events" && !request.saturation && (r.integrator == "rk4" || r.sample_time > 0.0)) {
-    r.saturation_note = "the loop's saturation = events needs a continuous CVODE or DOP853 run (root finding); this " +
+    r.saturation_note = "the loop's saturation = events needs a continuous CVODE, DOP853 or DOPRI5 run (root finding); this " +
                         (r.sample_time > 0.0 ? std::string("sampled") : r.integrator) + " run uses switch";
     r.saturation = "switch";
   }
   if (r.saturation == "events" && r.integrator == "rk4")
-    throw std::invalid_argument("saturation = 'events': needs integrator = cvode or dop853 (root finding), got 'rk4'");
+    throw std::invalid_argument(
+        "saturation = 'events': needs integrator = cvode, dop853 or dopri5 (root finding), got 'rk4'");
   if (r.saturation == "events" && r.sample_time > 0.0)
     throw std::invalid_argument("saturation = 'events': needs a continuous controller (sample_time = 0), got " +
                                 num(r.sample_time) + "; a sampled law holds u for a whole sample");

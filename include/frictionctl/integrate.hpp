@@ -4,3 +4,4 @@
 #include "frictionctl/integrate/rk4.hpp"
 #include "frictionctl/integrate/dop853.hpp"
 #include "frictionctl/integrate/dop853_roots.hpp"
+#include "frictionctl/integrate/dopri5.hpp"

@@ -1,6 +1,6 @@
 // The closed loop of a firmware-in-the-loop test, built with -fno-exceptions -fno-rtti for float:
 // the motor with LuGre friction under the 3-loop cascade, integrated with RK4, must track; DOP853
-// on the same loop must report its stiffness as a status.
+// and DOPRI5 on the same loop must report its stiffness as a status.
 #include <cmath>
 #include <utility>
 
@@ -49,5 +49,11 @@ int main() {
   D dop(f, S(0), loop.initial_state(plant.initial_state()), atol, o);
   decltype(X) xo;
   if (dop.advance(S(1), S(1), xo) != frictionctl::Dop853Status::stiff) return 2;
+  using D5 = frictionctl::Dopri5<decltype(f), decltype(X)>;
+  static_assert(noexcept(std::declval<D5&>().step(S(1))), "the embedded DOPRI5 step stays no-throw");
+  frictionctl::Dopri5Options<S> o5;
+  o5.rtol = 1e-4f;
+  D5 dp5(f, S(0), loop.initial_state(plant.initial_state()), atol, o5);
+  if (dp5.advance(S(1), S(1), xo) != frictionctl::Dop853Status::stiff) return 3;
   return 0;
 }

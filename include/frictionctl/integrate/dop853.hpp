@@ -101,6 +101,8 @@ class Dop853 {
  public:
   using Scalar = typename State::Scalar;
   static constexpr bool nothrow = detail::rhs_nothrow_v<F, Scalar, State>;
+  static constexpr const char* name = "dop853";
+  static constexpr double stiffness_limit = 6.1;  ///< |h lambda| beyond which a tested step counts as stiff
 
   Dop853(F f, Scalar t0, const State& x0, const State& atol, const Dop853Options<Scalar>& opt)
       : f_(std::move(f)), opt_(opt), atol_(atol), x_(x0), x_old_(x0), fx_(x0), tmp_(x0), y11_(x0) {
@@ -354,7 +356,7 @@ class Dop853 {
     const Scalar stnum = (K_[12] - K_[11]).squaredNorm();
     const Scalar stden = (tmp_ - y11_).squaredNorm();
     if (stden > Scalar(0)) hlamb_ = abs(h) * sqrt(stnum / stden);
-    if (hlamb_ > Scalar(6.1)) {
+    if (hlamb_ > Scalar(stiffness_limit)) {
       nonsti_ = 0;
       if (++iasti_ == 15 && !stiff_) {
         stiff_ = true;

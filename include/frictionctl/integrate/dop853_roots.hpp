@@ -1,11 +1,11 @@
-// Root finding on DOP853's dense output: the transitions of a hybrid system (a stick phase that
+// Root finding on DOP853's (or DOPRI5's) dense output: the transitions of a hybrid system (a stick phase that
 // ends, an actuator limit reached) located inside the step that crosses them.
 //
 // After every accepted step the caller compares root functions g(t, x) at the step's end with
 // their values at its start. Only falling crossings count (from > 0 to <= 0, as CVODE's roots with
 // direction -1), and a function that starts a step at exactly 0 is masked until it leaves 0: a
 // mode that begins on its own boundary does not end at once. The earliest crossing is bracketed
-// with the Illinois variant of regula falsi on the step's 7th-order interpolant, to
+// with the Illinois variant of regula falsi on the step's interpolant (order 7, DOPRI5's 4), to
 // 100 eps (|t| + |h|) as CVODE's root finder does (Hindmarsh et al., cvRootfind). The root
 // reported is the upper end of the final bracket, where the crossing function is already <= 0;
 // resume() looks for the next crossing in the rest of the same step, for a caller that goes on.
@@ -38,7 +38,7 @@ class Dop853Roots {
     if (n_ > 0) g(t, x, lo_.data());
   }
 
-  /// After an accepted step of `ode` (a Dop853): whether a function fell to <= 0 within it.
+  /// After an accepted step of `ode` (a Dop853 or a Dopri5): whether a function fell to <= 0 within it.
   /// Then t(), state() and found(i) describe the earliest crossing; the caller either restarts
   /// there (and calls start()) or carries on, calling resume() for the crossings later in the same
   /// step. Without a crossing the values at the step's end become the next step's reference.

@@ -619,16 +619,23 @@ class DynLoop {
 
  public:
 
-  Probe probe(double t, const State& X) const
+  /// The signals and the controller's output at (t, X): an output row. `full` = false computes
+  /// only what the metrics read (r, r' and the output), for a run that keeps no trace; d and the
+  /// friction force are then NaN.
+  Probe probe(double t, const State& X, bool full = true) const
       noexcept(noexcept(std::declval<const Plant&>().friction_force(std::declval<const PlantState&>(), 0.0, 0.0))) {
     Probe p;
     ref_.eval(t, p.r, p.dr);
-    p.d = dist_.value(t);
     const PlantState x = X.template head<nx>();
     const CState xc = X.tail(nc());
     CState dxc;
     p.out = ctrl_.evaluate(t, xc, measure(x), p.r, p.dr, dxc);
-    p.friction = plant_.friction_force(x, p.out.u, p.d);
+    if (full) {
+      p.d = dist_.value(t);
+      p.friction = plant_.friction_force(x, p.out.u, p.d);
+    } else {
+      p.d = p.friction = std::numeric_limits<double>::quiet_NaN();
+    }
     return p;
   }
 

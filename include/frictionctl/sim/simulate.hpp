@@ -31,6 +31,7 @@
 #include "frictionctl/integrate/dop853.hpp"
 #include "frictionctl/integrate/dop853_failure.hpp"
 #include "frictionctl/integrate/dop853_roots.hpp"
+#include "frictionctl/integrate/dopri5.hpp"
 #include "frictionctl/integrate/rk4.hpp"
 #include "frictionctl/io/params_io.hpp"
 #include "frictionctl/io/trace.hpp"
@@ -580,6 +581,13 @@ inline Dop853Options<double> dop853_options(const RunSettings& opt) {
   return o;
 }
 
+/// DOPRI5's: DOP853's, with Hairer's defaults for the rest.
+inline Dopri5Options<double> dopri5_options(const RunSettings& opt) {
+  Dopri5Options<double> o;
+  static_cast<Dop853Options<double>&>(o) = dop853_options(opt);
+  return o;
+}
+
 template <typename State>
 State dop853_atol(const std::vector<double>& a) {
   State v(static_cast<Eigen::Index>(a.size()));
@@ -831,7 +839,7 @@ RunResult simulate(const Loop& loop, const typename Loop::PlantState& x0, const 
       if (opt.integrator == "rk4") throw std::invalid_argument("saturation = 'events': needs integrator = cvode or dop853");
       limits.settle(0.0, X0, false);
     }
-    output(0.0, X0.template head<nx>(), [&] { return live.probe(0.0, X0); });
+    output(0.0, X0.template head<nx>(), [&] { return live.probe(0.0, X0, keep_trace); });
     std::size_t ev = 0;
     // Where an adaptive solver stops inside the run, at (t_at, Xs): a known event due there, a
     // located stick/slip transition, an actuator-limit root, or a root that changes nothing.
@@ -883,90 +891,98 @@ RunResult simulate(const Loop& loop, const typename Loop::PlantState& x0, const 
         if (!Xs.allFinite())
           throw SolverFailure("rk4: state became non-finite before t = " + std::to_string(tk) +
                               " (step dt = " + std::to_string(opt.dt) + " too large for this stiffness?)");
-        output(tk, Xs.template head<nx>(), [&] { return live.probe(tk, Xs); });
+        output(tk, Xs.template head<nx>(), [&] { return live.probe(tk, Xs, keep_trace); });
       }
       solver["steps"] = steps;
       solver["rhs_evals"] = 4 * steps;
       solver["dt"] = opt.dt;
       solver["dt_max_used"] = h_max;
-    } else if (opt.integrator == "dop853") {
-      // Adaptive explicit steps; outputs from the dense output of the step that covers them. An
-      // event time ends a step exactly: the outputs before it come from the step's dense output,
-      // the event is handled, and the integrator restarts there. The transitions of the hybrid
-      // modes (exact stick/slip, actuator limits) are located on the dense output, with the root
-      // functions CVODE gets, and cut the step there; the element modes (GMS) are settled after
-      // every accepted step.
+    } else if (opt.integrator == "dop853" || opt.integrator == "dopri5") {
+      // Adaptive explicit steps (DOP853 or DOPRI5: one driver, `ode` either); outputs from the
+      // dense output of the step that covers them. An event time ends a step exactly: the outputs
+      // before it come from the step's dense output, the event is handled, and the integrator
+      // restarts there. The transitions of the hybrid modes (exact stick/slip, actuator limits)
+      // are located on the dense output, with the root functions CVODE gets, and cut the step
+      // there; the element modes (GMS) are settled after every accepted step.
       auto f = [&live](double t, const X& x, X& dx) { live.deriv(t, x, dx); };
       const auto atol = sim_detail::dop853_atol<X>(atol_for(static_cast<int>(X0.size())));
-      Dop853<decltype(f), X> ode(f, 0.0, X0, atol, sim_detail::dop853_options(opt));
-      sim_detail::LoopRhs<Loop> hybrid{&live};
-      hybrid.stick_slip_roots = exact;
-      hybrid.band_edges = band_edges;
-      hybrid.limit_roots = limit_events;
-      Dop853Roots<X, 4> roots(hybrid.count());
-      auto g = [&hybrid](double t, const X& x, double* out) { sim_detail::loop_root_values(hybrid, t, x, out); };
-      roots.start(0.0, X0, g);
-      auto next_stop = [&] { return ev < events.size() ? events[ev] : opt.t_end; };
-      std::size_t k = 1;
-      X xo = X0;
-      // Records the outputs before tb (inclusive: up to tb) from the last step, or from the
-      // state a restart at tb set.
-      auto flush = [&](double tb, bool inclusive) {
+      auto run_explicit = [&](auto& ode) {
+        sim_detail::LoopRhs<Loop> hybrid{&live};
+        hybrid.stick_slip_roots = exact;
+        hybrid.band_edges = band_edges;
+        hybrid.limit_roots = limit_events;
+        Dop853Roots<X, 4> roots(hybrid.count());
+        auto g = [&hybrid](double t, const X& x, double* out) { sim_detail::loop_root_values(hybrid, t, x, out); };
+        roots.start(0.0, X0, g);
+        auto next_stop = [&] { return ev < events.size() ? events[ev] : opt.t_end; };
+        std::size_t k = 1;
+        X xo = X0;
+        // Records the outputs before tb (inclusive: up to tb) from the last step, or from the
+        // state a restart at tb set.
+        auto flush = [&](double tb, bool inclusive) {
+          while (k <= n_out) {
+            const double tk = out_time(k);
+            if (inclusive ? before(tb, tk) : !before(tk, tb)) break;
+            if (wanted(tk)) {  // the dense output only where a row is wanted
+              ode.interpolate(std::min(tk, ode.t()), xo);
+              record(tk, xo.template head<nx>(), live.probe(tk, xo, keep_trace));
+            } else {
+              pass(tk, ode.state().template head<nx>());
+            }
+            ode.reset_work();
+            ++k;
+          }
+        };
         while (k <= n_out) {
-          const double tk = out_time(k);
-          if (inclusive ? before(tb, tk) : !before(tk, tb)) break;
-          if (wanted(tk)) {  // the dense output only where a row is wanted
-            ode.interpolate(std::min(tk, ode.t()), xo);
-            record(tk, xo.template head<nx>(), live.probe(tk, xo));
-          } else {
-            pass(tk, ode.state().template head<nx>());
+          const double stop = next_stop();
+          const Dop853Status st = ode.step(stop);
+          if (st != Dop853Status::ok)
+            throw SolverFailure(dop853_failure(st, ode, out_time(k), opt.max_steps, "integrator = cvode"));
+          // Every crossing in the step, earliest first, until one restarts the integrator.
+          for (bool crossed = roots.check(ode, g);;) {
+            const bool reached = ev < events.size() && !before(ode.t(), stop);
+            // A crossing at a known event is the event's business (as under CVODE); one before it
+            // cuts the step there.
+            const bool cut = crossed && (!reached || before(roots.t(), stop));
+            const double t_at = cut ? roots.t() : ode.t();
+            X Xs = cut ? roots.state() : ode.state();
+            const bool event_due = reached && !cut;
+            const bool transition =
+                exact && !event_due && ((cut && roots.found_in(0, 2)) || stick_slip.broke_away(t_at, Xs));
+            const bool limit_root = limit_events && cut && roots.found_in(hybrid.limit_offset(), 2);
+            flush(t_at, false);
+            bool restart = false;
+            if (event_due || transition || limit_root) {
+              restart = settle_stop(t_at, Xs, event_due, transition, limit_root);
+            } else if (!cut && settle_friction_modes(live.plant(), Xs)) {
+              ++mode_switches;
+              restart = true;
+              if (limit_events) limits.settle(t_at, Xs, false);
+            }
+            if (restart) {
+              ode.reinit(t_at, Xs);
+              roots.start(t_at, Xs, g);
+              break;
+            }
+            if (!cut) break;
+            crossed = roots.resume(ode, g);  // nothing changed there: the rest of the step
           }
-          ode.reset_work();
-          ++k;
+          flush(ode.t(), true);
         }
+        const Dop853Stats& st = ode.stats();
+        solver["steps"] = st.steps;
+        solver["rhs_evals"] = st.rhs_evals;
+        solver["stats"] = sim_detail::dop853_stats_json(st);
+        solver["rtol"] = opt.rtol;
+        solver["atol"] = opt.atol;
       };
-      while (k <= n_out) {
-        const double stop = next_stop();
-        const Dop853Status st = ode.step(stop);
-        if (st != Dop853Status::ok)
-          throw SolverFailure(dop853_failure(st, ode, out_time(k), opt.max_steps, "integrator = cvode"));
-        // Every crossing in the step, earliest first, until one restarts the integrator.
-        for (bool crossed = roots.check(ode, g);;) {
-          const bool reached = ev < events.size() && !before(ode.t(), stop);
-          // A crossing at a known event is the event's business (as under CVODE); one before it
-          // cuts the step there.
-          const bool cut = crossed && (!reached || before(roots.t(), stop));
-          const double t_at = cut ? roots.t() : ode.t();
-          X Xs = cut ? roots.state() : ode.state();
-          const bool event_due = reached && !cut;
-          const bool transition =
-              exact && !event_due && ((cut && roots.found_in(0, 2)) || stick_slip.broke_away(t_at, Xs));
-          const bool limit_root = limit_events && cut && roots.found_in(hybrid.limit_offset(), 2);
-          flush(t_at, false);
-          bool restart = false;
-          if (event_due || transition || limit_root) {
-            restart = settle_stop(t_at, Xs, event_due, transition, limit_root);
-          } else if (!cut && settle_friction_modes(live.plant(), Xs)) {
-            ++mode_switches;
-            restart = true;
-            if (limit_events) limits.settle(t_at, Xs, false);
-          }
-          if (restart) {
-            ode.reinit(t_at, Xs);
-            roots.start(t_at, Xs, g);
-            break;
-          }
-          if (!cut) break;
-          crossed = roots.resume(ode, g);  // nothing changed there: the rest of the step
-        }
-        flush(ode.t(), true);
+      if (opt.integrator == "dop853") {
+        Dop853<decltype(f), X> ode(f, 0.0, X0, atol, sim_detail::dop853_options(opt));
+        run_explicit(ode);
+      } else {
+        Dopri5<decltype(f), X> ode(f, 0.0, X0, atol, sim_detail::dopri5_options(opt));
+        run_explicit(ode);
       }
-      const Dop853Stats& st = ode.stats();
-      solver["steps"] = st.steps;
-      solver["rhs_evals"] = st.rhs_evals;
-      solver["stats"] = sim_detail::dop853_stats_json(st);
-      solver["rtol"] = opt.rtol;
-      solver["atol"] = opt.atol;
       solver["atol_per_state"] = atol_for(static_cast<int>(X0.size()));
     } else {
       CvodeOptions co = sim_detail::cvode_options(opt);
@@ -1026,11 +1042,11 @@ RunResult simulate(const Loop& loop, const typename Loop::PlantState& x0, const 
         }
         const X Xs = ode.state();
         output(tk, Xs.template head<nx>(), [&] {
-          auto p = live.probe(tk, Xs);
+          auto p = live.probe(tk, Xs, keep_trace);
           // The F column from the interpolated rates of the friction states (not from z: see
           // LuGre::force_at_rate); right after a restart there is no interpolant yet.
           if constexpr (sim_detail::has_rate_force<typename Loop::PlantType>::value)
-            if (stepped) {
+            if (stepped && keep_trace) {
               const X dX = ode.dky(tk, 1);
               p.friction = live.plant().friction_force_at_rate(Xs.template head<nx>(), dX.template head<nx>(),
                                                                p.out.u, p.d);
@@ -1086,6 +1102,10 @@ RunResult simulate(const Loop& loop, const typename Loop::PlantState& x0, const 
     auto make_probe = [&](double t) {
       typename Loop::Probe p = probe;
       loop.reference().eval(t, p.r, p.dr);
+      if (!keep_trace) {  // the metrics read r and the held output only (as DynLoop::probe)
+        p.d = p.friction = std::numeric_limits<double>::quiet_NaN();
+        return p;
+      }
       p.d = loop.disturbance().value(t);
       if constexpr (sim_detail::has_rate_force<typename Loop::PlantType>::value) {
         if (have_rate && rate_t == t) {
@@ -1103,6 +1123,7 @@ RunResult simulate(const Loop& loop, const typename Loop::PlantState& x0, const 
     output(0.0, x, [&] { return make_probe(0.0); });
     std::optional<CvodeOde<sim_detail::HeldRhs<Loop>>> ode;
     std::optional<Dop853<sim_detail::HeldRhs<Loop>, PX>> dop;
+    std::optional<Dopri5<sim_detail::HeldRhs<Loop>, PX>> dp5;  // one of the three, or none (rk4)
     long rk_steps = 0;
     constexpr bool modes = has_friction_modes<typename Loop::PlantType>::value;
     long mode_switches = 0;
@@ -1115,7 +1136,32 @@ RunResult simulate(const Loop& loop, const typename Loop::PlantState& x0, const 
     } else if (opt.integrator == "dop853") {
       const auto atol = sim_detail::dop853_atol<PX>(atol_for(static_cast<int>(x.size())));
       dop.emplace(sim_detail::HeldRhs<Loop>{&loop, &u}, 0.0, x, atol, sim_detail::dop853_options(opt));
+    } else if (opt.integrator == "dopri5") {
+      const auto atol = sim_detail::dop853_atol<PX>(atol_for(static_cast<int>(x.size())));
+      dp5.emplace(sim_detail::HeldRhs<Loop>{&loop, &u}, 0.0, x, atol, sim_detail::dopri5_options(opt));
     }
+    // Steps DOP853 or DOPRI5 up to tb, never past t_break (the next sample or event); an output
+    // before it comes from the dense output. Element modes (GMS) are settled after every step,
+    // once its outputs are read.
+    auto advance_explicit = [&](auto& d, double tb, double t_break) {
+      auto settle = [&] {
+        if constexpr (modes) {
+          PX xr = d.state();
+          if (!settle_friction_modes(loop.plant(), xr)) return;
+          ++mode_switches;
+          d.reinit(d.t(), xr);
+        }
+      };
+      d.reset_work();
+      while (before(d.t(), tb)) {
+        const Dop853Status st = d.step(t_break);
+        if (st != Dop853Status::ok) throw SolverFailure(dop853_failure(st, d, tb, opt.max_steps, "integrator = cvode"));
+        if (before(d.t(), tb)) settle();
+      }
+      d.interpolate(std::min(tb, d.t()), x);
+      settle();
+      if (!before(tb, d.t())) x = d.state();
+    };
     double t = 0.0;
     // tb: where to go now (an output, sample or event time); t_break: the next sample or event,
     // which the solver must not step past (the held input or the plant changes there).
@@ -1146,26 +1192,9 @@ RunResult simulate(const Loop& loop, const typename Loop::PlantState& x0, const 
           }
         }
       } else if (dop) {
-        // Steps up to the next sample or event; an output before it comes from the dense output.
-        // Element modes (GMS) are settled after every step, once its outputs are read.
-        auto settle = [&] {
-          if constexpr (modes) {
-            PX xr = dop->state();
-            if (!settle_friction_modes(loop.plant(), xr)) return;
-            ++mode_switches;
-            dop->reinit(dop->t(), xr);
-          }
-        };
-        dop->reset_work();
-        while (before(dop->t(), tb)) {
-          const Dop853Status st = dop->step(t_break);
-          if (st != Dop853Status::ok)
-            throw SolverFailure(dop853_failure(st, *dop, tb, opt.max_steps, "integrator = cvode"));
-          if (before(dop->t(), tb)) settle();
-        }
-        dop->interpolate(std::min(tb, dop->t()), x);
-        settle();
-        if (!before(tb, dop->t())) x = dop->state();
+        advance_explicit(*dop, tb, t_break);
+      } else if (dp5) {
+        advance_explicit(*dp5, tb, t_break);
       } else {
         auto f = [&](double tt, const PX& xs, PX& dx) { loop.held_deriv(tt, xs, u, dx); };
         const auto n = static_cast<int>(std::max(1.0, std::ceil((tb - t) / opt.dt - 1e-9)));
@@ -1205,11 +1234,12 @@ RunResult simulate(const Loop& loop, const typename Loop::PlantState& x0, const 
           cv_stepped = false;
         }
         if (restart && dop) dop->reinit(t, x);
+        if (restart && dp5) dp5->reinit(t, x);
       }
       if (!x.allFinite()) throw SolverFailure("state became non-finite before t = " + std::to_string(tk));
       output(tk, x, [&] { return make_probe(tk); });
     }
-    if (ode || dop) {  // the plant's tolerances between samples (the controller's states are held)
+    if (ode || dop || dp5) {  // the plant's tolerances between samples (the controller's states are held)
       solver["rtol"] = opt.rtol;
       solver["atol"] = opt.atol;
       solver["atol_per_state"] = atol_for(static_cast<int>(x.size()));
@@ -1219,10 +1249,11 @@ RunResult simulate(const Loop& loop, const typename Loop::PlantState& x0, const 
       solver["stats"] = sim_detail::stats_json(st);
       solver["steps"] = st.steps;
       solver["rhs_evals"] = st.total_rhs_evals();
-    } else if (dop) {
-      solver["stats"] = sim_detail::dop853_stats_json(dop->stats());
-      solver["steps"] = dop->stats().steps;
-      solver["rhs_evals"] = dop->stats().rhs_evals;
+    } else if (dop || dp5) {
+      const Dop853Stats& st = dop ? dop->stats() : dp5->stats();
+      solver["stats"] = sim_detail::dop853_stats_json(st);
+      solver["steps"] = st.steps;
+      solver["rhs_evals"] = st.rhs_evals;
     } else {
       solver["steps"] = rk_steps;
       solver["rhs_evals"] = 4 * rk_steps;
