@@ -14,6 +14,7 @@
 #include "frictionctl/integrate/rk4.hpp"
 #include "frictionctl/integrate/dop853.hpp"
 #include "frictionctl/integrate/dop853_failure.hpp"
+#include "frictionctl/integrate/dopri5.hpp"
 #include "plant_binding.hpp"
 
 namespace py = pybind11;
@@ -204,9 +205,9 @@ py::tuple run(const Plant& plant, const Request& r) {
     stats["nonlin_conv_fails"] = s.nonlin_conv_fails;
     stats["last_step"] = s.last_step;
     stats["last_order"] = s.last_order;
-  } else if (r.method == "dop853") {
-    // Adaptive explicit steps, never past t[-1]; outputs from the dense output. GMS's element
-    // modes are settled after every step, once the outputs it covers are written.
+  } else if (r.method == "dop853" || r.method == "dopri5") {
+    // Adaptive explicit steps (DOP853 or DOPRI5), never past t[-1]; outputs from the dense output.
+    // GMS's element modes are settled after every step, once the outputs it covers are written.
     State atol(x0);
     if (!r.opt.atol_vec.empty()) {
       if (static_cast<int>(r.opt.atol_vec.size()) != n)
@@ -221,39 +222,49 @@ py::tuple run(const Plant& plant, const Request& r) {
     if (r.opt.max_step > 0.0) o.max_step = r.opt.max_step;
     o.max_steps = r.opt.max_steps;
     auto f = [&sys](double tt, const State& xs, State& dx) { sys(tt, xs, dx); };
-    fc::Dop853<decltype(f), State> ode(f, r.t.front(), x0, atol, o);
-    State x = x0;
-    auto settle = [&] {
-      if constexpr (modes) {
-        State xr = ode.state();
-        if (fc::settle_friction_modes(plant, xr)) {
-          ++mode_switches;
-          ode.reinit(ode.t(), xr);
+    auto run = [&](auto& ode) {
+      State x = x0;
+      auto settle = [&] {
+        if constexpr (modes) {
+          State xr = ode.state();
+          if (fc::settle_friction_modes(plant, xr)) {
+            ++mode_switches;
+            ode.reinit(ode.t(), xr);
+          }
         }
+      };
+      for (std::size_t k = 1; k < nt; ++k) {
+        ode.reset_work();
+        while (ode.t() < r.t[k]) {
+          const fc::Dop853Status st = ode.step(r.t.back());
+          if (st != fc::Dop853Status::ok) {
+            throw fc::CvodeError(fc::dop853_failure(st, ode, r.t[k], r.opt.max_steps, "method='cvode'"), ode.t(), 0,
+                                 r.method == "dop853" ? "DOP853_FAILED" : "DOPRI5_FAILED");
+          }
+          if (ode.t() < r.t[k]) settle();
+        }
+        ode.interpolate(r.t[k], x);
+        put(k, x);
+        settle();
+        check_signals();
       }
+      const fc::Dop853Stats& s = ode.stats();
+      stats["method"] = r.method;
+      stats["steps"] = s.steps;
+      stats["accepted"] = s.accepted;
+      stats["rejected"] = s.rejected;
+      stats["rhs_evals"] = s.rhs_evals;
+      stats["total_rhs_evals"] = s.rhs_evals;
     };
-    for (std::size_t k = 1; k < nt; ++k) {
-      ode.reset_work();
-      while (ode.t() < r.t[k]) {
-        const fc::Dop853Status st = ode.step(r.t.back());
-        if (st != fc::Dop853Status::ok) {
-          throw fc::CvodeError(fc::dop853_failure(st, ode, r.t[k], r.opt.max_steps, "method='cvode'"), ode.t(), 0,
-                               "DOP853_FAILED");
-        }
-        if (ode.t() < r.t[k]) settle();
-      }
-      ode.interpolate(r.t[k], x);
-      put(k, x);
-      settle();
-      check_signals();
+    if (r.method == "dop853") {
+      fc::Dop853<decltype(f), State> ode(f, r.t.front(), x0, atol, o);
+      run(ode);
+    } else {
+      fc::Dopri5Options<double> o5;
+      static_cast<fc::Dop853Options<double>&>(o5) = o;
+      fc::Dopri5<decltype(f), State> ode(f, r.t.front(), x0, atol, o5);
+      run(ode);
     }
-    const fc::Dop853Stats& s = ode.stats();
-    stats["method"] = "dop853";
-    stats["steps"] = s.steps;
-    stats["accepted"] = s.accepted;
-    stats["rejected"] = s.rejected;
-    stats["rhs_evals"] = s.rhs_evals;
-    stats["total_rhs_evals"] = s.rhs_evals;
   } else {  // rk4: each output interval split into equal steps no longer than max_step
     State x = x0;
     long steps = 0;
@@ -308,8 +319,8 @@ void bind_integrate(py::module_& m) {
           if (!std::isfinite(r.t[k])) throw py::value_error("t contains non-finite values");
           if (k > 0 && !(r.t[k] > r.t[k - 1])) throw py::value_error("t must be strictly increasing");
         }
-        if (method != "cvode" && method != "rk4" && method != "dop853")
-          throw py::value_error("method = '" + method + "': must be 'cvode', 'dop853' or 'rk4'");
+        if (method != "cvode" && method != "rk4" && method != "dop853" && method != "dopri5")
+          throw py::value_error("method = '" + method + "': must be 'cvode', 'dop853', 'dopri5' or 'rk4'");
         if (lmm != "bdf" && lmm != "adams") throw py::value_error("lmm = '" + lmm + "': must be 'bdf' or 'adams'");
         if (jacobian != "auto" && jacobian != "analytic" && jacobian != "dq")
           throw py::value_error("jacobian = '" + jacobian + "': must be 'auto', 'analytic' or 'dq'");
@@ -356,16 +367,16 @@ t : array_like, shape (nt,)
 u, d : float, array_like of shape (nt,), or callable, default 0
     Input and disturbance: a constant, samples aligned with t (linearly interpolated), or a
     callable f(t, x) -> float (called from the solver, so slower).
-method : {'cvode', 'dop853', 'rk4'}, default 'cvode'
-    CVODE (variable step, BDF or Adams with dense Newton), DOP853 (adaptive explicit order 8 with
-    dense output, for non-stiff plants; a stiff one stops with "became stiff") or classical
-    fixed-step RK4.
+method : {'cvode', 'dop853', 'dopri5', 'rk4'}, default 'cvode'
+    CVODE (variable step, BDF or Adams with dense Newton), DOP853 or DOPRI5 (adaptive explicit
+    order 8 or 5 with dense output, for non-stiff plants; a stiff one stops with "became stiff")
+    or classical fixed-step RK4.
 rtol : float, default 1e-6
-    CVODE's and DOP853's relative tolerance.
+    CVODE's, DOP853's and DOPRI5's relative tolerance.
 atol : float or array_like of shape (nx,), default 1e-9
-    CVODE's and DOP853's absolute tolerance, scalar or per state.
+    CVODE's, DOP853's and DOPRI5's absolute tolerance, scalar or per state.
 max_step : float, default 0
-    CVODE, DOP853: largest step (0 = unbounded). RK4: each output interval is split into equal
+    CVODE, DOP853, DOPRI5: largest step (0 = unbounded). RK4: each output interval is split into equal
     steps no longer than max_step (0 = one step per interval).
 max_steps : int, default 100000
     CVODE, DOP853: internal steps allowed between two output times (>= 1).

@@ -6,6 +6,8 @@
 #include <string>
 #include <utility>
 
+#include <Eigen/Core>
+
 #include <doctest/doctest.h>
 
 #include "frictionctl/core/types.hpp"
@@ -162,6 +164,22 @@ TEST_CASE("dopri5: noexcept follows the right-hand side, and its exception propa
   G s(g, 0.0, V2(1.0, 0.0), V2::Constant(1e-8), with_tol(1e-8));
   V2 x;
   CHECK_THROWS_AS(s.advance(100.0, 100.0, x), Boom);
+}
+
+TEST_CASE("dopri5: a right-hand side that move-assigns its output (a dynamic vector takes another buffer)") {
+  // fc.integrate's Python plants write their derivative so; the stages must be read after each call
+  using VX = Eigen::VectorXd;
+  auto f = [](double, const VX& x, VX& dx) {
+    VX out(2);
+    out << x(1), -x(0);
+    dx = std::move(out);
+  };
+  const VX x0 = (VX(2) << 1.0, 0.0).finished();
+  Dopri5<decltype(f), VX> s(f, 0.0, x0, VX::Constant(2, 1e-10), with_tol(1e-10));
+  VX x(2);
+  REQUIRE(s.advance(5.0, 5.0, x) == Dop853Status::ok);
+  CHECK(std::hypot(x(0) - std::cos(5.0), x(1) + std::sin(5.0)) < 1e-8);
+  CHECK(s.stats().rejected < 5);
 }
 
 TEST_CASE("dopri5: float") {

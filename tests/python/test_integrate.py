@@ -123,7 +123,7 @@ def test_rk4_blow_up_is_an_error_not_garbage():
 @pytest.mark.parametrize(
     "kwargs, message",
     [
-        (dict(method="euler"), "method = 'euler': must be 'cvode', 'dop853' or 'rk4'"),
+        (dict(method="euler"), "method = 'euler': must be 'cvode', 'dop853', 'dopri5' or 'rk4'"),
         (dict(lmm="rk"), "lmm = 'rk': must be 'bdf' or 'adams'"),
         (dict(jacobian="yes"), "jacobian = 'yes'"),
         (dict(rtol=-1.0), "rtol = -1: must be >= 0"),
@@ -186,6 +186,18 @@ def test_dop853_matches_the_exact_solution_and_reports_its_work():
     np.testing.assert_allclose(res2.y, res.y, atol=1e-12)
     with pytest.raises(ValueError, match="atol has 3 components: the plant has 2 states"):
         fc.integrate(decay_plant(), None, t, method="dop853", atol=[1e-9] * 3)
+
+
+def test_dopri5_matches_the_exact_solution_and_reports_its_work():
+    t = np.linspace(0, 5, 11)
+    res = fc.integrate(decay_plant(), None, t, method="dopri5", rtol=1e-10, atol=1e-12)
+    np.testing.assert_allclose(res.y, exact_decay(t), atol=1e-9)
+    st = res.stats
+    assert st["method"] == "dopri5" and st["accepted"] >= 1
+    assert st["rhs_evals"] == 6 * st["steps"] + 2  # FSAL: 6 a step, 2 for the start, none for outputs
+    with pytest.raises(fc.IntegrationError, match=r"dopri5: the system became stiff at t = .*> 3\.25 .*"
+                                                  r"use method='cvode'"):
+        fc.integrate(fc.InductionMotor(), None, np.linspace(0, 1, 11), u=6.0, d=0.8, method="dopri5")
 
 
 def test_dop853_on_the_stiff_motor_says_so():

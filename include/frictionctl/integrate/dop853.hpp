@@ -92,6 +92,75 @@ struct Tableau {
 };
 }  // namespace dop853_detail
 
+namespace explicit_rk_detail {
+/// Hairer's stiffness test (DOP853's and DOPRI5's): |h lambda| estimated from two evaluations at
+/// t + h; 15 estimates above the method's limit, without 6 below in between, mean the step is held
+/// by stability, not by accuracy.
+template <typename Scalar>
+struct StiffnessTest {
+  int iasti = 0, nonsti = 0;
+  bool stiff = false;
+  Scalar t = 0, hlamb = 0;  // where it fired; the last estimate
+
+  /// After an accepted step h from t0 (the accepted_count-th): f at the new point minus f at y1
+  /// (squared norm stnum) against the new point minus y1 (stden), tested every `interval` steps
+  /// and on every step once an estimate was above `limit`.
+  template <typename S>
+  void after_step(long accepted_count, long interval, S t0, S h, S stnum, S stden, double limit) noexcept {
+    using std::abs;
+    using std::sqrt;
+    if (!(accepted_count % interval == 0 || iasti > 0)) return;
+    if (stden > S(0)) hlamb = abs(h) * sqrt(stnum / stden);
+    if (hlamb > S(limit)) {
+      nonsti = 0;
+      if (++iasti == 15 && !stiff) {
+        stiff = true;
+        t = t0 + h;
+      }
+    } else if (++nonsti == 6) {
+      iasti = 0;
+    }
+  }
+  void restart() noexcept { iasti = nonsti = 0; }
+};
+
+/// Hairer's HINIT for a method of order `order`: a first step whose explicit Euler error estimate
+/// meets the tolerance. One right-hand side (into f1, at t + h0 from tmp = x + h0 fx).
+template <typename F, typename State, typename Scalar = typename State::Scalar>
+Scalar initial_step(F& f, Scalar t, const State& x, const State& fx, const State& atol, Scalar rtol, Scalar max_step,
+                    Scalar order, State& tmp, State& f1) noexcept(detail::rhs_nothrow_v<F, Scalar, State>) {
+  using std::abs;
+  using std::max;
+  using std::min;
+  using std::pow;
+  using std::sqrt;
+  const Eigen::Index n = x.size();
+  Scalar dnf = 0, dny = 0;
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const Scalar sk = atol(i) + rtol * abs(x(i));
+    dnf += (fx(i) / sk) * (fx(i) / sk);
+    dny += (x(i) / sk) * (x(i) / sk);
+  }
+  Scalar h = (dnf <= Scalar(1e-10) || dny <= Scalar(1e-10)) ? Scalar(1e-6) : sqrt(dny / dnf) * Scalar(0.01);
+  h = min(h, max_step);
+  tmp = x + h * fx;
+  f(t + h, tmp, f1);
+  Scalar der2 = 0;
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const Scalar sk = atol(i) + rtol * abs(x(i));
+    const Scalar q = (f1(i) - fx(i)) / sk;
+    der2 += q * q;
+  }
+  der2 = sqrt(der2) / h;
+  const Scalar der12 = max(abs(der2), sqrt(dnf));
+  const Scalar h1 = der12 <= Scalar(1e-15) ? max(Scalar(1e-6), abs(h) * Scalar(1e-3))
+                                           : pow(Scalar(0.01) / der12, Scalar(1) / order);
+  h = min(min(Scalar(100) * abs(h), h1), max_step);
+  if (!(h > Scalar(0)) || !(h == h)) h = Scalar(1e-6);
+  return h;
+}
+}  // namespace explicit_rk_detail
+
 /// DOP853 on x' = f(t, x), f(t, x, dx) writing dx. State: an Eigen column vector (fixed size,
 /// fixed capacity, or dynamic: then the constructor allocates the workspace, and nothing after).
 /// Per-component absolute tolerances; the error norm is Hairer's (an RMS of the 5th-order estimate
@@ -118,10 +187,11 @@ class Dop853 {
     x_ = x_old_ = x0;
     f_(t_, x_, fx_);
     ++stats_.rhs_evals;
-    h_ = initial_step();
+    h_ = explicit_rk_detail::initial_step(f_, t_, x_, fx_, atol_, opt_.rtol, opt_.max_step, Scalar(8), tmp_, K_[1]);
+    ++stats_.rhs_evals;
     have_step_ = false;
     dense_ready_ = false;
-    iasti_ = nonsti_ = 0;
+    stiffness_.restart();
     ++stats_.restarts;
   }
 
@@ -204,7 +274,10 @@ class Dop853 {
         continue;
       }
       ++stats_.accepted;
-      stiffness_test(h);  // the step is accepted either way; the caller decides on a stiff status
+      // the step is accepted either way; the caller decides on a stiff status (the last two
+      // evaluations at t + h: f(x_new) - f(y11) against x_new - y11)
+      stiffness_.after_step(stats_.accepted, opt_.stiffness_test_interval, t_, h, (K_[12] - K_[11]).squaredNorm(),
+                            (tmp_ - y11_).squaredNorm(), stiffness_limit);
       x_old_ = x_;
       t_old_ = t_;
       x_ = tmp_;
@@ -218,7 +291,7 @@ class Dop853 {
       hnew = min(hnew, opt_.max_step);
       if (rejected) hnew = min(hnew, h);
       h_ = hnew;
-      if (stiff_ && opt_.stop_when_stiff) return Dop853Status::stiff;
+      if (stiffness_.stiff && opt_.stop_when_stiff) return Dop853Status::stiff;
       return Dop853Status::ok;
     }
   }
@@ -261,9 +334,9 @@ class Dop853 {
   const State& derivative() const noexcept { return fx_; }  ///< f(t(), state())
   Scalar next_step() const noexcept { return h_; }      ///< the step the controller proposes next
   const Dop853Stats& stats() const noexcept { return stats_; }
-  bool stiff() const noexcept { return stiff_; }        ///< the stiffness test has fired
-  Scalar stiff_time() const noexcept { return stiff_t_; }  ///< where it fired
-  Scalar stiffness_estimate() const noexcept { return hlamb_; }  ///< the last |h lambda| measured
+  bool stiff() const noexcept { return stiffness_.stiff; }        ///< the stiffness test has fired
+  Scalar stiff_time() const noexcept { return stiffness_.t; }      ///< where it fired
+  Scalar stiffness_estimate() const noexcept { return stiffness_.hlamb; }  ///< the last |h lambda| measured
 
  private:
   // tmp_ = base + h sum_j a[s][j] k_j over the nonzero a[s][j] only, one pass over the components
@@ -348,26 +421,6 @@ class Dop853 {
     }
   }
 
-  bool stiffness_test(Scalar h) noexcept {
-    using std::abs;
-    using std::sqrt;
-    if (!(stats_.accepted % opt_.stiffness_test_interval == 0 || iasti_ > 0)) return false;
-    // |h lambda| from the last two evaluations at t + h: f(x_new) - f(y11) against x_new - y11
-    const Scalar stnum = (K_[12] - K_[11]).squaredNorm();
-    const Scalar stden = (tmp_ - y11_).squaredNorm();
-    if (stden > Scalar(0)) hlamb_ = abs(h) * sqrt(stnum / stden);
-    if (hlamb_ > Scalar(stiffness_limit)) {
-      nonsti_ = 0;
-      if (++iasti_ == 15 && !stiff_) {
-        stiff_ = true;
-        stiff_t_ = t_ + h;
-      }
-    } else if (++nonsti_ == 6) {
-      iasti_ = 0;
-    }
-    return stiff_;
-  }
-
   void build_dense() noexcept(nothrow) {
     using T = dop853_detail::Tableau<Scalar>;
     const Scalar h = h_last_;
@@ -396,41 +449,6 @@ class Dop853 {
     dense_ready_ = true;
   }
 
-  // Hairer's HINIT for order 8: a step whose explicit Euler error estimate meets the tolerance.
-  Scalar initial_step() noexcept(nothrow) {
-    using std::abs;
-    using std::max;
-    using std::min;
-    using std::pow;
-    using std::sqrt;
-    const Eigen::Index n = x_.size();
-    Scalar dnf = 0, dny = 0;
-    for (Eigen::Index i = 0; i < n; ++i) {
-      const Scalar sk = atol_(i) + opt_.rtol * abs(x_(i));
-      dnf += (fx_(i) / sk) * (fx_(i) / sk);
-      dny += (x_(i) / sk) * (x_(i) / sk);
-    }
-    Scalar h = (dnf <= Scalar(1e-10) || dny <= Scalar(1e-10)) ? Scalar(1e-6) : sqrt(dny / dnf) * Scalar(0.01);
-    h = min(h, opt_.max_step);
-    tmp_ = x_ + h * fx_;
-    State& f1 = K_[1];
-    f_(t_ + h, tmp_, f1);
-    ++stats_.rhs_evals;
-    Scalar der2 = 0;
-    for (Eigen::Index i = 0; i < n; ++i) {
-      const Scalar sk = atol_(i) + opt_.rtol * abs(x_(i));
-      const Scalar q = (f1(i) - fx_(i)) / sk;
-      der2 += q * q;
-    }
-    der2 = sqrt(der2) / h;
-    const Scalar der12 = max(abs(der2), sqrt(dnf));
-    const Scalar h1 = der12 <= Scalar(1e-15) ? max(Scalar(1e-6), abs(h) * Scalar(1e-3))
-                                             : pow(Scalar(0.01) / der12, Scalar(0.125));
-    h = min(min(Scalar(100) * abs(h), h1), opt_.max_step);
-    if (!(h > Scalar(0)) || !(h == h)) h = Scalar(1e-6);
-    return h;
-  }
-
   F f_;
   Dop853Options<Scalar> opt_;
   State atol_;
@@ -440,9 +458,7 @@ class Dop853 {
   State D_[7];   // the dense output's coefficients
   bool have_step_ = false, dense_ready_ = false;
   long work_ = 0;
-  int iasti_ = 0, nonsti_ = 0;
-  bool stiff_ = false;
-  Scalar stiff_t_ = 0, hlamb_ = 0;
+  explicit_rk_detail::StiffnessTest<Scalar> stiffness_;
   Dop853Stats stats_;
 };
 

@@ -83,10 +83,15 @@ class Dopri5 {
     x_ = x_old_ = x0;
     f_(t_, x_, fx_);
     ++stats_.rhs_evals;
-    h_ = opt_.guess_first_step ? initial_step() : opt_.first_step;
+    if (opt_.guess_first_step) {
+      h_ = explicit_rk_detail::initial_step(f_, t_, x_, fx_, atol_, opt_.rtol, opt_.max_step, Scalar(5), tmp_, K_[1]);
+      ++stats_.rhs_evals;
+    } else {
+      h_ = opt_.first_step;
+    }
     facold_ = Scalar(1e-4);
     have_step_ = false;
-    iasti_ = nonsti_ = 0;
+    stiffness_.restart();
     ++stats_.restarts;
   }
 
@@ -120,30 +125,56 @@ class Dopri5 {
       ++work_;
       ++stats_.steps;
       k1 = fx_;
-      const Scalar *x = x_.data(), *p1 = k1.data(), *p2 = k2.data(), *p3 = k3.data(), *p4 = k4.data(),
-                   *p5 = k5.data(), *p6 = k6.data();
+      // The stages' data are read anew after every call of f: a right-hand side may move-assign
+      // its output (a dynamic Eigen vector then takes another buffer).
+      const Scalar* x = x_.data();
       Scalar* y = tmp_.data();
-      for (Eigen::Index i = 0; i < n; ++i) y[i] = x[i] + h * (T::a21 * p1[i]);
+      {
+        const Scalar* p1 = k1.data();
+        for (Eigen::Index i = 0; i < n; ++i) y[i] = x[i] + h * (T::a21 * p1[i]);
+      }
       f_(t_ + T::c2 * h, tmp_, k2);
-      for (Eigen::Index i = 0; i < n; ++i) y[i] = x[i] + h * (T::a31 * p1[i] + T::a32 * p2[i]);
+      y = tmp_.data();
+      {
+        const Scalar *p1 = k1.data(), *p2 = k2.data();
+        for (Eigen::Index i = 0; i < n; ++i) y[i] = x[i] + h * (T::a31 * p1[i] + T::a32 * p2[i]);
+      }
       f_(t_ + T::c3 * h, tmp_, k3);
-      for (Eigen::Index i = 0; i < n; ++i) y[i] = x[i] + h * (T::a41 * p1[i] + T::a42 * p2[i] + T::a43 * p3[i]);
+      y = tmp_.data();
+      {
+        const Scalar *p1 = k1.data(), *p2 = k2.data(), *p3 = k3.data();
+        for (Eigen::Index i = 0; i < n; ++i) y[i] = x[i] + h * (T::a41 * p1[i] + T::a42 * p2[i] + T::a43 * p3[i]);
+      }
       f_(t_ + T::c4 * h, tmp_, k4);
-      for (Eigen::Index i = 0; i < n; ++i)
-        y[i] = x[i] + h * (T::a51 * p1[i] + T::a52 * p2[i] + T::a53 * p3[i] + T::a54 * p4[i]);
+      y = tmp_.data();
+      {
+        const Scalar *p1 = k1.data(), *p2 = k2.data(), *p3 = k3.data(), *p4 = k4.data();
+        for (Eigen::Index i = 0; i < n; ++i)
+          y[i] = x[i] + h * (T::a51 * p1[i] + T::a52 * p2[i] + T::a53 * p3[i] + T::a54 * p4[i]);
+      }
       f_(t_ + T::c5 * h, tmp_, k5);
-      for (Eigen::Index i = 0; i < n; ++i)
-        y[i] = x[i] + h * (T::a61 * p1[i] + T::a62 * p2[i] + T::a63 * p3[i] + T::a64 * p4[i] + T::a65 * p5[i]);
+      y = tmp_.data();
+      {
+        const Scalar *p1 = k1.data(), *p2 = k2.data(), *p3 = k3.data(), *p4 = k4.data(), *p5 = k5.data();
+        for (Eigen::Index i = 0; i < n; ++i)
+          y[i] = x[i] + h * (T::a61 * p1[i] + T::a62 * p2[i] + T::a63 * p3[i] + T::a64 * p4[i] + T::a65 * p5[i]);
+      }
       ysti_ = tmp_;  // the argument of the stage at c = 1, for the stiffness test
       f_(t_ + h, tmp_, k6);
-      for (Eigen::Index i = 0; i < n; ++i)
-        y[i] = x[i] + h * (T::a71 * p1[i] + T::a73 * p3[i] + T::a74 * p4[i] + T::a75 * p5[i] + T::a76 * p6[i]);
+      y = tmp_.data();
+      {
+        const Scalar *p1 = k1.data(), *p3 = k3.data(), *p4 = k4.data(), *p5 = k5.data(), *p6 = k6.data();
+        for (Eigen::Index i = 0; i < n; ++i)
+          y[i] = x[i] + h * (T::a71 * p1[i] + T::a73 * p3[i] + T::a74 * p4[i] + T::a75 * p5[i] + T::a76 * p6[i]);
+      }
       // tmp_ holds x_new; its derivative (the first stage of the next step) is the 7th stage
       f_(t_ + h, tmp_, k7);
+      y = tmp_.data();
       stats_.rhs_evals += 6;
       Scalar err = 0;
       {
-        const Scalar* p7 = k7.data();
+        const Scalar *p1 = k1.data(), *p3 = k3.data(), *p4 = k4.data(), *p5 = k5.data(), *p6 = k6.data(),
+                     *p7 = k7.data();
         for (Eigen::Index i = 0; i < n; ++i) {
           const Scalar e = h * (T::e1 * p1[i] + T::e3 * p3[i] + T::e4 * p4[i] + T::e5 * p5[i] + T::e6 * p6[i] +
                                 T::e7 * p7[i]);
@@ -168,7 +199,10 @@ class Dopri5 {
         continue;
       }
       ++stats_.accepted;
-      stiffness_test(h);  // the step is accepted either way; the caller decides on a stiff status
+      // the step is accepted either way; the caller decides on a stiff status (the two
+      // evaluations at t + h: f(x_new) - f(ysti) against x_new - ysti)
+      stiffness_.after_step(stats_.accepted, opt_.stiffness_test_interval, t_, h, (k7 - k6).squaredNorm(),
+                            (tmp_ - ysti_).squaredNorm(), stiffness_limit);
       Scalar fac = fac11 / pow(facold_, opt_.beta);
       fac = max(Scalar(1) / Scalar(10), min(Scalar(1) / Scalar(0.2), fac / Scalar(0.9)));
       Scalar hnew = h / fac;
@@ -184,7 +218,7 @@ class Dopri5 {
       hnew = min(hnew, opt_.max_step);
       if (rejected) hnew = min(hnew, h);
       h_ = hnew;
-      if (stiff_ && opt_.stop_when_stiff) return Dop853Status::stiff;
+      if (stiffness_.stiff && opt_.stop_when_stiff) return Dop853Status::stiff;
       return Dop853Status::ok;
     }
   }
@@ -224,31 +258,11 @@ class Dopri5 {
   const State& derivative() const noexcept { return fx_; }  ///< f(t(), state())
   Scalar next_step() const noexcept { return h_; }      ///< the step the controller proposes next
   const Dop853Stats& stats() const noexcept { return stats_; }  ///< dense_steps stays 0: its dense output is free
-  bool stiff() const noexcept { return stiff_; }        ///< the stiffness test has fired
-  Scalar stiff_time() const noexcept { return stiff_t_; }  ///< where it fired
-  Scalar stiffness_estimate() const noexcept { return hlamb_; }  ///< the last |h lambda| measured
+  bool stiff() const noexcept { return stiffness_.stiff; }        ///< the stiffness test has fired
+  Scalar stiff_time() const noexcept { return stiffness_.t; }      ///< where it fired
+  Scalar stiffness_estimate() const noexcept { return stiffness_.hlamb; }  ///< the last |h lambda| measured
 
  private:
-  bool stiffness_test(Scalar h) noexcept {
-    using std::abs;
-    using std::sqrt;
-    if (!(stats_.accepted % opt_.stiffness_test_interval == 0 || iasti_ > 0)) return false;
-    // |h lambda| from the two evaluations at t + h: f(x_new) - f(ysti) against x_new - ysti
-    const Scalar stnum = (K_[6] - K_[5]).squaredNorm();
-    const Scalar stden = (tmp_ - ysti_).squaredNorm();
-    if (stden > Scalar(0)) hlamb_ = abs(h) * sqrt(stnum / stden);
-    if (hlamb_ > Scalar(stiffness_limit)) {
-      nonsti_ = 0;
-      if (++iasti_ == 15 && !stiff_) {
-        stiff_ = true;
-        stiff_t_ = t_ + h;
-      }
-    } else if (++nonsti_ == 6) {
-      iasti_ = 0;
-    }
-    return stiff_;
-  }
-
   // Hairer's CONTD5 coefficients of the step just accepted (x_ still the old state, tmp_ the new).
   void build_dense(Scalar h) noexcept {
     using T = dopri5_detail::Tableau<Scalar>;
@@ -265,41 +279,6 @@ class Dopri5 {
     }
   }
 
-  // Hairer's HINIT for order 5: a step whose explicit Euler error estimate meets the tolerance.
-  Scalar initial_step() noexcept(nothrow) {
-    using std::abs;
-    using std::max;
-    using std::min;
-    using std::pow;
-    using std::sqrt;
-    const Eigen::Index n = x_.size();
-    Scalar dnf = 0, dny = 0;
-    for (Eigen::Index i = 0; i < n; ++i) {
-      const Scalar sk = atol_(i) + opt_.rtol * abs(x_(i));
-      dnf += (fx_(i) / sk) * (fx_(i) / sk);
-      dny += (x_(i) / sk) * (x_(i) / sk);
-    }
-    Scalar h = (dnf <= Scalar(1e-10) || dny <= Scalar(1e-10)) ? Scalar(1e-6) : sqrt(dny / dnf) * Scalar(0.01);
-    h = min(h, opt_.max_step);
-    tmp_ = x_ + h * fx_;
-    State& f1 = K_[1];
-    f_(t_ + h, tmp_, f1);
-    ++stats_.rhs_evals;
-    Scalar der2 = 0;
-    for (Eigen::Index i = 0; i < n; ++i) {
-      const Scalar sk = atol_(i) + opt_.rtol * abs(x_(i));
-      const Scalar q = (f1(i) - fx_(i)) / sk;
-      der2 += q * q;
-    }
-    der2 = sqrt(der2) / h;
-    const Scalar der12 = max(abs(der2), sqrt(dnf));
-    const Scalar h1 = der12 <= Scalar(1e-15) ? max(Scalar(1e-6), abs(h) * Scalar(1e-3))
-                                             : pow(Scalar(0.01) / der12, Scalar(0.2));
-    h = min(min(Scalar(100) * abs(h), h1), opt_.max_step);
-    if (!(h > Scalar(0)) || !(h == h)) h = Scalar(1e-6);
-    return h;
-  }
-
   F f_;
   Options opt_;
   State atol_;
@@ -309,9 +288,7 @@ class Dopri5 {
   State D_[4];  // the dense output's coefficients
   bool have_step_ = false;
   long work_ = 0;
-  int iasti_ = 0, nonsti_ = 0;
-  bool stiff_ = false;
-  Scalar stiff_t_ = 0, hlamb_ = 0;
+  explicit_rk_detail::StiffnessTest<Scalar> stiffness_;
   Dop853Stats stats_;
 };
 
