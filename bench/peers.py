@@ -1,4 +1,4 @@
-"""The four presets written as a Python user would without frictionctl, for `make bench`.
+"""The presets written as a Python user would without frictionctl, for `make bench`.
 
 One set of plain-Python functions holds the equations (the plants of include/frictionctl/plants/,
 the Coulomb and LuGre friction laws, the IHOSMC cascade with its observers of
@@ -19,6 +19,17 @@ Hand-overs are reproduced the way a user would: integrate up to the switch time,
 controller's integral states as our ``Cascade::match_output`` does (bumpless), restart the
 integrator there. Every time our simulator stops at (hand-overs, the disturbance's amplitude step)
 ends a segment here too.
+
+A sampled preset (SAMPLED: induction-motor-encoder) runs as simulate.hpp's sampled-data loop, all
+of it in one numba function (``run_sampled``): at every sample the encoder's quantiser, Levant's
+differentiator, the cascade's law and its Euler step, the input held (zero-order hold); between
+samples the plant alone, by numbalsoda's ``lsoda`` called from inside that function (restarted at
+every sample, as CVODE is) or by RK4 with our steps. The RK4 peer repeats our arithmetic and our
+trace to the bit. The LSODA peer follows CVODE to the solvers' tolerance until the first sample at
+which the angle lies within their difference of a half count: there the two read different counts,
+from that sample on the differentiator's speed estimate and the input differ, and the loop settles a
+few counts apart. Our own run at a tenth of the tolerances parts from our default run the same way,
+at the same sample: the quantised loop converges in the tolerance only up to its first such sample.
 """
 
 from __future__ import annotations
@@ -43,11 +54,21 @@ P_PLANT = P_DIST + SIG          # plant and friction parameters (16 slots)
 P_CTRL = P_PLANT + 16           # cascade: N, u_min, u_max, observer, anti_windup, then 8 per loop
 CSTRIDE = 8
 P_TWIST = P_CTRL + 5 + 3 * CSTRIDE
-NP = P_TWIST + 4
+# the sampled form (control/sensor.hpp, differentiator.hpp): the held input, per channel a sensor
+# [quantize, counts_per_unit], Levant's differentiator [on, channel, order, taylor, gain_0..7, power_0..7]
+P_HELD = P_TWIST + 4
+NCH = 3                         # measured channels (the longest chain)
+P_SENS = P_HELD + 1
+DMAX = 7                        # highest differentiator order (kMaxDifferentiatorOrder)
+P_DIFF = P_SENS + 2 * NCH
+NP = P_DIFF + 4 + 2 * (DMAX + 1)
 
-SCENARIOS = ("coulomb-mass", "pendulum", "induction-motor", "maglev")
+SCENARIOS = ("coulomb-mass", "pendulum", "induction-motor", "maglev", "induction-motor-encoder")
+# the presets whose controller is sampled (run_defaults.sample_time > 0): the peer runs the sample loop
+SAMPLED = ("induction-motor-encoder",)
 # chain length N (cascade loops), plant states
-SIZES = {"coulomb-mass": (2, 2), "pendulum": (2, 2), "induction-motor": (3, 4), "maglev": (2, 3)}
+SIZES = {"coulomb-mass": (2, 2), "pendulum": (2, 2), "induction-motor": (3, 4), "maglev": (2, 3),
+         "induction-motor-encoder": (3, 4)}
 
 
 def _identity(f):
@@ -196,12 +217,8 @@ def equations(jit: Callable = _identity) -> SimpleNamespace:
         dX[1] = -g * math.sin(X[0]) / l - (v_s * X[1] + p_s * sign(X[1])) / J + d + u / J
 
     @jit
-    def rhs_induction_motor(t, X, dX, p):
-        """Eq. (21)-(23) with LuGre (sigma1 constant: vd = 0), 3-loop cascade from t = 0."""
-        p[P_COUNT] += 1.0
-        r, dr = signal(t, p, P_REF)
-        d, _ = signal(t, p, P_DIST)
-        u, _ = cascade(X, 4, dX, p, r, dr)
+    def plant_induction_motor(X, dX, p, u, d):
+        """InductionMotor::deriv with LuGre: writes dX[0:4]."""
         o = P_PLANT
         J, KT, a1, a2, b = p[o], p[o + 1], p[o + 2], p[o + 3], p[o + 4]
         s0, s1, s2, Fc, Fs, vs = p[o + 5], p[o + 6], p[o + 7], p[o + 8], p[o + 9], p[o + 10]
@@ -214,6 +231,22 @@ def equations(jit: Callable = _identity) -> SimpleNamespace:
         dX[1] = (KT * X[2] - d - F) / J
         dX[2] = a1 * v + a2 * X[2] + b * u
         dX[3] = dz
+
+    @jit
+    def rhs_induction_motor(t, X, dX, p):
+        """Eq. (21)-(23) with LuGre (sigma1 constant: vd = 0), 3-loop cascade from t = 0."""
+        p[P_COUNT] += 1.0
+        r, dr = signal(t, p, P_REF)
+        d, _ = signal(t, p, P_DIST)
+        u, _ = cascade(X, 4, dX, p, r, dr)
+        plant_induction_motor(X, dX, p, u, d)
+
+    @jit
+    def held_induction_motor(t, X, dX, p):
+        """The plant alone under the input held at p[P_HELD] (sampled form: simulate.hpp's HeldRhs)."""
+        p[P_COUNT] += 1.0
+        d, _ = signal(t, p, P_DIST)
+        plant_induction_motor(X, dX, p, p[P_HELD], d)
 
     @jit
     def rhs_maglev(t, X, dX, p):
@@ -238,6 +271,90 @@ def equations(jit: Callable = _identity) -> SimpleNamespace:
         dX[0] = v
         dX[1] = -delta * v - X[0] + X[2] + d + u
         dX[2] = -gamma * (X[2] - F0 * math.exp(-X[0]) * (1.0 - h))
+
+    # ---- the sampled form: sensors, Levant's differentiator, the controller's Euler step ----
+
+    @jit
+    def before(a, b):
+        """simulate.hpp's `before`: times this close are one instant."""
+        return b - a > 1e-10 * max(1.0, abs(b))
+
+    @jit
+    def quantise(y, counts):
+        """Sensor::read without noise: round(y counts) / counts, halves away from zero as std::round;
+        beyond 2^52 counts a double is already a whole count."""
+        m = y * counts
+        if abs(m) < 4503599627370496.0:
+            a = abs(m)
+            q = math.floor(a)
+            if a - q >= 0.5:
+                q += 1.0
+            return math.copysign(q, m) / counts
+        return y
+
+    @jit
+    def levant_step(c, f, tau, p, nx):
+        """Differentiator::step (no filter states): takes the sample f of t_k, advances the
+        estimates c[0..nd] to t_k + tau; nx is scratch."""
+        o = P_DIFF
+        nd = int(p[o + 2])
+        taylor = p[o + 3] != 0.0
+        phi = c[0] - f
+        for i in range(nd + 1):
+            g = p[o + 4 + i]
+            if i == nd:
+                corr = -g * sign(phi)
+            else:
+                corr = -g * (0.0 if phi == 0.0 else sign(phi) * abs(phi) ** p[o + 4 + DMAX + 1 + i])
+            drift = 0.0
+            if taylor:
+                term = 1.0
+                for m in range(1, nd - i + 1):
+                    term *= tau / m
+                    drift += term * c[i + m]
+            elif i < nd:
+                drift = tau * c[i + 1]
+            nx[i] = c[i] + tau * corr + drift
+        for i in range(nd + 1):
+            c[i] = nx[i]
+
+    @jit
+    def measure(x, ym, c, scratch, first, tau, p):
+        """MeasurementChain::reset (first) or ::sample of the true outputs x[0:ny]: sensors (the
+        quantisers), then the differentiator on its channel, whose estimates replace the channels
+        after it: at a sample the estimates of that sample's time, then the new reading taken in;
+        at the reset the reading itself, derivative estimates 0 and no step."""
+        ny = ym.shape[0]
+        for i in range(ny):
+            ym[i] = x[i]
+            if p[P_SENS + 2 * i] != 0.0:
+                ym[i] = quantise(x[i], p[P_SENS + 2 * i + 1])
+        o = P_DIFF
+        if p[o] != 0.0:
+            ch = int(p[o + 1]) - 1
+            nd = int(p[o + 2])
+            if first:
+                for i in range(c.shape[0]):
+                    c[i] = 0.0
+                c[0] = ym[ch]
+            for k in range(1, nd + 1):
+                ym[ch + k] = c[k]
+            if not first:
+                levant_step(c, ym[ch], tau, p, scratch)
+
+    @jit
+    def cascade_step(ym, xc, X, dX, p, r, dr, tau):
+        """Cascade::discrete_step (explicit): the law at the measurement ym and the Euler step of
+        the controller states xc ([sigma, w], 2N); X, dX: scratch of 3N. Returns (u, u_unsat)."""
+        n = int(p[P_CTRL])
+        for i in range(n):
+            X[i] = ym[i]
+        for i in range(2 * n):
+            X[n + i] = xc[i]
+        u, v = cascade(X, n, dX, p, r, dr)
+        for i in range(2 * n):
+            xc[i] += tau * dX[n + i]
+        return u, v
 
     @jit
     def metrics_coulomb_mass(Y, t, p, w0, w1, t_on):
@@ -283,9 +400,12 @@ def equations(jit: Callable = _identity) -> SimpleNamespace:
         return out
 
     return SimpleNamespace(signal=signal, sigma_rate=sigma_rate, cascade=cascade, cascade_track=cascade_track, twisting=twisting,
-                           metrics_coulomb_mass=metrics_coulomb_mass,
+                           metrics_coulomb_mass=metrics_coulomb_mass, before=before, quantise=quantise,
+                           levant_step=levant_step, measure=measure, cascade_step=cascade_step,
                            rhs={"coulomb-mass": rhs_coulomb_mass, "pendulum": rhs_pendulum,
-                                "induction-motor": rhs_induction_motor, "maglev": rhs_maglev})
+                                "induction-motor": rhs_induction_motor, "maglev": rhs_maglev,
+                                "induction-motor-encoder": rhs_induction_motor},
+                           held={"induction-motor-encoder": held_induction_motor})
 
 
 PLAIN = equations()
@@ -324,7 +444,7 @@ def pack(name: str, P: Dict[str, dict], **plant_overrides: float) -> np.ndarray:
         p[o:o + 5] = [pl["m"], pl["l"], pl["g"], pl["v_s"], pl["p_s"]]
         tw = P["twisting"]
         p[P_TWIST:P_TWIST + 4] = [tw["r1"], tw["r2"], tw["u_min"], tw["u_max"]]
-    elif name == "induction-motor":
+    elif name in ("induction-motor", "induction-motor-encoder"):
         assert fr["model"] == "lugre" and fr["vd"] == 0.0
         p[o:o + 11] = [pl["J"], pl["K_T"], pl["a1"], pl["a2"], pl["b"],
                        fr["sigma0"], fr["sigma1"], fr["sigma2"], fr["Fc"], fr["Fs"], fr["vs"]]
@@ -345,7 +465,35 @@ def pack(name: str, P: Dict[str, dict], **plant_overrides: float) -> np.ndarray:
         b = P_CTRL + 5 + CSTRIDE * i
         p[b:b + 8] = [c["delta1"][i], c["delta2"][i], 1.0 / c["g"][i], 1.0 / c["p"][i], c["ff"][i],
                       c["lambda"][i], c["g"][i], dus[i]]
+    _pack_measurement(p, P)
     return p
+
+
+def _pack_measurement(p: np.ndarray, P: Dict[str, dict]) -> None:
+    """The sensors (sensors.yN) and the differentiator of a sampled preset (control/sensor.hpp):
+    quantisers, and Levant's coefficients as Differentiator::configure computes them."""
+    for i in range(NCH):
+        s = P.get(f"sensors.y{i + 1}")
+        if s is None:
+            continue
+        # the peer has no noise generator and no delay line: the encoder preset uses neither
+        assert s["noise_sd"] == 0.0 and s["delay"] == 0, s
+        p[P_SENS + 2 * i:P_SENS + 2 * i + 2] = [float(s["quantize"]), s["counts_per_unit"]]
+    d = P.get("differentiator")
+    if d is None:
+        return
+    assert d["filter"] == 0 and 1 <= d["order"] <= DMAX, d  # the classical differentiator only
+    n = int(d["order"])
+    lam = [1.1, 1.5, 2.0, 3.0, 5.0, 7.0, 10.0, 12.0]  # Levant's standard sequence
+    lt = [0.0] * (n + 1)
+    lt[n] = lam[n]
+    for k in range(n - 1, -1, -1):
+        lt[k] = lam[k] * lt[k + 1] ** (k / (k + 1))
+    o = P_DIFF
+    p[o:o + 4] = [1.0, d["channel"], n, float(d["taylor"])]
+    for j in range(n + 1):
+        p[o + 4 + j] = lt[n - j] * d["L"] ** ((j + 1) / (n + 1))
+        p[o + 4 + DMAX + 1 + j] = (n - j) / (n + 1)
 
 
 def schedule_of(P: Dict[str, dict]) -> List[dict]:
@@ -566,6 +714,7 @@ def numba_peer() -> SimpleNamespace:
     if _NUMBA is not None:
         return _NUMBA
     import numba
+    import numbalsoda
     from numbalsoda import lsoda_sig
 
     eq = equations(numba.njit)
@@ -581,6 +730,27 @@ def numba_peer() -> SimpleNamespace:
 
         cfuncs[name] = make()
 
+    @numba.njit
+    def rk4_span(f, t0, t1, m, x, p, k1, k2, k3, k4, xs):
+        """m classic RK4 steps of h = (t1 - t0) / m from t0, x in place; step i starts at t0 + i h,
+        as rk4.hpp's rk4_integrate."""
+        n = x.shape[0]
+        h = (t1 - t0) / m
+        for s in range(m):
+            t = t0 + s * h
+            f(t, x, k1, p)
+            for i in range(n):
+                xs[i] = x[i] + 0.5 * h * k1[i]
+            f(t + 0.5 * h, xs, k2, p)
+            for i in range(n):
+                xs[i] = x[i] + 0.5 * h * k2[i]
+            f(t + 0.5 * h, xs, k3, p)
+            for i in range(n):
+                xs[i] = x[i] + h * k3[i]
+            f(t + h, xs, k4, p)
+            for i in range(n):
+                x[i] += h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i])
+
     def make_rk4(f):
         @numba.njit
         def rk4(X, ts, dt, p):
@@ -595,35 +765,119 @@ def numba_peer() -> SimpleNamespace:
             xs = np.empty(n)
             x = X.copy()
             for j in range(1, ts.shape[0]):
-                t = ts[j - 1]
-                m = max(1, int(math.ceil((ts[j] - t) / dt - 1e-9)))
-                h = (ts[j] - t) / m
-                for s in range(m):
-                    f(t, x, k1, p)
-                    for i in range(n):
-                        xs[i] = x[i] + 0.5 * h * k1[i]
-                    f(t + 0.5 * h, xs, k2, p)
-                    for i in range(n):
-                        xs[i] = x[i] + 0.5 * h * k2[i]
-                    f(t + 0.5 * h, xs, k3, p)
-                    for i in range(n):
-                        xs[i] = x[i] + h * k3[i]
-                    f(t + h, xs, k4, p)
-                    for i in range(n):
-                        x[i] += h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i])
-                    t += h
+                m = max(1, int(math.ceil((ts[j] - ts[j - 1]) / dt - 1e-9)))
+                rk4_span(f, ts[j - 1], ts[j], m, x, p, k1, k2, k3, k4, xs)
                 out[j] = x
             return out
         return rk4
 
     rk4 = {name: make_rk4(f) for name, f in eq.rhs.items()}
-    _NUMBA = SimpleNamespace(eq=eq, cfuncs=cfuncs, address={k: c.address for k, c in cfuncs.items()}, rk4=rk4)
+
+    # The sampled presets: the held plant as a cfunc, and the whole sample loop in one njit function.
+    held_cfuncs = {}
+    for name, f in eq.held.items():
+        n = SIZES[name][1]
+
+        def make_held(f=f, n=n):
+            @numba.cfunc(lsoda_sig)
+            def held_c(t, u, du, p):
+                f(t, numba.carray(u, (n,)), numba.carray(du, (n,)), numba.carray(p, (NP,)))
+            return held_c
+
+        held_cfuncs[name] = make_held()
+
+    before, measure, cascade_step, signal = eq.before, eq.measure, eq.cascade_step, eq.signal
+    lsoda = numbalsoda.lsoda
+
+    def make_sampled(f):
+        @numba.njit
+        def sampled(x0, ts, stops, Ts, use_rk4, dt, addr, rtol, atol, mxstep, p):
+            """simulate.hpp's sampled-data loop: a sample at every j Ts (measure, the controller's
+            Euler step, the input held in p[P_HELD]); between breakpoints (samples, the stop times,
+            outputs) the plant alone, by RK4 (use_rk4: ceil(span / dt) equal steps, as ours) or by
+            numbalsoda's lsoda restarted at each breakpoint (CVODE is restarted at each sample; it
+            steps through an output between samples, which this preset does not have). Rows:
+            [x, the held u, the measured y] on ts (an output at a sample comes after that sample).
+            Returns (rows, rows filled, status: 0 done, 1 lsoda failed, 2 a non-finite state)."""
+            nx = x0.shape[0]
+            ny = int(p[P_CTRL])
+            n_out = ts.shape[0] - 1
+            t_end = ts[n_out]
+            out = np.full((n_out + 1, nx + 1 + ny), np.nan)
+            x = x0.copy()
+            ym = np.empty(ny)
+            c = np.zeros(DMAX + 1)
+            scratch = np.zeros(DMAX + 1)
+            xc = np.zeros(2 * ny)
+            X = np.empty(3 * ny)
+            dX = np.empty(3 * ny)
+            k1 = np.empty(nx)
+            k2 = np.empty(nx)
+            k3 = np.empty(nx)
+            k4 = np.empty(nx)
+            xs = np.empty(nx)
+            span = np.empty(2)
+            # the first sample: the chain's reset, the controller started from it (integrals 0,
+            # observers at eta_hat = 0: w = -y), its step at t = 0
+            measure(x, ym, c, scratch, True, Ts, p)
+            if p[P_CTRL + 3] != 0.0:
+                for i in range(ny):
+                    xc[ny + i] = -ym[i]
+            r, dr = signal(0.0, p, P_REF)
+            u, _ = cascade_step(ym, xc, X, dX, p, r, dr, Ts)
+            out[0, :nx] = x
+            out[0, nx] = u
+            out[0, nx + 1:] = ym
+            t = 0.0
+            j = 1
+            ev = 0
+            for k in range(1, n_out + 1):
+                tk = ts[k]
+                while before(t, tk):
+                    t_break = min(j * Ts, t_end)
+                    if ev < stops.shape[0] and stops[ev] < t_break:
+                        t_break = stops[ev]
+                    tb = tk if before(tk, t_break) else t_break
+                    if before(t, tb):
+                        p[P_HELD] = u
+                        if use_rk4:
+                            m = int(max(1.0, math.ceil((tb - t) / dt - 1e-9)))
+                            rk4_span(f, t, tb, m, x, p, k1, k2, k3, k4, xs)
+                        else:
+                            span[0] = t
+                            span[1] = tb
+                            usol, ok = lsoda(addr, x, span, p, rtol, atol, mxstep)
+                            if not ok:
+                                return out, k, 1
+                            x[:] = usol[1]
+                    t = tb
+                    if ev < stops.shape[0] and not before(t, stops[ev]):
+                        ev += 1
+                    if not before(t, j * Ts):
+                        measure(x, ym, c, scratch, False, Ts, p)
+                        r, dr = signal(t, p, P_REF)
+                        u, _ = cascade_step(ym, xc, X, dX, p, r, dr, Ts)
+                        j += 1
+                for i in range(nx):
+                    if not math.isfinite(x[i]):
+                        return out, k, 2
+                out[k, :nx] = x
+                out[k, nx] = u
+                out[k, nx + 1:] = ym
+            return out, n_out + 1, 0
+        return sampled
+
+    sampled = {name: make_sampled(f) for name, f in eq.held.items()}
+    _NUMBA = SimpleNamespace(eq=eq, cfuncs=cfuncs, address={k: c.address for k, c in cfuncs.items()}, rk4=rk4,
+                             held_cfuncs=held_cfuncs, held_address={k: c.address for k, c in held_cfuncs.items()},
+                             sampled=sampled)
     return _NUMBA
 
 
 def warm_up() -> float:
-    """Compiles the numba peer (every preset's cfunc, njit kernels and the RK4 driver) and runs
-    each once on a short grid; returns the seconds it took (what a user waits once per process)."""
+    """Compiles the numba peer (every preset's cfunc, njit kernels, the RK4 driver and the sampled
+    loop with both integrators) and runs each once on a short grid; returns the seconds it took
+    (what a user waits once per process)."""
     import time
     import frictionctl as fc
     t0 = time.perf_counter()
@@ -632,7 +886,8 @@ def warm_up() -> float:
         P = params_of(fc.describe(name))
         ts = np.linspace(0.0, 0.01, 3)
         run_numba(name, P, ts, 1e-6, 1e-8, nb=nb)
-        run_numba(name, P, ts, 1e-6, 1e-8, method="dop853", nb=nb)
+        if name not in SAMPLED:
+            run_numba(name, P, ts, 1e-6, 1e-8, method="dop853", nb=nb)
         run_numba_rk4(name, P, ts, 1e-3, nb=nb)
     return time.perf_counter() - t0
 
@@ -646,6 +901,9 @@ def run_numba(name: str, P: Dict[str, dict], t_grid: np.ndarray, rtol: float, at
     nb = nb or numba_peer()
     if p is None:
         p = pack(name, P)
+    if name in SAMPLED:
+        assert method == "lsoda", "the sampled peer integrates by lsoda (or RK4: run_numba_rk4)"
+        return run_sampled(name, P, t_grid, rtol=rtol, atol=atol, mxstep=mxstep, p=p, nb=nb)
     addr = nb.address[name]
     solver = {"lsoda": numbalsoda.lsoda, "dop853": numbalsoda.dop853}[method]
 
@@ -662,6 +920,8 @@ def run_numba_rk4(name: str, P: Dict[str, dict], t_grid: np.ndarray, dt: float,
     """The numba-compiled RK4 of the same equations, step dt (the pendulum's default integrator)."""
     nb = nb or numba_peer()
     p = pack(name, P)
+    if name in SAMPLED:
+        return run_sampled(name, P, t_grid, dt=dt, p=p, nb=nb)
     f = nb.rk4[name]
 
     def integrate(X0, ts):
@@ -669,6 +929,42 @@ def run_numba_rk4(name: str, P: Dict[str, dict], t_grid: np.ndarray, dt: float,
         return Y, bool(np.all(np.isfinite(Y[-1]))), "non-finite state"
 
     Y, ok, msg = drive(name, P, t_grid, p, integrate)
+    return Y, ok, msg, int(p[P_COUNT])
+
+
+def sample_time_of(name: str) -> float:
+    """The preset's sample time (run_defaults, as fc.run takes it)."""
+    import frictionctl as fc
+    return float(fc.describe(name)["run_defaults"]["sample_time"])
+
+
+def run_sampled(name: str, P: Dict[str, dict], t_grid: np.ndarray, dt: Optional[float] = None,
+                rtol: float = 1e-6, atol: float = 1e-9, mxstep: int = 100000, sample_time: Optional[float] = None,
+                p: Optional[np.ndarray] = None, nb: Optional[SimpleNamespace] = None
+                ) -> Tuple[np.ndarray, bool, str, int]:
+    """A sampled preset (SAMPLED): the whole sample loop in one numba function (nb.sampled), the
+    plant between breakpoints by numbalsoda's lsoda called from inside it (dt None) or by RK4 of
+    step at most dt. t_grid: our output times (k dt_out, the last t_end). Returns (rows on t_grid:
+    the plant states, then the held u and the measured y1..yN, ok, message, RHS evals)."""
+    nb = nb or numba_peer()
+    if p is None:
+        p = pack(name, P)
+    assert len(schedule_of(P)) == 1, "the sampled peer has no hand-overs"
+    Ts = sample_time_of(name) if sample_time is None else sample_time
+    t_grid = np.ascontiguousarray(t_grid, dtype=np.float64)
+    _, stops = events(name, P, float(t_grid[-1]))
+    x0 = initial_state(name, P)[:SIZES[name][1]]
+    p[P_COUNT] = 0.0
+    p[P_STAGE] = 0.0
+    use_rk4 = dt is not None
+    Y, filled, status = nb.sampled[name](x0, t_grid, np.array(stops, dtype=np.float64), Ts, use_rk4,
+                                         dt if use_rk4 else 0.0, nb.held_address[name], rtol, atol, mxstep, p)
+    ok, msg = status == 0, ""
+    if not ok:
+        where = f"in [{t_grid[filled - 1]:g}, {t_grid[filled]:g}]"
+        msg = (f"lsoda stopped (mxstep = {mxstep} between two samples) {where}" if status == 1
+               else f"state became non-finite {where}")
+        Y = Y[:filled]
     return Y, ok, msg, int(p[P_COUNT])
 
 
@@ -744,6 +1040,7 @@ def our_parts(name: str, P: Dict[str, dict]):
     fr = {k: v for k, v in P.get("friction", {}).items() if k != "model"}
     plant = {"coulomb-mass": lambda: fc.CoulombMass(friction=fc.Coulomb(**fr), **pl),
              "induction-motor": lambda: fc.InductionMotor(friction=fc.LuGre(**fr), **pl),
+             "induction-motor-encoder": lambda: fc.InductionMotor(friction=fc.LuGre(**fr), **pl),
              "pendulum": lambda: fc.Pendulum(**pl), "maglev": lambda: fc.Maglev(**pl)}[name]()
     stages = schedule_of(P)
     if len(stages) == 1:
@@ -773,7 +1070,7 @@ def compare_with_ours(name: str, P: Dict[str, dict], n_states: int = 200, seed: 
     for k in range(n_states):
         t = float(rng.uniform(0.0, 2.0 * max(t_sw, 50.0)))
         X = rng.normal(size=nx + 2 * n) * (0.5 if k % 2 else 5.0)  # large states saturate
-        if name == "induction-motor":
+        if name.startswith("induction-motor"):
             X[3] *= 1e-5
             X[1] *= rng.choice([1e-4, 1e-2, 1.0])
         if k % 3 == 0 and name in ("coulomb-mass", "maglev"):  # inside the Karnopp band / the linear band
@@ -805,12 +1102,52 @@ def compare_with_ours(name: str, P: Dict[str, dict], n_states: int = 200, seed: 
     return {"rhs": worst, "hand_over": hand, "evaluations": evals, "saturated": saturated}
 
 
+def compare_sampled_parts(name: str, P: Dict[str, dict], n: int = 2000, seed: int = 1) -> Dict[str, float]:
+    """The sampled form's parts of the plain-Python peer against ours: the encoder's quantiser
+    against fc.Sensor.measure (random angles and angles on and next to half counts), and the
+    differentiator's step against fc.Differentiator.step along a random quantised record.
+    Returns the largest absolute differences (in units of the channel and of its estimates)."""
+    import frictionctl as fc
+    rng = np.random.default_rng(seed)
+    p = pack(name, P)
+    out = {}
+    for i in range(NCH):
+        s = P.get(f"sensors.y{i + 1}")
+        if s is None or not s["quantize"]:
+            continue
+        cpu = s["counts_per_unit"]
+        k = rng.integers(-5000, 5000, n)
+        y = np.concatenate([rng.normal(size=n) * 10.0, (k + 0.5) / cpu, np.nextafter((k + 0.5) / cpu, 0.0),
+                            np.nextafter((k + 0.5) / cpu, np.inf), [0.0, -0.0, 1e300]])
+        ours = fc.Sensor(**{q: s[q] for q in ("quantize", "counts_per_unit", "noise_sd", "delay", "seed")}).measure(y)
+        peer = np.array([PLAIN.quantise(float(v), p[P_SENS + 2 * i + 1]) for v in y])
+        out[f"sensor y{i + 1}"] = float(np.max(np.abs(peer - ours)))
+    d = P.get("differentiator")
+    if d is not None:
+        ours = fc.Differentiator(**{q: d[q] for q in ("order", "filter", "L", "taylor")})
+        tau = sample_time_of(name)
+        t = np.arange(n) * tau
+        f = np.round(np.sin(3.0 * t) * 500.0 + rng.normal(size=n)) / 500.0
+        ours.reset(f[0])
+        c = np.zeros(DMAX + 1)
+        c[0] = f[0]
+        scratch = np.zeros(DMAX + 1)
+        worst = 0.0
+        for fk in f[1:]:
+            ours.step(fk, tau)
+            PLAIN.levant_step(c, fk, tau, p, scratch)
+            worst = max(worst, float(np.max(np.abs(c[:d["order"] + 1] - ours.estimates))))
+        out["differentiator"] = worst
+    return out
+
+
 def numba_rhs_seconds(name: str, n: int = 1_000_000) -> float:
     """Seconds per call of the numba right-hand side alone (a compiled loop of n calls at states
-    near the start, after the hand-over): how much of a numba peer's time is the model."""
+    near the start, after the hand-over): how much of a numba peer's time is the model. A sampled
+    preset's is the plant's alone under the held input (what its integrator calls)."""
     import numba
     nb = numba_peer()
-    f = nb.eq.rhs[name]
+    f = nb.eq.held[name] if name in SAMPLED else nb.eq.rhs[name]
 
     @numba.njit
     def loop(X, dX, p, n):
@@ -827,6 +1164,9 @@ def numba_rhs_seconds(name: str, n: int = 1_000_000) -> float:
     p = pack(name, P)
     p[P_STAGE] = float(len(schedule_of(P)) - 1)
     X = initial_state(name, P) + 0.01
+    if name in SAMPLED:
+        X = X[:SIZES[name][1]].copy()
+        p[P_HELD] = 1.0
     dX = np.zeros_like(X)
     loop(X, dX, p, 10)
     t0 = time.perf_counter()

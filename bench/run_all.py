@@ -175,12 +175,31 @@ def _alternate(fns, repeat, min_total=1.0, max_repeat=30):
     return {label: (statistics.median(times[label]), last[label]) for label, _ in fns}
 
 
+def _paired_rounds(ours, peer, rounds):
+    """Times `ours` and `peer` back to back, `rounds` times, the first of each pair alternating,
+    so that both of a pair meet the same machine. Returns the (ours, peer) wall seconds of each
+    round: their ratio per round is the speed-up the round measured."""
+    pairs = []
+    for k in range(rounds):
+        walls = {}
+        for which in (("ours", "peer") if k % 2 == 0 else ("peer", "ours")):
+            t0 = time.perf_counter()
+            (ours if which == "ours" else peer)()
+            walls[which] = time.perf_counter() - t0
+        pairs.append((walls["ours"], walls["peer"]))
+    return pairs
+
+
 # The presets without stiff states, for which a user would also try an explicit method.
 NON_STIFF = ("coulomb-mass", "maglev")
+# A sampled preset's RK4 pair (ours and the numba peer, at the preset's dt between samples) runs to
+# this t_end, a tenth of the preset's.
+SAMPLED_RK4_T_END = 10.0
 
 
 def bench_peers(repeat, lines, budget):
     """Issue #17: every preset against the strongest Python peers, timed in this run."""
+    sampled = [n for n in fc.scenarios() if n in peers.SAMPLED]
     lines += ["### Python peers: every preset (issue #17)", "",
               "The same loops written as a Python user would (`bench/peers.py`): one plain-Python source of the "
               "equations, compiled by `numba.njit` into a `numba.cfunc` that numbalsoda's `lsoda` (LSODA in C) or "
@@ -196,6 +215,15 @@ def bench_peers(repeat, lines, budget):
               "(medians, at least 5 rounds); scipy once, or the median of the repeats when a run takes under 5 s, "
               f"and stopped after {budget:g} s. RHS evals of the numba and scipy peers: counted by the right-hand "
               "side itself; of ours: CVODE's count (the controller's Jacobian columns by differences not included).",
+              "",
+              f"A sampled preset ({', '.join(sampled) or 'none'}) runs as our sampled-data loop: its whole sample loop "
+              "(the encoder's quantiser, Levant's differentiator, the cascade's law and Euler step, the input held) "
+              "in one numba function, the plant alone between samples by numbalsoda's `lsoda` called from inside "
+              "it and restarted at every sample, as CVODE is (its right-hand side: the plant's alone). Its RK4 pair, "
+              f"ours (`integrator = rk4`) and the numba peer with RK4 at the same dt between samples, runs to "
+              f"t_end = {SAMPLED_RK4_T_END:g}; the numba RK4 row's wall / frictionctl and deviation are against our "
+              "RK4 row above it, whose own deviation is against our CVODE run on its rows. No scipy peer: "
+              "`solve_ivp` restarted at every sample.",
               ""]
     try:
         import numba  # noqa: F401
@@ -208,26 +236,36 @@ def bench_peers(repeat, lines, budget):
     names = [n for n in fc.scenarios() if n in peers.SCENARIOS]
     check = {name: peers.compare_with_ours(name, peers.params_of(fc.describe(name)), n_states=100)
              for name in names}
+    parts = {name: peers.compare_sampled_parts(name, peers.params_of(fc.describe(name)))
+             for name in names if name in peers.SAMPLED}
     rhs_ns = {name: peers.numba_rhs_seconds(name) * 1e9 for name in names}
     worst = max(c["rhs"] for c in check.values())
     hand = max((c["hand_over"] for c in check.values() if not math.isnan(c["hand_over"])), default=0.0)
+    parts_txt = "".join(f"; {name}'s sampled parts against ours: " + ", ".join(
+        f"{k} {v:.1e}" for k, v in r.items()) + " (largest absolute difference; the quantiser against "
+        "`fc.Sensor.measure`, half counts included, the differentiator's step against `fc.Differentiator.step`)"
+        for name, r in parts.items())
     lines += [f"Right-hand sides checked first: the peer's against ours (bound plant, `fc.Switcher` / `fc.Cascade`, "
-              f"our signals) at {sum(c['evaluations'] for c in check.values())} random states of the four presets "
-              f"({sum(c['saturated'] for c in check.values())} with the input saturated): largest relative "
-              f"difference {worst:.1e}; the bumpless hand-over against `Switcher.on_switch`: {hand:.1e} "
-              "(`tests/python/test_bench_peers.py` asserts both). numba compilation of the four peers (once per "
-              f"process, not in the timings): {compile_s:.1f} s. The numba right-hand side alone, in a compiled "
-              "loop of 10^6 calls: " + ", ".join(f"{k} {v:.0f} ns" for k, v in rhs_ns.items())
+              f"our signals) at {sum(c['evaluations'] for c in check.values())} random states of the "
+              f"{len(names)} presets ({sum(c['saturated'] for c in check.values())} with the input saturated): "
+              f"largest relative difference {worst:.1e}; the bumpless hand-over against `Switcher.on_switch`: "
+              f"{hand:.1e}{parts_txt} (`tests/python/test_bench_peers.py` asserts these). numba compilation of "
+              f"the {len(names)} peers (once per process, not in the timings): {compile_s:.1f} s. The numba "
+              "right-hand side alone, in a compiled loop of 10^6 calls: "
+              + ", ".join(f"{k}{' (the plant alone)' if k in peers.SAMPLED else ''} {v:.0f} ns"
+                          for k, v in rhs_ns.items())
               + " a call (ours: the RHS cost column of the table above).", "",
               "| preset | solver | wall [s] | steps | RHS evals | wall / RHS eval [us] | wall / frictionctl | "
               "max deviation / scale |",
               "|---|---|---|---|---|---|---|---|"]
     out = {}
+    flips = {}
     for name in names:
         P = peers.params_of(fc.describe(name))
         ref = fc.run(name)
         o = ref.options
         t, rtol, atol = ref.t, o["rtol"], o["atol"]
+        sampled_run = name in peers.SAMPLED
         scale, scale_txt = peers.output_scale(name, P, ref.x1)
         ms = o["max_step"] if o["max_step"] > 0 else math.inf
         ours_label = ("frictionctl CVODE BDF (fc.run)" if o["integrator"] == "cvode"
@@ -241,12 +279,25 @@ def bench_peers(repeat, lines, budget):
         if name in NON_STIFF:  # the same method as the DOP853 peer, with its settings
             fns.append(("frictionctl DOP853, no max_step (as numbalsoda)",
                         lambda: fc.run(name, integrator="dop853", max_step=0.0)))
+            # the order-5 pair, which numbalsoda does not have
+            fns.append(("frictionctl DOPRI5, no max_step",
+                        lambda: fc.run(name, integrator="dopri5", max_step=0.0)))
         if o["integrator"] == "rk4":
             fns.append((f"numba RK4, dt = {o['dt']:g}", lambda: peers.run_numba_rk4(name, P, t, o["dt"])))
+        # rows whose deviation and wall / frictionctl are against another of our runs than `ref`
+        against = {}
+        if sampled_run:  # the RK4 pair, to SAMPLED_RK4_T_END
+            rk_opts = dict(integrator="rk4", t_end=SAMPLED_RK4_T_END)
+            ref_rk = fc.run(name, **rk_opts)
+            ours_rk = f"frictionctl RK4, dt = {ref_rk.options['dt']:g}, t_end = {SAMPLED_RK4_T_END:g} (fc.run)"
+            peer_rk = f"numba RK4, dt = {ref_rk.options['dt']:g}, t_end = {SAMPLED_RK4_T_END:g}"
+            fns += [(ours_rk, lambda: fc.run(name, **rk_opts)),
+                    (peer_rk, lambda: peers.run_numba_rk4(name, P, ref_rk.t, ref_rk.options["dt"]))]
+            against[peer_rk] = ours_rk
         with peers.quiet_c_output():
             timed = _alternate(fns, max(repeat, 5))
         ms_txt = f", max_step {ms:g}" if math.isfinite(ms) else ""
-        slow = [(f"scipy LSODA{ms_txt}", "LSODA", ms)]
+        slow = [] if sampled_run else [(f"scipy LSODA{ms_txt}", "LSODA", ms)]
         if name in NON_STIFF:
             slow += [("scipy LSODA, no max_step (as numbalsoda)", "LSODA", math.inf),
                      (f"scipy DOP853{ms_txt}", "DOP853", ms)]
@@ -269,9 +320,11 @@ def bench_peers(repeat, lines, budget):
                      f"{ours_t / ref.solver['rhs_evals'] * 1e6:.2f} | 1 | 0 (reference; scale: {scale_txt}) |")
         for label, (wall, res) in list(timed.items())[1:]:
             if label.startswith("frictionctl"):  # ours with other settings
-                dev = float(np.max(np.abs(res.x1 - ref.x1)) / scale)
+                rows = len(res.x1)  # a shorter run (the sampled RK4 pair): on its rows, no wall ratio
+                dev = float(np.max(np.abs(res.x1 - ref.x1[:rows])) / scale)
+                ratio = f"{wall / ours_t:.2f}" if rows == len(ref.x1) else "-"
                 lines.append(f"| {name} | {label} | {wall:.4f} | {res.solver['steps']} | {res.solver['rhs_evals']} | "
-                             f"{wall / res.solver['rhs_evals'] * 1e6:.2f} | {wall / ours_t:.2f} | {dev:.1e} |")
+                             f"{wall / res.solver['rhs_evals'] * 1e6:.2f} | {ratio} | {dev:.1e} |")
                 rec.setdefault("variants", {})[label] = {"wall": wall, "dev": dev}
                 if "CVODE" in label:
                     rec["no_max_step"] = wall
@@ -284,18 +337,22 @@ def bench_peers(repeat, lines, budget):
                 with peers.quiet_c_output():
                     msg = peers.run_numba(name, P, t, rtol, atol, method=method, locate=True)[2]
             per = f"{wall / nfev * 1e6:.2f}" if nfev else "-"
+            base_wall, base_x1 = ((timed[against[label]][0], timed[against[label]][1].x1) if label in against
+                                  else (ours_t, ref.x1))
             if ok:
-                dev = float(np.max(np.abs(Y[:, 0] - ref.x1)) / scale)
-                lines.append(f"| {name} | {label} | {wall:.4f} | {steps} | {nfev} | {per} | {wall / ours_t:.1f} | "
+                dev = float(np.max(np.abs(Y[:, 0] - base_x1)) / scale)
+                lines.append(f"| {name} | {label} | {wall:.4f} | {steps} | {nfev} | {per} | {wall / base_wall:.1f} | "
                              f"{dev:.1e} |")
             else:
                 lines.append(f"| {name} | {label} | failed after {wall:.3g} | {steps} | {nfev} | {per} | - | {msg} |")
-            rec["peers"][label] = {"wall": wall, "ok": ok, "dev": dev if ok else None, "evals": nfev,
-                                   "stopped": not ok and msg.startswith("stopped after")}
+            entry = {"wall": wall, "ok": ok, "dev": dev if ok else None, "evals": nfev,
+                     "stopped": not ok and msg.startswith("stopped after")}
+            if label not in against:  # a row against another of our runs is not in the goals below
+                rec["peers"][label] = entry
             print(lines[-1], flush=True)
         # Whose error is a deviation? Ours at a tenth of the tolerances, against ours and the peers.
         finished = {label: res[0] for label, (_, res) in list(timed.items())[1:]
-                    if label.startswith("numba") and res[1]}
+                    if label.startswith("numba") and res[1] and label not in against}
         cross = {"name": name}
         if o["integrator"] == "cvode":
             try:
@@ -310,6 +367,8 @@ def bench_peers(repeat, lines, budget):
             cross["between"] = (la, lb, float(np.max(np.abs(Ya[:, 0] - Yb[:, 0])) / scale))
         rec["cross"] = cross
         out[name] = rec
+        if sampled_run and o["integrator"] == "cvode":
+            flips[name] = _first_other_count(name, P, ref, scale)
     others = [n for n in fc.scenarios() if n not in peers.SCENARIOS]
     lines += ["", (f"Presets without a peer in `bench/peers.py`: {', '.join(others)}. " if others else "")
               + f"Load average (1 min) at the start and the end of this section: {load0:.1f} / "
@@ -332,8 +391,50 @@ def bench_peers(repeat, lines, budget):
         btw = f"{short(c['between'][0])} vs {short(c['between'][1])}: {c['between'][2]:.1e}" if "between" in c else "-"
         lines.append(f"| {name} | {a} | {b} | {btw} |")
     lines.append("")
+    for name, fl in flips.items():
+        def said(label, f):
+            if f is None:
+                return f"{label}: the same count at every sample"
+            return (f"{label} at t = {f['t']:g} (before it: max deviation {f['before']:.1e}; the angle there "
+                    f"{f['to_half']:.1e} rad from the half count between the two readings in our default run, "
+                    f"{f['peer_to_half']:.1e} rad on its other side in that run)")
+        lines += [f"{name}, sample by sample (the run again with dt_out = its sample time; its rows at our output "
+                  f"times differ from our default run's by {fl['same']:.1e}): the first sample at which another run "
+                  "reads another encoder count than our default run: "
+                  + "; ".join(said(k, f) for k, f in fl["runs"].items()) + ". From there on the differentiator's "
+                  "speed estimate and the input differ, and the runs settle counts apart: the deviations above.", ""]
     _peer_goals(lines, out)
     return out
+
+
+def _first_other_count(name, P, ref, scale):
+    """A sampled preset sample by sample: ours again with an output row per sample, against ours at a
+    tenth of the tolerances and the numba LSODA peer. For each, the first sample where its encoder
+    reading differs from ours: its time, the deviation of x1 before it, and how far our angle and
+    its angle lie from the half count between the two readings."""
+    o = ref.options
+    Ts = o["sample_time"]
+    fine = fc.run(name, dt_out=Ts)
+    every = int(round(o["dt_out"] / Ts))
+    same = float(np.max(np.abs(fine.x1[::every] - ref.x1)) / scale)
+    cpu = P["sensors.y1"]["counts_per_unit"]
+    tight = fc.run(name, dt_out=Ts, rtol=o["rtol"] / 10, atol=o["atol"] / 10)
+    with peers.quiet_c_output():
+        Y, ok, msg, _ = peers.run_numba(name, P, fine.t, o["rtol"], o["atol"])
+    runs = {"ours at rtol/10": (tight["y1_meas"], tight.x1)}
+    if ok:
+        runs["numba + numbalsoda LSODA"] = (Y[:, peers.SIZES[name][1] + 1], Y[:, 0])
+    res = {}
+    for label, (y1, x1) in runs.items():
+        d = np.nonzero(y1 != fine["y1_meas"])[0]
+        if len(d) == 0:
+            res[label] = None
+            continue
+        k = int(d[0])
+        half = (max(y1[k], fine["y1_meas"][k]) - 0.5 / cpu)  # the half count between the readings
+        res[label] = {"t": float(fine.t[k]), "before": float(np.max(np.abs(x1[:k] - fine.x1[:k])) / scale),
+                      "to_half": abs(fine.x1[k] - half), "peer_to_half": abs(x1[k] - half)}
+    return {"same": same, "runs": res}
 
 
 def _peer_goals(lines, out):
@@ -375,19 +476,26 @@ def _peer_goals(lines, out):
         met &= best[0] > rec["ours"]
     lines.append(f"| every preset faster than its fastest numba peer that finishes, with the preset's own settings | "
                  f"{'; '.join(parts)} | {'yes' if met else 'no'} |")
+    def explicit_row(ours_label, goal):
+        """A goal row: ours with the run options of `ours_label` against the numba DOP853 peer."""
+        parts, met = [], True
+        for name, rec in out.items():
+            ours = rec.get("variants", {}).get(ours_label)
+            peer = rec["peers"].get("numba + numbalsoda DOP853")
+            if ours is None or peer is None or not peer["ok"]:
+                continue
+            parts.append(f"{name} {peer['wall'] / ours['wall']:.2f}x (deviation of ours {ours['dev']:.1e}, "
+                         f"of the peer {peer['dev']:.1e})")
+            met &= peer["wall"] > ours["wall"]
+        if parts:
+            lines.append(f"| {goal} | {'; '.join(parts)} | {'yes' if met else 'no'} |")
+
     # Like for like: the same method and settings on both sides (DOP853 against DOP853, no max_step).
-    parts, met = [], True
-    for name, rec in out.items():
-        ours = rec.get("variants", {}).get("frictionctl DOP853, no max_step (as numbalsoda)")
-        peer = rec["peers"].get("numba + numbalsoda DOP853")
-        if ours is None or peer is None or not peer["ok"]:
-            continue
-        parts.append(f"{name} {peer['wall'] / ours['wall']:.2f}x (deviation of ours {ours['dev']:.1e}, "
-                     f"of the peer {peer['dev']:.1e})")
-        met &= peer["wall"] > ours["wall"]
-    if parts:
-        lines.append(f"| the non-stiff presets under DOP853 on both sides, no max_step: faster than the numba peer | "
-                     f"{'; '.join(parts)} | {'yes' if met else 'no'} |")
+    explicit_row("frictionctl DOP853, no max_step (as numbalsoda)",
+                 "the non-stiff presets under DOP853 on both sides, no max_step: faster than the numba peer")
+    # Ours under DOPRI5 (a pair numbalsoda does not offer) against the peer's DOP853, no max_step either side.
+    explicit_row("frictionctl DOPRI5, no max_step",
+                 "the non-stiff presets, ours under DOPRI5 against the numba DOP853 peer, no max_step: faster")
     lines.append("")
 
 
@@ -524,7 +632,11 @@ def bench_sweep(repeat, lines):
     # jumps to step across), so not like for like
     we, cpue, _ = timed("fc.sweep, jobs = 2, DOP853, no max_step, exact stick/slip (stick_slip = events; not the "
                      "peer's band)", integrator="dop853", max_step=0.0, stick_slip="events")
+    # the same band by events under the order-5 pair, which wastes fewer stages at the loop's kinks
+    w5, cpu5, df_d5 = timed("fc.sweep, jobs = 2, DOPRI5, no max_step, the band by events (integrator = dopri5; the "
+                            "peer's law)", integrator="dopri5", max_step=0.0, stick_slip="band-events")
     peer_rate = {}
+    paired = []
     if have_peer:
         P = peers.params_of(fc.describe(name))
         ref = fc.run(name)
@@ -546,7 +658,8 @@ def bench_sweep(repeat, lines):
         metrics = ["iae", "ise", "itae", "rms_error", "max_abs_error", "chattering", "control_energy",
                    "saturated_fraction"]
         ours_metrics = np.column_stack([df_band[k].to_numpy() for k in metrics])
-        worst = {}
+        ours5_metrics = np.column_stack([df_d5[k].to_numpy() for k in metrics])
+        worst, worst5 = {}, {}
         for key, method, every in (("dop853", "dop853", True), ("dop853, max |e| only", "dop853", False),
                                    ("lsoda", "lsoda", True)):
             peers.sweep_setup(name, P, t_peer, ref.options["rtol"], ref.options["atol"], S["window"], method,
@@ -567,6 +680,10 @@ def bench_sweep(repeat, lines):
                     res = pool.map(peers.sweep_one, ms)
                     walls.append(time.perf_counter() - t0)
                     cpus.append(sum(r[3] for r in res))
+                if key == "dop853":  # the goal's ratio, ours and the peer back to back in each round
+                    paired = _paired_rounds(lambda: fc.sweep(name, jobs=2, integrator="dopri5", max_step=0.0,
+                                                             stick_slip="band-events", **kw),
+                                            lambda: pool.map(peers.sweep_one, ms), max(repeat, 7))
             wall, cpu = statistics.median(walls), statistics.median(cpus)
             err = np.array([r[1] for r in res])
             failed = int(sum(not r[2] for r in res))
@@ -579,6 +696,9 @@ def bench_sweep(repeat, lines):
                 worst = {k: float(np.max(np.abs(pm[:, i] - ours_metrics[:, i]) /
                                          np.maximum(np.abs(ours_metrics[:, i]), 1e-300)))
                          for i, k in enumerate(metrics)}
+                worst5 = {k: float(np.max(np.abs(pm[:, i] - ours5_metrics[:, i]) /
+                                          np.maximum(np.abs(ours5_metrics[:, i]), 1e-300)))
+                          for i, k in enumerate(metrics)}
             print(lines[-1], flush=True)
     lines += ["", f"Speed-up from 1 to 2 jobs: {w1 / w2:.2f}x. "
               + f"CPU seconds of jobs = 2 over jobs = 1: {c2_ / c1_:.2f}. "
@@ -592,12 +712,27 @@ def bench_sweep(repeat, lines):
                  f"{(n / wb) / peer_rate['dop853'][0]:.2f}x its runs/s, "
                  f"{(n / cpub) / peer_rate['dop853'][2]:.2f}x its runs per CPU second; with exact stick/slip: "
                  f"{(n / we) / peer_rate['dop853'][0]:.2f}x its runs/s, "
-                 f"{(n / cpue) / peer_rate['dop853'][2]:.2f}x its runs per CPU second; the band by events against the "
+                 f"{(n / cpue) / peer_rate['dop853'][2]:.2f}x its runs per CPU second; the band by events under DOPRI5: "
+                 f"{(n / w5) / peer_rate['dop853'][0]:.2f}x its runs/s, "
+                 f"{(n / cpu5) / peer_rate['dop853'][2]:.2f}x its runs per CPU second; the band by events against the "
                  f"DOP853 peer computing max |e| only: {(n / wb) / peer_rate['dop853, max |e| only'][0]:.2f}x its runs/s, "
                  f"{(n / cpub) / peer_rate['dop853, max |e| only'][2]:.2f}x its runs per CPU second. The DOP853 peer's "
                  "metrics against those of the band by events, largest relative difference over the runs: "
-                 + ", ".join(f"{k} {v:.1e}" for k, v in worst.items()) if "dop853" in peer_rate else "")
+                 + ", ".join(f"{k} {v:.1e}" for k, v in worst.items())
+                 + "; against those of the band by events under DOPRI5: "
+                 + ", ".join(f"{k} {v:.1e}" for k, v in worst5.items()) if "dop853" in peer_rate else "")
               + f". Load average (1 min) at the start and the end: {load0:.1f} / {os.getloadavg()[0]:.1f}.", ""]
+    if paired:
+        ratios = sorted(p / o for o, p in paired)
+        lines += [f"The goal's ratio in paired rounds: the band by events under DOPRI5 (jobs = 2) and the DOP853 peer computing "
+                  f"every metric (Pool(2)) timed back to back, {len(paired)} times, which of the two goes first "
+                  f"alternating, so both of a pair meet the same load. Our runs/s over the peer's, per round: "
+                  + ", ".join(f"{r:.2f}x" for r in ratios) + f"; median {statistics.median(ratios):.2f}x "
+                  f"(ours {statistics.median(o for o, _ in paired):.2f} s, the peer "
+                  f"{statistics.median(p for _, p in paired):.2f} s, medians); the fastest round of each, the "
+                  f"least disturbed: ours {min(o for o, _ in paired):.2f} s, the peer "
+                  f"{min(p for _, p in paired):.2f} s, "
+                  f"{min(p for _, p in paired) / min(o for o, _ in paired):.2f}x.", ""]
     dask = bench_dask(lines)
     mem = bench_sweep_memory(lines)
     return dict(speedup=w1 / w2, ours_rate=n / w2, ours_rate_dop853=n / wd, ours_rate_band_events=n / wb, ours_rate_events=n / we,

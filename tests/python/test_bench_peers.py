@@ -70,3 +70,45 @@ def test_peer_metrics_are_ours():
     assert ours["saturated_fraction"] > 0.05
     for i, k in enumerate(names):
         assert m[i] == pytest.approx(ours[k], rel=1e-6), k
+
+
+def test_sampled_peer_parts_are_ours():
+    # the encoder preset's quantiser and Levant differentiator of the plain-Python peer against
+    # fc.Sensor and fc.Differentiator (half counts included: std::round's halves away from zero)
+    name = "induction-motor-encoder"
+    P = peers.params_of(fc.describe(name))
+    r = peers.compare_sampled_parts(name, P)
+    assert set(r) == {"sensor y1", "differentiator"}
+    assert max(r.values()) < 1e-15
+
+
+def test_sampled_peer_trace_is_ours():
+    # induction-motor-encoder: the numba sample loop (encoder, differentiator, the cascade's Euler
+    # step, zero-order hold) with RK4 between samples reproduces fc.run's sampled RK4 run row by
+    # row (the same arithmetic: to the last bit on this machine), the measured channels and the
+    # held input included; and with LSODA between samples it follows CVODE at tight tolerances
+    # (before t = 2 no encoder count differs there; a count that differs, where the angle lies
+    # within the solvers' difference of a half count, moves the loop by counts, as a tighter run
+    # of ours does: see bench/peers.py's docstring)
+    pytest.importorskip("numba")
+    pytest.importorskip("numbalsoda")
+    name = "induction-motor-encoder"
+    P = peers.params_of(fc.describe(name))
+    amp = peers.output_scale(name, P, np.zeros(1))[0]
+    tr = fc.run(name, integrator="rk4", t_end=1.5)
+    Y, ok, msg, nfev = peers.run_numba_rk4(name, P, tr.t, tr.options["dt"])
+    assert ok, msg
+    assert nfev == tr.solver["rhs_evals"]
+    cols = ["x1", "x2", "x3", "z", "u", "y1_meas", "y2_meas", "y3_meas"]
+    ours = np.column_stack([tr[c] for c in cols])
+    assert np.max(np.abs(Y[:, 0] - tr.x1)) / amp < 1e-12
+    assert np.max(np.abs(Y - ours) / (1.0 + np.abs(ours))) < 1e-12
+    # the run exercises what it checks: the encoder rounds, the differentiator moves, u is not 0
+    assert 0.0 < np.max(np.abs(tr["y1_meas"] - tr.x1)) <= 0.5 / P["sensors.y1"]["counts_per_unit"] * (1 + 1e-12)
+    assert np.max(np.abs(tr["y2_meas"])) > 0.1 and np.max(np.abs(tr.u)) > 1.0
+
+    tr = fc.run(name, t_end=2.0, rtol=1e-8, atol=1e-11)
+    Y, ok, msg, _ = peers.run_numba(name, P, tr.t, 1e-8, 1e-11)
+    assert ok, msg
+    assert np.array_equal(Y[:, 5], tr["y1_meas"])
+    assert np.max(np.abs(Y[:, 0] - tr.x1)) / amp < 1e-6
