@@ -117,6 +117,13 @@ RunOptions apply_config(const nlohmann::json& cfg, Scenario& s) {
     if (cfg.contains("options")) options = cfg["options"];
     options.erase("window_note");
     options.erase("saturation_note");
+    // A sidecar of an earlier version records every option, also those its integrator did not use
+    // (rtol of an RK4 run): they had no effect on that run, and asking for them now would be refused.
+    if (options.is_object() && options.contains("integrator") && options["integrator"].is_string()) {
+      const std::string integ = options["integrator"].get<std::string>();
+      for (const char* k : {"rtol", "atol", "atol_states", "dt", "max_step", "max_steps", "kernels"})
+        if (!option_used_by(k, integ)) options.erase(k);
+    }
   } else {
     for (auto it = cfg.begin(); it != cfg.end(); ++it) {
       if (it.key() == "scenario") continue;
@@ -364,25 +371,25 @@ void add_loop_options(CLI::App& r, ScenarioCommands& cmd, const char* what) {
       ->allow_extra_args(false);
   r.add_option("--config", cmd.config, "JSON file with parameters and options (a sidecar of an earlier run works)");
   r.add_option("--integrator", a.integrator, "cvode (BDF, stiff loops), dop853 (explicit order 8, non-stiff loops), dopri5 (explicit order 5, non-stiff loops with kinks) or rk4 (fixed step)");
-  r.add_option("--rtol", a.rtol, "CVODE relative tolerance");
-  r.add_option("--atol", a.atol, "CVODE absolute tolerance");
+  r.add_option("--rtol", a.rtol, "Relative tolerance of cvode, dop853 and dopri5 (refused with rk4)");
+  r.add_option("--atol", a.atol, "Absolute tolerance of cvode, dop853 and dopri5 (refused with rk4)");
   r.add_option("--atol-state", a.atol_states,
                "Absolute tolerance of one plant state NAME=VALUE (repeatable; cvode, dop853, dopri5), e.g. x2=1e-6, "
                "used as given in place of atol")
       ->allow_extra_args(false);
-  r.add_option("--dt", a.dt, "RK4 step [s] (at most dt_out)");
+  r.add_option("--dt", a.dt, "RK4 step [s] (at most dt_out; rk4 only)");
   r.add_option("--dt-out", a.dt_out, "Trace output spacing [s]");
   r.add_option("--sample-time", a.sample_time, "Controller sample time Ts [s]; 0 = continuous controller");
-  r.add_option("--max-step", a.max_step, "CVODE largest step [s]; 0 = unlimited");
-  r.add_option("--max-steps", a.max_steps, "CVODE internal steps allowed per output interval");
+  r.add_option("--max-step", a.max_step, "Largest step [s] of cvode, dop853 and dopri5; 0 = unlimited");
+  r.add_option("--max-steps", a.max_steps, "Steps allowed per output interval (cvode, dop853, dopri5)");
   r.add_option("--kernels", a.kernels,
-               "CVODE vector and dense-LU code: eigen (default) or sundials (the linked library's own)");
+               "CVODE vector and dense-LU code: eigen (default) or sundials (the linked library's own); cvode only");
   r.add_option("--stick-slip", a.stick_slip,
                "Stiction: band (Karnopp band, default), events (exact stick/slip by root finding) or band-events (the "
-               "band's phases by root finding); the events need CVODE or DOP853");
+               "band's phases by root finding); the events need CVODE, DOP853 or DOPRI5");
   r.add_option("--saturation", a.saturation,
                "Actuator limits: switch (by the sign of u_unsat - limit) or events (located crossings, Filippov "
-               "sliding along a limit; CVODE or DOP853); default: the loop's (events for maglev, else switch)");
+               "sliding along a limit; CVODE, DOP853 or DOPRI5); default: the loop's (events for maglev, else switch)");
   r.add_option("--window", a.window, "Metrics window T0:T1 [s] (either end may be left out), e.g. 55:100");
   r.add_flag("--quiet,-q", cmd.quiet, "Print nothing on success");
 }

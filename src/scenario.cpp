@@ -41,6 +41,44 @@ RunOptions& RunOptions::merge(const RunOptions& o) {
   return *this;
 }
 
+bool option_used_by(const std::string& key, const std::string& integrator) {
+  if (key == "rtol" || key == "atol" || key == "atol_states" || key == "max_step" || key == "max_steps")
+    return integrator != "rk4";
+  if (key == "dt") return integrator == "rk4";
+  if (key == "kernels") return integrator == "cvode";
+  return true;
+}
+
+namespace {
+/// Refuses an option asked for (set in the request) that the run's integrator would not use.
+void refuse_unused(const RunOptions& request, const std::string& integrator) {
+  auto check = [&integrator](bool asked, const char* key) {
+    if (!asked || option_used_by(key, integrator)) return;
+    const std::string k = key;
+    std::string why, fix;
+    if (k == "kernels") {
+      why = "CVODE's vector and dense-LU code; integrator = " + integrator + " does not use it";
+      fix = "use integrator = cvode, or drop kernels";
+    } else if (integrator == "rk4") {
+      why = k == "max_step" ? "rk4 steps by dt" : "rk4 takes fixed steps and has no " +
+            std::string(k == "max_steps" ? "step budget" : "tolerances");
+      fix = k == "max_step" ? "set dt for the RK4 step, or use integrator = cvode, dop853 or dopri5"
+                            : "use integrator = cvode, dop853 or dopri5, or drop " + k;
+    } else {  // dt
+      why = "the RK4 step; integrator = " + integrator + " chooses its own steps";
+      fix = "use integrator = rk4, or max_step to bound the steps, or drop dt";
+    }
+    throw std::invalid_argument(k + ": " + why + " (the run's integrator: " + integrator + "); " + fix);
+  };
+  check(request.rtol.has_value(), "rtol");
+  check(request.atol.has_value(), "atol");
+  check(request.max_step.has_value(), "max_step");
+  check(request.max_steps.has_value(), "max_steps");
+  check(request.dt.has_value(), "dt");
+  check(request.kernels.has_value(), "kernels");
+}
+}  // namespace
+
 RunSettings resolve_options(const RunOptions& request, const Scenario& s) {
   return resolve_options(request, s.defaults());
 }
@@ -128,6 +166,8 @@ RunSettings resolve_options(const RunOptions& request, const RunOptions& default
     throw std::invalid_argument("saturation = 'events': needs a continuous controller (sample_time = 0), got " +
                                 num(r.sample_time) + "; a sampled law holds u for a whole sample");
 
+  refuse_unused(request, r.integrator);
+
   // Metrics window: what the user asked for must fit the run; a default that does not fit t_end
   // (e.g. a preset's window starting at its hand-over, in a shorter run) widens to the whole run,
   // and says so in the result.
@@ -172,6 +212,8 @@ nlohmann::json options_to_json(const RunSettings& o) {
                       {"sample_time", o.sample_time}, {"max_step", o.max_step}, {"max_steps", o.max_steps},
                       {"kernels", o.kernels},   {"stick_slip", o.stick_slip},
                       {"saturation", o.saturation}, {"window", {o.window_t0, o.window_t1}}};
+  for (const char* k : {"rtol", "atol", "dt", "max_step", "max_steps", "kernels"})
+    if (!option_used_by(k, o.integrator)) j.erase(k);
   if (!o.atol_states.empty()) j["atol_states"] = o.atol_states;
   if (!o.window_note.empty()) j["window_note"] = o.window_note;
   if (!o.saturation_note.empty()) j["saturation_note"] = o.saturation_note;
@@ -251,9 +293,9 @@ RunOptions options_from_json(const nlohmann::json& obj, bool strict) {
       throw std::invalid_argument(std::string(key) + ": expected " + allowed + ", got " + io::detail::short_dump(obj[key]));
     out = obj[key].get<std::string>();
   };
-  text("integrator", "\"cvode\" or \"rk4\"", o.integrator);
+  text("integrator", "\"cvode\", \"dop853\", \"dopri5\" or \"rk4\"", o.integrator);
   text("kernels", "\"eigen\" or \"sundials\"", o.kernels);
-  text("stick_slip", "\"band\" or \"events\"", o.stick_slip);
+  text("stick_slip", "\"band\", \"events\" or \"band-events\"", o.stick_slip);
   text("saturation", "\"switch\" or \"events\"", o.saturation);
   if (obj.contains("window")) {
     const auto& w = obj["window"];

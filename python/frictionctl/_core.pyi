@@ -3080,7 +3080,7 @@ def _write_text(arg0: str, arg1: str) -> None:
     ...
 def _write_trace(path: str, names: collections.abc.Sequence[str], columns: collections.abc.Sequence[typing.Annotated[numpy.typing.ArrayLike, numpy.float64]], sidecar_text: str, with_sidecar: bool) -> None:
     ...
-def integrate(plant: typing.Any, x0: typing.Any, t: typing.Any, u: typing.Any = 0.0, d: typing.Any = 0.0, method: str = 'cvode', rtol: typing.SupportsFloat | typing.SupportsIndex = 1e-06, atol: typing.Any = 1e-09, max_step: typing.SupportsFloat | typing.SupportsIndex = 0.0, max_steps: typing.SupportsInt | typing.SupportsIndex = 100000, lmm: str = 'bdf', jacobian: str = 'auto', init_step: typing.SupportsFloat | typing.SupportsIndex = 0.0, kernels: str = 'eigen', jac_eval_frequency: typing.SupportsInt | typing.SupportsIndex = 10) -> typing.Any:
+def integrate(plant: typing.Any, x0: typing.Any, t: typing.Any, u: typing.Any = 0.0, d: typing.Any = 0.0, method: str = 'cvode', rtol: typing.Any = None, atol: typing.Any = None, max_step: typing.Any = None, max_steps: typing.Any = None, lmm: typing.Any = None, jacobian: typing.Any = None, init_step: typing.Any = None, kernels: typing.Any = None, jac_eval_frequency: typing.Any = None) -> tuple:
     """
     Integrate a plant's open-loop ODE x' = deriv(x, u, d) over the output times t.
     
@@ -3095,30 +3095,36 @@ def integrate(plant: typing.Any, x0: typing.Any, t: typing.Any, u: typing.Any = 
     u, d : float, array_like of shape (nt,), or callable, default 0
         Input and disturbance: a constant, samples aligned with t (linearly interpolated), or a
         callable f(t, x) -> float (called from the solver, so slower).
-    method : {'cvode', 'rk4'}, default 'cvode'
-        CVODE (variable step, BDF or Adams with dense Newton) or classical fixed-step RK4.
-    rtol : float, default 1e-6
-        CVODE relative tolerance.
-    atol : float or array_like of shape (nx,), default 1e-9
-        CVODE absolute tolerance, scalar or per state.
-    max_step : float, default 0
-        CVODE: largest step (0 = unbounded). RK4: each output interval is split into equal steps
-        no longer than max_step (0 = one step per interval).
-    max_steps : int, default 100000
-        CVODE: internal steps allowed between two output times (>= 1).
-    lmm : {'bdf', 'adams'}, default 'bdf'
-        CVODE's linear multistep method.
-    jacobian : {'auto', 'analytic', 'dq'}, default 'auto'
+    method : {'cvode', 'dop853', 'dopri5', 'rk4'}, default 'cvode'
+        CVODE (variable step, BDF or Adams with dense Newton), DOP853 or DOPRI5 (adaptive explicit
+        order 8 or 5 with dense output, for non-stiff plants; a stiff one stops with "became stiff")
+        or classical fixed-step RK4.
+    rtol : float or None, default None (1e-6)
+        CVODE's, DOP853's and DOPRI5's relative tolerance, in [0, 1). Refused with 'rk4'.
+    atol : float, array_like of shape (nx,) or None, default None (1e-9)
+        CVODE's, DOP853's and DOPRI5's absolute tolerance, scalar or per state. Refused with 'rk4'.
+    max_step : float or None, default None
+        CVODE, DOP853, DOPRI5: largest step (None: unbounded). RK4: each output interval is split
+        into equal steps no longer than max_step (None: one step per interval). A finite number > 0.
+    max_steps : int or None, default None (100000)
+        CVODE, DOP853, DOPRI5: internal steps allowed between two output times (>= 1). Refused with 'rk4'.
+    lmm : {'bdf', 'adams'} or None, default None ('bdf')
+        CVODE's linear multistep method. CVODE only.
+    jacobian : {'auto', 'analytic', 'dq'} or None, default None ('auto')
         The plant's analytic Jacobian, or CVODE's difference quotients. 'auto' uses the analytic one
-        unless u or d is a callable (which may depend on x).
-    init_step : float, default 0
-        CVODE's first step (0 = estimated).
-    kernels : {'eigen', 'sundials'}, default 'eigen'
+        unless u or d is a callable (which may depend on x). CVODE only.
+    init_step : float or None, default None
+        The first step (also after a restart of a friction model's modes), > 0; None lets the solver
+        estimate it (CVODE's own estimate, Hairer's for DOP853 and DOPRI5). Refused with 'rk4'.
+    kernels : {'eigen', 'sundials'} or None, default None ('eigen')
         CVODE's vector arithmetic and dense LU: Eigen code compiled with frictionctl, or the linked
         SUNDIALS library's own (same equations; differs by rounding, slower with Debian's build).
-    jac_eval_frequency : int, default 10
+        CVODE only.
+    jac_eval_frequency : int or None, default None (10)
         CVODE: the most steps a Jacobian is reused for (CVODE's default is 51). It is re-evaluated
-        only when the Newton matrix is set up (at most 20 steps apart, or after a failure).
+        only when the Newton matrix is set up (at most 20 steps apart, or after a failure). CVODE only.
+    
+    An option the chosen method does not use is refused with a ValueError naming it, not ignored.
     
     Returns
     -------
@@ -3129,7 +3135,9 @@ def integrate(plant: typing.Any, x0: typing.Any, t: typing.Any, u: typing.Any = 
         Solver statistics: steps, rhs_evals, lin_rhs_evals (RHS calls for difference-quotient
         Jacobians), total_rhs_evals, jac_evals, lin_setups, err_test_fails, nonlin_iters,
         nonlin_conv_fails, last_step, last_order, method, jacobian; with a Gms friction model also
-        friction_mode_switches (its element modes switch at CVODE's roots, or after every RK4 step).
+        friction_mode_switches (its element modes switch at CVODE's roots, or after every RK4 step);
+        and settings: the options the run used (None where the solver chose: max_step unbounded,
+        init_step estimated).
     
     Raises
     ------

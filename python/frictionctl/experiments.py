@@ -221,11 +221,14 @@ def _options(fsec: dict, options: Optional[dict]) -> dict:
     """Run options: CVODE at tight tolerances, RK4 for the laws with a bare sign(v) (CVODE cannot
     pass through their chattering at rest, docs/loops.md)."""
     bare_sign = fsec["model"] in ("stribeck", "stick-slip") or (fsec["model"] == "coulomb" and fsec.get("dv", 0) == 0)
-    if bare_sign:
+    options = dict(options or {})
+    # the defaults of the integrator that runs: the caller's, else RK4 for a bare sign(v)
+    integrator = options.get("integrator", "rk4" if bare_sign else None)
+    if integrator == "rk4":
         o = {"integrator": "rk4", "dt": 1e-5}
     else:
         o = {"rtol": 1e-10, "atol": 1e-12}
-    o.update(options or {})
+    o.update(options)
     return o
 
 

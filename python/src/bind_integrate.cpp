@@ -15,6 +15,7 @@
 #include "frictionctl/integrate/dop853.hpp"
 #include "frictionctl/integrate/dop853_failure.hpp"
 #include "frictionctl/integrate/dopri5.hpp"
+#include "frictionctl/io/params_io.hpp"
 #include "plant_binding.hpp"
 
 namespace py = pybind11;
@@ -221,6 +222,10 @@ py::tuple run(const Plant& plant, const Request& r) {
     o.rtol = r.opt.rtol;
     if (r.opt.max_step > 0.0) o.max_step = r.opt.max_step;
     o.max_steps = r.opt.max_steps;
+    if (r.opt.init_step > 0.0) {
+      o.guess_first_step = false;
+      o.first_step = r.opt.init_step;
+    }
     auto f = [&sys](double tt, const State& xs, State& dx) { sys(tt, xs, dx); };
     auto run = [&](auto& ode) {
       State x = x0;
@@ -308,9 +313,9 @@ void bind_integrate(py::module_& m) {
   m.def(
       "integrate",
       [](const py::object& plant, const py::object& x0, const py::object& t, const py::object& u, const py::object& d,
-         const std::string& method, double rtol, const py::object& atol, double max_step, long max_steps,
-         const std::string& lmm, const std::string& jacobian, double init_step,
-         const std::string& kernels, long jac_eval_frequency) {
+         const std::string& method, const py::object& rtol, const py::object& atol, const py::object& max_step,
+         const py::object& max_steps, const py::object& lmm, const py::object& jacobian, const py::object& init_step,
+         const py::object& kernels, const py::object& jac_eval_frequency) {
         Request r;
         auto ta = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(t);
         if (!ta || ta.ndim() != 1 || ta.shape(0) < 1) throw py::value_error("t must be a 1-D array of output times");
@@ -321,39 +326,119 @@ void bind_integrate(py::module_& m) {
         }
         if (method != "cvode" && method != "rk4" && method != "dop853" && method != "dopri5")
           throw py::value_error("method = '" + method + "': must be 'cvode', 'dop853', 'dopri5' or 'rk4'");
-        if (lmm != "bdf" && lmm != "adams") throw py::value_error("lmm = '" + lmm + "': must be 'bdf' or 'adams'");
-        if (jacobian != "auto" && jacobian != "analytic" && jacobian != "dq")
-          throw py::value_error("jacobian = '" + jacobian + "': must be 'auto', 'analytic' or 'dq'");
-        if (!(max_step >= 0.0)) throw py::value_error("max_step must be >= 0 (0: unbounded)");
-        if (kernels != "eigen" && kernels != "sundials")
-          throw py::value_error("kernels = '" + kernels + "': must be 'eigen' or 'sundials'");
+        const bool adaptive = method != "rk4";
+        // An option the method does not use is refused, never ignored; None takes the method's default.
+        auto refuse_unless = [&method](const py::object& v, bool used, const char* name, const char* users) {
+          if (!v.is_none() && !used)
+            throw py::value_error(std::string(name) + " applies to method = " + users + " only, not method = '" +
+                                  method + "'; drop it");
+        };
+        refuse_unless(rtol, adaptive, "rtol", "'cvode', 'dop853' or 'dopri5' (rk4 has no tolerances)");
+        refuse_unless(atol, adaptive, "atol", "'cvode', 'dop853' or 'dopri5' (rk4 has no tolerances)");
+        refuse_unless(max_steps, adaptive, "max_steps", "'cvode', 'dop853' or 'dopri5'");
+        refuse_unless(init_step, adaptive, "init_step", "'cvode', 'dop853' or 'dopri5'");
+        refuse_unless(lmm, method == "cvode", "lmm", "'cvode'");
+        refuse_unless(jacobian, method == "cvode", "jacobian", "'cvode'");
+        refuse_unless(kernels, method == "cvode", "kernels", "'cvode'");
+        refuse_unless(jac_eval_frequency, method == "cvode", "jac_eval_frequency", "'cvode'");
+        auto number = [](const py::object& v, const char* name) {
+          if (py::isinstance<py::bool_>(v) || !(py::isinstance<py::float_>(v) || py::isinstance<py::int_>(v) ||
+                                                 py::hasattr(v, "__float__")))
+            throw py::type_error(std::string(name) + ": expected a number or None, got " +
+                                 std::string(py::str(py::type::of(v).attr("__name__"))));
+          return v.cast<double>();
+        };
+        auto integer = [](const py::object& v, const char* name) {
+          if (py::isinstance<py::bool_>(v) || !py::hasattr(v, "__index__"))
+            throw py::type_error(std::string(name) + ": expected an integer or None, got " +
+                                 std::string(py::str(py::type::of(v).attr("__name__"))));
+          return v.cast<long>();
+        };
+        auto text = [](const py::object& v, const char* name, const char* fallback) {
+          if (v.is_none()) return std::string(fallback);
+          if (!py::isinstance<py::str>(v))
+            throw py::type_error(std::string(name) + ": expected a string or None, got " +
+                                 std::string(py::str(py::type::of(v).attr("__name__"))));
+          return v.cast<std::string>();
+        };
+        const std::string lmm_s = text(lmm, "lmm", "bdf"), jac_s = text(jacobian, "jacobian", "auto"),
+                          kernels_s = text(kernels, "kernels", "eigen");
+        if (lmm_s != "bdf" && lmm_s != "adams") throw py::value_error("lmm = '" + lmm_s + "': must be 'bdf' or 'adams'");
+        if (jac_s != "auto" && jac_s != "analytic" && jac_s != "dq")
+          throw py::value_error("jacobian = '" + jac_s + "': must be 'auto', 'analytic' or 'dq'");
+        if (kernels_s != "eigen" && kernels_s != "sundials")
+          throw py::value_error("kernels = '" + kernels_s + "': must be 'eigen' or 'sundials'");
+        r.opt.max_step = 0.0;  // CVODE's "no bound"; the explicit methods and RK4 read it the same way
+        if (!max_step.is_none()) {
+          const double h = number(max_step, "max_step");
+          if (!(std::isfinite(h) && h > 0.0))
+            throw py::value_error("max_step = " + fc::io::format_number(h) + ": must be a finite number > 0 (None: " +
+                                  (adaptive ? "unbounded)" : "one RK4 step per output interval)"));
+          r.opt.max_step = h;
+        }
+        if (!init_step.is_none()) {
+          const double h = number(init_step, "init_step");
+          if (!(std::isfinite(h) && h > 0.0))
+            throw py::value_error("init_step = " + fc::io::format_number(h) +
+                                  ": must be a finite number > 0 (None: the solver estimates it)");
+          r.opt.init_step = h;
+        }
+        if (!max_steps.is_none()) {
+          const long m = integer(max_steps, "max_steps");
+          if (m < 1) throw py::value_error("max_steps = " + std::to_string(m) + ": must be >= 1");
+          r.opt.max_steps = m;
+        }
+        if (!jac_eval_frequency.is_none()) {
+          const long m = integer(jac_eval_frequency, "jac_eval_frequency");
+          if (m < 1) throw py::value_error("jac_eval_frequency = " + std::to_string(m) + ": must be >= 1");
+          r.opt.jac_eval_frequency = m;
+        }
         r.x0 = x0;
         r.u = make_signal(u, r.t, "u");
         r.d = make_signal(d, r.t, "d");
         r.method = method;
-        r.jacobian = jacobian;
-        r.opt.rtol = rtol;
-        r.opt.max_step = max_step;
-        r.opt.max_steps = max_steps;
-        if (jac_eval_frequency < 1)
-          throw py::value_error("jac_eval_frequency = " + std::to_string(jac_eval_frequency) + ": must be >= 1");
-        r.opt.jac_eval_frequency = jac_eval_frequency;
-        r.opt.init_step = init_step;
-        r.opt.method = lmm == "bdf" ? fc::CvodeMethod::bdf : fc::CvodeMethod::adams;
-        r.opt.kernels = kernels == "eigen" ? fc::CvodeKernels::eigen : fc::CvodeKernels::sundials;
-        if (py::isinstance<py::float_>(atol) || py::isinstance<py::int_>(atol)) {
+        r.jacobian = jac_s;
+        if (!rtol.is_none()) r.opt.rtol = number(rtol, "rtol");
+        if (!(std::isfinite(r.opt.rtol) && r.opt.rtol >= 0.0 && r.opt.rtol < 1.0))
+          throw py::value_error("rtol = " + fc::io::format_number(r.opt.rtol) + ": must be in [0, 1)");
+        r.opt.method = lmm_s == "bdf" ? fc::CvodeMethod::bdf : fc::CvodeMethod::adams;
+        r.opt.kernels = kernels_s == "eigen" ? fc::CvodeKernels::eigen : fc::CvodeKernels::sundials;
+        if (atol.is_none()) {
+        } else if (py::isinstance<py::float_>(atol) || py::isinstance<py::int_>(atol)) {
           r.opt.atol = atol.cast<double>();
         } else {
           auto aa = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(atol);
           if (!aa || aa.ndim() != 1) throw py::value_error("atol must be a number or a 1-D array (one per state)");
           r.opt.atol_vec.assign(aa.data(), aa.data() + aa.shape(0));
         }
-        return visit_plant(plant, [&r](const auto& p) -> py::object { return run(p, r); });
+        // What the run used, beside its statistics.
+        py::dict used;
+        used["method"] = method;
+        if (adaptive) {
+          used["rtol"] = r.opt.rtol;
+          if (r.opt.atol_vec.empty())
+            used["atol"] = r.opt.atol;
+          else
+            used["atol"] = py::cast(r.opt.atol_vec);
+          used["max_steps"] = r.opt.max_steps;
+          used["init_step"] = r.opt.init_step > 0.0 ? py::object(py::float_(r.opt.init_step)) : py::object(py::none());
+        }
+        used["max_step"] = r.opt.max_step > 0.0 ? py::object(py::float_(r.opt.max_step)) : py::object(py::none());
+        if (method == "cvode") {
+          used["lmm"] = lmm_s;
+          used["jacobian"] = jac_s;
+          used["kernels"] = kernels_s;
+          used["jac_eval_frequency"] = r.opt.jac_eval_frequency;
+        }
+        py::tuple out = visit_plant(plant, [&r](const auto& p) -> py::object { return run(p, r); });
+        out[2].cast<py::dict>()["settings"] = used;
+        return out;
       },
       py::arg("plant"), py::arg("x0").none(true), py::arg("t"), py::arg("u") = 0.0, py::arg("d") = 0.0,
-      py::arg("method") = "cvode", py::arg("rtol") = 1e-6, py::arg("atol") = 1e-9, py::arg("max_step") = 0.0,
-      py::arg("max_steps") = 100000, py::arg("lmm") = "bdf", py::arg("jacobian") = "auto", py::arg("init_step") = 0.0,
-      py::arg("kernels") = "eigen", py::arg("jac_eval_frequency") = 10,
+      py::arg("method") = "cvode", py::arg("rtol") = py::none(), py::arg("atol") = py::none(),
+      py::arg("max_step") = py::none(), py::arg("max_steps") = py::none(), py::arg("lmm") = py::none(),
+      py::arg("jacobian") = py::none(), py::arg("init_step") = py::none(), py::arg("kernels") = py::none(),
+      py::arg("jac_eval_frequency") = py::none(),
       R"doc(Integrate a plant's open-loop ODE x' = deriv(x, u, d) over the output times t.
 
 Parameters
@@ -371,28 +456,32 @@ method : {'cvode', 'dop853', 'dopri5', 'rk4'}, default 'cvode'
     CVODE (variable step, BDF or Adams with dense Newton), DOP853 or DOPRI5 (adaptive explicit
     order 8 or 5 with dense output, for non-stiff plants; a stiff one stops with "became stiff")
     or classical fixed-step RK4.
-rtol : float, default 1e-6
-    CVODE's, DOP853's and DOPRI5's relative tolerance.
-atol : float or array_like of shape (nx,), default 1e-9
-    CVODE's, DOP853's and DOPRI5's absolute tolerance, scalar or per state.
-max_step : float, default 0
-    CVODE, DOP853, DOPRI5: largest step (0 = unbounded). RK4: each output interval is split into equal
-    steps no longer than max_step (0 = one step per interval).
-max_steps : int, default 100000
-    CVODE, DOP853: internal steps allowed between two output times (>= 1).
-lmm : {'bdf', 'adams'}, default 'bdf'
-    CVODE's linear multistep method.
-jacobian : {'auto', 'analytic', 'dq'}, default 'auto'
+rtol : float or None, default None (1e-6)
+    CVODE's, DOP853's and DOPRI5's relative tolerance, in [0, 1). Refused with 'rk4'.
+atol : float, array_like of shape (nx,) or None, default None (1e-9)
+    CVODE's, DOP853's and DOPRI5's absolute tolerance, scalar or per state. Refused with 'rk4'.
+max_step : float or None, default None
+    CVODE, DOP853, DOPRI5: largest step (None: unbounded). RK4: each output interval is split
+    into equal steps no longer than max_step (None: one step per interval). A finite number > 0.
+max_steps : int or None, default None (100000)
+    CVODE, DOP853, DOPRI5: internal steps allowed between two output times (>= 1). Refused with 'rk4'.
+lmm : {'bdf', 'adams'} or None, default None ('bdf')
+    CVODE's linear multistep method. CVODE only.
+jacobian : {'auto', 'analytic', 'dq'} or None, default None ('auto')
     The plant's analytic Jacobian, or CVODE's difference quotients. 'auto' uses the analytic one
-    unless u or d is a callable (which may depend on x).
-init_step : float, default 0
-    CVODE's first step (0 = estimated).
-kernels : {'eigen', 'sundials'}, default 'eigen'
+    unless u or d is a callable (which may depend on x). CVODE only.
+init_step : float or None, default None
+    The first step (also after a restart of a friction model's modes), > 0; None lets the solver
+    estimate it (CVODE's own estimate, Hairer's for DOP853 and DOPRI5). Refused with 'rk4'.
+kernels : {'eigen', 'sundials'} or None, default None ('eigen')
     CVODE's vector arithmetic and dense LU: Eigen code compiled with frictionctl, or the linked
     SUNDIALS library's own (same equations; differs by rounding, slower with Debian's build).
-jac_eval_frequency : int, default 10
+    CVODE only.
+jac_eval_frequency : int or None, default None (10)
     CVODE: the most steps a Jacobian is reused for (CVODE's default is 51). It is re-evaluated
-    only when the Newton matrix is set up (at most 20 steps apart, or after a failure).
+    only when the Newton matrix is set up (at most 20 steps apart, or after a failure). CVODE only.
+
+An option the chosen method does not use is refused with a ValueError naming it, not ignored.
 
 Returns
 -------
@@ -403,7 +492,9 @@ stats : dict
     Solver statistics: steps, rhs_evals, lin_rhs_evals (RHS calls for difference-quotient
     Jacobians), total_rhs_evals, jac_evals, lin_setups, err_test_fails, nonlin_iters,
     nonlin_conv_fails, last_step, last_order, method, jacobian; with a Gms friction model also
-    friction_mode_switches (its element modes switch at CVODE's roots, or after every RK4 step).
+    friction_mode_switches (its element modes switch at CVODE's roots, or after every RK4 step);
+    and settings: the options the run used (None where the solver chose: max_step unbounded,
+    init_step estimated).
 
 Raises
 ------

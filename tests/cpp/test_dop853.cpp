@@ -106,6 +106,22 @@ TEST_CASE("dop853: the Arenstorf orbit closes after one period") {
   }
 }
 
+TEST_CASE("dop853: a given first step is used, without the first-step guess") {
+  auto o = with_tol(1e-8);
+  o.guess_first_step = false;
+  o.first_step = 1e-3;
+  Osc s(oscillator, 0.0, V2(1.0, 0.0), V2::Constant(1e-8), o);
+  CHECK(s.next_step() == 1e-3);
+  REQUIRE(s.step(10.0) == Dop853Status::ok);
+  CHECK(s.t() == 1e-3);
+  CHECK(s.stats().rhs_evals == 13);  // no first-step guess: 1 for the start, 12 for the step
+  s.reinit(1.0, V2(std::cos(1.0), -std::sin(1.0)));  // a restart uses it too
+  CHECK(s.next_step() == 1e-3);
+  V2 x;
+  REQUIRE(s.advance(20.0, 20.0, x) == Dop853Status::ok);
+  CHECK(std::hypot(x(0) - std::cos(20.0), x(1) + std::sin(20.0)) < 1e-6);
+}
+
 TEST_CASE("dop853: outputs inside a step come from the dense output, not from shorter steps") {
   Osc coarse(oscillator, 0.0, V2(1.0, 0.0), V2::Constant(1e-8), with_tol(1e-8));
   V2 x;

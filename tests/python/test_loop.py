@@ -52,8 +52,9 @@ def test_every_combination_runs_sampled_and_continuous(plant, model, ctrl):
     # (stribeck, stick-slip) make v chatter through 0 when the body should stick, which a
     # variable-step solver cannot resolve: those plants run under RK4 (docs/scenarios.md).
     sign_law = model in ("stribeck", "stick-slip")
-    tr = fc.simulate(lp, t_end=2.0, sample_time=1e-3, dt_out=0.01, integrator="rk4" if sign_law else "cvode",
-                     dt=1e-5 if plant == "induction-motor" else 1e-4)
+    steps = dict(integrator="rk4", dt=1e-5 if plant == "induction-motor" else 1e-4) if sign_law else \
+        dict(integrator="cvode")
+    tr = fc.simulate(lp, t_end=2.0, sample_time=1e-3, dt_out=0.01, **steps)
     assert len(tr) == 201
     for c in tr.names:
         assert np.all(np.isfinite(tr[c])), c
@@ -71,8 +72,9 @@ def test_ihosmc_tracks_on_the_mass_with_every_friction_model(model):
     # over the error stays small, whatever the model (the observer estimates the friction).
     # Measured: 0.0064 (dahl) to 0.0071 (stick-slip) on [20, 40].
     sign_law = model in ("stribeck", "stick-slip")
+    steps = dict(integrator="rk4", dt=1e-4) if sign_law else dict(integrator="cvode")
     tr = fc.simulate(loop("coulomb-mass", model, "ihosmc"), t_end=40.0, dt_out=0.01,
-                     integrator="rk4" if sign_law else "cvode", dt=1e-4, sample_time=1e-3 if model == "lugre" else 0.0)
+                     sample_time=1e-3 if model == "lugre" else 0.0, **steps)
     assert tr.metrics_over(20, 40)["max_abs_error"] < 0.01
 
 
@@ -80,8 +82,8 @@ def test_ihosmc_tracks_on_the_mass_with_every_friction_model(model):
 def test_ihosmc_tracks_on_the_motor_with_every_friction_model(model):
     # The motor preset's three-loop gains on 0.3 sin(0.5 t); measured 0.0125 (dahl) to 0.0146 (coulomb).
     sign_law = model in ("stribeck", "stick-slip")
-    tr = fc.simulate(loop("induction-motor", model, "ihosmc"), t_end=20.0, sample_time=1e-4,
-                     integrator="rk4" if sign_law else "cvode", dt=1e-5)
+    steps = dict(integrator="rk4", dt=1e-5) if sign_law else dict(integrator="cvode")
+    tr = fc.simulate(loop("induction-motor", model, "ihosmc"), t_end=20.0, sample_time=1e-4, **steps)
     assert tr.metrics_over(5, 20)["max_abs_error"] < 0.02
 
 
@@ -93,8 +95,8 @@ def test_energy_balance_of_the_unforced_mass(model):
     fr = {"model": model, "dv": 1e-4} if model == "coulomb" else {"model": model}
     lp = fc.Loop(plant=fc.CoulombMass(m=1.0, alpha=1.0, x10=2.0), friction=fr, controller=None)
     sign_law = model in ("stribeck", "stick-slip")
-    tr = fc.simulate(lp, t_end=6.0, dt_out=1e-4, rtol=1e-10, atol=1e-12, integrator="rk4" if sign_law else "cvode",
-                     dt=1e-5)
+    steps = dict(integrator="rk4", dt=1e-5) if sign_law else dict(integrator="cvode", rtol=1e-10, atol=1e-12)
+    tr = fc.simulate(lp, t_end=6.0, dt_out=1e-4, **steps)
     E = 0.5 * tr.x2 ** 2 + 0.5 * tr.x1 ** 2
     work = np.concatenate([[0.0], np.cumsum(0.5 * (tr.F[1:] * tr.x2[1:] + tr.F[:-1] * tr.x2[:-1]) * np.diff(tr.t))])
     assert np.max(np.abs(E + work - E[0])) < 2e-3 * E[0]

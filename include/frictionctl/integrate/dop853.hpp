@@ -47,6 +47,9 @@ struct Dop853Options {
   long max_steps = 100000;             ///< attempted steps allowed between reset_work() calls, >= 1
   long stiffness_test_interval = 1000; ///< test for stiffness every this many accepted steps (Hairer's NSTIFF)
   bool stop_when_stiff = true;         ///< return Dop853Status::stiff when the test fires
+  /// The first step after a start or a restart: guessed by Hairer's HINIT unless one is given.
+  bool guess_first_step = true;
+  Scalar first_step = Scalar(0);       ///< used when guess_first_step is false; > 0
 };
 
 struct Dop853Stats {
@@ -187,8 +190,12 @@ class Dop853 {
     x_ = x_old_ = x0;
     f_(t_, x_, fx_);
     ++stats_.rhs_evals;
-    h_ = explicit_rk_detail::initial_step(f_, t_, x_, fx_, atol_, opt_.rtol, opt_.max_step, Scalar(8), tmp_, K_[1]);
-    ++stats_.rhs_evals;
+    if (opt_.guess_first_step) {
+      h_ = explicit_rk_detail::initial_step(f_, t_, x_, fx_, atol_, opt_.rtol, opt_.max_step, Scalar(8), tmp_, K_[1]);
+      ++stats_.rhs_evals;
+    } else {
+      h_ = opt_.first_step;
+    }
     have_step_ = false;
     dense_ready_ = false;
     stiffness_.restart();

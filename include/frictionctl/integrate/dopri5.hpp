@@ -23,14 +23,11 @@
 
 namespace frictionctl {
 
-/// DOPRI5's options: DOP853's, and the two its step-size control adds.
+/// DOPRI5's options: DOP853's, and the beta its step-size control adds.
 template <typename Scalar>
 struct Dopri5Options : Dop853Options<Scalar> {
   /// beta of Hairer's stabilised step-size control (0: the classical control, as scipy's RK45).
   Scalar beta = Scalar(0.04);
-  /// The first step after a start or a restart: guessed by Hairer's HINIT unless one is given.
-  bool guess_first_step = true;
-  Scalar first_step = Scalar(0);  ///< used when guess_first_step is false; > 0
 };
 
 namespace dopri5_detail {

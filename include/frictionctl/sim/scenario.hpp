@@ -124,11 +124,19 @@ std::vector<std::string> scenario_names();
 /// A fresh scenario with default parameters; throws std::invalid_argument listing the known names.
 std::unique_ptr<Scenario> make_scenario(const std::string& name);
 
+/// Whether a run with `integrator` uses the run option `key`: rtol, atol, atol_states, max_step and
+/// max_steps only the adaptive ones (cvode, dop853, dopri5), dt only rk4, kernels only cvode; the
+/// other options every integrator.
+bool option_used_by(const std::string& key, const std::string& integrator);
+
 /// Fills unset members of `opt` from `defaults`, then checks every value;
-/// throws std::invalid_argument naming the option and its allowed range.
+/// throws std::invalid_argument naming the option and its allowed range. An option set in `opt`
+/// that the resolved integrator does not use is refused (option_used_by); the defaults' own are
+/// kept for a run that switches integrator, and left out of options_to_json(RunSettings).
 RunSettings resolve_options(const RunOptions& opt, const RunOptions& defaults);
 /// Resolves against the loop's defaults.
 RunSettings resolve_options(const RunOptions& opt, const Scenario& s);
+/// The settings the run used: the options its integrator does not use are left out.
 nlohmann::json options_to_json(const RunSettings& opt);
 /// The set members only.
 nlohmann::json options_to_json(const RunOptions& opt);
