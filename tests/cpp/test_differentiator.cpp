@@ -244,6 +244,33 @@ TEST_CASE("measurement: position-only feedback through the differentiator") {
   CHECK(std::string(bad.validate().field) == "channel");
 }
 
+TEST_CASE("measurement: the reset state is where a step with the first reading leaves it") {
+  // reset(y0) puts z_0 on the first reading and every derivative estimate and filter state at 0:
+  // the output error is 0 there, so each correction (sig(0) = sign(0) = 0) and each Taylor term
+  // vanishes, and a step taken with that reading leaves the chain where it is. The controller's
+  // estimates at t = Ts are therefore the same whether or not the chain steps at t = 0, for every
+  // order, filter and form, and under noise (the reading, not the true value, is what z_0 takes).
+  for (int nd = 1; nd <= 3; ++nd)
+    for (int nf = 0; nf <= 2; ++nf)
+      for (bool taylor : {true, false}) {
+        MeasurementParams<double, 4> p;
+        p.differentiate = true;
+        p.channel = 1;
+        p.differentiator = params(nd, nf, 3.0, taylor);
+        p.sensed[0] = true;
+        p.sensor[0].noise_sd = 1e-3;
+        p.sensor[0].seed = 7;
+        MeasurementChain<double, 4> m(p);
+        const Vec<double, 4> y0(0.3, 0.7, -0.2, 0.1);  // a start in motion
+        const Vec<double, 4> seen = m.reset(y0);
+        Differentiator<double> d = m.differentiator();
+        const auto before = d.state();
+        d.step(seen(0), 1e-3);
+        CHECK(d.state() == before);
+        for (int k = 1; k <= nd; ++k) CHECK(seen(k) == 0.0);
+      }
+}
+
 namespace {
 /// Time after which every |z_i| stays below 1e-3 L^(i/(nd+1)), started with z_0 - f = 1 on f = 0
 /// (thresholds homogeneous in L, so that the convergence time scales as L^(-1/(nd+1))).
