@@ -1,4 +1,5 @@
 #include <cmath>
+#include <limits>
 #include <string>
 
 #include <doctest/doctest.h>
@@ -201,4 +202,22 @@ TEST_CASE("lugre: validate names the bad field") {
   p = {};
   p.Fc = 0.0;  // g(v) must stay positive
   CHECK(std::string(p.validate().field) == "Fc");
+}
+
+TEST_CASE("exp_neg: the value std::exp gives, bit for bit, through and beyond its underflow") {
+  // Where exp_neg returns 0 without calling exp, exp's own result is 0 too; below, it is exp.
+  auto same = [](auto a) {
+    using S = decltype(a);
+    const S ours = frictionctl::exp_neg(a), theirs = std::exp(-a);
+    return ours == theirs && std::signbit(ours) == std::signbit(theirs);
+  };
+  int checked = 0;
+  for (double a = 0.0; a < 800.0; a += 0.0137, ++checked) REQUIRE(same(a));
+  for (double a = 744.0; a < 747.0; a += 1e-5) REQUIRE(same(a));  // around the double threshold, 745.8
+  for (float a = 100.0f; a < 106.0f; a += 1e-4f) REQUIRE(same(a));  // around the float threshold, 104.7
+  CHECK(std::exp(-745.2) == 0.0);   // the threshold lies where exp has already rounded to 0
+  CHECK(std::exp(-104.0f) == 0.0f);
+  CHECK(std::isnan(frictionctl::exp_neg(std::nan(""))));
+  CHECK(frictionctl::exp_neg(std::numeric_limits<double>::infinity()) == 0.0);
+  CHECK(checked > 50000);
 }

@@ -168,7 +168,9 @@ class MeasurementChain {
     return false;
   }
 
-  /// Starts from the true outputs y0 (the differentiator on the first reading, derivatives 0).
+  /// Starts from the true outputs y0 (the differentiator on the first reading, derivatives 0). That
+  /// state is a fixed point of a step with the first reading (its output error is 0), so the
+  /// estimates the first sample returns are these whether or not the chain steps at t = 0.
   Values reset(const Values& y0) noexcept {
     Values m = y0;
     for (int i = 0; i < N; ++i)

@@ -83,7 +83,7 @@ class ElastoPlastic {
   Scalar g(Scalar v) const noexcept {
     using std::exp;
     const Scalar r = v / p_.vs;
-    return p_.Fc + (p_.Fs - p_.Fc) * exp(-r * r);
+    return p_.Fc + (p_.Fs - p_.Fc) * exp_neg(r * r);
   }
 
   /// Steady deflection magnitude z_ss(v) = g(v) / sigma0, where alpha reaches 1.
@@ -177,7 +177,7 @@ class ElastoPlastic {
     const Scalar zz = z(0), av = abs(v), sv = sign(v);
     const Scalar zs = z_ss(v);
     const Scalar rg = v / p_.vs;
-    const Scalar dzs = -(p_.Fs - p_.Fc) * exp(-rg * rg) * Scalar(2) * v / (p_.vs * p_.vs) / p_.sigma0;
+    const Scalar dzs = -(p_.Fs - p_.Fc) * exp_neg(rg * rg) * Scalar(2) * v / (p_.vs * p_.vs) / p_.sigma0;
     const Sw a = switch_of(zz, v, zs);
     Partials P;
     P.ddz_dz(0, 0) = -av * (a.a + zz * a.da_dz) / zs;

@@ -70,18 +70,16 @@ class LuGre {
 
   /// Stribeck level of eq. (23): the steady friction magnitude without the viscous part.
   Scalar g(Scalar v) const noexcept {
-    using std::exp;
     const Scalar r = v / p_.vs;
-    return p_.Fc + (p_.Fs - p_.Fc) * exp(-r * r);
+    return p_.Fc + (p_.Fs - p_.Fc) * exp_neg(r * r);
   }
 
   /// Damping coefficient of dz/dt; the exp(-(v/vd)^2) roll-off keeps the model passive
   /// (Canudas de Wit et al. 1995, sec. 3) when sigma1 is large.
   Scalar sigma1(Scalar v) const noexcept {
-    using std::exp;
     if (!(p_.vd > Scalar(0))) return p_.sigma1;
     const Scalar r = v / p_.vd;
-    return p_.sigma1 * exp(-r * r);
+    return p_.sigma1 * exp_neg(r * r);
   }
 
   State dz(const State& z, Scalar v) const noexcept {
@@ -143,7 +141,7 @@ class LuGre {
     using std::exp;
     const Scalar gv = g(v);
     const Scalar rg = v / p_.vs;
-    const Scalar dg = -(p_.Fs - p_.Fc) * exp(-rg * rg) * Scalar(2) * v / (p_.vs * p_.vs);
+    const Scalar dg = -(p_.Fs - p_.Fc) * exp_neg(rg * rg) * Scalar(2) * v / (p_.vs * p_.vs);
     const Scalar s1 = sigma1(v);
     Scalar ds1 = Scalar(0);
     if (p_.vd > Scalar(0)) ds1 = -s1 * Scalar(2) * v / (p_.vd * p_.vd);
