@@ -263,7 +263,9 @@ def bench_peers(repeat, lines, budget):
     for name in names:
         P = peers.params_of(fc.describe(name))
         ref = fc.run(name)
-        o = ref.options
+        # the run's record holds what its integrator used (an RK4 run: no tolerances); the peers'
+        # adaptive solvers take the loop's own defaults for the rest
+        o = {**fc.describe(name)["run_defaults"], **ref.options}
         t, rtol, atol = ref.t, o["rtol"], o["atol"]
         sampled_run = name in peers.SAMPLED
         scale, scale_txt = peers.output_scale(name, P, ref.x1)
