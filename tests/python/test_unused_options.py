@@ -64,9 +64,14 @@ def test_cli_refuses_in_one_line_and_writes_nothing(cli, tmp_path):
     lines = err.strip().splitlines()
     assert len(lines) == 1 and "rtol: rk4 takes fixed steps" in lines[0], err
     assert not out.exists() and not out.with_suffix(".json").exists()
-    code, _, err = cli("run", "pendulum", "--integrator", "dopri5", "--rtol", "1e-8", "--t-end", "0.5", "-o", out, "-q")
+    code, _, err = cli("run", "coulomb-mass", "--dt", "1e-4", "-o", out)
+    assert code == 2 and err.strip().startswith("frictionctl: error: dt: the RK4 step; integrator = cvode chooses its own "
+                                                "steps"), err
+    assert not out.exists()
+    code, _, err = cli("run", "coulomb-mass", "--integrator", "rk4", "--dt", "1e-4", "--t-end", "2", "-o", out, "-q")
     assert code == 0, err
-    assert json.loads(out.with_suffix(".json").read_text())["options"]["rtol"] == 1e-8
+    side = json.loads(out.with_suffix(".json").read_text())
+    assert side["options"]["dt"] == 1e-4 and side["solver"]["dt"] == 1e-4
 
 
 def test_a_sidecar_replays_its_run_also_from_an_earlier_version(cli, tmp_path):
