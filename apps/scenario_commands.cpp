@@ -121,7 +121,7 @@ RunOptions apply_config(const nlohmann::json& cfg, Scenario& s) {
     // (rtol of an RK4 run): they had no effect on that run, and asking for them now would be refused.
     if (options.is_object() && options.contains("integrator") && options["integrator"].is_string()) {
       const std::string integ = options["integrator"].get<std::string>();
-      for (const char* k : {"rtol", "atol", "atol_states", "dt", "max_step", "max_steps", "kernels"})
+      for (const auto& k : integrator_option_keys())
         if (!option_used_by(k, integ)) options.erase(k);
     }
   } else {
@@ -270,6 +270,7 @@ int run_sweep_command(const ScenarioCommands& cmd, Scenario& s) {
     if (!cmd.spec.empty()) cond = parse_condition(cmd.spec);
     if (jobs < 1) throw std::invalid_argument("jobs = " + std::to_string(jobs) + ": must be >= 1");
     rows = expand_sweep(desc, spec);
+    check_varied_options(s, spec, opt);
   } catch (const std::invalid_argument& e) {
     throw InputError(e.what());
   }

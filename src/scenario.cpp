@@ -41,41 +41,65 @@ RunOptions& RunOptions::merge(const RunOptions& o) {
   return *this;
 }
 
+namespace {
+/// The run options only some integrators use; every other option is used by all of them.
+enum class Users { adaptive, rk4, cvode };
+struct IntegratorOption {
+  const char* key;
+  Users users;
+};
+constexpr IntegratorOption kIntegratorOptions[] = {
+    {"rtol", Users::adaptive},      {"atol", Users::adaptive},      {"atol_states", Users::adaptive},
+    {"max_step", Users::adaptive},  {"max_steps", Users::adaptive}, {"dt", Users::rk4},
+    {"kernels", Users::cvode}};
+}  // namespace
+
+const std::vector<std::string>& integrator_option_keys() {
+  static const std::vector<std::string> keys = [] {
+    std::vector<std::string> k;
+    for (const auto& o : kIntegratorOptions) k.emplace_back(o.key);
+    return k;
+  }();
+  return keys;
+}
+
 bool option_used_by(const std::string& key, const std::string& integrator) {
-  if (key == "rtol" || key == "atol" || key == "atol_states" || key == "max_step" || key == "max_steps")
-    return integrator != "rk4";
-  if (key == "dt") return integrator == "rk4";
-  if (key == "kernels") return integrator == "cvode";
+  for (const auto& o : kIntegratorOptions) {
+    if (key != o.key) continue;
+    switch (o.users) {
+      case Users::adaptive: return integrator != "rk4";
+      case Users::rk4: return integrator == "rk4";
+      case Users::cvode: return integrator == "cvode";
+    }
+  }
   return true;
+}
+
+std::string unused_option_reason(const std::string& key, const std::string& integrator, const std::string& name) {
+  std::string why, fix;
+  if (key == "kernels") {
+    why = "CVODE's vector and dense-LU code; integrator = " + integrator + " does not use it";
+    fix = "use integrator = cvode, or drop " + name;
+  } else if (integrator == "rk4") {
+    why = key == "max_step" ? "rk4 steps by dt"
+                            : "rk4 takes fixed steps and has no " +
+                                  std::string(key == "max_steps" ? "step budget" : "tolerances");
+    fix = key == "max_step" ? "set dt for the RK4 step, or use integrator = cvode, dop853 or dopri5"
+                            : "use integrator = cvode, dop853 or dopri5, or drop " + name;
+  } else {  // dt
+    why = "the RK4 step; integrator = " + integrator + " chooses its own steps";
+    fix = "use integrator = rk4, or max_step to bound the steps, or drop " + name;
+  }
+  return why + " (the run's integrator: " + integrator + "); " + fix;
 }
 
 namespace {
 /// Refuses an option asked for (set in the request) that the run's integrator would not use.
 void refuse_unused(const RunOptions& request, const std::string& integrator) {
-  auto check = [&integrator](bool asked, const char* key) {
-    if (!asked || option_used_by(key, integrator)) return;
-    const std::string k = key;
-    std::string why, fix;
-    if (k == "kernels") {
-      why = "CVODE's vector and dense-LU code; integrator = " + integrator + " does not use it";
-      fix = "use integrator = cvode, or drop kernels";
-    } else if (integrator == "rk4") {
-      why = k == "max_step" ? "rk4 steps by dt" : "rk4 takes fixed steps and has no " +
-            std::string(k == "max_steps" ? "step budget" : "tolerances");
-      fix = k == "max_step" ? "set dt for the RK4 step, or use integrator = cvode, dop853 or dopri5"
-                            : "use integrator = cvode, dop853 or dopri5, or drop " + k;
-    } else {  // dt
-      why = "the RK4 step; integrator = " + integrator + " chooses its own steps";
-      fix = "use integrator = rk4, or max_step to bound the steps, or drop dt";
-    }
-    throw std::invalid_argument(k + ": " + why + " (the run's integrator: " + integrator + "); " + fix);
-  };
-  check(request.rtol.has_value(), "rtol");
-  check(request.atol.has_value(), "atol");
-  check(request.max_step.has_value(), "max_step");
-  check(request.max_steps.has_value(), "max_steps");
-  check(request.dt.has_value(), "dt");
-  check(request.kernels.has_value(), "kernels");
+  const nlohmann::json asked = options_to_json(request);
+  for (const auto& key : integrator_option_keys())
+    if (asked.contains(key) && !option_used_by(key, integrator))
+      throw std::invalid_argument(key + ": " + unused_option_reason(key, integrator, key));
 }
 }  // namespace
 
@@ -116,9 +140,6 @@ RunSettings resolve_options(const RunOptions& request, const RunOptions& default
     const std::string what = "atol_states." + state;
     require_range(std::isfinite(a) && a > 0.0 && a < 1.0, what.c_str(), a, "in (0, 1)");
   }
-  if (!r.atol_states.empty() && r.integrator == "rk4")
-    throw std::invalid_argument("atol_states: rk4 takes fixed steps and has no tolerances; use integrator = cvode, "
-                                "dop853 or dopri5, or drop atol_states");
   require_range(std::isfinite(r.dt_out) && r.dt_out > 0.0, "dt_out", r.dt_out, "> 0");
   require_range(r.dt_out <= r.t_end, "dt_out", r.dt_out, "in (0, t_end]");
   require_range(r.t_end / r.dt_out <= 1e8, "dt_out", r.dt_out, ">= t_end / 1e8 (at most 1e8 trace rows)");
@@ -212,9 +233,9 @@ nlohmann::json options_to_json(const RunSettings& o) {
                       {"sample_time", o.sample_time}, {"max_step", o.max_step}, {"max_steps", o.max_steps},
                       {"kernels", o.kernels},   {"stick_slip", o.stick_slip},
                       {"saturation", o.saturation}, {"window", {o.window_t0, o.window_t1}}};
-  for (const char* k : {"rtol", "atol", "dt", "max_step", "max_steps", "kernels"})
-    if (!option_used_by(k, o.integrator)) j.erase(k);
   if (!o.atol_states.empty()) j["atol_states"] = o.atol_states;
+  for (const auto& k : integrator_option_keys())
+    if (!option_used_by(k, o.integrator)) j.erase(k);
   if (!o.window_note.empty()) j["window_note"] = o.window_note;
   if (!o.saturation_note.empty()) j["saturation_note"] = o.saturation_note;
   return j;

@@ -146,6 +146,27 @@ std::vector<SweepRow> expand_sweep(const nlohmann::json& base_description, const
   return rows;
 }
 
+void check_varied_options(const Scenario& base, const SweepSpec& spec, const RunOptions& options) {
+  const std::string integrator = resolve_options(options, base).integrator;
+  const nlohmann::json asked = options_to_json(options);
+  auto check = [&](const std::string& what, const std::string& key) {
+    if (key.rfind("options.", 0) != 0) return;
+    const std::string rest = key.substr(8);
+    const std::string option = rest.substr(0, rest.find('.'));
+    if (!option_used_by(option, integrator))
+      fail(what + " " + key + ": varies " + option + ", which this sweep's runs do not use: " +
+           unused_option_reason(option, integrator, key));
+    const std::string state = option == rest ? "" : rest.substr(option.size() + 1);
+    if (!asked.contains(option) || (!state.empty() && !asked[option].contains(state))) return;
+    const nlohmann::json& v = state.empty() ? asked[option] : asked[option][state];
+    fail(what + " " + key + ": the run option " + rest + " = " +
+           (v.is_number() ? io::format_number(v.get<double>()) : io::detail::short_dump(v)) +
+           " is set for the whole sweep and overrides the value of every row; drop one of them");
+  };
+  for (const auto& g : spec.grid) check("grid", g.first);
+  for (const auto& d : spec.draws) check("draw", d.key);
+}
+
 SweepCondition parse_condition(const std::string& text) {
   SweepCondition c;
   static const char* ops[] = {"<=", ">=", "<", ">"};

@@ -3044,7 +3044,7 @@ class Sensor:
         """
         seed of the noise generator (an integer) [-]
         """
-def _check_run_options(description: str, options: str) -> None:
+def _check_run_options(description: str, options: str, grid_keys: collections.abc.Sequence[str], draw_keys: collections.abc.Sequence[str]) -> None:
     ...
 def _describe(name_or_desc: str, is_desc: bool = False) -> str:
     ...

@@ -125,7 +125,7 @@ def sweep(loop: Any, *, grid: Optional[Dict[str, Any]] = None, draws: Optional[D
     desc = text if is_desc else _core._preset(text)
     rows = sweep_rows(loop, grid=grid, draws=draws, n=n, seed=seed)
     opts = _options(dict(options, window=window))
-    _core._check_run_options(desc, opts)
+    _core._check_run_options(desc, opts, list(grid or {}), list(draws or {}))
     if jobs is None:
         jobs = os.cpu_count() or 1
     if isinstance(jobs, bool) or not isinstance(jobs, (int, np.integer)) or jobs < 1:

@@ -184,14 +184,21 @@ void bind_sim(py::module_& m) {
   });
   m.def(
       "_check_run_options",
-      [](const std::string& desc, const std::string& options_json) {
-        // A sweep's run options hold for every row: refused before any row runs, as the CLI does.
+      [](const std::string& desc, const std::string& options_json, const std::vector<std::string>& grid_keys,
+         const std::vector<std::string>& draw_keys) {
+        // A sweep's run options hold for every row: refused before any row runs, as the CLI does,
+        // and so is a varied run option the rows would not use.
         const auto s = fc::make_loop(parse_json(desc));
         s->validate();
-        const fc::RunSettings r = fc::resolve_options(fc::options_from_json(parse_json(options_json), true), *s);
+        const fc::RunOptions o = fc::options_from_json(parse_json(options_json), true);
+        const fc::RunSettings r = fc::resolve_options(o, *s);
         (void)fc::atol_state_indices(r.atol_states, s->state_names());
+        fc::SweepSpec spec;
+        for (const auto& k : grid_keys) spec.grid.emplace_back(k, std::vector<double>{});
+        for (const auto& k : draw_keys) spec.draws.push_back(fc::SweepDraw{k, "", 0.0, 0.0});
+        fc::check_varied_options(*s, spec, o);
       },
-      py::arg("description"), py::arg("options"));
+      py::arg("description"), py::arg("options"), py::arg("grid_keys"), py::arg("draw_keys"));
   m.def(
       "_sweep_expand",
       [](const std::string& desc, const std::string& spec_json) {

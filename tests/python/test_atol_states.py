@@ -93,8 +93,9 @@ def test_wrong_values_are_refused_naming_the_field(value, message):
 
 
 def test_rk4_has_no_tolerances_and_says_so():
-    with pytest.raises(ValueError, match=r"^atol_states: rk4 takes fixed steps and has no tolerances; use integrator = "
-                                         r"cvode, dop853 or dopri5, or drop atol_states$"):
+    with pytest.raises(ValueError, match=r"^atol_states: rk4 takes fixed steps and has no tolerances \(the run's "
+                                         r"integrator: rk4\); use integrator = cvode, dop853 or dopri5, or drop "
+                                         r"atol_states$"):
         fc.run("pendulum", t_end=1.0, atol_states={"x2": 1e-6})
 
 

@@ -55,6 +55,11 @@ def test_a_loops_own_defaults_for_other_integrators_are_not_refused():
     assert cm["options"]["integrator"] == "cvode" and cm["options"]["dt"] == 1e-3
     assert fc.run(cm, t_end=0.5, integrator="rk4").options["dt"] == 1e-3   # the loop's RK4 step, used
     assert fc.run(cm, t_end=0.5).options["rtol"] == cm["options"]["rtol"]
+    # per-state tolerances among a loop's defaults are not refused either when the run is RK4
+    cm["options"]["atol_states"] = {"x2": 1e-7}
+    tr = fc.run(cm, t_end=0.5, integrator="rk4")
+    assert "atol_states" not in tr.options and "rtol" not in tr.options
+    assert fc.run(cm, t_end=0.5).options["atol_states"] == {"x2": 1e-7}
 
 
 def test_cli_refuses_in_one_line_and_writes_nothing(cli, tmp_path):
@@ -99,6 +104,40 @@ def test_a_sidecar_replays_its_run_also_from_an_earlier_version(cli, tmp_path):
 def test_a_sweep_refuses_before_any_row_runs():
     with pytest.raises(ValueError, match=r"rtol: rk4 takes fixed steps"):
         fc.sweep("pendulum", grid={"plant.m": [1.0, 2.0]}, t_end=0.1, rtol=1e-8, jobs=1)
+
+
+@pytest.mark.parametrize("kw,msg", [
+    # the pendulum preset runs RK4: its rows would all be the same run
+    (dict(grid={"options.rtol": [1e-6, 1e-7]}),
+     r"^grid options.rtol: varies rtol, which this sweep's runs do not use: rk4 takes fixed steps and has no "
+     r"tolerances \(the run's integrator: rk4\); use integrator = cvode, dop853 or dopri5, or drop options.rtol$"),
+    (dict(draws={"options.max_steps": "rel:0.1"}), r"^draw options.max_steps: varies max_steps, .*no step budget"),
+    (dict(grid={"options.dt": [1e-4, 2e-4]}, integrator="cvode"),
+     r"^grid options.dt: varies dt, .*integrator = cvode chooses its own steps"),
+    (dict(grid={"options.rtol": [1e-6, 1e-7]}, integrator="cvode", rtol=1e-8),
+     r"^grid options.rtol: the run option rtol = 1e-08 is set for the whole sweep and overrides the value of every "
+     r"row; drop one of them$"),
+    (dict(grid={"options.t_end": [0.2, 0.3]}, t_end=0.2), r"^grid options.t_end: the run option t_end = 0.2 is set"),
+])
+def test_a_sweep_refuses_to_vary_a_run_option_its_rows_would_not_use(kw, msg):
+    with pytest.raises(ValueError, match=msg):
+        fc.sweep("pendulum", jobs=1, **kw)
+
+
+def test_a_varied_run_option_the_rows_use_varies_them(cli, tmp_path):
+    df = fc.sweep("pendulum", grid={"options.rtol": [1e-4, 1e-7]}, integrator="dopri5", t_end=0.05, jobs=1)
+    assert list(df["status"]) == ["ok", "ok"]
+    assert df["steps"][1] > df["steps"][0]  # tighter tolerance, more steps: the value reached the run
+    one = fc.run("pendulum", integrator="dopri5", t_end=0.05, rtol=1e-7)
+    assert df["max_abs_error"][1] == one.metrics["max_abs_error"]
+    out = tmp_path / "s.csv"
+    code, _, err = cli("sweep", "pendulum", "--grid", "options.rtol=1e-6,1e-7", "-o", out)
+    assert code == 2 and len(err.strip().splitlines()) == 1
+    assert "grid options.rtol: varies rtol, which this sweep's runs do not use" in err, err
+    assert not out.exists() and not out.with_suffix(".json").exists()
+    code, _, err = cli("sweep", "pendulum", "--integrator", "dopri5", "--t-end", "0.05", "--grid",
+                       "options.rtol=1e-4,1e-7", "-q", "-o", out)
+    assert code == 0, err
 
 
 # ---- fc.integrate ---------------------------------------------------------------------------------

@@ -81,7 +81,6 @@ class ElastoPlastic {
 
   /// Stribeck level, as LuGre's g(v).
   Scalar g(Scalar v) const noexcept {
-    using std::exp;
     const Scalar r = v / p_.vs;
     return p_.Fc + (p_.Fs - p_.Fc) * exp_neg(r * r);
   }
@@ -173,7 +172,6 @@ class ElastoPlastic {
   /// jump of alpha when sign(v) flips are taken as 0 at v = 0.
   Partials partials(const State& z, Scalar v) const noexcept {
     using std::abs;
-    using std::exp;
     const Scalar zz = z(0), av = abs(v), sv = sign(v);
     const Scalar zs = z_ss(v);
     const Scalar rg = v / p_.vs;

@@ -138,7 +138,6 @@ class LuGre {
   /// d|v|/dv is taken as 0 at v = 0, as everywhere in frictionctl for sign jumps.
   Partials partials(const State& z, Scalar v) const noexcept {
     using std::abs;
-    using std::exp;
     const Scalar gv = g(v);
     const Scalar rg = v / p_.vs;
     const Scalar dg = -(p_.Fs - p_.Fc) * exp_neg(rg * rg) * Scalar(2) * v / (p_.vs * p_.vs);

@@ -128,6 +128,12 @@ std::unique_ptr<Scenario> make_scenario(const std::string& name);
 /// max_steps only the adaptive ones (cvode, dop853, dopri5), dt only rk4, kernels only cvode; the
 /// other options every integrator.
 bool option_used_by(const std::string& key, const std::string& integrator);
+/// The run options that only some integrators use (those option_used_by can refuse).
+const std::vector<std::string>& integrator_option_keys();
+/// Why a run with `integrator` does not use the option `key`, and what to do instead, in one line
+/// ("rk4 takes fixed steps and has no tolerances (the run's integrator: rk4); use ..., or drop
+/// NAME"), where NAME is how the caller spelled the option.
+std::string unused_option_reason(const std::string& key, const std::string& integrator, const std::string& name);
 
 /// Fills unset members of `opt` from `defaults`, then checks every value;
 /// throws std::invalid_argument naming the option and its allowed range. An option set in `opt`

@@ -47,6 +47,12 @@ struct SweepRow {
 /// std::invalid_argument naming a bad key or spec.
 std::vector<SweepRow> expand_sweep(const nlohmann::json& base_description, const SweepSpec& spec);
 
+/// Refuses a sweep that varies a run option (a grid or draws key `options.K`) its rows would not
+/// use: one their integrator (resolved from `options` over the loop's defaults) does not use, as
+/// fc.run refuses it, or one `options` sets for the whole sweep, which overrides the row's value.
+/// Either way every row would run the same. Throws std::invalid_argument naming the key.
+void check_varied_options(const Scenario& base, const SweepSpec& spec, const RunOptions& options);
+
 /// A pass/fail condition on one metric: `max_abs_error < 0.01` (<, <=, >, >=).
 struct SweepCondition {
   std::string metric, op;
