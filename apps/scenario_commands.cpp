@@ -3,6 +3,8 @@
 #include "scenario_commands.hpp"
 
 #include <algorithm>
+#include <charconv>
+#include <limits>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -94,7 +96,13 @@ std::unique_ptr<Scenario> load(const std::string& name) {
 /// --set key=value in order, except that type/model changes go first (they reset their section).
 void apply_sets(Scenario& s, const std::vector<std::string>& sets) {
   std::vector<std::pair<std::string, std::string>> kv;
-  for (const auto& a : sets) kv.push_back(key_value(a, "--set", "section.key=value"));
+  for (const auto& a : sets) {
+    auto item = key_value(a, "--set", "section.key=value");
+    for (const auto& [k, v] : kv)
+      if (k == item.first)
+        throw InputError("--set " + k + ": given twice (" + v + " and " + item.second + "); drop one of them");
+    kv.push_back(std::move(item));
+  }
   order_changes(kv);
   for (const auto& [key, value] : kv) {
     try {
@@ -103,6 +111,43 @@ void apply_sets(Scenario& s, const std::vector<std::string>& sets) {
       throw InputError(e.what());
     }
   }
+}
+
+long long integer_arg(const std::string& text, const char* what, long long lo, long long hi, const std::string& range) {
+  long long v = 0;
+  const char* b = text.data();
+  const char* e = b + text.size();
+  if (b != e && *b == '+') ++b;  // from_chars takes '-' but not '+'
+  const auto [end, ec] = std::from_chars(b, e, v);
+  if (b == e || ec == std::errc::invalid_argument || (ec == std::errc() && end != e))
+    throw InputError(std::string(what) + ": expected an integer, got '" + text + "'");
+  if (ec == std::errc::result_out_of_range || v < lo || v > hi)
+    throw InputError(std::string(what) + " = " + text + ": must be an integer " + range);
+  return v;
+}
+
+/// Refuses an output (the CSV or its sidecar) that is one of the run's input files: `run my.json
+/// -o my.csv` would write the sidecar over the description being run, `--config c.json -o c.csv`
+/// over the config.
+void spare_inputs(const ScenarioCommands& cmd, const io::OutputTarget& target, const char* verb) {
+  auto same = [](const std::string& a, const std::string& b) {
+    std::error_code ec;
+    return !a.empty() && !b.empty() && std::filesystem::equivalent(a, b, ec);
+  };
+  for (const auto& [out, what] : {std::pair<std::string, const char*>{target.csv, "the CSV"}, {target.sidecar, "its sidecar"}}) {
+    if (names_a_file(cmd.name) && same(cmd.name, out))
+      throw InputError("-o " + cmd.out + ": " + what + " " + out + " is the loop description being " + verb +
+                       "; choose another output name");
+    if (same(cmd.config, out))
+      throw InputError("-o " + cmd.out + ": " + what + " " + out + " is the --config file; choose another output name");
+  }
+}
+
+/// The keys of --set key=value, in order.
+std::vector<std::string> set_keys(const std::vector<std::string>& sets) {
+  std::vector<std::string> keys;
+  for (const auto& a : sets) keys.push_back(key_value(a, "--set", "section.key=value").first);
+  return keys;
 }
 
 /// Applies a config file: a flat object (options and parameter sections side by side) or a sidecar
@@ -127,11 +172,20 @@ RunOptions apply_config(const nlohmann::json& cfg, Scenario& s) {
   } else {
     for (auto it = cfg.begin(); it != cfg.end(); ++it) {
       if (it.key() == "scenario") continue;
+      // An option at the top level and in "options" both: which one to use is not for us to guess.
+      auto option = [&options](const std::string& key, const nlohmann::json& v) {
+        if (options.contains(key))
+          throw InputError("--config: " + key + " given twice, at the top level and in \"options\"; drop one of them");
+        options[key] = v;
+      };
       if (it.key() == "options" && it.value().is_object()) {
-        for (auto jt = it.value().begin(); jt != it.value().end(); ++jt) options[jt.key()] = jt.value();
+        for (auto jt = it.value().begin(); jt != it.value().end(); ++jt) option(jt.key(), jt.value());
         continue;
       }
-      (is_option_key(it.key()) ? options : params)[it.key()] = it.value();
+      if (is_option_key(it.key()))
+        option(it.key(), it.value());
+      else
+        params[it.key()] = it.value();
     }
   }
   try {
@@ -166,7 +220,8 @@ RunOptions options_given(const ScenarioCommands& cmd, const CLI::App& r) {
   if (given("--dt-out")) o.dt_out = a.dt_out;
   if (given("--sample-time")) o.sample_time = a.sample_time;
   if (given("--max-step")) o.max_step = a.max_step;
-  if (given("--max-steps")) o.max_steps = a.max_steps;
+  if (given("--max-steps"))
+    o.max_steps = static_cast<long>(integer_arg(a.max_steps, "max_steps", 1, std::numeric_limits<long>::max(), "> 0"));
   if (given("--integrator")) o.integrator = a.integrator;
   if (given("--kernels")) o.kernels = a.kernels;
   if (given("--stick-slip")) o.stick_slip = a.stick_slip;
@@ -251,11 +306,14 @@ int run_sweep_command(const ScenarioCommands& cmd, Scenario& s) {
   SweepCondition cond;
   std::vector<SweepRow> rows;
   nlohmann::json desc;
-  const int jobs =
-      cmd.sweep->count("--jobs") ? cmd.jobs : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  const int jobs = cmd.sweep->count("--jobs")
+                       ? static_cast<int>(integer_arg(cmd.jobs, "jobs", 1, 1024, "in [1, 1024]"))
+                       : static_cast<int>(std::min(1024u, std::max(1u, std::thread::hardware_concurrency())));
   try {
     s.validate();
-    (void)atol_state_indices(resolve_options(opt, s).atol_states, s.state_names());
+    const RunSettings resolved = resolve_options(opt, s);
+    (void)atol_state_indices(resolved.atol_states, s.state_names());
+    check_option_overrides(set_keys(cmd.sets), opt, resolved.integrator);
     desc = loop_description(s);
     for (const auto& g : cmd.grids) {
       const auto [k, v] = key_value(g, "--grid", "key=spec");
@@ -265,10 +323,11 @@ int run_sweep_command(const ScenarioCommands& cmd, Scenario& s) {
       const auto [k, v] = key_value(d, "--draw", "key=spec");
       spec.draws.push_back(parse_draw(k, v));
     }
-    spec.n = cmd.n;
-    spec.seed = cmd.seed;
+    spec.n = static_cast<long>(integer_arg(cmd.n, "n", 1, 100000000, "in [1, 1e8]"));
+    // The CSV holds the seed in a column of doubles, exact up to 2^53.
+    spec.seed = static_cast<std::uint64_t>(
+        integer_arg(cmd.seed, "seed", 0, 9007199254740992LL, "in [0, 2^53 = 9007199254740992] (the CSV's seed column holds doubles)"));
     if (!cmd.spec.empty()) cond = parse_condition(cmd.spec);
-    if (jobs < 1) throw std::invalid_argument("jobs = " + std::to_string(jobs) + ": must be >= 1");
     rows = expand_sweep(desc, spec);
     check_varied_options(s, spec, opt);
   } catch (const std::invalid_argument& e) {
@@ -280,10 +339,7 @@ int run_sweep_command(const ScenarioCommands& cmd, Scenario& s) {
   } catch (const std::invalid_argument& e) {
     throw InputError(e.what());
   }
-  std::error_code ec;
-  if (!target.sidecar.empty() && names_a_file(cmd.name) && std::filesystem::equivalent(cmd.name, target.sidecar, ec))
-    throw InputError("-o " + cmd.out + ": its sidecar " + target.sidecar +
-                     " is the loop description being swept; choose another output name");
+  spare_inputs(cmd, target, "swept");
   std::atomic<long> done{0};
   const auto t0 = std::chrono::steady_clock::now();
   auto fut = std::async(std::launch::async, [&] { return fc_run_sweep(desc, rows, opt, jobs, &done); });
@@ -424,8 +480,8 @@ void add_scenario_commands(CLI::App& app, ScenarioCommands& cmd) {
                 "Random parameter key=uniform:A:B | normal:MEAN:SD | lognormal:MEAN:SD | rel:F | relnormal:F (repeatable)")
       ->allow_extra_args(false);
   w->add_option("-n", cmd.n, "Runs per grid point (a Monte Carlo of n runs without --grid)");
-  w->add_option("--seed", cmd.seed, "Seed of the draws (row i draws from the stream (seed, i))");
-  w->add_option("--jobs,-j", cmd.jobs, "Worker threads (default: all cores)");
+  w->add_option("--seed", cmd.seed, "Seed of the draws, 0 to 2^53 (row i draws from the stream (seed, i))");
+  w->add_option("--jobs,-j", cmd.jobs, "Worker threads, 1 to 1024 (default: all cores, at most 1024)");
   w->add_option("--spec", cmd.spec, "Pass/fail condition on a metric, e.g. 'max_abs_error < 0.01' (adds a column passed)");
   w->add_option("--out,-o", cmd.out, "Sweep CSV file (one row per run); the sidecar goes beside it as .json")->required();
 }
@@ -481,6 +537,7 @@ int run_scenario_command(const ScenarioCommands& cmd) {
   try {
     s->validate();
     resolved = resolve_options(opt, *s);
+    check_option_overrides(set_keys(cmd.sets), opt, resolved.integrator);
   } catch (const std::invalid_argument& e) {
     throw InputError(e.what());
   }
@@ -490,13 +547,7 @@ int run_scenario_command(const ScenarioCommands& cmd) {
   } catch (const std::invalid_argument& e) {
     throw InputError(e.what());
   }
-  if (!target.sidecar.empty() && names_a_file(cmd.name)) {
-    // `run my.json -o my.csv` would write its sidecar over the description being run.
-    std::error_code ec;
-    if (std::filesystem::equivalent(cmd.name, target.sidecar, ec))
-      throw InputError("-o " + cmd.out + ": its sidecar " + target.sidecar +
-                       " is the loop description being run; choose another output name");
-  }
+  spare_inputs(cmd, target, "run");
   RunResult res;
   try {
     // The run goes on a worker thread; this one reports progress on stderr once it takes more

@@ -21,10 +21,14 @@ struct InputError : std::invalid_argument {
 /// without one or with an empty key.
 std::pair<std::string, std::string> key_value(const std::string& a, const char* flag, const char* form);
 
+/// An integer flag as typed: an optional sign and digits, within [lo, hi]; otherwise InputError
+/// "WHAT = TEXT: must be an integer in RANGE".
+long long integer_arg(const std::string& text, const char* what, long long lo, long long hi, const std::string& range);
+
 /// Run options as typed on the command line; only those given (count() > 0) are used.
 struct OptionArgs {
   double t_end = 0, rtol = 0, atol = 0, dt = 0, dt_out = 0, sample_time = 0, max_step = 0;
-  long max_steps = 0;
+  std::string max_steps;  ///< an integer, parsed by integer_arg (CLI11 would wrap or clamp it)
   std::string integrator, kernels, stick_slip, saturation, window;
   std::vector<std::string> atol_states;  ///< --atol-state NAME=VALUE, repeatable
 };
@@ -32,9 +36,8 @@ struct OptionArgs {
 struct ScenarioCommands {
   CLI::App* sweep = nullptr;
   std::vector<std::string> grids, draws;
-  long n = 1;
-  unsigned long long seed = 0;
-  int jobs = 0;
+  // integers as typed, parsed by integer_arg: CLI11 would wrap a negative seed and clamp a large n
+  std::string n = "1", seed = "0", jobs;
   std::string spec;
   CLI::App* list = nullptr;
   CLI::App* describe = nullptr;

@@ -713,7 +713,11 @@ json text_value(const json& desc, const std::string& dotted, const std::string& 
   if (cur->is_number()) return io::parse_number(text, dotted);
   if (cur->is_array()) {
     std::string body = text;
-    if (!body.empty() && body.front() == '[' && body.back() == ']') body = body.substr(1, body.size() - 2);
+    const bool bracketed = !body.empty() && body.front() == '[' && body.back() == ']';
+    // One number for an array of several: the value for every entry, as in a file or in Python
+    // (a per-loop array broadcasts it; a list of terms refuses it); "[x]" is a list of one.
+    if (!bracketed && cur->size() > 1 && body.find(',') == std::string::npos) return io::parse_number(body, dotted);
+    if (bracketed) body = body.substr(1, body.size() - 2);
     json a = json::array();
     if (body.empty()) return a;
     std::size_t start = 0;

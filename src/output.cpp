@@ -1,3 +1,4 @@
+#include <cctype>
 #include "frictionctl/io/output.hpp"
 
 #include <array>
@@ -416,8 +417,12 @@ void write_npz(AtomicFile& f, const std::vector<std::string>& names, const std::
   f.write(end);
 }
 
+/// Whether s ends with the lower-case `suffix`, in any case (x.npz, x.NPZ).
 bool ends_with(const std::string& s, const std::string& suffix) {
-  return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
+  if (s.size() < suffix.size()) return false;
+  for (std::size_t i = 0; i < suffix.size(); ++i)
+    if (std::tolower(static_cast<unsigned char>(s[s.size() - suffix.size() + i])) != suffix[i]) return false;
+  return true;
 }
 
 }  // namespace

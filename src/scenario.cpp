@@ -93,6 +93,42 @@ std::string unused_option_reason(const std::string& key, const std::string& inte
   return why + " (the run's integrator: " + integrator + "); " + fix;
 }
 
+std::pair<std::string, std::string> option_of_key(const std::string& key) {
+  if (key.rfind("options.", 0) != 0) return {"", ""};
+  const std::string rest = key.substr(8);
+  const auto dot = rest.find('.');
+  if (dot == std::string::npos) return {rest, ""};
+  return {rest.substr(0, dot), rest.substr(dot + 1)};
+}
+
+nlohmann::json requested_value(const RunOptions& request, const std::string& option, const std::string& sub) {
+  const nlohmann::json asked = options_to_json(request);
+  if (!asked.contains(option)) return nullptr;
+  const nlohmann::json& v = asked[option];
+  if (sub.empty()) return v;
+  if (v.is_object()) return v.contains(sub) ? v[sub] : nlohmann::json();
+  if (v.is_array() && (sub == "0" || sub == "1")) return v[sub == "0" ? 0 : 1];  // an end of window
+  return nullptr;
+}
+
+std::string option_value_text(const nlohmann::json& v) {
+  return v.is_number() ? io::format_number(v.get<double>()) : io::detail::short_dump(v);
+}
+
+void check_option_overrides(const std::vector<std::string>& keys, const RunOptions& request,
+                            const std::string& integrator) {
+  for (const auto& key : keys) {
+    const auto [option, sub] = option_of_key(key);
+    if (option.empty()) continue;
+    if (!option_used_by(option, integrator))
+      throw std::invalid_argument(key + ": " + unused_option_reason(option, integrator, key));
+    const nlohmann::json v = requested_value(request, option, sub);
+    if (!v.is_null())
+      throw std::invalid_argument(key + ": the run option " + option + (sub.empty() ? "" : "." + sub) + " = " +
+                                  option_value_text(v) + " is given too and would win; drop one of them");
+  }
+}
+
 namespace {
 /// Refuses an option asked for (set in the request) that the run's integrator would not use.
 void refuse_unused(const RunOptions& request, const std::string& integrator) {
@@ -304,9 +340,11 @@ RunOptions options_from_json(const nlohmann::json& obj, bool strict) {
   number("max_step", o.max_step);
   if (obj.contains("max_steps")) {
     const auto& v = obj["max_steps"];
-    if (!v.is_number_integer() || v.get<double>() > 9e18)
+    // an integral float (a sweep's grid values are floats) is the same integer
+    const bool integral = v.is_number_integer() || (v.is_number_float() && std::floor(v.get<double>()) == v.get<double>());
+    if (!integral || std::abs(v.get<double>()) > 9e18)
       throw std::invalid_argument("max_steps: expected an integer, got " + io::detail::short_dump(v));
-    o.max_steps = v.get<long>();
+    o.max_steps = v.is_number_integer() ? v.get<long>() : static_cast<long>(v.get<double>());
   }
   auto text = [&obj](const char* key, const char* allowed, std::optional<std::string>& out) {
     if (!obj.contains(key)) return;

@@ -103,7 +103,12 @@ std::vector<SweepRow> expand_sweep(const nlohmann::json& base_description, const
     (void)base_value(key);
   }
   for (const auto& d : spec.draws) once(d.key);
-  for (const auto& d : spec.draws) base.push_back(base_value(d.key));
+  for (const auto& d : spec.draws) {
+    base.push_back(base_value(d.key));
+    if ((d.kind == "rel" || d.kind == "relnormal") && d.a > 0 && base.back() == 0.0)
+      fail("draw " + d.key + ": " + d.kind + ":F scales the loop's own value, which is 0, so every row would be 0; "
+           "use uniform:A:B or normal:MEAN:SD");
+  }
   long points = 1;
   for (const auto& [key, values] : spec.grid) {
     points *= static_cast<long>(values.size());
@@ -148,23 +153,25 @@ std::vector<SweepRow> expand_sweep(const nlohmann::json& base_description, const
 
 void check_varied_options(const Scenario& base, const SweepSpec& spec, const RunOptions& options) {
   const std::string integrator = resolve_options(options, base).integrator;
-  const nlohmann::json asked = options_to_json(options);
   auto check = [&](const std::string& what, const std::string& key) {
-    if (key.rfind("options.", 0) != 0) return;
-    const std::string rest = key.substr(8);
-    const std::string option = rest.substr(0, rest.find('.'));
+    const auto [option, sub] = option_of_key(key);
+    if (option.empty()) return;
     if (!option_used_by(option, integrator))
       fail(what + " " + key + ": varies " + option + ", which this sweep's runs do not use: " +
            unused_option_reason(option, integrator, key));
-    const std::string state = option == rest ? "" : rest.substr(option.size() + 1);
-    if (!asked.contains(option) || (!state.empty() && !asked[option].contains(state))) return;
-    const nlohmann::json& v = state.empty() ? asked[option] : asked[option][state];
-    fail(what + " " + key + ": the run option " + rest + " = " +
-           (v.is_number() ? io::format_number(v.get<double>()) : io::detail::short_dump(v)) +
-           " is set for the whole sweep and overrides the value of every row; drop one of them");
+    const nlohmann::json v = requested_value(options, option, sub);
+    if (!v.is_null())
+      fail(what + " " + key + ": the run option " + option + (sub.empty() ? "" : "." + sub) + " = " +
+           option_value_text(v) + " is set for the whole sweep and overrides the value of every row; drop one of them");
   };
   for (const auto& g : spec.grid) check("grid", g.first);
   for (const auto& d : spec.draws) check("draw", d.key);
+}
+
+const std::vector<std::string>& metric_names() {
+  static const std::vector<std::string> names{"iae",           "ise",           "itae",           "rms_error",
+                                              "max_abs_error", "chattering",    "control_energy", "saturated_fraction"};
+  return names;
 }
 
 SweepCondition parse_condition(const std::string& text) {
@@ -182,6 +189,12 @@ SweepCondition parse_condition(const std::string& text) {
     c.op = op;
     c.value = number(trim(text.substr(k + std::string(op).size())), "spec");
     if (c.metric.empty()) break;
+    const auto& known = metric_names();
+    if (std::find(known.begin(), known.end(), c.metric) == known.end()) {
+      std::string list;
+      for (const auto& m : known) list += (list.empty() ? "" : ", ") + m;
+      fail("spec: unknown metric '" + c.metric + "'; known: " + list);
+    }
     return c;
   }
   fail("spec: expected METRIC < VALUE (or <=, >, >=), e.g. 'max_abs_error < 0.01', got '" + text + "'");

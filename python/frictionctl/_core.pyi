@@ -3048,6 +3048,8 @@ def _check_run_options(description: str, options: str, grid_keys: collections.ab
     ...
 def _describe(name_or_desc: str, is_desc: bool = False) -> str:
     ...
+def _metric_names() -> list[str]:
+    ...
 def _normalize(arg0: str) -> str:
     ...
 def _parse_grid(key: str, text: str) -> list[float]:
@@ -3102,7 +3104,7 @@ def integrate(plant: typing.Any, x0: typing.Any, t: typing.Any, u: typing.Any = 
     rtol : float or None, default None (1e-6)
         CVODE's, DOP853's and DOPRI5's relative tolerance, in [0, 1). Refused with 'rk4'.
     atol : float, array_like of shape (nx,) or None, default None (1e-9)
-        CVODE's, DOP853's and DOPRI5's absolute tolerance, scalar or per state. Refused with 'rk4'.
+        CVODE's, DOP853's and DOPRI5's absolute tolerance, a number > 0 or one per state. Refused with 'rk4'.
     max_step : float or None, default None
         CVODE, DOP853, DOPRI5: largest step (None: unbounded). RK4: each output interval is split
         into equal steps no longer than max_step (None: one step per interval). A finite number > 0.

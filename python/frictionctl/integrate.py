@@ -7,6 +7,8 @@ times as columns, fields by name.
 
 from __future__ import annotations
 
+import difflib
+import re
 import warnings
 from typing import Any, Iterator
 
@@ -87,7 +89,23 @@ class IntegrationResult:
         return 3
 
 
+def _option_names() -> tuple:
+    """The keyword options of _core.integrate, from pybind11's signature line."""
+    first = (_core.integrate.__doc__ or "").splitlines()[:1]
+    names = re.findall(r"(\w+): ", first[0]) if first else []
+    return tuple(n for n in names if n not in ("plant", "x0", "t", "u", "d"))
+
+
+_OPTIONS = _option_names()
+
+
 def integrate(plant, x0, t, u=0.0, d=0.0, **options) -> IntegrationResult:
+    for key in options:
+        if _OPTIONS and key not in _OPTIONS:  # pybind11 would dump its whole signature
+            close = difflib.get_close_matches(key, _OPTIONS, n=1)
+            hint = f" (did you mean '{close[0]}'?)" if close else ""
+            raise TypeError(f"integrate() got an unexpected keyword argument '{key}'{hint}; its options: "
+                            f"{', '.join(_OPTIONS)}")
     res_t, x, stats = _core.integrate(plant, x0, t, u, d, **options)
     return IntegrationResult(res_t, x, stats, u)
 

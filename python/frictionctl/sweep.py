@@ -21,19 +21,27 @@ from . import _core
 
 __all__ = ["sweep", "sweep_rows"]
 
-_METRICS = ("iae", "ise", "itae", "rms_error", "max_abs_error", "chattering", "control_energy", "saturated_fraction")
+_METRICS = tuple(_core._metric_names())
 
 
-def _grid_values(key: str, v: Any) -> List[float]:
+def _grid_values(key: Any, v: Any) -> List[float]:
+    if not isinstance(key, str):
+        raise ValueError(f"grid: a key names a parameter, e.g. 'plant.m'; got {key!r}")
     if isinstance(v, str):
         return list(_core._parse_grid(key, v))
+    # numbers only: numpy would read True as 1.0 and "2" as 2.0
+    items = v if isinstance(v, (list, tuple)) else [v] if np.ndim(v) == 0 else None
+    if items is not None and any(isinstance(x, (bool, np.bool_, str, bytes)) for x in items):
+        raise ValueError(f"grid {key}: expected finite numbers, a range 'FROM:TO:N', or 'log:FROM:TO:N', got {v!r}")
     arr = np.atleast_1d(np.asarray(v, dtype=float))
     if arr.ndim != 1 or arr.size == 0 or not np.all(np.isfinite(arr)):
         raise ValueError(f"grid {key}: expected finite numbers, a range 'FROM:TO:N', or 'log:FROM:TO:N', got {v!r}")
     return arr.tolist()
 
 
-def _draw_text(key: str, v: Any) -> str:
+def _draw_text(key: Any, v: Any) -> str:
+    if not isinstance(key, str):
+        raise ValueError(f"draws: a key names a parameter, e.g. 'plant.m'; got {key!r}")
     if isinstance(v, str):
         return v
     if isinstance(v, (tuple, list)) and v and isinstance(v[0], str):
@@ -48,8 +56,8 @@ def sweep_rows(loop: Any, grid: Optional[Dict[str, Any]] = None, draws: Optional
     from .scenarios import _loop_arg
     text, is_desc = _loop_arg(loop)
     desc = json.loads(_core._preset(text)) if not is_desc else json.loads(text)
-    if isinstance(n, bool) or not isinstance(n, (int, np.integer)) or n < 1:
-        raise ValueError(f"n = {n!r}: must be an integer >= 1")
+    if isinstance(n, bool) or not isinstance(n, (int, np.integer)) or not 1 <= n <= 100_000_000:
+        raise ValueError(f"n = {n!r}: must be an integer in [1, 1e8]")
     if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or not 0 <= seed < 2 ** 64:
         raise ValueError(f"seed = {seed!r}: must be an integer in [0, 2**64)")
     spec = {"grid": [[k, _grid_values(k, v)] for k, v in (grid or {}).items()],
@@ -87,7 +95,7 @@ def sweep(loop: Any, *, grid: Optional[Dict[str, Any]] = None, draws: Optional[D
         Row i draws from the stream (seed, i): the rows are the same for any ``jobs`` or executor,
         and a row reruns alone with ``fc.run(loop, **row_values)``.
     jobs : int, optional
-        Worker threads (default: all cores).
+        Worker threads, 1 to 1024 (default: all cores, at most 1024).
     spec : str or callable, optional
         ``"max_abs_error < 0.01"`` (<, <=, >, >=) or a function of the row: adds a ``passed`` column.
     window : (t0, t1), optional
@@ -127,9 +135,9 @@ def sweep(loop: Any, *, grid: Optional[Dict[str, Any]] = None, draws: Optional[D
     opts = _options(dict(options, window=window))
     _core._check_run_options(desc, opts, list(grid or {}), list(draws or {}))
     if jobs is None:
-        jobs = os.cpu_count() or 1
-    if isinstance(jobs, bool) or not isinstance(jobs, (int, np.integer)) or jobs < 1:
-        raise ValueError(f"jobs = {jobs!r}: must be an integer >= 1")
+        jobs = min(os.cpu_count() or 1, 1024)
+    if isinstance(jobs, bool) or not isinstance(jobs, (int, np.integer)) or not 1 <= jobs <= 1024:
+        raise ValueError(f"jobs = {jobs!r}: must be an integer in [1, 1024]")
     if batch_size is not None and executor is None:
         raise ValueError(f"batch_size = {batch_size!r}: sizes the Dask tasks of an executor= sweep; "
                          "a local sweep (jobs=) takes its rows one at a time")
@@ -234,13 +242,12 @@ def _frame(pd: Any, results: List[dict], rows: List[dict]):
 
 
 def _parse_spec(text: str) -> Callable[[dict], bool]:
-    """The CLI's rule (one parser for both): METRIC OP VALUE, true only for a run that finished."""
+    """The CLI's rule (one parser for both): METRIC OP VALUE, true only for a run that finished;
+    the core refuses an unknown metric."""
     _core._parse_spec(text)
     metric = text
     for op in ("<=", ">=", "<", ">"):
         if op in text:
             metric = text.split(op, 1)[0].strip()
             break
-    if metric not in _METRICS:
-        raise ValueError(f"spec: unknown metric '{metric}'; known: {', '.join(_METRICS)}")
     return lambda row: row["status"] == "ok" and _core._spec_holds(text, json.dumps({metric: row[metric]}))

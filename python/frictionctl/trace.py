@@ -142,7 +142,7 @@ class Trace:
         are committed together (a failure leaves an older pair as it was).
         """
         path = os.fspath(path)
-        if path.endswith(".npz"):
+        if path.lower().endswith(".npz"):
             raise ValueError(f"{path}: to_csv writes CSV; for an .npz archive use to_npz")
         return self._write(path, sidecar)
 
@@ -151,7 +151,7 @@ class Trace:
         -o FILE.npz``), plus the JSON sidecar; :func:`read_trace` and ``numpy.load`` read it back.
         Several times smaller and faster than CSV for long runs."""
         path = os.fspath(path)
-        if not path.endswith(".npz"):
+        if not path.lower().endswith(".npz"):
             raise ValueError(f"{path}: an .npz archive needs a name ending in .npz")
         return self._write(path, sidecar)
 
@@ -214,7 +214,7 @@ def read_trace(path: str | os.PathLike) -> Trace:
     """Reads a trace written by ``frictionctl run --out`` (CSV, or .npz) or :meth:`Trace.to_csv` /
     :meth:`Trace.to_npz`, with its sidecar if present."""
     path = os.fspath(path)
-    if path.endswith(".npz"):
+    if path.lower().endswith(".npz"):
         try:
             with np.load(path) as z:
                 names = [f[:-4] if f.endswith(".npy") else f for f in z.files]

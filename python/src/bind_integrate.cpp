@@ -273,7 +273,19 @@ py::tuple run(const Plant& plant, const Request& r) {
   } else {  // rk4: each output interval split into equal steps no longer than max_step
     State x = x0;
     long steps = 0;
-    auto f = [&sys](double tt, const State& xs, State& dx) { sys(tt, xs, dx); };
+    // The first non-finite derivative from a finite state, kept to tell an input u or d that
+    // returned NaN from a state that grew without bound over too long a step.
+    double nan_t = 0.0;
+    bool nan_seen = false;
+    State nan_x = x0;
+    auto f = [&sys, &nan_t, &nan_seen, &nan_x](double tt, const State& xs, State& dx) {
+      sys(tt, xs, dx);
+      if (!nan_seen && xs.allFinite() && !dx.allFinite()) {
+        nan_seen = true;
+        nan_t = tt;
+        nan_x = xs;
+      }
+    };
     for (std::size_t k = 1; k < nt; ++k) {
       const double dt = r.t[k] - r.t[k - 1];
       const long m = r.opt.max_step > 0 ? std::max(1L, static_cast<long>(std::ceil(dt / r.opt.max_step - 1e-9))) : 1L;
@@ -287,6 +299,15 @@ py::tuple run(const Plant& plant, const Request& r) {
         fc::rk4_integrate(f, r.t[k - 1], r.t[k], x, static_cast<int>(m));
       }
       steps += m;
+      if (!x.allFinite() && nan_seen) {
+        for (const auto& [sig, name] : {std::pair<const Signal*, const char*>{&r.u, "u"}, {&r.d, "d"}}) {
+          const double v = (*sig)(nan_t, nan_x);
+          if (!std::isfinite(v))
+            throw fc::CvodeError(std::string(name) + " returned " + fc::io::format_number(v) + " at t=" +
+                                     fc::io::format_number(nan_t) + ", at a finite state; RK4 stopped",
+                                 nan_t, 0, "RK4_NONFINITE");
+        }
+      }
       if (!x.allFinite())
         throw fc::CvodeError("RK4 state became non-finite between t=" + std::to_string(r.t[k - 1]) + " and t=" +
                                  std::to_string(r.t[k]) + " (step " + std::to_string(dt / static_cast<double>(m)) +
@@ -411,6 +432,24 @@ void bind_integrate(py::module_& m) {
           if (!aa || aa.ndim() != 1) throw py::value_error("atol must be a number or a 1-D array (one per state)");
           r.opt.atol_vec.assign(aa.data(), aa.data() + aa.shape(0));
         }
+        // atol = 0 would divide a state's error by 0 wherever the state is 0 (at the start, often)
+        if (!atol.is_none() && r.opt.atol_vec.empty() && !(std::isfinite(r.opt.atol) && r.opt.atol > 0.0))
+          throw py::value_error("atol = " + fc::io::format_number(r.opt.atol) +
+                                ": must be a finite number > 0 (or an array of them, one per state)");
+        for (std::size_t i = 0; i < r.opt.atol_vec.size(); ++i)
+          if (!(std::isfinite(r.opt.atol_vec[i]) && r.opt.atol_vec[i] > 0.0))
+            throw py::value_error("atol[" + std::to_string(i) + "] = " + fc::io::format_number(r.opt.atol_vec[i]) +
+                                  ": must be a finite number > 0");
+        // RK4 takes ceil(interval / max_step) steps in each output interval: bound their total as
+        // fc.run bounds dt, so that a tiny max_step is refused instead of running for days.
+        if (method == "rk4" && r.opt.max_step > 0.0) {
+          double total = 0.0;
+          for (std::size_t k = 1; k < r.t.size(); ++k) total += std::ceil((r.t[k] - r.t[k - 1]) / r.opt.max_step - 1e-9);
+          if (total > 1e10)
+            throw py::value_error("max_step = " + fc::io::format_number(r.opt.max_step) + ": " +
+                                  fc::io::format_number(total) + " RK4 steps over t; must be >= (t[-1] - t[0]) / 1e10 "
+                                  "(at most 1e10 steps)");
+        }
         // What the run used, beside its statistics.
         py::dict used;
         used["method"] = method;
@@ -459,7 +498,7 @@ method : {'cvode', 'dop853', 'dopri5', 'rk4'}, default 'cvode'
 rtol : float or None, default None (1e-6)
     CVODE's, DOP853's and DOPRI5's relative tolerance, in [0, 1). Refused with 'rk4'.
 atol : float, array_like of shape (nx,) or None, default None (1e-9)
-    CVODE's, DOP853's and DOPRI5's absolute tolerance, scalar or per state. Refused with 'rk4'.
+    CVODE's, DOP853's and DOPRI5's absolute tolerance, a number > 0 or one per state. Refused with 'rk4'.
 max_step : float or None, default None
     CVODE, DOP853, DOPRI5: largest step (None: unbounded). RK4: each output interval is split
     into equal steps no longer than max_step (None: one step per interval). A finite number > 0.

@@ -65,6 +65,20 @@ void apply_overrides(fc::Scenario& s, const std::string& overrides_json) {
   }
 }
 
+/// The option keys fc.run's overrides change: "options.K..." and the members of an "options" section.
+std::vector<std::string> option_override_keys(const std::string& overrides_json) {
+  std::vector<std::string> keys;
+  for (const auto& item : parse_json(overrides_json)) {
+    const std::string k = item[0].get<std::string>();
+    if (k == "options" && item[1].is_object()) {
+      for (auto it = item[1].begin(); it != item[1].end(); ++it) keys.push_back("options." + it.key());
+    } else if (k.rfind("options.", 0) == 0) {
+      keys.push_back(k);
+    }
+  }
+  return keys;
+}
+
 fc::io::Trace trace_from(const std::vector<std::string>& names, const std::vector<py::array_t<double>>& cols) {
   if (names.size() != cols.size()) throw py::value_error("names and columns differ in number");
   fc::io::Trace tr(names);
@@ -115,6 +129,7 @@ void bind_sim(py::module_& m) {
         const fc::RunOptions opt = fc::options_from_json(parse_json(options_json), true);
         s->validate();
         const fc::RunSettings resolved = fc::resolve_options(opt, *s);
+        fc::check_option_overrides(option_override_keys(overrides), opt, resolved.integrator);
         // A "chained" plant runs with the callables of the fc.ChainedPlant given (held by `plant`
         // until the run has ended); any other plant from the description alone.
         const fc::py_bind::PyChained* chained = plant.is_none() ? nullptr : &plant.cast<const fc::py_bind::PyChained&>();
@@ -178,6 +193,7 @@ void bind_sim(py::module_& m) {
       py::arg("section"), py::arg("t"));
 
   m.def("_parse_grid", &fc::parse_grid, py::arg("key"), py::arg("text"));
+  m.def("_metric_names", &fc::metric_names);
   m.def("_parse_spec", [](const std::string& text) { (void)fc::parse_condition(text); });
   m.def("_spec_holds", [](const std::string& text, const std::string& metrics) {
     return fc::parse_condition(text).holds(parse_json(metrics));

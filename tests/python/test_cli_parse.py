@@ -67,3 +67,61 @@ def test_plot_finds_python_when_a_python_directory_sits_beside_the_program(cli, 
     )
     assert p.returncode == 0, p.stderr[-400:]
     assert (tmp_path / "m.png").read_bytes()[:4] == b"\x89PNG"
+
+
+@pytest.mark.parametrize("args, message", [
+    # integers as typed: CLI11 alone wrapped a negative seed, clamped a huge n or max_steps
+    (["sweep", "coulomb-mass", "--seed", "-1"], "seed = -1: must be an integer in [0, 2^53 = 9007199254740992]"),
+    (["sweep", "coulomb-mass", "--seed", "9007199254740993"], "seed = 9007199254740993: must be an integer in [0, 2^53"),
+    (["sweep", "coulomb-mass", "-n", "99999999999999999999"], "n = 99999999999999999999: must be an integer in [1, 1e8]"),
+    (["sweep", "coulomb-mass", "-n", "2.5"], "n: expected an integer, got '2.5'"),
+    (["sweep", "coulomb-mass", "-j", "100000"], "jobs = 100000: must be an integer in [1, 1024]"),
+    (["sweep", "coulomb-mass", "-j", "0"], "jobs = 0: must be an integer in [1, 1024]"),
+    (["sweep", "coulomb-mass", "--spec", "foo < 1"], "spec: unknown metric 'foo'; known: iae, ise, itae, rms_error, "
+                                                     "max_abs_error, chattering, control_energy, saturated_fraction"),
+    (["run", "coulomb-mass", "--max-steps", "99999999999999999999"], "max_steps = 99999999999999999999: must be an "
+                                                                     "integer > 0"),
+    (["run", "coulomb-mass", "--max-steps", "0"], "max_steps = 0: must be an integer > 0"),
+])
+def test_integer_flags_and_sweep_settings_are_checked_as_typed(cli, tmp_path, args, message):
+    out = tmp_path / "o.csv"
+    code, _, err = cli(*args, "--t-end", "0.5", "-o", out)
+    assert code == 2 and len(err.strip().splitlines()) == 1, (code, err)
+    assert err.startswith("frictionctl: error: " + message), err
+    assert not out.exists() and not out.with_suffix(".json").exists()
+
+
+def test_the_largest_exact_seed_is_written_exactly(cli, tmp_path):
+    import json
+    out = tmp_path / "s.csv"
+    cli("sweep", "coulomb-mass", "--t-end", "0.5", "--seed", "9007199254740992", "--draw", "plant.m=rel:0.1",
+        "-q", "-o", out, check=True)
+    assert out.read_text().splitlines()[1].split(",")[1] == "9007199254740992"
+    assert json.loads(out.with_suffix(".json").read_text())["sweep"]["seed"] == 9007199254740992
+
+
+def test_an_output_is_never_one_of_the_inputs(cli, tmp_path):
+    import json
+    cfg = tmp_path / "my.json"
+    text = json.dumps({"t_end": 0.5, "plant": {"m": 2}})
+    cfg.write_text(text)
+    for cmd in ("run", "sweep"):
+        code, _, err = cli(cmd, "coulomb-mass", "--config", cfg, "-o", tmp_path / "my.csv")
+        assert code == 2 and "-o " in err and "its sidecar" in err and "is the --config file" in err, err
+        assert cfg.read_text() == text and not (tmp_path / "my.csv").exists()
+    desc = tmp_path / "loop.txt"  # a path: a description file, whatever its suffix
+    code, new_desc, _ = cli("new", "coulomb-mass")
+    desc.write_text(new_desc)
+    code, _, err = cli("run", desc, "--t-end", "0.5", "-o", desc)
+    assert code == 2 and "the CSV" in err and "is the loop description being run" in err, err
+    assert desc.read_text() == new_desc
+
+
+def test_one_number_for_a_per_loop_array_is_every_loops_value(cli, tmp_path):
+    import json
+    out = tmp_path / "l.csv"
+    cli("run", "coulomb-mass", "--t-end", "0.2", "--set", "controller.lambda=5", "-q", "-o", out, check=True)
+    assert json.loads(out.with_suffix(".json").read_text())["parameters"]["controller"]["lambda"] == [5.0, 5.0]
+    # a list of terms is not broadcast: one number there is refused as in Python
+    code, _, err = cli("run", "pendulum", "--t-end", "0.01", "--set", "disturbance.amplitude=0.5", "-o", out)
+    assert code == 2 and "disturbance.amplitude: expected an array of numbers, got 0.5" in err, err

@@ -226,3 +226,32 @@ def test_dop853_python_exception_in_an_input_propagates():
 
     with pytest.raises(KeyError, match="from the input"):
         fc.integrate(fc.CoulombMass(), None, np.linspace(0, 1, 5), u=u, method="dop853")
+
+
+@pytest.mark.parametrize("kwargs, message", [
+    (dict(atol=0.0), r"^atol = 0: must be a finite number > 0 \(or an array of them, one per state\)$"),
+    (dict(atol=[1e-9, 0.0]), r"^atol\[1\] = 0: must be a finite number > 0$"),
+    (dict(method="rk4", max_step=1e-12), r"^max_step = 1e-12: 1e\+12 RK4 steps over t; must be >= \(t\[-1\] - t\[0\]\) / 1e10"),
+])
+def test_tolerances_and_the_rk4_step_are_refused_before_a_run(kwargs, message):
+    # atol = 0 divided the error of a state at 0 by 0 (CVODE: CV_ILL_INPUT); a max_step of 1e-12
+    # made RK4 take 1e12 steps with nothing to stop it
+    with pytest.raises(ValueError, match=message):
+        fc.integrate(fc.CoulombMass(), None, np.linspace(0, 1, 11), u=2.0, **kwargs)
+
+
+def test_rk4_names_an_input_that_returned_nan():
+    with pytest.raises(fc.IntegrationError, match=r"^u returned nan at t=0\.3.*, at a finite state; RK4 stopped$"):
+        fc.integrate(fc.CoulombMass(), None, np.linspace(0, 1, 11), u=lambda t, x: np.nan if t >= 0.3 else 1.0,
+                     method="rk4")
+
+
+def test_an_unknown_option_is_named_in_one_line():
+    with pytest.raises(TypeError, match=r"^integrate\(\) got an unexpected keyword argument 'rtoll' \(did you mean "
+                                        r"'rtol'\?\); its options: method, rtol, atol, max_step, max_steps, "):
+        fc.integrate(fc.CoulombMass(), None, np.linspace(0, 1, 3), rtoll=1e-6)
+    # every option the signature names is accepted by name
+    res = fc.integrate(fc.CoulombMass(), None, np.linspace(0, 1, 3), method="cvode", rtol=1e-6, atol=1e-9,
+                       max_step=0.1, max_steps=1000, lmm="bdf", jacobian="auto", init_step=1e-4, kernels="eigen",
+                       jac_eval_frequency=5)
+    assert res.stats["settings"]["init_step"] == 1e-4

@@ -441,7 +441,7 @@ def test_review_findings_stay_fixed(cli, tmp_path):
     # fc.NullController in a schedule is the built-in off stage.
     lp = fc.Loop(plant=fc.CoulombMass(), controller=fc.Schedule((0, fc.NullController(2)), (10, fc.Pid())))
     assert [s["controller"] for s in lp.description["schedule"]] == ["none", "controller"]
-    with pytest.raises(ValueError, match=r"jobs = 5000: must be in \[1, 1024\]"):
+    with pytest.raises(ValueError, match=r"jobs = 5000: must be an integer in \[1, 1024\]"):
         fc.sweep("coulomb-mass", jobs=5000)
 
 

@@ -130,7 +130,7 @@ def test_describe_json_lists_every_parameter(cli):
         (["run", "pendulum", "--t-end", "-3"], "t_end = -3: must be > 0"),
         (["run", "pendulum", "--t-end", "0"], "t_end = 0: must be > 0"),
         (["run", "pendulum", "--atol", "0"], "atol = 0: must be > 0"),
-        (["run", "coulomb-mass", "--max-steps", "0"], "max_steps = 0: must be > 0"),
+        (["run", "coulomb-mass", "--max-steps", "0"], "max_steps = 0: must be an integer > 0"),
         (["run", "coulomb-mass", "--kernels", "blas"], "kernels = 'blas': must be one of eigen, sundials"),
     ],
 )

@@ -74,7 +74,7 @@ def test_bad_sweep_definitions_are_refused_naming_the_field():
         fc.sweep("coulomb-mass", n=1, spec="max_error < 1")
     with pytest.raises(ValueError, match=r"plant.m: varied twice"):
         fc.sweep("coulomb-mass", grid={"plant.m": [1, 2]}, draws={"plant.m": "rel:0.1"})
-    with pytest.raises(ValueError, match=r"jobs = 0: must be an integer >= 1"):
+    with pytest.raises(ValueError, match=r"jobs = 0: must be an integer in \[1, 1024\]"):
         fc.sweep("coulomb-mass", jobs=0)
 
 
@@ -227,3 +227,37 @@ def test_a_row_holds_the_metrics_of_its_run_bit_for_bit(name, param, opts):
         for m in METRICS:
             assert df[m].iloc[i] == tr.metrics[m], (m, df[m].iloc[i], tr.metrics[m])
         assert df["steps"].iloc[i] == tr.meta["solver"]["steps"]
+
+
+def test_the_ranges_docs_python_names_for_jobs_n_and_seed():
+    # docs/python.md: jobs 1 to 1024, n 1 to 1e8, fc.sweep's seed any integer below 2^64
+    assert fc.sweep_rows("coulomb-mass", n=1, seed=2 ** 64 - 1)[0]["seed"] == 2 ** 64 - 1
+    with pytest.raises(ValueError, match=r"seed = 18446744073709551616: must be an integer in \[0, 2\*\*64\)"):
+        fc.sweep_rows("coulomb-mass", seed=2 ** 64)
+    with pytest.raises(ValueError, match=r"n = 100000001: must be an integer in \[1, 1e8\]"):
+        fc.sweep_rows("coulomb-mass", n=10 ** 8 + 1)
+    with pytest.raises(ValueError, match=r"jobs = 1025: must be an integer in \[1, 1024\]"):
+        fc.sweep("coulomb-mass", jobs=1025)
+    assert len(fc.sweep("coulomb-mass", t_end=0.5, jobs=1024)) == 1
+
+
+@pytest.mark.parametrize("kw,msg", [
+    (dict(grid={"plant.m": [True, False]}), r"grid plant.m: expected finite numbers"),
+    (dict(grid={"plant.m": ["1", "2"]}), r"grid plant.m: expected finite numbers"),
+    (dict(grid={1: [1.0, 2.0]}), r"grid: a key names a parameter, e.g. 'plant.m'; got 1"),
+    (dict(draws={("plant", "m"): "rel:0.1"}), r"draws: a key names a parameter"),
+    # the coulomb-mass starts at rest: a relative draw of x10 = 0 would be 0 in every row
+    (dict(draws={"plant.x10": "rel:0.2"}), r"draw plant.x10: rel:F scales the loop's own value, which is 0, so every "
+                                           r"row would be 0; use uniform:A:B or normal:MEAN:SD"),
+])
+def test_values_a_sweep_would_turn_into_other_numbers_are_refused(kw, msg):
+    with pytest.raises(ValueError, match=msg):
+        fc.sweep_rows("coulomb-mass", **kw)
+
+
+def test_an_npz_suffix_in_any_case_writes_an_archive(cli, tmp_path):
+    out = tmp_path / "x.NPZ"
+    cli("run", "coulomb-mass", "--t-end", "0.5", "-q", "-o", out, check=True)
+    assert out.read_bytes()[:2] == b"PK" and (tmp_path / "x.json").exists()
+    tr = fc.read_trace(str(out))
+    assert np.array_equal(tr["x1"], fc.run("coulomb-mass", t_end=0.5)["x1"])

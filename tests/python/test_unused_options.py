@@ -184,3 +184,75 @@ def test_integrate_uses_a_given_first_step(method):
     # the run differs (another first step), and agrees to the tolerance
     assert given.stats["rhs_evals"] != base.stats["rhs_evals"]
     assert np.max(np.abs(given.y - base.y)) < 1e-7
+
+
+# ---- options changed through a run's parameter overrides ------------------------------------------
+# fc.run's **{"options.K": v} or options={...}, the CLI's --set options.K=v: asked for as a run
+# option is, so refused alike; the loop's own options (its description) are defaults and are not.
+
+@pytest.mark.parametrize("kw,msg", [
+    ({"options.rtol": 1e-7}, r"^options.rtol: rk4 takes fixed steps and has no tolerances \(the run's integrator: rk4\); "
+                             r"use integrator = cvode, dop853 or dopri5, or drop options.rtol$"),
+    ({"options": {"max_step": 0.1}}, r"^options.max_step: rk4 steps by dt"),
+    ({"options.max_steps": 7}, r"^options.max_steps: rk4 takes fixed steps and has no step budget"),
+    ({"options.rtol": 1e-7, "integrator": "cvode", "rtol": 1e-8},
+     r"^options.rtol: the run option rtol = 1e-08 is given too and would win; drop one of them$"),
+    ({"options": {"t_end": 0.1}, "t_end": 0.2}, r"^options.t_end: the run option t_end = 0.2 is given too"),
+])
+def test_an_option_override_is_a_request(kw, msg):
+    with pytest.raises(ValueError, match=msg):
+        fc.run("pendulum", **{"t_end": 0.05, **kw})
+
+
+def test_an_option_override_the_integrator_uses_is_used():
+    tr = fc.run("coulomb-mass", t_end=0.5, **{"options.rtol": 1e-7})
+    assert tr.options["rtol"] == 1e-7
+    assert np.array_equal(tr["x1"], fc.run("coulomb-mass", t_end=0.5, rtol=1e-7)["x1"])
+    # a loop whose own options name another integrator's settings is a loop's defaults: not refused
+    lp = fc.Loop.preset("coulomb-mass").set("options.integrator", "rk4").set("options.rtol", 1e-7)
+    assert "rtol" not in fc.simulate(lp, t_end=0.1).options
+
+
+def test_cli_option_overrides_and_repeated_values_are_refused(cli, tmp_path):
+    out = tmp_path / "p.csv"
+    for args, msg in [(["pendulum", "--set", "options.rtol=1e-7"], "options.rtol: rk4 takes fixed steps"),
+                      (["coulomb-mass", "--set", "options.dt=1e-4"], "options.dt: the RK4 step; integrator = cvode"),
+                      (["coulomb-mass", "--set", "options.rtol=1e-7", "--rtol", "1e-8"],
+                       "options.rtol: the run option rtol = 1e-08 is given too and would win"),
+                      (["coulomb-mass", "--set", "plant.m=2", "--set", "plant.m=3"],
+                       "--set plant.m: given twice (2 and 3); drop one of them")]:
+        code, _, err = cli("run", *args, "--t-end", "0.5", "-o", out)
+        assert code == 2 and len(err.strip().splitlines()) == 1 and msg in err, (args, err)
+        assert not out.exists() and not out.with_suffix(".json").exists()
+    code, _, err = cli("sweep", "pendulum", "--set", "options.rtol=1e-7", "--t-end", "0.05", "-o", out)
+    assert code == 2 and "options.rtol: rk4 takes fixed steps" in err, err
+    cli("run", "coulomb-mass", "--set", "options.rtol=1e-7", "--t-end", "0.5", "-q", "-o", out, check=True)
+    assert json.loads(out.with_suffix(".json").read_text())["options"]["rtol"] == 1e-7
+
+
+def test_a_config_giving_an_option_twice_is_refused(cli, tmp_path):
+    cfg = tmp_path / "c.json"
+    cfg.write_text(json.dumps({"t_end": 0.5, "options": {"t_end": 0.3}}))
+    code, _, err = cli("run", "coulomb-mass", "--config", cfg, "-o", tmp_path / "c.csv")
+    assert code == 2 and 'frictionctl: error: --config: t_end given twice, at the top level and in "options"' in err, err
+
+
+def test_a_sweep_refuses_a_varied_window_end_its_window_sets(cli, tmp_path):
+    with pytest.raises(ValueError, match=r"^grid options.window.0: the run option window.0 = 0.1 is set for the whole "
+                                         r"sweep and overrides the value of every row; drop one of them$"):
+        fc.sweep("coulomb-mass", t_end=0.5, window=(0.1, 0.4), grid={"options.window.0": [0.1, 0.2]}, jobs=1)
+    # the other end left to the rows: they differ
+    df = fc.sweep("coulomb-mass", t_end=0.5, window=(None, 0.4), grid={"options.window.0": [0.1, 0.2]}, jobs=1)
+    assert list(df["window_t0"]) == [0.1, 0.2] and df["iae"][0] != df["iae"][1]
+    code, _, err = cli("sweep", "coulomb-mass", "--t-end", "0.5", "--window", "0.1:0.4", "--grid",
+                       "options.window.0=0.1,0.2", "-o", tmp_path / "w.csv")
+    assert code == 2 and "grid options.window.0: the run option window.0 = 0.1" in err, err
+
+
+def test_a_sweep_varies_an_integer_option_on_a_grid_of_floats():
+    # grid values are floats; an integral one is the integer (max_steps = 10 ends the short budget's rows)
+    df = fc.sweep("coulomb-mass", t_end=0.5, grid={"options.max_steps": [10, 100000]}, jobs=1)
+    assert list(df["status"]) == ["solver failed", "ok"], list(df["error"])
+    assert "max_steps = 10" in df["error"][0]
+    with pytest.raises(ValueError, match=r"max_steps: expected an integer, got 10.5"):
+        fc.run("coulomb-mass", t_end=0.5, **{"options.max_steps": 10.5})

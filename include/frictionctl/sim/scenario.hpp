@@ -135,6 +135,23 @@ const std::vector<std::string>& integrator_option_keys();
 /// NAME"), where NAME is how the caller spelled the option.
 std::string unused_option_reason(const std::string& key, const std::string& integrator, const std::string& name);
 
+/// The run option a key of a loop's options section names, and the rest of the key:
+/// "options.rtol" -> {"rtol", ""}, "options.atol_states.x2" -> {"atol_states", "x2"},
+/// "options.window.0" -> {"window", "0"}; a key outside the options section -> {"", ""}.
+std::pair<std::string, std::string> option_of_key(const std::string& key);
+/// The value `request` gives that option (with `sub`: the member of atol_states, the end 0 or 1 of
+/// window), or null where it gives none.
+nlohmann::json requested_value(const RunOptions& request, const std::string& option, const std::string& sub);
+/// A value of requested_value in a message: a number as the CLI writes it, anything else as JSON.
+std::string option_value_text(const nlohmann::json& v);
+/// A run that changes its loop's options through its parameter overrides (fc.run's keywords
+/// `**{"options.rtol": 1e-7}` or `options={...}`, the CLI's --set options.rtol=1e-7) asks for them
+/// as it asks for a run option: refuses such a key when the run's integrator does not use the
+/// option, and when `request` gives the same option too (it would win, silently). The loop's own
+/// options section, its defaults, is never refused. Throws std::invalid_argument naming the key.
+void check_option_overrides(const std::vector<std::string>& keys, const RunOptions& request,
+                            const std::string& integrator);
+
 /// Fills unset members of `opt` from `defaults`, then checks every value;
 /// throws std::invalid_argument naming the option and its allowed range. An option set in `opt`
 /// that the resolved integrator does not use is refused (option_used_by); the defaults' own are

@@ -59,7 +59,10 @@ struct SweepCondition {
   double value = 0.0;
   bool holds(const nlohmann::json& metrics) const;
 };
+/// Throws std::invalid_argument for a malformed condition or a metric not in metric_names().
 SweepCondition parse_condition(const std::string& text);
+/// The metrics of a run (RunResult::metrics besides its window), in their order.
+const std::vector<std::string>& metric_names();
 
 struct SweepResult {
   long index = 0;
