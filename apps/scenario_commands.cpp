@@ -189,6 +189,9 @@ RunOptions apply_config(const nlohmann::json& cfg, Scenario& s) {
     }
   }
   try {
+    std::vector<std::pair<std::string, nlohmann::json>> changes;
+    for (auto it = params.begin(); it != params.end(); ++it) changes.emplace_back(it.key(), it.value());
+    refuse_repeated_changes(changes);
     s.update(params);
     return options_from_json(options, true);
   } catch (const std::invalid_argument& e) {

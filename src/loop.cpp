@@ -981,6 +981,32 @@ nlohmann::json description_value(const nlohmann::json& description, const std::s
   return *v;
 }
 
+void refuse_repeated_changes(const std::vector<std::pair<std::string, json>>& changes) {
+  // every leaf a change sets, with the key of the change that sets it
+  std::vector<std::pair<std::string, std::string>> leaves;
+  std::function<void(const std::string&, const json&, const std::string&)> walk =
+      [&](const std::string& path, const json& v, const std::string& given) {
+        if (v.is_object() && !v.empty()) {
+          for (auto it = v.begin(); it != v.end(); ++it) walk(path + "." + it.key(), it.value(), given);
+        } else {
+          leaves.emplace_back(path, given);
+        }
+      };
+  for (const auto& [key, value] : changes) walk(key, value, key);
+  auto how = [](const std::string& leaf, const std::string& given) {
+    return leaf == given ? "as " + given : "in " + given;
+  };
+  for (std::size_t i = 0; i < leaves.size(); ++i)
+    for (std::size_t j = i + 1; j < leaves.size(); ++j) {
+      const std::string &a = leaves[i].first, &b = leaves[j].first;
+      const bool same = a == b, inside = b.rfind(a + ".", 0) == 0 || a.rfind(b + ".", 0) == 0;
+      if (!same && !inside) continue;
+      const std::string& leaf = a.size() >= b.size() ? a : b;
+      fail(leaf + ": given twice (" + how(a, leaves[i].second) + " and " + how(b, leaves[j].second) +
+           "); drop one of them");
+    }
+}
+
 std::vector<std::string> plant_types() { return names_of(plant_types_table()); }
 std::vector<std::string> friction_models() { return names_of(friction_types()); }
 std::vector<std::string> controller_types() { return names_of(controller_types_n<2>()); }

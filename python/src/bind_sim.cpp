@@ -55,6 +55,7 @@ std::unique_ptr<fc::Scenario> load(const std::string& name_or_desc, bool is_desc
 void apply_overrides(fc::Scenario& s, const std::string& overrides_json) {
   std::vector<std::pair<std::string, nlohmann::json>> kv;
   for (const auto& item : parse_json(overrides_json)) kv.emplace_back(item[0].get<std::string>(), item[1]);
+  fc::refuse_repeated_changes(kv);
   fc::order_changes(kv);
   for (const auto& [key, value] : kv) {
     try {

@@ -186,3 +186,17 @@ def test_eigen_and_sundials_kernels_give_the_same_run(name):
     scale = max(1.0, float(np.max(np.abs(ref["x1"]))))
     assert np.max(np.abs(ours["x1"] - ref["x1"])) < 1e-4 * scale
     assert abs(ours.solver["steps"] - ref.solver["steps"]) <= 0.1 * ref.solver["steps"]
+
+
+def test_a_value_given_twice_in_one_request_is_refused(cli, tmp_path):
+    # which of the two would win was an accident of the order of the changes
+    with pytest.raises(ValueError, match=r"^plant.m: given twice \(in plant and as plant.m\); drop one of them$"):
+        fc.run("coulomb-mass", t_end=0.5, plant={"m": 2.0}, **{"plant.m": 3.0})
+    # different fields of one section are one request each
+    tr = fc.run("coulomb-mass", t_end=0.5, friction={"model": "lugre"}, **{"friction.sigma0": 2e4})
+    assert tr.meta["parameters"]["friction"]["sigma0"] == 2e4
+    cfg = tmp_path / "c.json"
+    cfg.write_text(json.dumps({"t_end": 0.5, "plant": {"m": 2}, "plant.m": 3}))
+    code, _, err = cli("run", "coulomb-mass", "--config", cfg, "-o", tmp_path / "c.csv")
+    assert code == 2 and "--config: plant.m: given twice (in plant and as plant.m); drop one of them" in err, err
+    assert not (tmp_path / "c.csv").exists()

@@ -71,6 +71,11 @@ void order_changes(std::vector<std::pair<std::string, V>>& changes) {
                    [&](const auto& a, const auto& b) { return rank(a.first) < rank(b.first); });
 }
 
+/// Refuses changes that give one value twice, which order_changes would resolve silently: the
+/// same key twice, or a key inside a section also given as an object ("plant.m" beside
+/// "plant": {"m": ...}). The message names the value and how it was given each time.
+void refuse_repeated_changes(const std::vector<std::pair<std::string, nlohmann::json>>& changes);
+
 std::vector<std::string> plant_types();
 std::vector<std::string> friction_models();
 std::vector<std::string> controller_types();
