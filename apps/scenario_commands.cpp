@@ -103,6 +103,15 @@ void apply_sets(Scenario& s, const std::vector<std::string>& sets) {
         throw InputError("--set " + k + ": given twice (" + v + " and " + item.second + "); drop one of them");
     kv.push_back(std::move(item));
   }
+  {  // a key inside another (controller.lambda and controller.lambda.1)
+    std::vector<std::pair<std::string, nlohmann::json>> changes;
+    for (const auto& [k, v] : kv) changes.emplace_back(k, v);
+    try {
+      refuse_repeated_changes(changes);
+    } catch (const std::invalid_argument& e) {
+      throw InputError(std::string("--set ") + e.what());
+    }
+  }
   order_changes(kv);
   for (const auto& [key, value] : kv) {
     try {
@@ -117,9 +126,9 @@ long long integer_arg(const std::string& text, const char* what, long long lo, l
   long long v = 0;
   const char* b = text.data();
   const char* e = b + text.size();
-  if (b != e && *b == '+') ++b;  // from_chars takes '-' but not '+'
+  if (b != e && *b == '+' && b + 1 != e && b[1] != '-') ++b;  // from_chars takes '-' but not '+'
   const auto [end, ec] = std::from_chars(b, e, v);
-  if (b == e || ec == std::errc::invalid_argument || (ec == std::errc() && end != e))
+  if (b == e || ec == std::errc::invalid_argument || end != e)
     throw InputError(std::string(what) + ": expected an integer, got '" + text + "'");
   if (ec == std::errc::result_out_of_range || v < lo || v > hi)
     throw InputError(std::string(what) + " = " + text + ": must be an integer " + range);
@@ -152,7 +161,7 @@ std::vector<std::string> set_keys(const std::vector<std::string>& sets) {
 
 /// Applies a config file: a flat object (options and parameter sections side by side) or a sidecar
 /// of an earlier run ({"parameters": ..., "options": ...}), which reproduces that run.
-RunOptions apply_config(const nlohmann::json& cfg, Scenario& s) {
+RunOptions apply_config(const nlohmann::json& cfg, Scenario& s, std::vector<std::string>* option_keys) {
   if (!cfg.is_object()) throw InputError("--config: expected a JSON object at top level");
   if (cfg.contains("scenario") && cfg["scenario"] != s.name())
     throw InputError("--config: the file is for scenario " + cfg["scenario"].dump() + ", not '" + s.name() + "'");
@@ -182,10 +191,13 @@ RunOptions apply_config(const nlohmann::json& cfg, Scenario& s) {
         for (auto jt = it.value().begin(); jt != it.value().end(); ++jt) option(jt.key(), jt.value());
         continue;
       }
-      if (is_option_key(it.key()))
+      if (is_option_key(it.key())) {
         option(it.key(), it.value());
-      else
+      } else {
         params[it.key()] = it.value();
+        // "options.rtol" beside the run options: a change of the loop's options, asked for here
+        if (option_keys && it.key().rfind("options.", 0) == 0) option_keys->push_back(it.key());
+      }
     }
   }
   try {
@@ -300,8 +312,9 @@ std::vector<SweepResult> fc_run_sweep(const nlohmann::json& d, const std::vector
 /// 2 invalid; the failures' reasons and the sweep's definition in the sidecar).
 int run_sweep_command(const ScenarioCommands& cmd, Scenario& s) {
   RunOptions opt;
+  std::vector<std::string> overridden = set_keys(cmd.sets);  // the loop's options this command changes
   if (!cmd.config.empty()) {
-    opt = apply_config(read_json_file(cmd.config, "--config"), s);
+    opt = apply_config(read_json_file(cmd.config, "--config"), s, &overridden);
     apply_sets(s, cmd.sets);
   }
   opt.merge(options_given(cmd, *cmd.sweep));
@@ -316,7 +329,7 @@ int run_sweep_command(const ScenarioCommands& cmd, Scenario& s) {
     s.validate();
     const RunSettings resolved = resolve_options(opt, s);
     (void)atol_state_indices(resolved.atol_states, s.state_names());
-    check_option_overrides(set_keys(cmd.sets), opt, resolved.integrator);
+    check_option_overrides(overridden, opt, resolved.integrator);
     desc = loop_description(s);
     for (const auto& g : cmd.grids) {
       const auto [k, v] = key_value(g, "--grid", "key=spec");
@@ -333,6 +346,15 @@ int run_sweep_command(const ScenarioCommands& cmd, Scenario& s) {
     if (!cmd.spec.empty()) cond = parse_condition(cmd.spec);
     rows = expand_sweep(desc, spec);
     check_varied_options(s, spec, opt);
+    // a varied key that --set also sets: every row would replace the --set value
+    std::vector<std::string> varied;
+    for (const auto& g : spec.grid) varied.push_back(g.first);
+    for (const auto& d : spec.draws) varied.push_back(d.key);
+    for (const auto& v : varied)
+      for (const auto& k : set_keys(cmd.sets))
+        if (v == k || v.rfind(k + ".", 0) == 0 || k.rfind(v + ".", 0) == 0)
+          throw InputError(v + ": varied by the sweep and set by --set " + k + ", which every row would replace; "
+                           "drop one of them");
   } catch (const std::invalid_argument& e) {
     throw InputError(e.what());
   }
@@ -360,13 +382,12 @@ int run_sweep_command(const ScenarioCommands& cmd, Scenario& s) {
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (shown) std::fprintf(stderr, "\n");
 
-  static const char* metrics[] = {"iae", "ise", "itae", "rms_error", "max_abs_error", "chattering", "control_energy",
-                                  "saturated_fraction"};
+  const std::vector<std::string>& metrics = metric_names();
   std::vector<std::string> names{"index", "seed"};
   if (!rows.empty())
     for (const auto& kv : rows[0].values) names.push_back(kv.first);
   for (const char* c : {"status", "steps", "wall_seconds"}) names.emplace_back(c);
-  for (const char* m : metrics) names.emplace_back(m);
+  for (const auto& m : metrics) names.push_back(m);
   if (!cmd.spec.empty()) names.emplace_back("passed");
   io::Trace table(names);
   nlohmann::json failures = nlohmann::json::array();
@@ -380,7 +401,7 @@ int run_sweep_command(const ScenarioCommands& cmd, Scenario& s) {
     row[j++] = r.status == "ok" ? 0.0 : r.status == "solver failed" ? 1.0 : 2.0;
     row[j++] = static_cast<double>(r.steps);
     row[j++] = r.wall_seconds;
-    for (const char* m : metrics)
+    for (const auto& m : metrics)
       row[j++] = r.metrics.contains(m) && r.metrics[m].is_number() ? r.metrics[m].get<double>() : std::nan("");
     if (!cmd.spec.empty()) {
       const bool ok = r.status == "ok" && cond.holds(r.metrics);
@@ -531,8 +552,9 @@ int run_scenario_command(const ScenarioCommands& cmd) {
 
   // run. Precedence: the loop's defaults < config file < --set and the command-line options.
   RunOptions opt;
+  std::vector<std::string> overridden = set_keys(cmd.sets);  // the loop's options this command changes
   if (!cmd.config.empty()) {
-    opt = apply_config(read_json_file(cmd.config, "--config"), *s);
+    opt = apply_config(read_json_file(cmd.config, "--config"), *s, &overridden);
     apply_sets(*s, cmd.sets);  // --set wins over the config's parameters
   }
   opt.merge(options_given(cmd, *cmd.run));
@@ -540,7 +562,7 @@ int run_scenario_command(const ScenarioCommands& cmd) {
   try {
     s->validate();
     resolved = resolve_options(opt, *s);
-    check_option_overrides(set_keys(cmd.sets), opt, resolved.integrator);
+    check_option_overrides(overridden, opt, resolved.integrator);
   } catch (const std::invalid_argument& e) {
     throw InputError(e.what());
   }

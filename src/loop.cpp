@@ -714,9 +714,13 @@ json text_value(const json& desc, const std::string& dotted, const std::string& 
   if (cur->is_array()) {
     std::string body = text;
     const bool bracketed = !body.empty() && body.front() == '[' && body.back() == ']';
-    // One number for an array of several: the value for every entry, as in a file or in Python
-    // (a per-loop array broadcasts it; a list of terms refuses it); "[x]" is a list of one.
-    if (!bracketed && cur->size() > 1 && body.find(',') == std::string::npos) return io::parse_number(body, dotted);
+    // One number for a controller's per-loop array (a field of a section that is not a reserved
+    // one) is every loop's value, as in a file or in Python; elsewhere (a signal's list of terms)
+    // it is a list of one, as "[x]" is everywhere.
+    const auto parts = split_dots(dotted);
+    const bool per_loop = parts.size() == 2 && !reserved_keys().count(parts[0]) && cur->size() > 1;
+    if (per_loop && !bracketed && !body.empty() && body.find(',') == std::string::npos)
+      return io::parse_number(body, dotted);
     if (bracketed) body = body.substr(1, body.size() - 2);
     json a = json::array();
     if (body.empty()) return a;
@@ -986,7 +990,7 @@ void refuse_repeated_changes(const std::vector<std::pair<std::string, json>>& ch
   std::vector<std::pair<std::string, std::string>> leaves;
   std::function<void(const std::string&, const json&, const std::string&)> walk =
       [&](const std::string& path, const json& v, const std::string& given) {
-        if (v.is_object() && !v.empty()) {
+        if (v.is_object()) {  // an empty section gives no value
           for (auto it = v.begin(); it != v.end(); ++it) walk(path + "." + it.key(), it.value(), given);
         } else {
           leaves.emplace_back(path, given);

@@ -134,7 +134,7 @@ namespace {
 void refuse_unused(const RunOptions& request, const std::string& integrator) {
   const nlohmann::json asked = options_to_json(request);
   for (const auto& key : integrator_option_keys())
-    if (asked.contains(key) && !option_used_by(key, integrator))
+    if (asked.contains(key) && !asked[key].empty() && !option_used_by(key, integrator))  // {} asks nothing
       throw std::invalid_argument(key + ": " + unused_option_reason(key, integrator, key));
 }
 }  // namespace
@@ -182,6 +182,10 @@ RunSettings resolve_options(const RunOptions& request, const RunOptions& default
   require_range(std::isfinite(r.dt) && r.dt > 0.0, "dt", r.dt, "> 0");
   if (r.integrator == "rk4")  // the step count matters only where the step is taken
     require_range(r.t_end / r.dt <= 1e10, "dt", r.dt, ">= t_end / 1e10 (at most 1e10 RK4 steps)");
+  // an output interval's RK4 steps are counted in an int
+  if (r.integrator == "rk4" && std::ceil(r.dt_out / r.dt - 1e-9) > 2147483647.0)
+    throw std::invalid_argument("dt = " + num(r.dt) + ": must be >= dt_out / 2147483647 (at most 2^31 - 1 RK4 steps "
+                                "in an output interval); raise dt or lower dt_out");
   if (r.integrator == "rk4" && r.dt > r.dt_out * (1.0 + 1e-12))
     throw std::invalid_argument("dt = " + num(r.dt) + ": must be <= dt_out = " + num(r.dt_out) +
                                 " (every output time ends an RK4 step; raise dt_out or lower dt)");

@@ -30,8 +30,9 @@ def _grid_values(key: Any, v: Any) -> List[float]:
     if isinstance(v, str):
         return list(_core._parse_grid(key, v))
     # numbers only: numpy would read True as 1.0 and "2" as 2.0
-    items = v if isinstance(v, (list, tuple)) else [v] if np.ndim(v) == 0 else None
-    if items is not None and any(isinstance(x, (bool, np.bool_, str, bytes)) for x in items):
+    kind = v.dtype.kind if isinstance(v, np.ndarray) else ""
+    items = v if isinstance(v, (list, tuple)) else list(v.ravel()) if kind == "O" else [v] if np.ndim(v) == 0 else []
+    if kind in ("b", "U", "S") or any(isinstance(x, (bool, np.bool_, str, bytes)) for x in items):
         raise ValueError(f"grid {key}: expected finite numbers, a range 'FROM:TO:N', or 'log:FROM:TO:N', got {v!r}")
     arr = np.atleast_1d(np.asarray(v, dtype=float))
     if arr.ndim != 1 or arr.size == 0 or not np.all(np.isfinite(arr)):

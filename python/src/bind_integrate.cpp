@@ -302,7 +302,7 @@ py::tuple run(const Plant& plant, const Request& r) {
       if (!x.allFinite() && nan_seen) {
         for (const auto& [sig, name] : {std::pair<const Signal*, const char*>{&r.u, "u"}, {&r.d, "d"}}) {
           const double v = (*sig)(nan_t, nan_x);
-          if (!std::isfinite(v))
+          if (std::isnan(v))  // inf: more likely a state grown large over too long a step (below)
             throw fc::CvodeError(std::string(name) + " returned " + fc::io::format_number(v) + " at t=" +
                                      fc::io::format_number(nan_t) + ", at a finite state; RK4 stopped",
                                  nan_t, 0, "RK4_NONFINITE");
@@ -429,7 +429,8 @@ void bind_integrate(py::module_& m) {
           r.opt.atol = atol.cast<double>();
         } else {
           auto aa = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(atol);
-          if (!aa || aa.ndim() != 1) throw py::value_error("atol must be a number or a 1-D array (one per state)");
+          if (!aa || aa.ndim() != 1 || aa.shape(0) == 0)
+            throw py::value_error("atol must be a number or a 1-D array (one per state)");
           r.opt.atol_vec.assign(aa.data(), aa.data() + aa.shape(0));
         }
         // atol = 0 would divide a state's error by 0 wherever the state is 0 (at the start, often)
@@ -444,11 +445,20 @@ void bind_integrate(py::module_& m) {
         // fc.run bounds dt, so that a tiny max_step is refused instead of running for days.
         if (method == "rk4" && r.opt.max_step > 0.0) {
           double total = 0.0;
-          for (std::size_t k = 1; k < r.t.size(); ++k) total += std::ceil((r.t[k] - r.t[k - 1]) / r.opt.max_step - 1e-9);
+          double most = 0.0;  // the steps of one output interval are counted in an int
+          for (std::size_t k = 1; k < r.t.size(); ++k) {
+            const double m = std::ceil((r.t[k] - r.t[k - 1]) / r.opt.max_step - 1e-9);
+            total += m;
+            most = std::max(most, m);
+          }
           if (total > 1e10)
             throw py::value_error("max_step = " + fc::io::format_number(r.opt.max_step) + ": " +
                                   fc::io::format_number(total) + " RK4 steps over t; must be >= (t[-1] - t[0]) / 1e10 "
                                   "(at most 1e10 steps)");
+          if (most > 2147483647.0)
+            throw py::value_error("max_step = " + fc::io::format_number(r.opt.max_step) + ": " +
+                                  fc::io::format_number(most) + " RK4 steps in one interval of t; at most 2^31 - 1 "
+                                  "(raise max_step, or give t more points)");
         }
         // What the run used, beside its statistics.
         py::dict used;

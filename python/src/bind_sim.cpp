@@ -69,12 +69,19 @@ void apply_overrides(fc::Scenario& s, const std::string& overrides_json) {
 /// The option keys fc.run's overrides change: "options.K..." and the members of an "options" section.
 std::vector<std::string> option_override_keys(const std::string& overrides_json) {
   std::vector<std::string> keys;
+  // atol_states merges state by state: each state given is a key of its own
+  auto add = [&keys](const std::string& key, const nlohmann::json& v) {
+    if (key == "options.atol_states" && v.is_object())
+      for (auto it = v.begin(); it != v.end(); ++it) keys.push_back(key + "." + it.key());
+    else
+      keys.push_back(key);
+  };
   for (const auto& item : parse_json(overrides_json)) {
     const std::string k = item[0].get<std::string>();
     if (k == "options" && item[1].is_object()) {
-      for (auto it = item[1].begin(); it != item[1].end(); ++it) keys.push_back("options." + it.key());
+      for (auto it = item[1].begin(); it != item[1].end(); ++it) add("options." + it.key(), it.value());
     } else if (k.rfind("options.", 0) == 0) {
-      keys.push_back(k);
+      add(k, item[1]);
     }
   }
   return keys;

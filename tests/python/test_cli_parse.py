@@ -1,4 +1,6 @@
 """Command-line usage errors: one line `frictionctl: error: ...` and exit 2; --help and --version exit 0."""
+import json
+
 import pytest
 
 
@@ -122,6 +124,43 @@ def test_one_number_for_a_per_loop_array_is_every_loops_value(cli, tmp_path):
     out = tmp_path / "l.csv"
     cli("run", "coulomb-mass", "--t-end", "0.2", "--set", "controller.lambda=5", "-q", "-o", out, check=True)
     assert json.loads(out.with_suffix(".json").read_text())["parameters"]["controller"]["lambda"] == [5.0, 5.0]
-    # a list of terms is not broadcast: one number there is refused as in Python
-    code, _, err = cli("run", "pendulum", "--t-end", "0.01", "--set", "disturbance.amplitude=0.5", "-o", out)
-    assert code == 2 and "disturbance.amplitude: expected an array of numbers, got 0.5" in err, err
+    # a signal's list of terms is not a per-loop array: one number there is a list of one term
+    code, text, err = cli("new", "pendulum", "--set", "disturbance.amplitude=0.7", "--set", "disturbance.omega=2",
+                          "--set", "disturbance.phase=0")
+    assert code == 0, err
+    d = json.loads(text)["disturbance"]
+    assert (d["amplitude"], d["omega"], d["phase"]) == ([0.7], [2.0], [0.0])
+
+
+@pytest.mark.parametrize("args, message", [
+    (["--seed=+-0"], "seed: expected an integer, got '+-0'"),
+    (["--seed=99999999999999999999x"], "seed: expected an integer, got '99999999999999999999x'"),
+    (["--set", "controller.lambda=1,2", "--set", "controller.lambda.1=5"],
+     "--set controller.lambda.1: given twice (as controller.lambda and as controller.lambda.1); drop one of them"),
+    (["--set", "options.rtol=1e-7", "--grid", "options.rtol=1e-4,1e-8"],
+     "options.rtol: varied by the sweep and set by --set options.rtol, which every row would replace"),
+])
+def test_sweep_flags_that_would_be_read_otherwise_than_typed(cli, tmp_path, args, message):
+    out = tmp_path / "s.csv"
+    code, _, err = cli("sweep", "coulomb-mass", "--t-end", "0.05", *args, "-o", out)
+    assert code == 2 and err.startswith("frictionctl: error: " + message), err
+    assert not out.exists()
+
+
+def test_an_rk4_step_count_beyond_an_int_is_refused_not_wrapped(cli):
+    # 4e9 steps in one output interval: counted in an int, it wrapped negative and no step was taken
+    code, out, err = cli("run", "coulomb-mass", "--integrator", "rk4", "--t-end", "1", "--dt-out", "1", "--dt",
+                         "2.5e-10", "-o", "-")
+    assert code == 2 and out == "" and ("dt = 2.5e-10: must be >= dt_out / 2147483647 (at most 2^31 - 1 RK4 steps in "
+                                        "an output interval)") in err, err
+
+
+def test_a_config_changing_the_loops_options_asks_for_them(cli, tmp_path):
+    cfg = tmp_path / "c.json"
+    cfg.write_text(json.dumps({"options.rtol": 1e-7}))
+    code, _, err = cli("run", "pendulum", "--t-end", "0.01", "--config", cfg, "-o", tmp_path / "x.csv")
+    assert code == 2 and "options.rtol: rk4 takes fixed steps" in err, err
+    cfg.write_text(json.dumps({"options": {"rtol": 1e-8, "integrator": "dopri5"}, "options.rtol": 1e-7}))
+    code, _, err = cli("run", "pendulum", "--t-end", "0.01", "--config", cfg, "-o", tmp_path / "x.csv")
+    assert code == 2 and "options.rtol: the run option rtol = 1e-08 is given too and would win" in err, err
+    assert not (tmp_path / "x.csv").exists()

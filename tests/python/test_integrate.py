@@ -232,6 +232,7 @@ def test_dop853_python_exception_in_an_input_propagates():
     (dict(atol=0.0), r"^atol = 0: must be a finite number > 0 \(or an array of them, one per state\)$"),
     (dict(atol=[1e-9, 0.0]), r"^atol\[1\] = 0: must be a finite number > 0$"),
     (dict(method="rk4", max_step=1e-12), r"^max_step = 1e-12: 1e\+12 RK4 steps over t; must be >= \(t\[-1\] - t\[0\]\) / 1e10"),
+    (dict(atol=[]), r"^atol must be a number or a 1-D array \(one per state\)$"),
 ])
 def test_tolerances_and_the_rk4_step_are_refused_before_a_run(kwargs, message):
     # atol = 0 divided the error of a state at 0 by 0 (CVODE: CV_ILL_INPUT); a max_step of 1e-12
@@ -255,3 +256,17 @@ def test_an_unknown_option_is_named_in_one_line():
                        max_step=0.1, max_steps=1000, lmm="bdf", jacobian="auto", init_step=1e-4, kernels="eigen",
                        jac_eval_frequency=5)
     assert res.stats["settings"]["init_step"] == 1e-4
+
+
+def test_an_rk4_interval_beyond_an_int_of_steps_is_refused():
+    # 2.5e9 steps in one interval wrapped negative in an int: no step, the start returned as the answer
+    with pytest.raises(ValueError, match=r"^max_step = 4e-10: 2500000000 RK4 steps in one interval of t; at most "
+                                         r"2\^31 - 1"):
+        fc.integrate(fc.CoulombMass(), None, np.array([0.0, 1.0]), u=2.0, method="rk4", max_step=4e-10)
+
+
+def test_rk4_blames_the_step_when_a_state_feedback_input_overflows_with_the_state():
+    # u = -1e3 v with RK4 steps of 0.1 diverges; u returns inf because the state grew, not NaN
+    with pytest.raises(fc.IntegrationError, match=r"RK4 state became non-finite .*too long for this system"):
+        fc.integrate(fc.CoulombMass(), [0.0, 1.0], np.linspace(0, 100, 1001), u=lambda t, x: -1e3 * x[1],
+                     method="rk4")

@@ -192,7 +192,8 @@ def test_a_value_given_twice_in_one_request_is_refused(cli, tmp_path):
     # which of the two would win was an accident of the order of the changes
     with pytest.raises(ValueError, match=r"^plant.m: given twice \(in plant and as plant.m\); drop one of them$"):
         fc.run("coulomb-mass", t_end=0.5, plant={"m": 2.0}, **{"plant.m": 3.0})
-    # different fields of one section are one request each
+    # an empty section gives nothing; different fields of one section are one request each
+    assert fc.run("coulomb-mass", t_end=0.05, plant={}, **{"plant.m": 2.0}).meta["parameters"]["plant"]["m"] == 2.0
     tr = fc.run("coulomb-mass", t_end=0.5, friction={"model": "lugre"}, **{"friction.sigma0": 2e4})
     assert tr.meta["parameters"]["friction"]["sigma0"] == 2e4
     cfg = tmp_path / "c.json"

@@ -244,6 +244,8 @@ def test_the_ranges_docs_python_names_for_jobs_n_and_seed():
 @pytest.mark.parametrize("kw,msg", [
     (dict(grid={"plant.m": [True, False]}), r"grid plant.m: expected finite numbers"),
     (dict(grid={"plant.m": ["1", "2"]}), r"grid plant.m: expected finite numbers"),
+    (dict(grid={"plant.m": np.array([True, False])}), r"grid plant.m: expected finite numbers"),
+    (dict(grid={"plant.m": np.array(["1", "2"])}), r"grid plant.m: expected finite numbers"),
     (dict(grid={1: [1.0, 2.0]}), r"grid: a key names a parameter, e.g. 'plant.m'; got 1"),
     (dict(draws={("plant", "m"): "rel:0.1"}), r"draws: a key names a parameter"),
     # the coulomb-mass starts at rest: a relative draw of x10 = 0 would be 0 in every row

@@ -256,3 +256,11 @@ def test_a_sweep_varies_an_integer_option_on_a_grid_of_floats():
     assert "max_steps = 10" in df["error"][0]
     with pytest.raises(ValueError, match=r"max_steps: expected an integer, got 10.5"):
         fc.run("coulomb-mass", t_end=0.5, **{"options.max_steps": 10.5})
+
+
+def test_per_state_tolerances_merge_state_by_state_and_an_empty_map_asks_nothing():
+    tr = fc.run("coulomb-mass", t_end=0.05, atol_states={"x2": 1e-8}, options={"atol_states": {"x1": 1e-7}})
+    assert tr.options["atol_states"] == {"x1": 1e-7, "x2": 1e-8}
+    with pytest.raises(ValueError, match=r"^options.atol_states.x2: the run option atol_states.x2 = 1e-08 is given too"):
+        fc.run("coulomb-mass", t_end=0.05, atol_states={"x2": 1e-8}, options={"atol_states": {"x2": 1e-7}})
+    assert fc.run("pendulum", t_end=0.01, atol_states={}).options["integrator"] == "rk4"
