@@ -451,26 +451,26 @@ void add_loop_options(CLI::App& r, ScenarioCommands& cmd, const char* what) {
                "Parameter override section.key=value (repeatable), e.g. controller.delta1=25,10 or friction.model=lugre")
       ->allow_extra_args(false);
   r.add_option("--config", cmd.config, "JSON file with parameters and options (a sidecar of an earlier run works)");
-  r.add_option("--integrator", a.integrator, "cvode (BDF, stiff loops), dop853 (explicit order 8, non-stiff loops), dopri5 (explicit order 5, non-stiff loops with kinks) or rk4 (fixed step)");
-  r.add_option("--rtol", a.rtol, "Relative tolerance of cvode, dop853 and dopri5 (refused with rk4)");
-  r.add_option("--atol", a.atol, "Absolute tolerance of cvode, dop853 and dopri5 (refused with rk4)");
+  r.add_option("--integrator", a.integrator, "cvode (BDF, stiff loops), dop853 (explicit order 8, non-stiff loops), dopri5 (explicit order 5, non-stiff loops with kinks), rodas4 (Rosenbrock order 4, stiff loops, sampled ones above all) or rk4 (fixed step)");
+  r.add_option("--rtol", a.rtol, "Relative tolerance of cvode, dop853, dopri5 and rodas4 (refused with rk4)");
+  r.add_option("--atol", a.atol, "Absolute tolerance of cvode, dop853, dopri5 and rodas4 (refused with rk4)");
   r.add_option("--atol-state", a.atol_states,
-               "Absolute tolerance of one plant state NAME=VALUE (repeatable; cvode, dop853, dopri5), e.g. x2=1e-6, "
+               "Absolute tolerance of one plant state NAME=VALUE (repeatable; cvode, dop853, dopri5, rodas4), e.g. x2=1e-6, "
                "used as given in place of atol")
       ->allow_extra_args(false);
   r.add_option("--dt", a.dt, "RK4 step [s] (at most dt_out; rk4 only)");
   r.add_option("--dt-out", a.dt_out, "Trace output spacing [s]");
   r.add_option("--sample-time", a.sample_time, "Controller sample time Ts [s]; 0 = continuous controller");
-  r.add_option("--max-step", a.max_step, "Largest step [s] of cvode, dop853 and dopri5; 0 = unlimited");
-  r.add_option("--max-steps", a.max_steps, "Steps allowed per output interval (cvode, dop853, dopri5)");
+  r.add_option("--max-step", a.max_step, "Largest step [s] of cvode, dop853, dopri5 and rodas4; 0 = unlimited");
+  r.add_option("--max-steps", a.max_steps, "Steps allowed per output interval (cvode, dop853, dopri5, rodas4)");
   r.add_option("--kernels", a.kernels,
                "CVODE vector and dense-LU code: eigen (default) or sundials (the linked library's own); cvode only");
   r.add_option("--stick-slip", a.stick_slip,
                "Stiction: band (Karnopp band, default), events (exact stick/slip by root finding) or band-events (the "
-               "band's phases by root finding); the events need CVODE, DOP853 or DOPRI5");
+               "band's phases by root finding); the events need CVODE, DOP853, DOPRI5 or RODAS4");
   r.add_option("--saturation", a.saturation,
                "Actuator limits: switch (by the sign of u_unsat - limit) or events (located crossings, Filippov "
-               "sliding along a limit; CVODE, DOP853 or DOPRI5); default: the loop's (events for maglev, else switch)");
+               "sliding along a limit; CVODE, DOP853, DOPRI5 or RODAS4); default: the loop's (events for maglev, else switch)");
   r.add_option("--window", a.window, "Metrics window T0:T1 [s] (either end may be left out), e.g. 55:100");
   r.add_flag("--quiet,-q", cmd.quiet, "Print nothing on success");
 }

@@ -108,7 +108,8 @@ def bench_scenarios(repeat, lines):
               "run, with the same integrator (`Scenario::rhs_seconds`), median of 5. CLI and `fc.run` are timed "
               "alternately, at least 3 times each and until they fill 1 s; medians. `cvode, sundials kernels`: the same CVODE run with SUNDIALS' own vector operations and "
               "dense LU (`--kernels sundials`) instead of frictionctl's Eigen ones.", "",
-              "Error-test and Newton failures, Jacobian evaluations: CVODE's counters.", "",
+              "Error-test and Newton failures, Jacobian evaluations: CVODE's counters (RODAS: rejected steps, "
+              "no Newton iteration, Jacobians).", "",
               "| scenario | integrator | t_end [s] | steps | RHS evals | error-test / Newton fails / Jacobians | "
               "CLI [s] | fc.run [s] | fc.run / CLI | RHS cost [ns] | overhead |",
               "|---|---|---|---|---|---|---|---|---|---|---|"]
@@ -117,9 +118,12 @@ def bench_scenarios(repeat, lines):
         # A preset whose controller is sampled (the encoder preset: its sensors need samples) runs
         # sampled in every row; its right-hand side is the plant's alone, so no RHS replay.
         sampled = fc.describe(name)["run_defaults"].get("sample_time", 0.0) > 0.0
-        for label, opts in (("cvode", dict(integrator="cvode")),
-                            ("cvode, sundials kernels", dict(integrator="cvode", kernels="sundials")),
-                            ("rk4", dict(integrator="rk4", **RK4_OPTIONS.get(name, {})))):
+        variants = [("cvode", dict(integrator="cvode")),
+                    ("cvode, sundials kernels", dict(integrator="cvode", kernels="sundials")),
+                    ("rk4", dict(integrator="rk4", **RK4_OPTIONS.get(name, {})))]
+        if sampled:  # the one-step method between samples (the encoder preset's own)
+            variants.insert(0, ("rodas4", dict(integrator="rodas4")))
+        for label, opts in variants:
             if sampled:
                 label += " (sampled)"
             args = [exe, "run", name, "-q"]
@@ -148,7 +152,8 @@ def bench_scenarios(repeat, lines):
             inner = statistics.median(inner_walls)
             overhead = inner / (st["rhs_evals"] * rhs_cost)
             cs = st.get("stats")
-            fails = f"{cs['err_test_fails']} / {cs['nonlin_conv_fails']} / {cs['jac_evals']}" if cs else "-"
+            fails = (f"{cs['err_test_fails']} / {cs['nonlin_conv_fails']} / {cs['jac_evals']}" if cs and "err_test_fails" in cs
+                     else f"{cs['rejected']} / - / {cs['jac_evals']}" if cs and "jac_evals" in cs else "-")
             results[(name, label)] = dict(cli=cli_t, py=py_t, trace=tr, rhs_cost=rhs_cost, overhead=overhead)
             cost = "-" if sampled else f"{rhs_cost * 1e9:.0f}"
             over = "-" if sampled else f"{overhead:.1f}"
@@ -270,8 +275,8 @@ def bench_peers(repeat, lines, budget):
         sampled_run = name in peers.SAMPLED
         scale, scale_txt = peers.output_scale(name, P, ref.x1)
         ms = o["max_step"] if o["max_step"] > 0 else math.inf
-        ours_label = ("frictionctl CVODE BDF (fc.run)" if o["integrator"] == "cvode"
-                      else f"frictionctl RK4, dt = {o['dt']:g} (fc.run)")
+        ours_label = {"cvode": "frictionctl CVODE BDF (fc.run)", "rodas4": "frictionctl RODAS (fc.run)"}.get(
+            o["integrator"], f"frictionctl RK4, dt = {o['dt']:g} (fc.run)")
         fns = [(ours_label, lambda: fc.run(name)),
                ("numba + numbalsoda LSODA", lambda: peers.run_numba(name, P, t, rtol, atol, method="lsoda"))]
         if name in NON_STIFF:
@@ -286,6 +291,8 @@ def bench_peers(repeat, lines, budget):
                         lambda: fc.run(name, integrator="dopri5", max_step=0.0)))
         if o["integrator"] == "rk4":
             fns.append((f"numba RK4, dt = {o['dt']:g}", lambda: peers.run_numba_rk4(name, P, t, o["dt"])))
+        if o["integrator"] == "rodas4":  # the preset under the integrator it ran before (docs/integrators.md)
+            fns.append(("frictionctl CVODE BDF (integrator = cvode)", lambda: fc.run(name, integrator="cvode")))
         # rows whose deviation and wall / frictionctl are against another of our runs than `ref`
         against = {}
         if sampled_run:  # the RK4 pair, to SAMPLED_RK4_T_END
@@ -356,7 +363,7 @@ def bench_peers(repeat, lines, budget):
         finished = {label: res[0] for label, (_, res) in list(timed.items())[1:]
                     if label.startswith("numba") and res[1] and label not in against}
         cross = {"name": name}
-        if o["integrator"] == "cvode":
+        if o["integrator"] != "rk4":
             try:
                 tight = fc.run(name, rtol=rtol / 10, atol=atol / 10).x1
                 cross["tight_vs_ours"] = float(np.max(np.abs(tight - ref.x1)) / scale)
@@ -369,7 +376,7 @@ def bench_peers(repeat, lines, budget):
             cross["between"] = (la, lb, float(np.max(np.abs(Ya[:, 0] - Yb[:, 0])) / scale))
         rec["cross"] = cross
         out[name] = rec
-        if sampled_run and o["integrator"] == "cvode":
+        if sampled_run and o["integrator"] != "rk4":
             flips[name] = _first_other_count(name, P, ref, scale)
     others = [n for n in fc.scenarios() if n not in peers.SCENARIOS]
     lines += ["", (f"Presets without a peer in `bench/peers.py`: {', '.join(others)}. " if others else "")

@@ -93,13 +93,15 @@ const char* const kMaglev = R"json({
 
 // The motor of section 4.3 as firmware would run it (issue 19), as a JSON merge patch (RFC 7386) of
 // the motor preset: a 4096-count encoder on the angle, the speed from Levant's first-order
-// differentiator of the encoder reading, the current measured, the cascade sampled at 1 kHz.
+// differentiator of the encoder reading, the current measured, the cascade sampled at 1 kHz. Between
+// the samples the plant runs under RODAS (integrator = rodas4): a one-step method goes on across the
+// held input's jumps where CVODE's BDF restarts at order 1 at every sample (docs/integrators.md).
 const char* const kInductionMotorEncoderPatch = R"json({
   "name": "induction-motor-encoder",
   "summary": "Sec. 4.3 motor with position-only feedback: 4096-count encoder on the angle, speed from Levant's differentiator (L = 50), 3-loop IHOSMC sampled at 1 kHz",
   "sensors": {"y1": {"counts_per_unit": 651.8986469044033}},
   "differentiator": {"channel": 1, "order": 1, "filter": 0, "L": 50.0, "taylor": true},
-  "options": {"sample_time": 1e-3, "window": [10.0, null]}
+  "options": {"sample_time": 1e-3, "integrator": "rodas4", "window": [10.0, null]}
 })json";
 
 const Preset kPresets[] = {

@@ -5,3 +5,4 @@
 #include "frictionctl/integrate/dop853.hpp"
 #include "frictionctl/integrate/dop853_roots.hpp"
 #include "frictionctl/integrate/dopri5.hpp"
+#include "frictionctl/integrate/rodas4.hpp"

@@ -52,7 +52,7 @@ def describe(name: Any) -> dict:
 
 
 _NUMBER_OPTIONS = ("t_end", "rtol", "atol", "dt", "dt_out", "sample_time", "max_step")
-_TEXT_OPTIONS = {"integrator": '"cvode", "dop853", "dopri5" or "rk4"', "kernels": '"eigen" or "sundials"',
+_TEXT_OPTIONS = {"integrator": '"cvode", "dop853", "dopri5", "rodas4" or "rk4"', "kernels": '"eigen" or "sundials"',
                  "stick_slip": '"band", "events" or "band-events"', "saturation": '"switch" or "events"'}
 
 
@@ -162,21 +162,21 @@ def run(name: Any, *, t_end: Optional[float] = None, integrator: Optional[str] =
         A preset (``fc.scenarios()``: ``"coulomb-mass"``, ``"pendulum"``, ``"induction-motor"``,
         ``"maglev"``), an :class:`fc.Loop`, or a loop description dict.
     t_end, integrator, rtol, atol, dt, dt_out, sample_time, max_step, max_steps, kernels, stick_slip, saturation : optional
-        Run options, as the CLI's ``--t-end``, ``--integrator`` (``"cvode"``, ``"dop853"``, ``"dopri5"`` or ``"rk4"``) etc.;
+        Run options, as the CLI's ``--t-end``, ``--integrator`` (``"cvode"``, ``"dop853"``, ``"dopri5"``, ``"rodas4"`` or ``"rk4"``) etc.;
         unset ones take the loop's defaults (see ``describe(name)["run_defaults"]``).
         ``kernels`` picks CVODE's vector and dense-LU code: ``"eigen"`` (default) or
         ``"sundials"`` (the linked library's own; same equations, slower here). ``stick_slip``:
         ``"band"`` (default: stiction by the Karnopp band), ``"events"`` (stick and slide phases
         tracked exactly by root finding) or ``"band-events"`` (the Karnopp band's own phases by root
         finding: the same law as ``"band"``, without stepping across its jumps); the events need
-        CVODE, DOP853 or DOPRI5, a continuous controller and Coulomb stiction.
+        CVODE, DOP853, DOPRI5 or RODAS4, a continuous controller and Coulomb stiction.
         ``saturation``: ``"switch"`` (default: the actuator limits and the anti-windup act by the
         sign of ``u_unsat - limit``) or ``"events"`` (the limit crossings located by root finding,
         and a state that both sides push onto a limit slides along it, Filippov's solution;
-        continuous controller, CVODE, DOP853 or DOPRI5). See docs/control.md.
+        continuous controller, CVODE, DOP853, DOPRI5 or RODAS4). See docs/control.md.
     atol_states : dict, optional
         Absolute tolerances of named plant states (the trace's state columns), used as given in
-        place of ``atol``, e.g. ``{"x2": 1e-6}``; cvode, dop853 and dopri5 only. The tolerances a run used
+        place of ``atol``, e.g. ``{"x2": 1e-6}``; cvode, dop853, dopri5 and rodas4 only. The tolerances a run used
         are ``trace.solver["atol_per_state"]``. See docs/integrators.md.
     window : (t0, t1), optional
         Metrics window [s]; either end may be None (the loop's default, or t_end).

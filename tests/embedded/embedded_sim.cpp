@@ -1,6 +1,8 @@
 // The closed loop of a firmware-in-the-loop test, built with -fno-exceptions -fno-rtti for float:
 // the motor with LuGre friction under the 3-loop cascade, integrated with RK4, must track; DOP853
-// and DOPRI5 on the same loop must report its stiffness as a status.
+// and DOPRI5 on the same loop must report its stiffness as a status; RODAS (linearly implicit) must
+// integrate the stiff plant with its input held, as between two samples of a firmware loop, and
+// agree with small RK4 steps.
 #include <cmath>
 #include <utility>
 
@@ -55,5 +57,28 @@ int main() {
   o5.rtol = 1e-4f;
   D5 dp5(f, S(0), loop.initial_state(plant.initial_state()), atol, o5);
   if (dp5.advance(S(1), S(1), xo) != frictionctl::Dop853Status::stiff) return 3;
+
+  // RODAS on the plant alone, u held at 6 V, the load 0.8 N m: 0.5 s against RK4 at 1e-6 s.
+  struct Held {
+    const Plant* p;
+    void operator()(S, const Plant::State& x, Plant::State& dx) const noexcept { p->deriv(x, 6.0f, 0.8f, dx); }
+    void jacobian(S, const Plant::State& x, Eigen::Matrix<S, Plant::nx, Plant::nx>& J) const noexcept {
+      p->jacobian(x, 6.0f, 0.8f, J);
+    }
+  };
+  using R = frictionctl::Rodas4<Held, Plant::State>;
+  static_assert(noexcept(std::declval<R&>().step(S(1))), "the embedded RODAS step stays no-throw");
+  Plant::State xa = Plant::State::Constant(1e-4f);
+  xa(3) = 1e-9f;
+  frictionctl::Rodas4Options<S> ro;
+  ro.rtol = 1e-4f;
+  R ros(Held{&plant}, S(0), plant.initial_state(), xa, ro);
+  Plant::State xr;
+  if (ros.advance(S(0.5), S(0.5), xr) != frictionctl::Dop853Status::ok) return 4;
+  Plant::State xk = plant.initial_state();
+  const Held held{&plant};
+  frictionctl::rk4_integrate(held, S(0), S(0.5), xk, 500000);
+  for (int i = 0; i < 3; ++i)
+    if (!(std::abs(xr(i) - xk(i)) <= 1e-3f * (1.0f + std::abs(xk(i))))) return 5;
   return 0;
 }

@@ -126,7 +126,7 @@ def test_rk4_blow_up_is_an_error_not_garbage():
         (dict(method="euler"), "method = 'euler': must be 'cvode', 'dop853', 'dopri5' or 'rk4'"),
         (dict(lmm="rk"), "lmm = 'rk': must be 'bdf' or 'adams'"),
         (dict(jacobian="yes"), "jacobian = 'yes'"),
-        (dict(rtol=-1.0), "rtol = -1: must be in \[0, 1\)"),
+        (dict(rtol=-1.0), r"rtol = -1: must be in \[0, 1\)"),
         (dict(t=[0.0, 1.0, 1.0]), "t must be strictly increasing"),
         (dict(u=[1.0, 2.0]), "u as an array must have the shape of t"),
         (dict(kernels="blas"), "kernels = 'blas': must be 'eigen' or 'sundials'"),

@@ -185,7 +185,7 @@ def test_events_with_exact_stick_slip(integ):
 
 
 @pytest.mark.parametrize("kw, message", [
-    (dict(integrator="rk4"), r"saturation = 'events': needs integrator = cvode, dop853 or dopri5 \(root finding\), got 'rk4'"),
+    (dict(integrator="rk4"), r"saturation = 'events': needs integrator = cvode, dop853, dopri5 or rodas4 \(root finding\), got 'rk4'"),
     (dict(sample_time=1e-3), r"saturation = 'events': needs a continuous controller \(sample_time = 0\), got 0.001"),
 ])
 def test_asked_events_that_cannot_apply_are_refused(kw, message):
@@ -196,7 +196,7 @@ def test_asked_events_that_cannot_apply_are_refused(kw, message):
 def test_the_presets_default_gives_way_and_says_so():
     tr = fc.run("maglev", integrator="rk4")
     assert tr.options["saturation"] == "switch"
-    assert tr.options["saturation_note"] == ("the loop's saturation = events needs a continuous CVODE, DOP853 or DOPRI5 run "
+    assert tr.options["saturation_note"] == ("the loop's saturation = events needs a continuous CVODE, DOP853, DOPRI5 or RODAS run "
                                              "(root finding); this rk4 run uses switch")
     # the trace's own loop replays what ran
     assert tr.loop.description["options"]["saturation"] == "switch"
@@ -219,5 +219,5 @@ def test_cli_saturation(cli, tmp_path):
     # a preset's default that the run cannot use: the summary says what was used
     code, so, err = cli("run", "maglev", "--integrator", "rk4", "-o", bad)
     assert code == 0, err
-    assert ("(the loop's saturation = events needs a continuous CVODE, DOP853 or DOPRI5 run (root finding); this rk4 run "
+    assert ("(the loop's saturation = events needs a continuous CVODE, DOP853, DOPRI5 or RODAS run (root finding); this rk4 run "
             "uses switch)") in so

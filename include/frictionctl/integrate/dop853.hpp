@@ -164,6 +164,21 @@ Scalar initial_step(F& f, Scalar t, const State& x, const State& fx, const State
 }
 }  // namespace explicit_rk_detail
 
+namespace one_step_detail {
+/// The advance() of the one-step integrators (DOP853, DOPRI5, RODAS): a new work budget, steps
+/// until s.t() >= tout (never beyond t_stop), then x(tout) from the dense output of the last step.
+template <typename Solver, typename Scalar, typename State>
+Dop853Status advance(Solver& s, Scalar tout, Scalar t_stop, State& xout) noexcept(noexcept(s.step(t_stop))) {
+  s.reset_work();
+  while (s.t() < tout) {
+    const Dop853Status st = s.step(t_stop);
+    if (st != Dop853Status::ok) return st;
+  }
+  s.interpolate(tout, xout);
+  return Dop853Status::ok;
+}
+}  // namespace one_step_detail
+
 /// DOP853 on x' = f(t, x), f(t, x, dx) writing dx. State: an Eigen column vector (fixed size,
 /// fixed capacity, or dynamic: then the constructor allocates the workspace, and nothing after).
 /// Per-component absolute tolerances; the error norm is Hairer's (an RMS of the 5th-order estimate
@@ -306,13 +321,7 @@ class Dop853 {
   /// Steps until t() >= tout (never beyond t_stop >= tout) and writes x(tout) into xout, from the
   /// dense output when the last step went past tout. Resets the work budget first.
   Dop853Status advance(Scalar tout, Scalar t_stop, State& xout) noexcept(nothrow) {
-    reset_work();
-    while (t_ < tout) {
-      const Dop853Status st = step(t_stop);
-      if (st != Dop853Status::ok) return st;
-    }
-    interpolate(tout, xout);
-    return Dop853Status::ok;
+    return one_step_detail::advance(*this, tout, t_stop, xout);
   }
 
   /// x(t) for t in [t_old(), t()] from the 7th-order dense output of the last step (3 more

@@ -223,13 +223,7 @@ class Dopri5 {
   /// Steps until t() >= tout (never beyond t_stop >= tout) and writes x(tout) into xout, from the
   /// dense output when the last step went past tout. Resets the work budget first.
   Dop853Status advance(Scalar tout, Scalar t_stop, State& xout) noexcept(nothrow) {
-    reset_work();
-    while (t_ < tout) {
-      const Dop853Status st = step(t_stop);
-      if (st != Dop853Status::ok) return st;
-    }
-    interpolate(tout, xout);
-    return Dop853Status::ok;
+    return one_step_detail::advance(*this, tout, t_stop, xout);
   }
 
   /// x(t) for t in [t_old(), t()] from the 4th-order dense output of the last step (no extra

@@ -32,6 +32,7 @@
 #include "frictionctl/integrate/dop853_failure.hpp"
 #include "frictionctl/integrate/dop853_roots.hpp"
 #include "frictionctl/integrate/dopri5.hpp"
+#include "frictionctl/integrate/rodas4.hpp"
 #include "frictionctl/integrate/rk4.hpp"
 #include "frictionctl/io/params_io.hpp"
 #include "frictionctl/io/trace.hpp"
@@ -523,6 +524,10 @@ struct HeldRhs {
   const Loop* loop;
   const double* u;
   void operator()(double t, const State& x, State& dx) const { loop->held_deriv(t, x, *u, dx); }
+  /// The plant's analytic Jacobian at the held input (the input does not depend on x between samples).
+  void jacobian(double t, const State& x, Eigen::Matrix<double, Loop::nx, Loop::nx>& J) const {
+    loop->plant().jacobian(x, *u, loop->disturbance().value(t), J);
+  }
 };
 
 /// The root functions of a continuous run: the sets `sys` names, one after the other.
@@ -588,6 +593,15 @@ inline Dopri5Options<double> dopri5_options(const RunSettings& opt) {
   return o;
 }
 
+/// RODAS's: the tolerances, the step bound and budget of the run.
+inline Rodas4Options<double> rodas4_options(const RunSettings& opt) {
+  Rodas4Options<double> o;
+  o.rtol = opt.rtol;
+  if (opt.max_step > 0.0) o.max_step = opt.max_step;
+  o.max_steps = opt.max_steps;
+  return o;
+}
+
 template <typename State>
 State dop853_atol(const std::vector<double>& a) {
   State v(static_cast<Eigen::Index>(a.size()));
@@ -598,6 +612,13 @@ State dop853_atol(const std::vector<double>& a) {
 inline nlohmann::json dop853_stats_json(const Dop853Stats& st) {
   return {{"steps", st.steps},         {"accepted", st.accepted},       {"rejected", st.rejected},
           {"rhs_evals", st.rhs_evals}, {"dense_steps", st.dense_steps}, {"restarts", st.restarts}};
+}
+
+inline nlohmann::json rodas4_stats_json(const Rodas4Stats& st) {
+  nlohmann::json j = dop853_stats_json(st);
+  j["jac_evals"] = st.jac_evals;
+  j["decompositions"] = st.decompositions;
+  return j;
 }
 
 inline nlohmann::json stats_json(const CvodeStats& s) {
@@ -832,11 +853,13 @@ RunResult simulate(const Loop& loop, const typename Loop::PlantState& x0, const 
         throw std::invalid_argument("stick_slip = '" + opt.stick_slip +
                                     "': this scenario's friction has no stiction to track (only 'band' applies)");
       if (opt.integrator == "rk4")
-        throw std::invalid_argument("stick_slip = '" + opt.stick_slip + "': needs integrator = cvode or dop853");
+        throw std::invalid_argument("stick_slip = '" + opt.stick_slip +
+                                    "': needs integrator = cvode, dop853, dopri5 or rodas4");
       stick_slip.settle(0.0, X0, false);
     }
     if (limit_events) {
-      if (opt.integrator == "rk4") throw std::invalid_argument("saturation = 'events': needs integrator = cvode or dop853");
+      if (opt.integrator == "rk4")
+        throw std::invalid_argument("saturation = 'events': needs integrator = cvode, dop853, dopri5 or rodas4");
       limits.settle(0.0, X0, false);
     }
     output(0.0, X0.template head<nx>(), [&] { return live.probe(0.0, X0, keep_trace); });
@@ -897,8 +920,8 @@ RunResult simulate(const Loop& loop, const typename Loop::PlantState& x0, const 
       solver["rhs_evals"] = 4 * steps;
       solver["dt"] = opt.dt;
       solver["dt_max_used"] = h_max;
-    } else if (opt.integrator == "dop853" || opt.integrator == "dopri5") {
-      // Adaptive explicit steps (DOP853 or DOPRI5: one driver, `ode` either); outputs from the
+    } else if (opt.integrator == "dop853" || opt.integrator == "dopri5" || opt.integrator == "rodas4") {
+      // Adaptive one-step methods (DOP853, DOPRI5 or RODAS: one driver, `ode` any); outputs from the
       // dense output of the step that covers them. An event time ends a step exactly: the outputs
       // before it come from the step's dense output, the event is handled, and the integrator
       // restarts there. The transitions of the hybrid modes (exact stick/slip, actuator limits)
@@ -969,15 +992,23 @@ RunResult simulate(const Loop& loop, const typename Loop::PlantState& x0, const 
           }
           flush(ode.t(), true);
         }
-        const Dop853Stats& st = ode.stats();
+        const auto& st = ode.stats();
         solver["steps"] = st.steps;
         solver["rhs_evals"] = st.rhs_evals;
-        solver["stats"] = sim_detail::dop853_stats_json(st);
+        if constexpr (std::is_same_v<std::decay_t<decltype(st)>, Rodas4Stats>)
+          solver["stats"] = sim_detail::rodas4_stats_json(st);
+        else
+          solver["stats"] = sim_detail::dop853_stats_json(st);
         solver["rtol"] = opt.rtol;
         solver["atol"] = opt.atol;
       };
       if (opt.integrator == "dop853") {
         Dop853<decltype(f), X> ode(f, 0.0, X0, atol, sim_detail::dop853_options(opt));
+        run_explicit(ode);
+      } else if (opt.integrator == "rodas4") {
+        // the closed loop's Jacobian as CVODE gets it (the plant's, the controller's by differences)
+        Rodas4<sim_detail::LoopRhs<Loop>, X> ode(sim_detail::LoopRhs<Loop>{&live}, 0.0, X0, atol,
+                                                 sim_detail::rodas4_options(opt));
         run_explicit(ode);
       } else {
         Dopri5<decltype(f), X> ode(f, 0.0, X0, atol, sim_detail::dopri5_options(opt));
@@ -1123,7 +1154,8 @@ RunResult simulate(const Loop& loop, const typename Loop::PlantState& x0, const 
     output(0.0, x, [&] { return make_probe(0.0); });
     std::optional<CvodeOde<sim_detail::HeldRhs<Loop>>> ode;
     std::optional<Dop853<sim_detail::HeldRhs<Loop>, PX>> dop;
-    std::optional<Dopri5<sim_detail::HeldRhs<Loop>, PX>> dp5;  // one of the three, or none (rk4)
+    std::optional<Dopri5<sim_detail::HeldRhs<Loop>, PX>> dp5;
+    std::optional<Rodas4<sim_detail::HeldRhs<Loop>, PX>> ros;  // one of the four, or none (rk4)
     long rk_steps = 0;
     constexpr bool modes = has_friction_modes<typename Loop::PlantType>::value;
     long mode_switches = 0;
@@ -1139,6 +1171,10 @@ RunResult simulate(const Loop& loop, const typename Loop::PlantState& x0, const 
     } else if (opt.integrator == "dopri5") {
       const auto atol = sim_detail::dop853_atol<PX>(atol_for(static_cast<int>(x.size())));
       dp5.emplace(sim_detail::HeldRhs<Loop>{&loop, &u}, 0.0, x, atol, sim_detail::dopri5_options(opt));
+    } else if (opt.integrator == "rodas4") {
+      // A one-step method goes on with its step across a sample (no restart at order 1)
+      const auto atol = sim_detail::dop853_atol<PX>(atol_for(static_cast<int>(x.size())));
+      ros.emplace(sim_detail::HeldRhs<Loop>{&loop, &u}, 0.0, x, atol, sim_detail::rodas4_options(opt));
     }
     // Steps DOP853 or DOPRI5 up to tb, never past t_break (the next sample or event); an output
     // before it comes from the dense output. Element modes (GMS) are settled after every step,
@@ -1195,6 +1231,8 @@ RunResult simulate(const Loop& loop, const typename Loop::PlantState& x0, const 
         advance_explicit(*dop, tb, t_break);
       } else if (dp5) {
         advance_explicit(*dp5, tb, t_break);
+      } else if (ros) {
+        advance_explicit(*ros, tb, t_break);
       } else {
         auto f = [&](double tt, const PX& xs, PX& dx) { loop.held_deriv(tt, xs, u, dx); };
         const auto n = static_cast<int>(std::max(1.0, std::ceil((tb - t) / opt.dt - 1e-9)));
@@ -1235,11 +1273,12 @@ RunResult simulate(const Loop& loop, const typename Loop::PlantState& x0, const 
         }
         if (restart && dop) dop->reinit(t, x);
         if (restart && dp5) dp5->reinit(t, x);
+        if (restart && ros) ros->reinit(t, x);
       }
       if (!x.allFinite()) throw SolverFailure("state became non-finite before t = " + std::to_string(tk));
       output(tk, x, [&] { return make_probe(tk); });
     }
-    if (ode || dop || dp5) {  // the plant's tolerances between samples (the controller's states are held)
+    if (ode || dop || dp5 || ros) {  // the plant's tolerances between samples (the controller's states are held)
       solver["rtol"] = opt.rtol;
       solver["atol"] = opt.atol;
       solver["atol_per_state"] = atol_for(static_cast<int>(x.size()));
@@ -1252,6 +1291,11 @@ RunResult simulate(const Loop& loop, const typename Loop::PlantState& x0, const 
     } else if (dop || dp5) {
       const Dop853Stats& st = dop ? dop->stats() : dp5->stats();
       solver["stats"] = sim_detail::dop853_stats_json(st);
+      solver["steps"] = st.steps;
+      solver["rhs_evals"] = st.rhs_evals;
+    } else if (ros) {
+      const Rodas4Stats& st = ros->stats();
+      solver["stats"] = sim_detail::rodas4_stats_json(st);
       solver["steps"] = st.steps;
       solver["rhs_evals"] = st.rhs_evals;
     } else {
