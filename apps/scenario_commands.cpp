@@ -467,10 +467,10 @@ void add_loop_options(CLI::App& r, ScenarioCommands& cmd, const char* what) {
                "CVODE vector and dense-LU code: eigen (default) or sundials (the linked library's own); cvode only");
   r.add_option("--stick-slip", a.stick_slip,
                "Stiction: band (Karnopp band, default), events (exact stick/slip by root finding) or band-events (the "
-               "band's phases by root finding); the events need CVODE, DOP853, DOPRI5 or RODAS4");
+               "band's phases by root finding); the events need CVODE, DOP853, DOPRI5 or RODAS");
   r.add_option("--saturation", a.saturation,
                "Actuator limits: switch (by the sign of u_unsat - limit) or events (located crossings, Filippov "
-               "sliding along a limit; CVODE, DOP853, DOPRI5 or RODAS4); default: the loop's (events for maglev, else switch)");
+               "sliding along a limit; CVODE, DOP853, DOPRI5 or RODAS); default: the loop's (events for maglev, else switch)");
   r.add_option("--window", a.window, "Metrics window T0:T1 [s] (either end may be left out), e.g. 55:100");
   r.add_flag("--quiet,-q", cmd.quiet, "Print nothing on success");
 }

@@ -3097,27 +3097,29 @@ def integrate(plant: typing.Any, x0: typing.Any, t: typing.Any, u: typing.Any = 
     u, d : float, array_like of shape (nt,), or callable, default 0
         Input and disturbance: a constant, samples aligned with t (linearly interpolated), or a
         callable f(t, x) -> float (called from the solver, so slower).
-    method : {'cvode', 'dop853', 'dopri5', 'rk4'}, default 'cvode'
+    method : {'cvode', 'dop853', 'dopri5', 'rodas4', 'rk4'}, default 'cvode'
         CVODE (variable step, BDF or Adams with dense Newton), DOP853 or DOPRI5 (adaptive explicit
-        order 8 or 5 with dense output, for non-stiff plants; a stiff one stops with "became stiff")
-        or classical fixed-step RK4.
+        order 8 or 5 with dense output, for non-stiff plants; a stiff one stops with "became stiff"),
+        RODAS (the Rosenbrock method of order 4, L-stable, for stiff plants; one LU a step, no Newton
+        iteration) or classical fixed-step RK4.
     rtol : float or None, default None (1e-6)
-        CVODE's, DOP853's and DOPRI5's relative tolerance, in [0, 1). Refused with 'rk4'.
+        The adaptive methods' relative tolerance, in [0, 1). Refused with 'rk4'.
     atol : float, array_like of shape (nx,) or None, default None (1e-9)
-        CVODE's, DOP853's and DOPRI5's absolute tolerance, a number > 0 or one per state. Refused with 'rk4'.
+        The adaptive methods' absolute tolerance, a number > 0 or one per state. Refused with 'rk4'.
     max_step : float or None, default None
-        CVODE, DOP853, DOPRI5: largest step (None: unbounded). RK4: each output interval is split
+        CVODE, DOP853, DOPRI5, RODAS: largest step (None: unbounded). RK4: each output interval is split
         into equal steps no longer than max_step (None: one step per interval). A finite number > 0.
     max_steps : int or None, default None (100000)
-        CVODE, DOP853, DOPRI5: internal steps allowed between two output times (>= 1). Refused with 'rk4'.
+        CVODE, DOP853, DOPRI5, RODAS: internal steps allowed between two output times (>= 1). Refused with 'rk4'.
     lmm : {'bdf', 'adams'} or None, default None ('bdf')
         CVODE's linear multistep method. CVODE only.
     jacobian : {'auto', 'analytic', 'dq'} or None, default None ('auto')
-        The plant's analytic Jacobian, or CVODE's difference quotients. 'auto' uses the analytic one
-        unless u or d is a callable (which may depend on x). CVODE only.
+        The plant's analytic Jacobian, or difference quotients (CVODE's own; for RODAS forward
+        differences of the right-hand side). 'auto' uses the analytic one unless u or d is a callable
+        (which may depend on x). CVODE and RODAS only.
     init_step : float or None, default None
         The first step (also after a restart of a friction model's modes), > 0; None lets the solver
-        estimate it (CVODE's own estimate, Hairer's for DOP853 and DOPRI5). Refused with 'rk4'.
+        estimate it (CVODE's own estimate, Hairer's for DOP853, DOPRI5 and RODAS). Refused with 'rk4'.
     kernels : {'eigen', 'sundials'} or None, default None ('eigen')
         CVODE's vector arithmetic and dense LU: Eigen code compiled with frictionctl, or the linked
         SUNDIALS library's own (same equations; differs by rounding, slower with Debian's build).
@@ -3136,7 +3138,9 @@ def integrate(plant: typing.Any, x0: typing.Any, t: typing.Any, u: typing.Any = 
     stats : dict
         Solver statistics: steps, rhs_evals, lin_rhs_evals (RHS calls for difference-quotient
         Jacobians), total_rhs_evals, jac_evals, lin_setups, err_test_fails, nonlin_iters,
-        nonlin_conv_fails, last_step, last_order, method, jacobian; with a Gms friction model also
+        nonlin_conv_fails, last_step, last_order, method, jacobian (DOP853, DOPRI5: steps, accepted,
+        rejected, rhs_evals; RODAS adds jac_evals, decompositions, jacobian and jac_rhs_evals, the
+        calls of its difference Jacobian); with a Gms friction model also
         friction_mode_switches (its element modes switch at CVODE's roots, or after every RK4 step);
         and settings: the options the run used (None where the solver chose: max_step unbounded,
         init_step estimated).

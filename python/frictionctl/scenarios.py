@@ -169,11 +169,11 @@ def run(name: Any, *, t_end: Optional[float] = None, integrator: Optional[str] =
         ``"band"`` (default: stiction by the Karnopp band), ``"events"`` (stick and slide phases
         tracked exactly by root finding) or ``"band-events"`` (the Karnopp band's own phases by root
         finding: the same law as ``"band"``, without stepping across its jumps); the events need
-        CVODE, DOP853, DOPRI5 or RODAS4, a continuous controller and Coulomb stiction.
+        CVODE, DOP853, DOPRI5 or RODAS, a continuous controller and Coulomb stiction.
         ``saturation``: ``"switch"`` (default: the actuator limits and the anti-windup act by the
         sign of ``u_unsat - limit``) or ``"events"`` (the limit crossings located by root finding,
         and a state that both sides push onto a limit slides along it, Filippov's solution;
-        continuous controller, CVODE, DOP853, DOPRI5 or RODAS4). See docs/control.md.
+        continuous controller, CVODE, DOP853, DOPRI5 or RODAS). See docs/control.md.
     atol_states : dict, optional
         Absolute tolerances of named plant states (the trace's state columns), used as given in
         place of ``atol``, e.g. ``{"x2": 1e-6}``; cvode, dop853, dopri5 and rodas4 only. The tolerances a run used

@@ -15,6 +15,7 @@
 #include "frictionctl/integrate/dop853.hpp"
 #include "frictionctl/integrate/dop853_failure.hpp"
 #include "frictionctl/integrate/dopri5.hpp"
+#include "frictionctl/integrate/rodas4.hpp"
 #include "frictionctl/io/params_io.hpp"
 #include "plant_binding.hpp"
 
@@ -123,6 +124,35 @@ struct SignalRef {  // the system keeps references: Signals hold Python objects 
   double operator()(double t, const State& x) const { return (*s)(t, x); }
 };
 
+/// RODAS's system: a PlantSystem's right-hand side and its Jacobian, the plant's analytic one or
+/// (an input that reads x) forward differences of the whole right-hand side, counted in *rhs.
+template <typename Sys>
+struct JacobianOf {
+  using State = typename Sys::State;
+  Sys* sys;
+  bool analytic;
+  long* rhs;
+  void operator()(double t, const State& x, State& dx) { (*sys)(t, x, dx); }
+  template <typename Matrix>
+  void jacobian(double t, const State& x, Matrix& J) {
+    if (analytic) {
+      sys->jacobian(t, x, J);
+      return;
+    }
+    const double srur = std::sqrt(std::numeric_limits<double>::epsilon());
+    State f0(x), f1(x), xp(x);
+    (*sys)(t, x, f0);
+    for (Eigen::Index j = 0; j < x.size(); ++j) {
+      const double h = srur * std::max(std::abs(x(j)), 1.0);
+      xp = x;
+      xp(j) += h;
+      (*sys)(t, xp, f1);
+      J.col(j) = (f1 - f0) / h;
+    }
+    *rhs += 1 + x.size();
+  }
+};
+
 /// Ctrl-C between output times: a run on C++-only inputs calls no Python code that would see it.
 void check_signals() {
   if (PyErr_CheckSignals() != 0) throw py::error_already_set();
@@ -206,8 +236,8 @@ py::tuple run(const Plant& plant, const Request& r) {
     stats["nonlin_conv_fails"] = s.nonlin_conv_fails;
     stats["last_step"] = s.last_step;
     stats["last_order"] = s.last_order;
-  } else if (r.method == "dop853" || r.method == "dopri5") {
-    // Adaptive explicit steps (DOP853 or DOPRI5), never past t[-1]; outputs from the dense output.
+  } else if (r.method == "dop853" || r.method == "dopri5" || r.method == "rodas4") {
+    // Adaptive one-step methods (DOP853, DOPRI5 or RODAS), never past t[-1]; outputs from the dense output.
     // GMS's element modes are settled after every step, once the outputs it covers are written.
     State atol(x0);
     if (!r.opt.atol_vec.empty()) {
@@ -244,7 +274,9 @@ py::tuple run(const Plant& plant, const Request& r) {
           const fc::Dop853Status st = ode.step(r.t.back());
           if (st != fc::Dop853Status::ok) {
             throw fc::CvodeError(fc::dop853_failure(st, ode, r.t[k], r.opt.max_steps, "method='cvode'"), ode.t(), 0,
-                                 r.method == "dop853" ? "DOP853_FAILED" : "DOPRI5_FAILED");
+                                 r.method == "dop853"   ? "DOP853_FAILED"
+                                 : r.method == "dopri5" ? "DOPRI5_FAILED"
+                                                        : "RODAS4_FAILED");
           }
           if (ode.t() < r.t[k]) settle();
         }
@@ -264,6 +296,26 @@ py::tuple run(const Plant& plant, const Request& r) {
     if (r.method == "dop853") {
       fc::Dop853<decltype(f), State> ode(f, r.t.front(), x0, atol, o);
       run(ode);
+    } else if (r.method == "rodas4") {
+      // The plant's Jacobian as for CVODE ('auto': analytic unless an input is a callable that may
+      // read x), else forward differences of the whole right-hand side.
+      const bool analytic =
+          r.jacobian == "analytic" || (r.jacobian == "auto" && !r.u.depends_on_state() && !r.d.depends_on_state());
+      long jac_rhs = 0;
+      JacobianOf<decltype(sys)> js{&sys, analytic, &jac_rhs};
+      fc::Rodas4Options<double> o4;
+      o4.rtol = o.rtol;
+      o4.max_step = o.max_step;
+      o4.max_steps = o.max_steps;
+      o4.guess_first_step = o.guess_first_step;
+      o4.first_step = o.first_step;
+      fc::Rodas4<decltype(js), State> ode(js, r.t.front(), x0, atol, o4);
+      run(ode);
+      stats["jacobian"] = analytic ? "analytic" : "difference-quotient";
+      stats["jac_evals"] = ode.stats().jac_evals;
+      stats["decompositions"] = ode.stats().decompositions;
+      stats["jac_rhs_evals"] = jac_rhs;
+      stats["total_rhs_evals"] = ode.stats().rhs_evals + jac_rhs;
     } else {
       fc::Dopri5Options<double> o5;
       static_cast<fc::Dop853Options<double>&>(o5) = o;
@@ -345,8 +397,8 @@ void bind_integrate(py::module_& m) {
           if (!std::isfinite(r.t[k])) throw py::value_error("t contains non-finite values");
           if (k > 0 && !(r.t[k] > r.t[k - 1])) throw py::value_error("t must be strictly increasing");
         }
-        if (method != "cvode" && method != "rk4" && method != "dop853" && method != "dopri5")
-          throw py::value_error("method = '" + method + "': must be 'cvode', 'dop853', 'dopri5' or 'rk4'");
+        if (method != "cvode" && method != "rk4" && method != "dop853" && method != "dopri5" && method != "rodas4")
+          throw py::value_error("method = '" + method + "': must be 'cvode', 'dop853', 'dopri5', 'rodas4' or 'rk4'");
         const bool adaptive = method != "rk4";
         // An option the method does not use is refused, never ignored; None takes the method's default.
         auto refuse_unless = [&method](const py::object& v, bool used, const char* name, const char* users) {
@@ -354,12 +406,12 @@ void bind_integrate(py::module_& m) {
             throw py::value_error(std::string(name) + " applies to method = " + users + " only, not method = '" +
                                   method + "'; drop it");
         };
-        refuse_unless(rtol, adaptive, "rtol", "'cvode', 'dop853' or 'dopri5' (rk4 has no tolerances)");
-        refuse_unless(atol, adaptive, "atol", "'cvode', 'dop853' or 'dopri5' (rk4 has no tolerances)");
-        refuse_unless(max_steps, adaptive, "max_steps", "'cvode', 'dop853' or 'dopri5'");
-        refuse_unless(init_step, adaptive, "init_step", "'cvode', 'dop853' or 'dopri5'");
+        refuse_unless(rtol, adaptive, "rtol", "'cvode', 'dop853', 'dopri5' or 'rodas4' (rk4 has no tolerances)");
+        refuse_unless(atol, adaptive, "atol", "'cvode', 'dop853', 'dopri5' or 'rodas4' (rk4 has no tolerances)");
+        refuse_unless(max_steps, adaptive, "max_steps", "'cvode', 'dop853', 'dopri5' or 'rodas4'");
+        refuse_unless(init_step, adaptive, "init_step", "'cvode', 'dop853', 'dopri5' or 'rodas4'");
         refuse_unless(lmm, method == "cvode", "lmm", "'cvode'");
-        refuse_unless(jacobian, method == "cvode", "jacobian", "'cvode'");
+        refuse_unless(jacobian, method == "cvode" || method == "rodas4", "jacobian", "'cvode' or 'rodas4'");
         refuse_unless(kernels, method == "cvode", "kernels", "'cvode'");
         refuse_unless(jac_eval_frequency, method == "cvode", "jac_eval_frequency", "'cvode'");
         auto number = [](const py::object& v, const char* name) {
@@ -479,6 +531,7 @@ void bind_integrate(py::module_& m) {
           used["kernels"] = kernels_s;
           used["jac_eval_frequency"] = r.opt.jac_eval_frequency;
         }
+        if (method == "rodas4") used["jacobian"] = jac_s;
         py::tuple out = visit_plant(plant, [&r](const auto& p) -> py::object { return run(p, r); });
         out[2].cast<py::dict>()["settings"] = used;
         return out;
@@ -501,27 +554,29 @@ t : array_like, shape (nt,)
 u, d : float, array_like of shape (nt,), or callable, default 0
     Input and disturbance: a constant, samples aligned with t (linearly interpolated), or a
     callable f(t, x) -> float (called from the solver, so slower).
-method : {'cvode', 'dop853', 'dopri5', 'rk4'}, default 'cvode'
+method : {'cvode', 'dop853', 'dopri5', 'rodas4', 'rk4'}, default 'cvode'
     CVODE (variable step, BDF or Adams with dense Newton), DOP853 or DOPRI5 (adaptive explicit
-    order 8 or 5 with dense output, for non-stiff plants; a stiff one stops with "became stiff")
-    or classical fixed-step RK4.
+    order 8 or 5 with dense output, for non-stiff plants; a stiff one stops with "became stiff"),
+    RODAS (the Rosenbrock method of order 4, L-stable, for stiff plants; one LU a step, no Newton
+    iteration) or classical fixed-step RK4.
 rtol : float or None, default None (1e-6)
-    CVODE's, DOP853's and DOPRI5's relative tolerance, in [0, 1). Refused with 'rk4'.
+    The adaptive methods' relative tolerance, in [0, 1). Refused with 'rk4'.
 atol : float, array_like of shape (nx,) or None, default None (1e-9)
-    CVODE's, DOP853's and DOPRI5's absolute tolerance, a number > 0 or one per state. Refused with 'rk4'.
+    The adaptive methods' absolute tolerance, a number > 0 or one per state. Refused with 'rk4'.
 max_step : float or None, default None
-    CVODE, DOP853, DOPRI5: largest step (None: unbounded). RK4: each output interval is split
+    CVODE, DOP853, DOPRI5, RODAS: largest step (None: unbounded). RK4: each output interval is split
     into equal steps no longer than max_step (None: one step per interval). A finite number > 0.
 max_steps : int or None, default None (100000)
-    CVODE, DOP853, DOPRI5: internal steps allowed between two output times (>= 1). Refused with 'rk4'.
+    CVODE, DOP853, DOPRI5, RODAS: internal steps allowed between two output times (>= 1). Refused with 'rk4'.
 lmm : {'bdf', 'adams'} or None, default None ('bdf')
     CVODE's linear multistep method. CVODE only.
 jacobian : {'auto', 'analytic', 'dq'} or None, default None ('auto')
-    The plant's analytic Jacobian, or CVODE's difference quotients. 'auto' uses the analytic one
-    unless u or d is a callable (which may depend on x). CVODE only.
+    The plant's analytic Jacobian, or difference quotients (CVODE's own; for RODAS forward
+    differences of the right-hand side). 'auto' uses the analytic one unless u or d is a callable
+    (which may depend on x). CVODE and RODAS only.
 init_step : float or None, default None
     The first step (also after a restart of a friction model's modes), > 0; None lets the solver
-    estimate it (CVODE's own estimate, Hairer's for DOP853 and DOPRI5). Refused with 'rk4'.
+    estimate it (CVODE's own estimate, Hairer's for DOP853, DOPRI5 and RODAS). Refused with 'rk4'.
 kernels : {'eigen', 'sundials'} or None, default None ('eigen')
     CVODE's vector arithmetic and dense LU: Eigen code compiled with frictionctl, or the linked
     SUNDIALS library's own (same equations; differs by rounding, slower with Debian's build).
@@ -540,7 +595,9 @@ x : ndarray, shape (nt, nx)
 stats : dict
     Solver statistics: steps, rhs_evals, lin_rhs_evals (RHS calls for difference-quotient
     Jacobians), total_rhs_evals, jac_evals, lin_setups, err_test_fails, nonlin_iters,
-    nonlin_conv_fails, last_step, last_order, method, jacobian; with a Gms friction model also
+    nonlin_conv_fails, last_step, last_order, method, jacobian (DOP853, DOPRI5: steps, accepted,
+    rejected, rhs_evals; RODAS adds jac_evals, decompositions, jacobian and jac_rhs_evals, the
+    calls of its difference Jacobian); with a Gms friction model also
     friction_mode_switches (its element modes switch at CVODE's roots, or after every RK4 step);
     and settings: the options the run used (None where the solver chose: max_step unbounded,
     init_step estimated).

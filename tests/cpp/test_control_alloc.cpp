@@ -14,6 +14,7 @@
 #include "frictionctl/plants/body_friction.hpp"
 #include "frictionctl/plants/coulomb_mass.hpp"
 #include "frictionctl/plants/induction_motor.hpp"
+#include "frictionctl/integrate/rodas4.hpp"
 
 namespace {
 std::atomic<long> g_allocations{0};
@@ -185,6 +186,61 @@ TEST_CASE("friction: elasto-plastic, Maxwell-slip and GMS steps on the plants al
       fc::settle_friction_modes(m4, x);
     }
     sink += static_cast<double>(x.sum());
+  }
+  const long used = g_allocations.load() - start;
+  CHECK(std::isfinite(sink));
+  CHECK(used == 0);
+}
+
+namespace {
+// The motor's stiff plant with its input held, as between two samples: RODAS's system.
+struct HeldMotor {
+  using Plant = fc::InductionMotor<double, fc::LuGre<double>>;
+  Plant p;
+  void operator()(double, const Plant::State& x, Plant::State& dx) const noexcept { p.deriv(x, 6.0, 0.8, dx); }
+  void jacobian(double, const Plant::State& x, Eigen::Matrix<double, 4, 4>& J) const noexcept {
+    p.jacobian(x, 6.0, 0.8, J);
+  }
+};
+}  // namespace
+
+TEST_CASE("integrate: RODAS steps and restarts allocate nothing, fixed-size and fixed-capacity" *
+          doctest::skip(!FC_ALLOC_COUNTING)) {
+  using X = HeldMotor::Plant::State;
+  const HeldMotor sys{};
+  X atol = X::Constant(1e-9);
+  atol(3) = 1e-14;
+  fc::Rodas4Options<double> o;
+  fc::Rodas4<HeldMotor, X> ros(sys, 0.0, sys.p.initial_state(), atol, o);
+  // the same plant in a runtime-sized state of fixed capacity (the loop runner's kind)
+  using VC = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 8, 1>;
+  using MC = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 8, 8>;
+  struct HeldDyn {
+    const HeldMotor* m;
+    void operator()(double t, const VC& x, VC& dx) const noexcept {
+      X xs = x, d;
+      (*m)(t, xs, d);
+      dx = d;
+    }
+    void jacobian(double t, const VC& x, MC& J) const noexcept {
+      Eigen::Matrix<double, 4, 4> j4;
+      m->jacobian(t, X(x), j4);
+      J = j4;
+    }
+  };
+  const VC x0 = sys.p.initial_state(), a0 = atol;
+  fc::Rodas4<HeldDyn, VC> rd(HeldDyn{&sys}, 0.0, x0, a0, o);
+  const long start = g_allocations.load();
+  double sink = 0.0;
+  for (int k = 1; k <= 200; ++k) {  // 0.2 s in samples of 1 ms, a restart at each
+    const double tk = 1e-3 * k;
+    X x;
+    VC xd(4);
+    REQUIRE(ros.advance(tk, tk, x) == fc::Dop853Status::ok);
+    REQUIRE(rd.advance(tk, tk, xd) == fc::Dop853Status::ok);
+    ros.reinit(tk, x);
+    rd.reinit(tk, xd);
+    sink += x(1) + xd(1);
   }
   const long used = g_allocations.load() - start;
   CHECK(std::isfinite(sink));

@@ -56,6 +56,14 @@ struct ProtheroRobinson {
   void jacobian(double, const V1&, M1& J) const noexcept { J(0, 0) = L; }
 };
 
+// y' = -y + sin 5t, y(0) = 0: y = (5 e^-t + sin 5t - 5 cos 5t) / 26. Forced in t, not stiff: the
+// stage times alpha_i and the df/dt weights gamma_i enter the order.
+struct Forced {
+  void operator()(double t, const V1& y, V1& dy) const noexcept { dy(0) = -y(0) + std::sin(5.0 * t); }
+  void jacobian(double, const V1&, M1& J) const noexcept { J(0, 0) = -1.0; }
+  static double exact(double t) { return (5.0 * std::exp(-t) + std::sin(5.0 * t) - 5.0 * std::cos(5.0 * t)) / 26.0; }
+};
+
 Rodas4Options<double> with_tol(double rtol) {
   Rodas4Options<double> o;
   o.rtol = rtol;
@@ -84,6 +92,39 @@ TEST_CASE("rodas4: order 4 for the steps, order 3 for the dense output") {
   CHECK(std::log2(e1 / e2) == doctest::Approx(4.0).epsilon(0.06));
   // the dense output's own error is O(h^4) locally (order 3)
   CHECK(std::log2(m1 / m2) > 3.5);
+}
+
+TEST_CASE("rodas4: order 4 on a problem forced in t (the stage times and the df/dt terms)") {
+  auto run = [](double h) {
+    auto o = with_tol(1.0);
+    o.max_step = h;
+    Rodas4<Forced, V1> s(Forced{}, 0.0, V1(0.0), V1::Constant(1.0), o);
+    V1 y;
+    REQUIRE(s.advance(2.0, 2.0, y) == Dop853Status::ok);
+    CHECK(s.stats().rejected == 0);
+    return std::abs(y(0) - Forced::exact(2.0));
+  };
+  CHECK(std::log2(run(0.05) / run(0.025)) == doctest::Approx(4.0).epsilon(0.08));
+}
+
+TEST_CASE("rodas4: max_step bounds every step, and a step grows at most 6-fold") {
+  auto o = with_tol(1e-3);
+  o.max_step = 0.3;
+  o.guess_first_step = false;
+  o.first_step = 1e-6;  // far below what the tolerance allows: the step grows at the limit
+  Rodas4<Oscillator, V2> s(Oscillator{}, 0.0, V2(1.0, 0.0), V2::Constant(1e-3), o);
+  double h_prev = 0.0, longest = 0.0, most_growth = 0.0;
+  while (s.t() < 20.0) {
+    REQUIRE(s.step(20.0) == Dop853Status::ok);
+    const double h = s.t() - s.t_old();
+    longest = std::max(longest, h);
+    if (h_prev > 0.0) most_growth = std::max(most_growth, h / h_prev);
+    h_prev = h;
+  }
+  CHECK(longest <= 0.3 * (1.0 + 1e-12));
+  CHECK(longest > 0.29);  // the bound is what limits the steps here
+  CHECK(most_growth <= 6.0 * (1.0 + 1e-12));
+  CHECK(most_growth > 5.99);
 }
 
 TEST_CASE("rodas4: the global error follows the tolerance on the harmonic oscillator") {
@@ -125,7 +166,8 @@ TEST_CASE("rodas4: a stiff linear system (stiffness ratio 1e6) against its matri
 
 TEST_CASE("rodas4: Prothero-Robinson (stiff, forced in t) at the tolerance, and its cost") {
   for (double tol : {1e-4, 1e-6, 1e-8}) {
-    Rodas4<ProtheroRobinson, V1> s(ProtheroRobinson{}, 0.0, V1(1.0), V1::Constant(tol), with_tol(tol));
+    // from y = 2, off the solution cos t: a transient of time constant 1e-6 first
+    Rodas4<ProtheroRobinson, V1> s(ProtheroRobinson{}, 0.0, V1(2.0), V1::Constant(tol), with_tol(tol));
     double err = 0.0;
     V1 y;
     // Steps end on the outputs: here the error estimate sees only the stiff component, which a
@@ -195,6 +237,15 @@ TEST_CASE("rodas4: a non-finite right-hand side and a blow-up end with a status"
   CAPTURE(std::string(frictionctl::to_string(st)));
   CHECK(st == Dop853Status::non_finite);
   CHECK(s.t() <= 0.5);
+
+  // a Jacobian that is not finite does not depend on the step: the step ends at once
+  struct BadJacobian {
+    void operator()(double, const V1& y, V1& dy) const noexcept { dy(0) = -y(0); }
+    void jacobian(double, const V1&, M1& J) const noexcept { J(0, 0) = std::nan(""); }
+  };
+  Rodas4<BadJacobian, V1> bj(BadJacobian{}, 0.0, V1(1.0), V1::Constant(1e-8), with_tol(1e-8));
+  CHECK(bj.step(1.0) == Dop853Status::non_finite);
+  CHECK(bj.stats().decompositions == 0);
 
   struct Blowup {
     void operator()(double, const V1& y, V1& dy) const noexcept { dy(0) = y(0) * y(0); }
@@ -267,4 +318,23 @@ TEST_CASE("rodas4: a runtime-sized state with a fixed capacity, and float") {
   F2 xf = F2::Zero();
   REQUIRE(sf.advance(2.0f, 2.0f, xf) == Dop853Status::ok);
   CHECK(std::hypot(xf(0) - std::cos(2.0f), xf(1) + std::sin(2.0f)) < 1e-3f);
+
+  // float on a problem forced in t (df/dt by a difference in float), at several output times
+  using F1 = frictionctl::Vec<float, 1>;
+  using FM1 = Eigen::Matrix<float, 1, 1>;
+  struct ForcedF {
+    void operator()(float t, const F1& y, F1& dy) const noexcept { dy(0) = -y(0) + std::sin(5.0f * t); }
+    void jacobian(float, const F1&, FM1& J) const noexcept { J(0, 0) = -1.0f; }
+  };
+  Rodas4Options<float> o1;
+  o1.rtol = 1e-4f;
+  Rodas4<ForcedF, F1> s1(ForcedF{}, 0.0f, F1(0.0f), F1::Constant(1e-5f), o1);
+  F1 y1;
+  double err = 0.0;
+  for (int k = 1; k <= 20; ++k) {
+    const float t = 0.25f * static_cast<float>(k);
+    REQUIRE(s1.advance(t, 5.0f, y1) == Dop853Status::ok);
+    err = std::max(err, std::abs(static_cast<double>(y1(0)) - Forced::exact(static_cast<double>(t))));
+  }
+  CHECK(err < 1e-3);
 }

@@ -73,12 +73,14 @@ int main() {
   frictionctl::Rodas4Options<S> ro;
   ro.rtol = 1e-4f;
   R ros(Held{&plant}, S(0), plant.initial_state(), xa, ro);
-  Plant::State xr;
-  if (ros.advance(S(0.5), S(0.5), xr) != frictionctl::Dop853Status::ok) return 4;
-  Plant::State xk = plant.initial_state();
+  Plant::State xr, xk = plant.initial_state();
   const Held held{&plant};
-  frictionctl::rk4_integrate(held, S(0), S(0.5), xk, 500000);
-  for (int i = 0; i < 3; ++i)
-    if (!(std::abs(xr(i) - xk(i)) <= 1e-3f * (1.0f + std::abs(xk(i))))) return 5;
+  for (int k = 1; k <= 10; ++k) {  // compared every 0.05 s
+    const S t0 = 0.05f * static_cast<S>(k - 1), t1 = 0.05f * static_cast<S>(k);
+    if (ros.advance(t1, S(0.5), xr) != frictionctl::Dop853Status::ok) return 4;
+    frictionctl::rk4_integrate(held, t0, t1, xk, 50000);
+    for (int i = 0; i < 3; ++i)
+      if (!(std::abs(xr(i) - xk(i)) <= 1e-3f * (1.0f + std::abs(xk(i))))) return 5;
+  }
   return 0;
 }

@@ -86,7 +86,7 @@ def test_sampled_peer_trace_is_ours():
     # induction-motor-encoder: the numba sample loop (encoder, differentiator, the cascade's Euler
     # step, zero-order hold) with RK4 between samples reproduces fc.run's sampled RK4 run row by
     # row (the same arithmetic: to the last bit on this machine), the measured channels and the
-    # held input included; and with LSODA between samples it follows CVODE at tight tolerances
+    # held input included; and with LSODA between samples it follows our run (the preset's RODAS) at tight tolerances
     # (before t = 2 no encoder count differs there; a count that differs, where the angle lies
     # within the solvers' difference of a half count, moves the loop by counts, as a tighter run
     # of ours does: see bench/peers.py's docstring)

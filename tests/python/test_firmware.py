@@ -137,11 +137,11 @@ def test_implicit_twisting_settles_where_the_explicit_one_switches():
 
 def test_encoder_preset_claims():
     c = D.encoder()
-    assert c["speed error"] < 0.35 and c["peak speed"] == pytest.approx(7.1, abs=0.05)
+    assert c["speed error"] < 0.34 and c["peak speed"] == pytest.approx(7.1, abs=0.05)
     assert c["max |e|"] == pytest.approx(0.0402, abs=5e-5) and c["exact max |e|"] == pytest.approx(0.0407, abs=5e-5)
     assert c["chattering"] == pytest.approx(74, abs=0.5) and c["exact chattering"] == pytest.approx(8.6, abs=0.05)
     assert c["angle reading error / half count"] <= 1.0 + 1e-9   # the encoder rounds to the nearest count
-    for text in ("within 0.35 rad/s of the speed, whose peak is 7.1 rad/s", "max |e| = 0.0402, against 0.0407",
+    for text in ("within 0.34 rad/s of the speed, whose peak is 7.1 rad/s", "max |e| = 0.0402, against 0.0407",
                  "chattering is 74 /s against 8.6 /s"):
         assert text in " ".join(DOC.split()), text
 

@@ -123,7 +123,7 @@ def test_rk4_blow_up_is_an_error_not_garbage():
 @pytest.mark.parametrize(
     "kwargs, message",
     [
-        (dict(method="euler"), "method = 'euler': must be 'cvode', 'dop853', 'dopri5' or 'rk4'"),
+        (dict(method="euler"), "method = 'euler': must be 'cvode', 'dop853', 'dopri5', 'rodas4' or 'rk4'"),
         (dict(lmm="rk"), "lmm = 'rk': must be 'bdf' or 'adams'"),
         (dict(jacobian="yes"), "jacobian = 'yes'"),
         (dict(rtol=-1.0), r"rtol = -1: must be in \[0, 1\)"),
@@ -198,6 +198,31 @@ def test_dopri5_matches_the_exact_solution_and_reports_its_work():
     with pytest.raises(fc.IntegrationError, match=r"dopri5: the system became stiff at t = .*> 3\.25 .*"
                                                   r"use method='cvode'"):
         fc.integrate(fc.InductionMotor(), None, np.linspace(0, 1, 11), u=6.0, d=0.8, method="dopri5")
+
+
+def test_rodas4_matches_the_exact_solution_and_refuses_cvodes_own_options():
+    t = np.linspace(0, 5, 11)
+    res = fc.integrate(decay_plant(), None, t, method="rodas4", rtol=1e-10, atol=1e-12)
+    np.testing.assert_allclose(res.y, exact_decay(t), atol=1e-9)
+    st = res.stats
+    assert st["method"] == "rodas4" and st["jacobian"] == "analytic" and st["jac_evals"] == st["accepted"] >= 1
+    for opt in (dict(lmm="adams"), dict(kernels="eigen"), dict(jac_eval_frequency=5)):
+        with pytest.raises(ValueError, match=rf"^{next(iter(opt))} applies to method = 'cvode' only, not method = "
+                                             r"'rodas4'; drop it$"):
+            fc.integrate(decay_plant(), None, t, method="rodas4", **opt)
+    with pytest.raises(ValueError, match=r"^jacobian applies to method = 'cvode' or 'rodas4' only, not method = 'rk4'"):
+        fc.integrate(decay_plant(), None, t, method="rk4", jacobian="dq")
+
+
+def test_rodas4_with_a_state_feedback_input_takes_a_difference_jacobian():
+    # u = -x1 on the decay plant: x1'' + k x1' + x1 = 0, against scipy's DOP853 at tight tolerances
+    from scipy.integrate import solve_ivp
+    t = np.linspace(0, 10, 101)
+    res = fc.integrate(decay_plant(), None, t, u=0.0, d=lambda tt, x: -x[0], method="rodas4", rtol=1e-9, atol=1e-12)
+    ref = solve_ivp(lambda tt, y: [y[1], -0.4 * y[1] - y[0]], (0, 10), [0.0, 1.0], method="DOP853", t_eval=t,
+                    rtol=1e-12, atol=1e-14)
+    np.testing.assert_allclose(res.y, ref.y, atol=1e-7)
+    assert res.stats["jacobian"] == "difference-quotient" and res.stats["jac_rhs_evals"] == 3 * res.stats["jac_evals"]
 
 
 def test_dop853_on_the_stiff_motor_says_so():

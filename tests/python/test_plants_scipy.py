@@ -96,6 +96,26 @@ def test_open_loop_motor_stiff_lugre_matches_radau(jacobian):
     assert (stats["lin_rhs_evals"] == 0) == (jacobian == "analytic")
 
 
+@pytest.mark.parametrize("jacobian", ["analytic", "dq"])
+def test_open_loop_motor_under_rodas4_matches_radau(jacobian):
+    # RODAS (fc.integrate(method="rodas4")) on the same stiff run, with the plant's Jacobian or
+    # forward differences of the right-hand side
+    motor = fc.InductionMotor(friction=fc.LuGre(sigma0=1e5))
+    t = np.linspace(0.0, 4.0, 401)
+    u = lambda tt: 6.0 * np.sin(np.pi * tt)
+    res = fc.integrate(motor, None, t, u=lambda tt, xx: u(tt), d=0.3, method="rodas4", rtol=RTOL, atol=ATOL,
+                       jacobian=jacobian)
+    ref = radau(motor_rhs(motor.params, motor.friction.params), motor.initial_state(), t, u, lambda tt: 0.3)
+    assert assert_close_by_state(res.y.T, ref).max() < BOUND
+    st = res.stats
+    assert st["method"] == "rodas4" and st["jacobian"] == ("analytic" if jacobian == "analytic" else "difference-quotient")
+    assert (st["jac_rhs_evals"] == 0) == (jacobian == "analytic")
+    assert st["jac_evals"] == st["accepted"] and st["decompositions"] == st["steps"]
+    assert st["total_rhs_evals"] == st["rhs_evals"] + st["jac_rhs_evals"]
+    assert st["jac_rhs_evals"] in (0, 5 * st["jac_evals"])  # f at x and at one shift per state (4 states)
+    assert res.stats["settings"]["jacobian"] == jacobian
+
+
 def test_coulomb_mass_matches_the_piecewise_harmonic_solution_and_radau():
     # m = alpha = 1, Fc = 1, Fs = 1.5, u = 5 from rest: slides about x = u - Fc = 4 with
     # amplitude 4 until t = pi (x = 8, |f_applied| = 3 > Fs: it turns and slides on), then about
@@ -105,6 +125,8 @@ def test_coulomb_mass_matches_the_piecewise_harmonic_solution_and_radau():
     x = fc.integrate(mass, None, t, u=5.0, rtol=RTOL, atol=ATOL).y.T
     exact = np.where(t <= np.pi, 4 - 4 * np.cos(t), 6 - 2 * np.cos(t))
     np.testing.assert_allclose(x[:, 0], exact, atol=1e-6)
+    xr = fc.integrate(mass, None, t, u=5.0, method="rodas4", rtol=RTOL, atol=ATOL).y.T
+    np.testing.assert_allclose(xr[:, 0], exact, atol=1e-6)
     ref = radau(mass_rhs(mass.params, mass.friction.params), mass.initial_state(), t, lambda tt: 5.0, lambda tt: 0.0)
     assert_close_by_state(x, ref)
 

@@ -58,7 +58,7 @@ def test_rodas4_reads_the_tight_runs_counts_longer_than_cvode(encoder_runs):
     assert t_cv7 == pytest.approx(6.083, abs=0.01)
     assert dev_ros < 3e-7 and dev_cv < 3e-7 and dev_cv7 < 3e-7
     # and with a sixth of CVODE's steps: fewer than 2 a sample against CVODE's 11
-    assert r["preset"].solver["steps"] == pytest.approx(180468, rel=0.02)
+    assert r["preset"].solver["steps"] == pytest.approx(180823, rel=0.02)
     assert r["cvode"].solver["steps"] == pytest.approx(1139370, rel=0.02)
     assert r["preset"].solver["steps"] < 2 * 100000 < 11 * 100000 < r["cvode"].solver["steps"]
 
@@ -69,10 +69,10 @@ def test_rodas4_reads_the_tight_runs_counts_longer_than_cvode(encoder_runs):
 # actuator limits (maglev) are the tight run's, within the bound on their times given last (CVODE at
 # the preset's tolerances: 4.6e-6, 1.2e-5 and 3.2e-5 s)
 @pytest.mark.parametrize("name, opts, bound, measured, t_cvode", [
-    ("coulomb-mass", {}, 2e-7, (4.8e-8, 3.5e-6, 13300, 13406), None),
-    ("coulomb-mass", {"stick_slip": "events"}, 5e-7, (1.2e-7, 2.3e-6, 11590, 11856), 4.6e-6),
-    ("coulomb-mass", {"stick_slip": "band-events"}, 1e-7, (1.3e-8, 2.6e-6, 11643, 12009), 1.2e-5),
-    ("maglev", {}, 1e-6, (4.9e-7, 3.1e-6, 21986, 23437), 3.2e-5),
+    ("coulomb-mass", {}, 2e-7, (4.8e-8, 3.5e-6, 12792, 13406), None),
+    ("coulomb-mass", {"stick_slip": "events"}, 5e-7, (1.2e-7, 2.3e-6, 10990, 11856), 4.6e-6),
+    ("coulomb-mass", {"stick_slip": "band-events"}, 1e-7, (1.9e-8, 2.6e-6, 11143, 12009), 1.2e-5),
+    ("maglev", {}, 1e-6, (4.4e-7, 3.1e-6, 21975, 23437), 3.2e-5),
 ])
 def test_rodas4_continuous_runs_against_a_tight_cvode_run(name, opts, bound, measured, t_cvode):
     tight = fc.run(name, integrator="cvode", rtol=1e-10, atol=1e-12, **opts)
@@ -88,34 +88,38 @@ def test_rodas4_continuous_runs_against_a_tight_cvode_run(name, opts, bound, mea
     # what a step costs: about 7 right-hand sides under RODAS, about 1.2 under CVODE
     assert 6.5 < ros.solver["rhs_evals"] / ros.solver["steps"] < 7.5
     assert 1.1 < cv.solver["rhs_evals"] / cv.solver["steps"] < 1.3
-    for key in ("stick_slip", "saturation"):
-        if key in tight.solver:
-            b = tight.solver[key]["log"]
-            dt = {}
-            for label, run in (("rodas4", ros), ("cvode", cv)):
-                a = run.solver[key]["log"]
-                assert [m for _, m in a] == [m for _, m in b]
-                dt[label] = max(abs(ta - tb) for (ta, _), (tb, _) in zip(a, b))
-            assert dt["rodas4"] < 1e-6 and dt["cvode"] == pytest.approx(t_cvode, rel=0.3)
+    keys = [k for k in ("stick_slip", "saturation") if k in tight.solver]
+    assert len(keys) == (0 if t_cvode is None else 1)  # the located transitions are there to compare
+    for key in keys:
+        b = tight.solver[key]["log"]
+        dt = {}
+        for label, run in (("rodas4", ros), ("cvode", cv)):
+            a = run.solver[key]["log"]
+            assert [m for _, m in a] == [m for _, m in b]
+            dt[label] = max(abs(ta - tb) for (ta, _), (tb, _) in zip(a, b))
+        assert dt["rodas4"] < 1e-6 and dt["cvode"] == pytest.approx(t_cvode, rel=0.3)
 
 
 def test_rodas4_on_the_continuous_motor_pays_for_the_sliding_laws_roots():
     # The IHOSMC's sig(e)^(1/p) has an unbounded slope where a loop error crosses 0, and the closed
     # loop keeps crossing there; a Rosenbrock method builds the Jacobian into its formula and loses
     # its order at such points (CVODE's Newton iteration does not). The steps grow with the root's
-    # order: p = 1.01 (nearly linear), 1.5, the preset's 2, 3.
+    # order: p = 1.01 (nearly linear), the preset's 2, and 3.
     steps = {}
     for p in (1.01, 2.0, 3.0):
         ros = fc.run("induction-motor", integrator="rodas4", **{"controller.p": p})
         cv = fc.run("induction-motor", **{"controller.p": p})
         steps[p] = (ros.solver["steps"], cv.solver["steps"])
-    assert steps[1.01][0] == pytest.approx(39408, rel=0.02) and steps[1.01][1] == pytest.approx(24739, rel=0.02)
-    assert steps[2.0][0] == pytest.approx(172948, rel=0.02) and steps[2.0][1] == pytest.approx(26897, rel=0.02)
-    assert steps[3.0][0] == pytest.approx(607086, rel=0.02) and steps[3.0][1] == pytest.approx(39659, rel=0.02)
-    # still within the solver's own error of a tight run
+    assert steps[1.01][0] == pytest.approx(35112, rel=0.02) and steps[1.01][1] == pytest.approx(24739, rel=0.02)
+    assert steps[2.0][0] == pytest.approx(82476, rel=0.02) and steps[2.0][1] == pytest.approx(26897, rel=0.02)
+    assert steps[3.0][0] == pytest.approx(263538, rel=0.02) and steps[3.0][1] == pytest.approx(39659, rel=0.02)
+    # and closer to a tight run than CVODE (1.2e-6, docs/benchmarks.md)
     tight = fc.run("induction-motor", rtol=1e-10, atol=1e-13)
+    scale = np.max(np.abs(tight.x1))
     ros = fc.run("induction-motor", integrator="rodas4")
-    assert np.max(np.abs(ros.x1 - tight.x1)) / np.max(np.abs(tight.x1)) < 2e-6
+    cv = fc.run("induction-motor")
+    assert np.max(np.abs(ros.x1 - tight.x1)) / scale == pytest.approx(1.6e-8, rel=0.3)
+    assert np.max(np.abs(cv.x1 - tight.x1)) / scale == pytest.approx(1.2e-6, rel=0.3)
 
 
 @pytest.mark.parametrize("opts, message", [
@@ -139,3 +143,32 @@ def test_the_cli_runs_rodas4_and_records_it(cli, tmp_path):
                        str(tmp_path / "e.csv"))
     assert code == 0, err
     assert json.loads((tmp_path / "e.json").read_text())["solver"]["integrator"] == "cvode"
+
+
+@pytest.mark.parametrize("model", ["lugre", "elasto-plastic", "maxwell-slip", "gms"])
+def test_rodas4_with_friction_states_against_a_tight_cvode_run(model):
+    # the stiff bristle and element states (the elements' modes settled after every step, as under
+    # DOP853), on the coulomb-mass loop over 20 s, against CVODE at rtol 1e-10: RODAS at the
+    # preset's tolerances is closer than CVODE at the same tolerances, and within 1e-3
+    kw = {"friction.model": model, "t_end": 20.0}
+    tight = fc.run("coulomb-mass", integrator="cvode", rtol=1e-10, atol=1e-12, **kw)
+    scale = np.max(np.abs(tight.x1))
+    e_ros = np.max(np.abs(fc.run("coulomb-mass", integrator="rodas4", **kw).x1 - tight.x1)) / scale
+    e_cv = np.max(np.abs(fc.run("coulomb-mass", integrator="cvode", **kw).x1 - tight.x1)) / scale
+    assert e_ros < e_cv and e_ros < 1e-3
+
+
+def test_a_sweep_runs_rodas4_rows_equal_to_fc_run():
+    df = fc.sweep(ENC, grid={"plant.J": [0.01, 0.012]}, t_end=3.0, jobs=2)
+    assert (df.status == "ok").all()
+    for J, row in zip([0.01, 0.012], df.itertuples()):
+        tr = fc.run(ENC, t_end=3.0, **{"plant.J": J})
+        assert tr.solver["integrator"] == "rodas4"
+        assert row.max_abs_error == tr.metrics["max_abs_error"]
+
+
+def test_a_rodas4_failure_says_when_and_why_without_sending_a_stiff_solver_to_cvode():
+    with pytest.raises(fc.SolverError, match=r"^rodas4: too much work at t = [0-9.e-]+: 3 steps \(max_steps\) did not "
+                                             r"reach the next output at t = [0-9.e-]+ \(next step [0-9.e-]+\); "
+                                             r"raise max_steps$"):
+        fc.run("induction-motor", integrator="rodas4", max_steps=3)

@@ -146,12 +146,12 @@ T = np.linspace(0.0, 2.0, 21)
 
 
 @pytest.mark.parametrize("method,kw,msg", [
-    ("rk4", dict(rtol=1e-8), r"^rtol applies to method = 'cvode', 'dop853' or 'dopri5' .*only, not method = 'rk4'"),
+    ("rk4", dict(rtol=1e-8), r"^rtol applies to method = 'cvode', 'dop853', 'dopri5' or 'rodas4' .*only, not method = 'rk4'"),
     ("rk4", dict(atol=1e-8), r"^atol applies to"),
     ("rk4", dict(max_steps=10), r"^max_steps applies to"),
     ("rk4", dict(init_step=1e-3), r"^init_step applies to"),
     ("dop853", dict(lmm="adams"), r"^lmm applies to method = 'cvode' only, not method = 'dop853'"),
-    ("dopri5", dict(jacobian="dq"), r"^jacobian applies to method = 'cvode' only"),
+    ("dopri5", dict(jacobian="dq"), r"^jacobian applies to method = 'cvode' or 'rodas4' only"),
     ("dop853", dict(kernels="sundials"), r"^kernels applies to method = 'cvode' only"),
     ("rk4", dict(jac_eval_frequency=5), r"^jac_eval_frequency applies to method = 'cvode' only"),
     ("cvode", dict(init_step=0.0), r"^init_step = 0: must be a finite number > 0 \(None: the solver estimates it\)"),

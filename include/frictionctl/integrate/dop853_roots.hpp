@@ -38,7 +38,7 @@ class Dop853Roots {
     if (n_ > 0) g(t, x, lo_.data());
   }
 
-  /// After an accepted step of `ode` (a Dop853 or a Dopri5): whether a function fell to <= 0 within it.
+  /// After an accepted step of `ode` (a Dop853, a Dopri5 or a Rodas4): whether a function fell to <= 0 within it.
   /// Then t(), state() and found(i) describe the earliest crossing; the caller either restarts
   /// there (and calls start()) or carries on, calling resume() for the crossings later in the same
   /// step. Without a crossing the values at the step's end become the next step's reference.

@@ -1,6 +1,6 @@
 // A linearly implicit one-step method for stiff systems: the Rosenbrock method RODAS of order 4
-// with an embedded 3rd-order error estimate, stiffly accurate and L-stable (6 stages, 6
-// right-hand sides a step), as Hairer and Wanner give it in "Solving Ordinary Differential
+// with an embedded 3rd-order error estimate, stiffly accurate and L-stable (6 stages; 7 right-hand
+// sides a step with f at its start and df/dt), as Hairer and Wanner give it in "Solving Ordinary Differential
 // Equations II" (2nd ed., 1996), Sec. IV.7, in the transformed form of their
 // code rodas.f (no matrix-vector products with the Jacobian).
 //
@@ -16,9 +16,12 @@
 // Header-only, allocation-free for fixed-size or fixed-capacity Eigen states, exception-free when the
 // right-hand side and the Jacobian are, usable with float. The interface, statuses and statistics are
 // DOP853's and DOPRI5's (dop853.hpp, dopri5.hpp), so the loop runner drives all three alike.
-// Step-size control: safety 0.9, err^(-1/4), a new step between 0.2 and 6 times the last (0.1 after
-// two rejections in a row), no increase right after a rejection; a factorisation whose pivots are not
-// all finite and non-zero halves the step. The dense output is RODAS's own, of order 3, built from
+// Step-size control: safety 0.9, err^(-1/4), a new step between 0.2 and 6 times the last (0.1 from
+// the third rejection in a row on), no increase right after a rejection, and after a step cut short
+// to end on t_stop the step proposed before the cut (a restart there goes on with it); a
+// factorisation whose pivots are not all finite and non-zero halves the step, five times at most.
+// For states of up to 16 components Eigen's LU is unblocked; a larger runtime size takes its
+// workspace from the stack (alloca), not the heap, where the platform has it. The dense output is RODAS's own, of order 3, built from
 // the stages (a Hermite interpolant through the end points' derivatives would not do on a stiff
 // system: an error e in the state is an error lambda e in its derivative).
 #pragma once
@@ -161,8 +164,11 @@ class Rodas4 {
     using T = rodas4_detail::Tableau<Scalar>;
     const Eigen::Index n = x_.size();
     const Scalar eps = std::numeric_limits<Scalar>::epsilon();
-    bool rejected = false, rejected_twice = false, nan_seen = false;
-    // f, the Jacobian and df/dt at the step's start, kept for its repeated attempts.
+    bool rejected = false, rejected_twice = false;
+    int singular = 0;
+    if (work_ >= opt_.max_steps) return Dop853Status::too_much_work;
+    // f, the Jacobian and df/dt at the step's start, kept for its repeated attempts: none depends on
+    // the step, so a non-finite one ends the step at once.
     if (!fx_valid_) {
       sys_(t_, x_, fx_);
       ++stats_.rhs_evals;
@@ -171,14 +177,18 @@ class Rodas4 {
     sys_.jacobian(t_, x_, J_);
     ++stats_.jac_evals;
     {
-      const Scalar dt = sqrt(eps) * max(Scalar(1e-5), abs(t_));
-      sys_(t_ + dt, x_, dfdt_);
+      // rodas.f's increment, sqrt(eps max(1e-5, |t|)), and the difference of t actually taken
+      const Scalar tp = t_ + sqrt(eps * max(Scalar(1e-5), abs(t_)));
+      sys_(tp, x_, dfdt_);
       ++stats_.rhs_evals;
-      dfdt_ = (dfdt_ - fx_) / dt;
+      dfdt_ = (dfdt_ - fx_) / (tp - t_);
     }
+    if (!fx_.allFinite() || !J_.allFinite() || !dfdt_.allFinite()) return Dop853Status::non_finite;
+    bool nan_seen = false;
     for (;;) {
       if (work_ >= opt_.max_steps) return Dop853Status::too_much_work;
-      Scalar h = min(h_, opt_.max_step);
+      const Scalar h_proposed = min(h_, opt_.max_step);
+      Scalar h = h_proposed;
       bool last = false;
       if (t_ + Scalar(1.01) * h >= t_stop) {
         h = t_stop - t_;
@@ -194,7 +204,7 @@ class Rodas4 {
       lu_.compute(E_);
       ++stats_.decompositions;
       if (!factorisation_ok()) {
-        nan_seen = nan_seen || !J_.allFinite();
+        if (++singular > 5) return Dop853Status::step_too_small;
         h_ = h * Scalar(0.5);
         rejected = true;
         if (stats_.accepted >= 1) ++stats_.rejected;
@@ -250,7 +260,9 @@ class Rodas4 {
       h_last_ = t_ - t_old_;
       fx_valid_ = false;  // the next step's first stage, unless a restart comes first
       have_step_ = true;
-      Scalar hnew = min(fac * h, opt_.max_step);
+      Scalar hnew = fac * h;
+      if (last && h < h_proposed) hnew = max(hnew, h_proposed);  // cut short to end on t_stop
+      hnew = min(hnew, opt_.max_step);
       if (rejected) hnew = min(hnew, h);
       h_ = hnew;
       return Dop853Status::ok;

@@ -19,7 +19,7 @@ namespace frictionctl {
 /// member is used as given or refused with a message; it is never replaced silently.
 struct RunOptions {
   std::optional<double> t_end;        ///< end time [s]
-  std::optional<std::string> integrator;  ///< "cvode", "dop853" or "rk4"
+  std::optional<std::string> integrator;  ///< "cvode", "dop853", "dopri5", "rodas4" or "rk4"
   std::optional<double> rtol;         ///< CVODE relative tolerance
   std::optional<double> atol;         ///< CVODE absolute tolerance (all components)
   /// Absolute tolerances of named plant states (cvode, dop853), used as given in place of atol
@@ -125,7 +125,7 @@ std::vector<std::string> scenario_names();
 std::unique_ptr<Scenario> make_scenario(const std::string& name);
 
 /// Whether a run with `integrator` uses the run option `key`: rtol, atol, atol_states, max_step and
-/// max_steps only the adaptive ones (cvode, dop853, dopri5), dt only rk4, kernels only cvode; the
+/// max_steps only the adaptive ones (cvode, dop853, dopri5, rodas4), dt only rk4, kernels only cvode; the
 /// other options every integrator.
 bool option_used_by(const std::string& key, const std::string& integrator);
 /// The run options that only some integrators use (those option_used_by can refuse).

@@ -1176,7 +1176,7 @@ RunResult simulate(const Loop& loop, const typename Loop::PlantState& x0, const 
       const auto atol = sim_detail::dop853_atol<PX>(atol_for(static_cast<int>(x.size())));
       ros.emplace(sim_detail::HeldRhs<Loop>{&loop, &u}, 0.0, x, atol, sim_detail::rodas4_options(opt));
     }
-    // Steps DOP853 or DOPRI5 up to tb, never past t_break (the next sample or event); an output
+    // Steps DOP853, DOPRI5 or RODAS up to tb, never past t_break (the next sample or event); an output
     // before it comes from the dense output. Element modes (GMS) are settled after every step,
     // once its outputs are read.
     auto advance_explicit = [&](auto& d, double tb, double t_break) {
