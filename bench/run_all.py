@@ -335,7 +335,7 @@ def bench_peers(repeat, lines, budget):
                 lines.append(f"| {name} | {label} | {wall:.4f} | {res.solver['steps']} | {res.solver['rhs_evals']} | "
                              f"{wall / res.solver['rhs_evals'] * 1e6:.2f} | {ratio} | {dev:.1e} |")
                 rec.setdefault("variants", {})[label] = {"wall": wall, "dev": dev}
-                if "CVODE" in label:
+                if "CVODE" in label and "no max_step" in label:
                     rec["no_max_step"] = wall
                 continue
             Y, ok, msg, nfev = res[:4]

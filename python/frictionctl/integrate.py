@@ -1,6 +1,6 @@
 """``fc.integrate``: a plant's open-loop ODE over given output times, with a named result.
 
-The integration itself is ``_core.integrate`` (C++: CVODE or RK4 on the concrete plant type);
+The integration itself is ``_core.integrate`` (C++: CVODE, DOP853, DOPRI5, RODAS or RK4 on the concrete plant type);
 this module gives its answer the shape scipy and python-control users expect: states as rows,
 times as columns, fields by name.
 """

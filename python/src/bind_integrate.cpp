@@ -139,15 +139,16 @@ struct JacobianOf {
       sys->jacobian(t, x, J);
       return;
     }
-    const double srur = std::sqrt(std::numeric_limits<double>::epsilon());
+    // Hairer's increment, sqrt(eps max(1e-5, |x_j|)), over the difference actually taken: small
+    // states (LuGre's z is of order 1e-5) get a small one
+    const double eps = std::numeric_limits<double>::epsilon();
     State f0(x), f1(x), xp(x);
     (*sys)(t, x, f0);
     for (Eigen::Index j = 0; j < x.size(); ++j) {
-      const double h = srur * std::max(std::abs(x(j)), 1.0);
       xp = x;
-      xp(j) += h;
+      xp(j) += std::sqrt(eps * std::max(1e-5, std::abs(x(j))));
       (*sys)(t, xp, f1);
-      J.col(j) = (f1 - f0) / h;
+      J.col(j) = (f1 - f0) / (xp(j) - x(j));
     }
     *rhs += 1 + x.size();
   }
@@ -309,6 +310,7 @@ py::tuple run(const Plant& plant, const Request& r) {
       o4.max_steps = o.max_steps;
       o4.guess_first_step = o.guess_first_step;
       o4.first_step = o.first_step;
+      o4.keep_step_on_reinit = o.guess_first_step;  // a given init_step is the first step after a restart too
       fc::Rodas4<decltype(js), State> ode(js, r.t.front(), x0, atol, o4);
       run(ode);
       stats["jacobian"] = analytic ? "analytic" : "difference-quotient";
@@ -573,7 +575,9 @@ lmm : {'bdf', 'adams'} or None, default None ('bdf')
 jacobian : {'auto', 'analytic', 'dq'} or None, default None ('auto')
     The plant's analytic Jacobian, or difference quotients (CVODE's own; for RODAS forward
     differences of the right-hand side). 'auto' uses the analytic one unless u or d is a callable
-    (which may depend on x). CVODE and RODAS only.
+    (which may depend on x). CVODE and RODAS only. 'analytic' with a callable that reads x leaves
+    du/dx out of J: CVODE's Newton iteration then only converges more slowly, but RODAS builds J
+    into its steps and its error estimate, and loses accuracy without a sign; keep 'auto' there.
 init_step : float or None, default None
     The first step (also after a restart of a friction model's modes), > 0; None lets the solver
     estimate it (CVODE's own estimate, Hairer's for DOP853, DOPRI5 and RODAS). Refused with 'rk4'.
@@ -595,17 +599,19 @@ x : ndarray, shape (nt, nx)
 stats : dict
     Solver statistics: steps, rhs_evals, lin_rhs_evals (RHS calls for difference-quotient
     Jacobians), total_rhs_evals, jac_evals, lin_setups, err_test_fails, nonlin_iters,
-    nonlin_conv_fails, last_step, last_order, method, jacobian (DOP853, DOPRI5: steps, accepted,
-    rejected, rhs_evals; RODAS adds jac_evals, decompositions, jacobian and jac_rhs_evals, the
-    calls of its difference Jacobian); with a Gms friction model also
-    friction_mode_switches (its element modes switch at CVODE's roots, or after every RK4 step);
+    nonlin_conv_fails, last_step, last_order, method, jacobian (DOP853, DOPRI5: method, steps,
+    accepted, rejected, rhs_evals, total_rhs_evals; RODAS adds jac_evals, decompositions, jacobian
+    and jac_rhs_evals, the calls of its difference Jacobian, with total_rhs_evals = rhs_evals +
+    jac_rhs_evals); with a Gms friction model also friction_mode_switches (its element modes
+    switch at CVODE's roots, or after every step of the other methods);
     and settings: the options the run used (None where the solver chose: max_step unbounded,
     init_step estimated).
 
 Raises
 ------
 IntegrationError
-    The solver failed; the message names the time, the CVODE flag and its meaning.
+    The solver failed; the message names the time, the solver's status (CVODE's flag) and what it
+    means.
 ValueError
     Bad arguments (the message names the option).
 )doc");

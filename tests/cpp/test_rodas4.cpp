@@ -56,12 +56,13 @@ struct ProtheroRobinson {
   void jacobian(double, const V1&, M1& J) const noexcept { J(0, 0) = L; }
 };
 
-// y' = -y + sin 5t, y(0) = 0: y = (5 e^-t + sin 5t - 5 cos 5t) / 26. Forced in t, not stiff: the
-// stage times alpha_i and the df/dt weights gamma_i enter the order.
+// y' = -y + sin 5t, y(0) = 1: y = (31 e^-t + sin 5t - 5 cos 5t) / 26. Forced in t, not stiff: the
+// stage times alpha_i and the df/dt weights gamma_i enter the order (and f(0, y0) != 0, so a badly
+// scaled difference for df/dt shows).
 struct Forced {
   void operator()(double t, const V1& y, V1& dy) const noexcept { dy(0) = -y(0) + std::sin(5.0 * t); }
   void jacobian(double, const V1&, M1& J) const noexcept { J(0, 0) = -1.0; }
-  static double exact(double t) { return (5.0 * std::exp(-t) + std::sin(5.0 * t) - 5.0 * std::cos(5.0 * t)) / 26.0; }
+  static double exact(double t) { return (31.0 * std::exp(-t) + std::sin(5.0 * t) - 5.0 * std::cos(5.0 * t)) / 26.0; }
 };
 
 Rodas4Options<double> with_tol(double rtol) {
@@ -98,7 +99,7 @@ TEST_CASE("rodas4: order 4 on a problem forced in t (the stage times and the df/
   auto run = [](double h) {
     auto o = with_tol(1.0);
     o.max_step = h;
-    Rodas4<Forced, V1> s(Forced{}, 0.0, V1(0.0), V1::Constant(1.0), o);
+    Rodas4<Forced, V1> s(Forced{}, 0.0, V1(1.0), V1::Constant(1.0), o);
     V1 y;
     REQUIRE(s.advance(2.0, 2.0, y) == Dop853Status::ok);
     CHECK(s.stats().rejected == 0);
@@ -125,6 +126,33 @@ TEST_CASE("rodas4: max_step bounds every step, and a step grows at most 6-fold")
   CHECK(longest > 0.29);  // the bound is what limits the steps here
   CHECK(most_growth <= 6.0 * (1.0 + 1e-12));
   CHECK(most_growth > 5.99);
+}
+
+TEST_CASE("rodas4: a step cut short to end on a stop time leaves the step proposed before the cut") {
+  Rodas4<Oscillator, V2> s(Oscillator{}, 0.0, V2(1.0, 0.0), V2::Constant(1e-8), with_tol(1e-8));
+  for (int k = 0; k < 5; ++k) REQUIRE(s.step(100.0) == Dop853Status::ok);
+  const double h = s.next_step();
+  const double t_stop = s.t() + 0.1 * h;
+  REQUIRE(s.step(t_stop) == Dop853Status::ok);
+  CHECK(s.t() == t_stop);
+  CHECK(s.next_step() == h);  // a restart at t_stop (a sample) goes on with it
+  s.reinit(s.t(), s.state());
+  CHECK(s.next_step() == h);
+}
+
+TEST_CASE("rodas4: a matrix I / (h gamma) - J that stays singular ends the step after five halvings") {
+  // J = 1e30 (1 1; 1 1): I / (h gamma) - J rounds to -J, singular, for every step tried here
+  struct Singular {
+    void operator()(double, const V2& x, V2& dx) const noexcept { dx.setConstant(1e30 * (x(0) + x(1))); }
+    void jacobian(double, const V2&, M2& J) const noexcept { J.setConstant(1e30); }
+  };
+  auto o = with_tol(1e-6);
+  o.guess_first_step = false;
+  o.first_step = 1e-3;
+  Rodas4<Singular, V2> s(Singular{}, 0.0, V2(1e-30, -1e-30), V2::Constant(1e-6), o);
+  CHECK(s.step(1.0) == Dop853Status::step_too_small);
+  CHECK(s.stats().decompositions == 6);
+  CHECK(s.next_step() == doctest::Approx(1e-3 / 32.0));
 }
 
 TEST_CASE("rodas4: the global error follows the tolerance on the harmonic oscillator") {
@@ -328,7 +356,7 @@ TEST_CASE("rodas4: a runtime-sized state with a fixed capacity, and float") {
   };
   Rodas4Options<float> o1;
   o1.rtol = 1e-4f;
-  Rodas4<ForcedF, F1> s1(ForcedF{}, 0.0f, F1(0.0f), F1::Constant(1e-5f), o1);
+  Rodas4<ForcedF, F1> s1(ForcedF{}, 0.0f, F1(1.0f), F1::Constant(1e-5f), o1);
   F1 y1;
   double err = 0.0;
   for (int k = 1; k <= 20; ++k) {
@@ -336,5 +364,5 @@ TEST_CASE("rodas4: a runtime-sized state with a fixed capacity, and float") {
     REQUIRE(s1.advance(t, 5.0f, y1) == Dop853Status::ok);
     err = std::max(err, std::abs(static_cast<double>(y1(0)) - Forced::exact(static_cast<double>(t))));
   }
-  CHECK(err < 1e-3);
+  CHECK(err < 5e-5);  // 1.5e-5 measured at rtol 1e-4
 }

@@ -112,6 +112,9 @@ def test_python_exception_in_an_input_propagates():
 
     with pytest.raises(ZeroDivisionError, match="from u"):
         fc.integrate(decay_plant(), None, np.linspace(0, 1, 3), u=u)
+    for method in ("rodas4", "dopri5", "rk4"):  # through the difference Jacobian too (rodas4)
+        with pytest.raises(ZeroDivisionError, match="from u"):
+            fc.integrate(decay_plant(), None, np.linspace(0, 1, 3), u=u, method=method)
 
 
 def test_rk4_blow_up_is_an_error_not_garbage():
@@ -215,7 +218,7 @@ def test_rodas4_matches_the_exact_solution_and_refuses_cvodes_own_options():
 
 
 def test_rodas4_with_a_state_feedback_input_takes_a_difference_jacobian():
-    # u = -x1 on the decay plant: x1'' + k x1' + x1 = 0, against scipy's DOP853 at tight tolerances
+    # d = -x1 on the decay plant: x1'' + k x1' + x1 = 0, against scipy's DOP853 at tight tolerances
     from scipy.integrate import solve_ivp
     t = np.linspace(0, 10, 101)
     res = fc.integrate(decay_plant(), None, t, u=0.0, d=lambda tt, x: -x[0], method="rodas4", rtol=1e-9, atol=1e-12)
@@ -223,6 +226,12 @@ def test_rodas4_with_a_state_feedback_input_takes_a_difference_jacobian():
                     rtol=1e-12, atol=1e-14)
     np.testing.assert_allclose(res.y, ref.y, atol=1e-7)
     assert res.stats["jacobian"] == "difference-quotient" and res.stats["jac_rhs_evals"] == 3 * res.stats["jac_evals"]
+    # a RODAS failure names its status and does not send a stiff solver to CVODE
+    with pytest.raises(fc.IntegrationError, match=r"^rodas4: too much work at t = [0-9.e-]+: 2 steps \(max_steps\) did "
+                                                  r"not reach the next output at t = 0\.1 \(next step [0-9.e-]+\); "
+                                                  r"raise max_steps$"):
+        fc.integrate(decay_plant(), None, t, d=lambda tt, x: -x[0], method="rodas4", rtol=1e-12, atol=1e-14,
+                     max_steps=2)
 
 
 def test_dop853_on_the_stiff_motor_says_so():

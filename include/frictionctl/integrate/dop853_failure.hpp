@@ -33,11 +33,14 @@ std::string dop853_failure(Dop853Status st, const Solver& ode, double t_next, lo
              " on 15 tested steps: an explicit method would need tiny steps); use " + use_cvode;
     case Dop853Status::non_finite:
       if (!explicit_method)
-        return at + ": the right-hand side or its Jacobian was not finite (at the step's start, or in its stages " +
-               "while the step shrank to " + io::format_number(ode.next_step()) + ")";
+        return at + ": the right-hand side, its Jacobian or its time derivative was not finite (at the step's " +
+               "start, or in its stages while the step shrank to " + io::format_number(ode.next_step()) + ")";
       return at + ": the right-hand side stayed non-finite while the step shrank to " +
              io::format_number(ode.next_step());
     default:
+      if (!explicit_method)
+        return at + ": the step shrank below the resolution of t, or I - h gamma J stayed singular through five " +
+               "halvings of the step (a discontinuity or a singularity there?); use " + use_cvode;
       return at + ": the step shrank below the resolution of t (a discontinuity or a singularity there?); use " +
              use_cvode + ", or rk4 with a fixed step";
   }

@@ -167,6 +167,21 @@ class Rodas4 {
     bool rejected = false, rejected_twice = false;
     int singular = 0;
     if (work_ >= opt_.max_steps) return Dop853Status::too_much_work;
+    // the first attempt's step, tested before anything is evaluated for it
+    auto attempt = [&](bool& last) {
+      Scalar h = min(h_, opt_.max_step);
+      last = false;
+      if (t_ + Scalar(1.01) * h >= t_stop) {
+        h = t_stop - t_;
+        last = true;
+      }
+      return h;
+    };
+    auto too_small = [&](Scalar h) { return Scalar(0.1) * abs(h) <= abs(t_) * eps || !(h > Scalar(0)); };
+    {
+      bool last = false;
+      if (too_small(attempt(last))) return Dop853Status::step_too_small;
+    }
     // f, the Jacobian and df/dt at the step's start, kept for its repeated attempts: none depends on
     // the step, so a non-finite one ends the step at once.
     if (!fx_valid_) {
@@ -179,6 +194,7 @@ class Rodas4 {
     {
       // rodas.f's increment, sqrt(eps max(1e-5, |t|)), and the difference of t actually taken
       const Scalar tp = t_ + sqrt(eps * max(Scalar(1e-5), abs(t_)));
+      if (!(tp > t_)) return Dop853Status::step_too_small;  // t beyond about 4 / eps
       sys_(tp, x_, dfdt_);
       ++stats_.rhs_evals;
       dfdt_ = (dfdt_ - fx_) / (tp - t_);
@@ -188,14 +204,9 @@ class Rodas4 {
     for (;;) {
       if (work_ >= opt_.max_steps) return Dop853Status::too_much_work;
       const Scalar h_proposed = min(h_, opt_.max_step);
-      Scalar h = h_proposed;
       bool last = false;
-      if (t_ + Scalar(1.01) * h >= t_stop) {
-        h = t_stop - t_;
-        last = true;
-      }
-      if (Scalar(0.1) * abs(h) <= abs(t_) * eps || !(h > Scalar(0)))
-        return nan_seen ? Dop853Status::non_finite : Dop853Status::step_too_small;
+      const Scalar h = attempt(last);
+      if (too_small(h)) return nan_seen ? Dop853Status::non_finite : Dop853Status::step_too_small;
       ++work_;
       ++stats_.steps;
       // E = I / (h gamma) - J, factorised; a singular or non-finite one halves the step.

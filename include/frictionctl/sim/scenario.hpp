@@ -20,20 +20,20 @@ namespace frictionctl {
 struct RunOptions {
   std::optional<double> t_end;        ///< end time [s]
   std::optional<std::string> integrator;  ///< "cvode", "dop853", "dopri5", "rodas4" or "rk4"
-  std::optional<double> rtol;         ///< CVODE relative tolerance
-  std::optional<double> atol;         ///< CVODE absolute tolerance (all components)
-  /// Absolute tolerances of named plant states (cvode, dop853), used as given in place of atol
+  std::optional<double> rtol;         ///< relative tolerance of the adaptive integrators
+  std::optional<double> atol;         ///< absolute tolerance of the adaptive integrators (all components)
+  /// Absolute tolerances of named plant states (the adaptive integrators), used as given in place of atol
   /// (and of the friction states' scaling of it); the other states keep theirs.
   std::optional<std::map<std::string, double>> atol_states;
   std::optional<double> dt;           ///< RK4 step [s] (at most; steps end at output and event times)
   std::optional<double> dt_out;       ///< output grid spacing of the trace [s]
   std::optional<double> sample_time;  ///< controller sample time Ts [s]; 0 = continuous controller
-  std::optional<double> max_step;     ///< CVODE max step [s]; 0 = unlimited
-  std::optional<long> max_steps;      ///< CVODE internal steps allowed per output interval
+  std::optional<double> max_step;     ///< the adaptive integrators' largest step [s]; 0 = unlimited
+  std::optional<long> max_steps;      ///< internal steps allowed per output interval (adaptive integrators)
   std::optional<std::string> kernels;     ///< CVODE linear algebra: "eigen" or "sundials" (see CvodeKernels)
-  std::optional<std::string> stick_slip;  ///< stiction: "band" (Karnopp band), "events" (exact) or "band-events" (the band by events); events need CVODE or DOP853, continuous
+  std::optional<std::string> stick_slip;  ///< stiction: "band" (Karnopp band), "events" (exact) or "band-events" (the band by events); events need an adaptive integrator, continuous
   /// actuator limits: "switch" (by the sign of u_unsat - limit) or "events" (located crossings and
-  /// Filippov sliding along a limit; CVODE, continuous)
+  /// Filippov sliding along a limit; an adaptive integrator, continuous)
   std::optional<std::string> saturation;
   std::optional<double> window_t0;    ///< metrics window start [s]
   std::optional<double> window_t1;    ///< metrics window end [s] (default: t_end)
