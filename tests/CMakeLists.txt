@@ -9,6 +9,9 @@ target_link_libraries(frictionctl_tests PRIVATE frictionctl::sim doctest::doctes
 target_include_directories(frictionctl_tests PRIVATE "${PROJECT_SOURCE_DIR}/src")
 target_compile_options(frictionctl_tests PRIVATE ${FRICTIONCTL_WARNINGS})
 doctest_discover_tests(frictionctl_tests)
+# ... and a name that ctest would split (a ';' in it) fails here, instead of passing unrun.
+add_test(NAME doctest.test_case_names
+         COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:frictionctl_tests> -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/doctest_names.cmake)
 
 # A bounded random-input run over the config/--set parsers and the CSV reader (tests/fuzz): a few
 # seconds here; run build/tests/fuzz_inputs --iterations N --seed S for longer.

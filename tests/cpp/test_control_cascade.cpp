@@ -10,7 +10,7 @@
 namespace fc = frictionctl;
 using namespace ctltest;
 
-TEST_CASE("control: single IHOSMC loop tracks a velocity sine despite unknown Coulomb friction; observer helps") {
+TEST_CASE("control: single IHOSMC loop tracks a velocity sine despite unknown Coulomb friction, observer helps") {
   const Reference vr{0.5, 1.0};
   fc::CascadeParams<double, 1> p;
   p.delta1(0) = 10.0;
@@ -28,7 +28,7 @@ TEST_CASE("control: single IHOSMC loop tracks a velocity sine despite unknown Co
   CHECK(without.rms_err > 2.0 * with.rms_err);
 }
 
-TEST_CASE("control: two-loop cascade on a double integrator with unknown Coulomb friction; observer helps") {
+TEST_CASE("control: two-loop cascade on a double integrator with unknown Coulomb friction, observer helps") {
   const Reference ref;  // 0.3 sin(0.5 t), the chapter's reference for (18)
   fc::CascadeParams<double, 2> p;  // the chapter's gains
   const fc::Vec<double, 2> x0(0.2, 0.0);

@@ -43,7 +43,7 @@ TEST_CASE("dahl: delta = 1 from rest at constant v > 0 follows Fc (1 - exp(-sigm
   }
 }
 
-TEST_CASE("dahl: delta = 2 follows F = Fc sigma0 x / (Fc + sigma0 x); advance is exact for other deltas") {
+TEST_CASE("dahl: delta = 2 follows F = Fc sigma0 x / (Fc + sigma0 x), advance is exact for other deltas") {
   const Dahl<double> m2 = dahl(2.0);
   Vec<double, 1> F = Vec<double, 1>::Zero();
   const double v = 2e-3, h = 1e-7;

@@ -94,7 +94,7 @@ TEST_CASE("gms: defaults and parameter errors name the field and the rule") {
   CHECK(p.validate().ok());
 }
 
-TEST_CASE("maxwell-slip: elements stick up to W_i, then slip; advance is exact") {
+TEST_CASE("maxwell-slip: elements stick up to W_i, then slip, advance is exact") {
   const MS m;
   const auto& p = m.params();
   // Monotone motion from rest: F(x) = sum min(k_i x, W_i), the virgin curve of the model.
@@ -200,7 +200,7 @@ TEST_CASE("gms: steady sliding reproduces the Stribeck curve it is given") {
   }
 }
 
-TEST_CASE("gms: modes switch at the slip level and at velocity reversals; advance is exact") {
+TEST_CASE("gms: modes switch at the slip level and at velocity reversals, advance is exact") {
   const GMS m(gms_params(3));
   const auto& p = m.params();
   GMS::State z = GMS::State::Zero();

@@ -10,7 +10,7 @@ namespace {
 std::string nested(int depth) { return std::string(static_cast<std::size_t>(depth), '[') + "1" + std::string(static_cast<std::size_t>(depth), ']'); }
 }  // namespace
 
-TEST_CASE("io.parse_json: nesting is bounded before a DOM is built; the parser's own errors stay") {
+TEST_CASE("io.parse_json: nesting is bounded before a DOM is built, the parser's own errors stay") {
   CHECK(io::parse_json(nested(io::kMaxJsonDepth)).is_array());
   CHECK_THROWS_WITH_AS(io::parse_json(nested(io::kMaxJsonDepth + 1)), "JSON nested deeper than 64 levels", io::JsonTooDeep);
   // far deeper than the stack could take in a recursive copy or dump()

@@ -35,7 +35,7 @@ struct ScratchDir {
 };
 }  // namespace
 
-TEST_CASE("io.output: a pair is committed together; a failed second rename restores the first file") {
+TEST_CASE("io.output: a pair is committed together, a failed second rename restores the first file") {
   ScratchDir s("fc-commit");
   const fs::path csv = s.dir / "p.csv", side = s.dir / "p.json", fresh = s.dir / "q.csv";
   put(csv, "old csv\n");

@@ -57,7 +57,7 @@ TEST_CASE("plants: Coulomb mass breaks away above the static level and slides as
   CHECK(ode.state()(1) == doctest::Approx(0.5).epsilon(1e-8));
 }
 
-TEST_CASE("plants: frictionless pendulum conserves energy; with friction it only loses it") {
+TEST_CASE("plants: frictionless pendulum conserves energy, with friction it only loses it") {
   fc::PendulumParams<double> pp;
   pp.v_s = 0.0;
   pp.p_s = 0.0;

@@ -1,0 +1,30 @@
+# Every doctest test case must run as its own ctest test. doctest_discover_tests hands each name to
+# CMake as one list item, so a ';' in a name splits it into names that match no test case, and
+# ctest then reports those as passed without running anything. This lists the test cases and fails
+# on such a name. Run with -DEXE=<the doctest binary>.
+execute_process(COMMAND "${EXE}" --list-test-cases --no-version=true
+                OUTPUT_VARIABLE listing RESULT_VARIABLE rc)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "${EXE} --list-test-cases exited with ${rc}")
+endif()
+string(REPLACE ";" "<SEMICOLON>" listing "${listing}")
+string(REPLACE "\n" ";" lines "${listing}")
+set(count 0)
+set(bad "")
+foreach(line IN LISTS lines)
+  if(line MATCHES "^=+$" OR line MATCHES "^\\[doctest\\]" OR line STREQUAL "")
+    continue()
+  endif()
+  math(EXPR count "${count} + 1")
+  if(line MATCHES "<SEMICOLON>")
+    string(REPLACE "<SEMICOLON>" ";" line "${line}")
+    string(APPEND bad "\n  ${line}")
+  endif()
+endforeach()
+if(count LESS 100)
+  message(FATAL_ERROR "only ${count} test cases listed by ${EXE}: the listing's format changed?")
+endif()
+if(NOT bad STREQUAL "")
+  message(FATAL_ERROR "test case names with ';' (ctest would split them and run nothing):${bad}")
+endif()
+message(STATUS "${count} test case names, none with ';'")
