@@ -246,3 +246,46 @@ TEST_CASE("integrate: RODAS steps and restarts allocate nothing, fixed-size and 
   CHECK(std::isfinite(sink));
   CHECK(used == 0);
 }
+
+namespace {
+// 20 states: a chain of stiff decays x_i' = -lambda_i x_i + x_(i-1), lambda_i from 10 to 1e5. Beyond
+// 16 unknowns Eigen's LU is blocked and its products take their workspace from the stack.
+constexpr int kChain = 20;
+using VChain = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 24, 1>;
+using MChain = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 24, 24>;
+struct Chain {
+  static double lambda(int i) { return std::pow(10.0, 1.0 + 4.0 * i / (kChain - 1)); }
+  void operator()(double, const VChain& x, VChain& dx) const noexcept {
+    for (int i = 0; i < kChain; ++i) dx(i) = -lambda(i) * x(i) + (i > 0 ? x(i - 1) : 1.0);
+  }
+  void jacobian(double, const VChain&, MChain& J) const noexcept {
+    J.setZero(kChain, kChain);
+    for (int i = 0; i < kChain; ++i) {
+      J(i, i) = -lambda(i);
+      if (i > 0) J(i, i - 1) = 1.0;
+    }
+  }
+};
+}  // namespace
+
+TEST_CASE("integrate: RODAS on 20 states of fixed capacity (Eigen's blocked LU) allocates nothing" *
+          doctest::skip(!FC_ALLOC_COUNTING)) {
+  const VChain x0 = VChain::Zero(kChain), atol = VChain::Constant(kChain, 1e-9);
+  fc::Rodas4Options<double> o;
+  fc::Rodas4<Chain, VChain> ros(Chain{}, 0.0, x0, atol, o);
+  const long start = g_allocations.load();
+  VChain x(kChain);
+  for (int k = 1; k <= 50; ++k) {
+    REQUIRE(ros.advance(0.1 * k, 5.0, x) == fc::Dop853Status::ok);
+    if (k % 10 == 0) ros.reinit(ros.t(), ros.state());
+  }
+  const long used = g_allocations.load() - start;
+  CHECK(used == 0);
+  CHECK(ros.stats().decompositions > 20);
+  // the chain's steady state, x_i = x_(i-1) / lambda_i with x_(-1) = 1, is reached by t = 5 (e^-50)
+  double xs = 1.0;
+  for (int i = 0; i < kChain; ++i) {
+    xs /= Chain::lambda(i);
+    CHECK(std::abs(x(i) - xs) <= 1e-8 + 1e-4 * xs);
+  }
+}

@@ -6,7 +6,7 @@
 // steps than CVODE's BDF (no Jacobian, no Newton iteration, no LU). Header-only, allocation-free
 // for fixed-size (or fixed-capacity) Eigen states, exception-free when the right-hand side is, and
 // usable with float. The step-size control, the first-step guess and the stiffness test follow
-// Hairer's code with its defaults (safety 0.9, step ratio in [1/3, 6], no step increase right
+// Hairer's code with its defaults (safety 0.9, step ratio in [0.333, 6], no step increase right
 // after a rejection, stiffness when |h lambda| > 6.1 on 15 tested steps). The coefficients are
 // the published ones (the same digits as scipy's dop853_coefficients.py).
 #pragma once
@@ -16,49 +16,14 @@
 
 #include <Eigen/Core>
 
-#include "frictionctl/integrate/rk4.hpp"  // detail::rhs_nothrow_v
+#include "frictionctl/integrate/one_step.hpp"  // Dop853Status, Dop853Stats, OneStepOptions, one_step_detail
 
 namespace frictionctl {
-
-/// What Dop853::step / Dop853::advance ended with.
-enum class Dop853Status {
-  ok,              ///< the step (or the advance) was taken
-  too_much_work,   ///< max_steps attempted steps since reset_work() without getting there
-  step_too_small,  ///< the step size fell below the resolution of t (a singularity, a discontinuity)
-  non_finite,      ///< the right-hand side kept giving non-finite values while the step shrank
-  stiff,           ///< the stiffness test fired (stop_when_stiff): an implicit method is needed
-};
-
-inline const char* to_string(Dop853Status s) noexcept {
-  switch (s) {
-    case Dop853Status::ok: return "ok";
-    case Dop853Status::too_much_work: return "too much work";
-    case Dop853Status::step_too_small: return "step size too small";
-    case Dop853Status::non_finite: return "non-finite right-hand side";
-    case Dop853Status::stiff: return "the problem became stiff";
-  }
-  return "?";
-}
-
+/// DOP853's options: those of every one-step integrator, and Hairer's stiffness test.
 template <typename Scalar>
-struct Dop853Options {
-  Scalar rtol = Scalar(1e-6);                                   ///< relative tolerance, > 0
-  Scalar max_step = std::numeric_limits<Scalar>::infinity();    ///< largest step, > 0
-  long max_steps = 100000;             ///< attempted steps allowed between reset_work() calls, >= 1
+struct Dop853Options : OneStepOptions<Scalar> {
   long stiffness_test_interval = 1000; ///< test for stiffness every this many accepted steps (Hairer's NSTIFF)
   bool stop_when_stiff = true;         ///< return Dop853Status::stiff when the test fires
-  /// The first step after a start or a restart: guessed by Hairer's HINIT unless one is given.
-  bool guess_first_step = true;
-  Scalar first_step = Scalar(0);       ///< used when guess_first_step is false; > 0
-};
-
-struct Dop853Stats {
-  long steps = 0;       ///< attempted steps (accepted + rejected)
-  long accepted = 0;    ///< accepted steps
-  long rejected = 0;    ///< rejected steps (error test or non-finite stage)
-  long rhs_evals = 0;   ///< right-hand-side calls, dense output and first-step guesses included
-  long dense_steps = 0; ///< steps whose dense output was built (3 extra right-hand sides each)
-  long restarts = 0;    ///< reinit() calls
 };
 
 namespace dop853_detail {
@@ -127,64 +92,17 @@ struct StiffnessTest {
   void restart() noexcept { iasti = nonsti = 0; }
 };
 
-/// Hairer's HINIT for a method of order `order`: a first step whose explicit Euler error estimate
-/// meets the tolerance. One right-hand side (into f1, at t + h0 from tmp = x + h0 fx).
-template <typename F, typename State, typename Scalar = typename State::Scalar>
-Scalar initial_step(F& f, Scalar t, const State& x, const State& fx, const State& atol, Scalar rtol, Scalar max_step,
-                    Scalar order, State& tmp, State& f1) noexcept(detail::rhs_nothrow_v<F, Scalar, State>) {
-  using std::abs;
-  using std::max;
-  using std::min;
-  using std::pow;
-  using std::sqrt;
-  const Eigen::Index n = x.size();
-  Scalar dnf = 0, dny = 0;
-  for (Eigen::Index i = 0; i < n; ++i) {
-    const Scalar sk = atol(i) + rtol * abs(x(i));
-    dnf += (fx(i) / sk) * (fx(i) / sk);
-    dny += (x(i) / sk) * (x(i) / sk);
-  }
-  Scalar h = (dnf <= Scalar(1e-10) || dny <= Scalar(1e-10)) ? Scalar(1e-6) : sqrt(dny / dnf) * Scalar(0.01);
-  h = min(h, max_step);
-  tmp = x + h * fx;
-  f(t + h, tmp, f1);
-  Scalar der2 = 0;
-  for (Eigen::Index i = 0; i < n; ++i) {
-    const Scalar sk = atol(i) + rtol * abs(x(i));
-    const Scalar q = (f1(i) - fx(i)) / sk;
-    der2 += q * q;
-  }
-  der2 = sqrt(der2) / h;
-  const Scalar der12 = max(abs(der2), sqrt(dnf));
-  const Scalar h1 = der12 <= Scalar(1e-15) ? max(Scalar(1e-6), abs(h) * Scalar(1e-3))
-                                           : pow(Scalar(0.01) / der12, Scalar(1) / order);
-  h = min(min(Scalar(100) * abs(h), h1), max_step);
-  if (!(h > Scalar(0)) || !(h == h)) h = Scalar(1e-6);
-  return h;
-}
 }  // namespace explicit_rk_detail
-
-namespace one_step_detail {
-/// The advance() of the one-step integrators (DOP853, DOPRI5, RODAS): a new work budget, steps
-/// until s.t() >= tout (never beyond t_stop), then x(tout) from the dense output of the last step.
-template <typename Solver, typename Scalar, typename State>
-Dop853Status advance(Solver& s, Scalar tout, Scalar t_stop, State& xout) noexcept(noexcept(s.step(t_stop))) {
-  s.reset_work();
-  while (s.t() < tout) {
-    const Dop853Status st = s.step(t_stop);
-    if (st != Dop853Status::ok) return st;
-  }
-  s.interpolate(tout, xout);
-  return Dop853Status::ok;
-}
-}  // namespace one_step_detail
 
 /// DOP853 on x' = f(t, x), f(t, x, dx) writing dx. State: an Eigen column vector (fixed size,
 /// fixed capacity, or dynamic: then the constructor allocates the workspace, and nothing after).
 /// Per-component absolute tolerances; the error norm is Hairer's (an RMS of the 5th-order estimate
 /// corrected by the 3rd-order one).
 template <typename F, typename State>
-class Dop853 {
+class Dop853 : public one_step_detail::Core<State> {
+  using Base = one_step_detail::Core<State>;
+  using Base::atol_, Base::t_, Base::t_old_, Base::h_, Base::h_last_, Base::x_, Base::x_old_, Base::work_;
+
  public:
   using Scalar = typename State::Scalar;
   static constexpr bool nothrow = detail::rhs_nothrow_v<F, Scalar, State>;
@@ -192,7 +110,7 @@ class Dop853 {
   static constexpr double stiffness_limit = 6.1;  ///< |h lambda| beyond which a tested step counts as stiff
 
   Dop853(F f, Scalar t0, const State& x0, const State& atol, const Dop853Options<Scalar>& opt)
-      : f_(std::move(f)), opt_(opt), atol_(atol), x_(x0), x_old_(x0), fx_(x0), tmp_(x0), y11_(x0) {
+      : Base(x0, atol), f_(std::move(f)), opt_(opt), fx_(x0), tmp_(x0), y11_(x0) {
     for (State& k : K_) k = x0;
     for (State& d : D_) d = x0;
     reinit(t0, x0);
@@ -201,24 +119,19 @@ class Dop853 {
 
   /// Restarts at (t0, x0): a new derivative and first-step guess; the dense output is dropped.
   void reinit(Scalar t0, const State& x0) noexcept(nothrow) {
-    t_ = t_old_ = t0;
-    x_ = x_old_ = x0;
+    this->start(t0, x0);
     f_(t_, x_, fx_);
     ++stats_.rhs_evals;
     if (opt_.guess_first_step) {
-      h_ = explicit_rk_detail::initial_step(f_, t_, x_, fx_, atol_, opt_.rtol, opt_.max_step, Scalar(8), tmp_, K_[1]);
+      h_ = one_step_detail::initial_step(f_, t_, x_, fx_, atol_, opt_.rtol, opt_.max_step, Scalar(8), tmp_, K_[1]);
       ++stats_.rhs_evals;
     } else {
       h_ = opt_.first_step;
     }
-    have_step_ = false;
     dense_ready_ = false;
     stiffness_.restart();
     ++stats_.restarts;
   }
-
-  /// Starts a new work budget of max_steps attempted steps.
-  void reset_work() noexcept { work_ = 0; }
 
   /// One accepted step from t() towards t_stop (> t()), never beyond it; a step that would end
   /// within 1 % of its length before t_stop ends at t_stop exactly.
@@ -300,13 +213,8 @@ class Dop853 {
       // evaluations at t + h: f(x_new) - f(y11) against x_new - y11)
       stiffness_.after_step(stats_.accepted, opt_.stiffness_test_interval, t_, h, (K_[12] - K_[11]).squaredNorm(),
                             (tmp_ - y11_).squaredNorm(), stiffness_limit);
-      x_old_ = x_;
-      t_old_ = t_;
-      x_ = tmp_;
+      this->accept(last ? t_stop : t_ + h, tmp_);
       fx_ = K_[12];
-      t_ = last ? t_stop : t_ + h;
-      h_last_ = t_ - t_old_;
-      have_step_ = true;
       dense_ready_ = false;
       // h_new = h / clamp(fac11 / safe, 1 / fac2, 1 / fac1), fac2 = 6
       Scalar hnew = h / max(Scalar(1) / Scalar(6), min(Scalar(1) / Scalar(0.333), fac11 / Scalar(0.9)));
@@ -327,16 +235,10 @@ class Dop853 {
   /// x(t) for t in [t_old(), t()] from the 7th-order dense output of the last step (3 more
   /// right-hand sides the first time it is asked for within a step); x itself at t().
   void interpolate(Scalar t, State& out) noexcept(nothrow) {
-    if (!have_step_ || t == t_) {
-      out = x_;
-      return;
-    }
-    if (t == t_old_) {
-      out = x_old_;
-      return;
-    }
+    Scalar th;
+    if (this->end_point(t, out, th)) return;
     if (!dense_ready_) build_dense();
-    const Scalar th = (t - t_old_) / h_last_, th1 = Scalar(1) - th;
+    const Scalar th1 = Scalar(1) - th;
     const Eigen::Index n = x_.size();
     for (Eigen::Index i = 0; i < n; ++i)
       out(i) = x_old_(i) +
@@ -344,11 +246,7 @@ class Dop853 {
                                                                          th * (D_[4](i) + th1 * (D_[5](i) + th * D_[6](i)))))));
   }
 
-  Scalar t() const noexcept { return t_; }
-  Scalar t_old() const noexcept { return t_old_; }     ///< start of the last accepted step
-  const State& state() const noexcept { return x_; }
   const State& derivative() const noexcept { return fx_; }  ///< f(t(), state())
-  Scalar next_step() const noexcept { return h_; }      ///< the step the controller proposes next
   const Dop853Stats& stats() const noexcept { return stats_; }
   bool stiff() const noexcept { return stiffness_.stiff; }        ///< the stiffness test has fired
   Scalar stiff_time() const noexcept { return stiffness_.t; }      ///< where it fired
@@ -467,13 +365,10 @@ class Dop853 {
 
   F f_;
   Dop853Options<Scalar> opt_;
-  State atol_;
-  Scalar t_ = 0, t_old_ = 0, h_ = 0, h_last_ = 0;
-  State x_, x_old_, fx_, tmp_, y11_;
+  State fx_, tmp_, y11_;
   State K_[16];  // the stages of the last step: 0-11 the method's, 12 f(t + h, x_new), 13-15 the dense output's
   State D_[7];   // the dense output's coefficients
-  bool have_step_ = false, dense_ready_ = false;
-  long work_ = 0;
+  bool dense_ready_ = false;
   explicit_rk_detail::StiffnessTest<Scalar> stiffness_;
   Dop853Stats stats_;
 };

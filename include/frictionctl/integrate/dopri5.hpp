@@ -58,7 +58,10 @@ struct Tableau {
 /// fixed capacity, or dynamic: then the constructor allocates the workspace, and nothing after).
 /// Per-component absolute tolerances; the error norm is Hairer's RMS of the 4th-order estimate.
 template <typename F, typename State>
-class Dopri5 {
+class Dopri5 : public one_step_detail::Core<State> {
+  using Base = one_step_detail::Core<State>;
+  using Base::atol_, Base::t_, Base::h_, Base::x_, Base::x_old_, Base::work_;
+
  public:
   using Scalar = typename State::Scalar;
   using Options = Dopri5Options<Scalar>;
@@ -67,7 +70,7 @@ class Dopri5 {
   static constexpr double stiffness_limit = 3.25;  ///< |h lambda| beyond which a tested step counts as stiff
 
   Dopri5(F f, Scalar t0, const State& x0, const State& atol, const Options& opt)
-      : f_(std::move(f)), opt_(opt), atol_(atol), x_(x0), x_old_(x0), fx_(x0), tmp_(x0), ysti_(x0) {
+      : Base(x0, atol), f_(std::move(f)), opt_(opt), fx_(x0), tmp_(x0), ysti_(x0) {
     for (State& k : K_) k = x0;
     for (State& d : D_) d = x0;
     reinit(t0, x0);
@@ -76,24 +79,19 @@ class Dopri5 {
 
   /// Restarts at (t0, x0): a new derivative and first step; the dense output is dropped.
   void reinit(Scalar t0, const State& x0) noexcept(nothrow) {
-    t_ = t_old_ = t0;
-    x_ = x_old_ = x0;
+    this->start(t0, x0);
     f_(t_, x_, fx_);
     ++stats_.rhs_evals;
     if (opt_.guess_first_step) {
-      h_ = explicit_rk_detail::initial_step(f_, t_, x_, fx_, atol_, opt_.rtol, opt_.max_step, Scalar(5), tmp_, K_[1]);
+      h_ = one_step_detail::initial_step(f_, t_, x_, fx_, atol_, opt_.rtol, opt_.max_step, Scalar(5), tmp_, K_[1]);
       ++stats_.rhs_evals;
     } else {
       h_ = opt_.first_step;
     }
     facold_ = Scalar(1e-4);
-    have_step_ = false;
     stiffness_.restart();
     ++stats_.restarts;
   }
-
-  /// Starts a new work budget of max_steps attempted steps.
-  void reset_work() noexcept { work_ = 0; }
 
   /// One accepted step from t() towards t_stop (> t()), never beyond it; a step that would end
   /// within 1 % of its length before t_stop ends at t_stop exactly.
@@ -205,13 +203,8 @@ class Dopri5 {
       Scalar hnew = h / fac;
       facold_ = max(err, Scalar(1e-4));
       build_dense(h);
-      x_old_ = x_;
-      t_old_ = t_;
-      x_ = tmp_;
+      this->accept(last ? t_stop : t_ + h, tmp_);
       fx_ = k7;
-      t_ = last ? t_stop : t_ + h;
-      h_last_ = t_ - t_old_;
-      have_step_ = true;
       hnew = min(hnew, opt_.max_step);
       if (rejected) hnew = min(hnew, h);
       h_ = hnew;
@@ -229,25 +222,15 @@ class Dopri5 {
   /// x(t) for t in [t_old(), t()] from the 4th-order dense output of the last step (no extra
   /// right-hand side); x itself at t().
   void interpolate(Scalar t, State& out) const noexcept {
-    if (!have_step_ || t == t_) {
-      out = x_;
-      return;
-    }
-    if (t == t_old_) {
-      out = x_old_;
-      return;
-    }
-    const Scalar th = (t - t_old_) / h_last_, th1 = Scalar(1) - th;
+    Scalar th;
+    if (this->end_point(t, out, th)) return;
+    const Scalar th1 = Scalar(1) - th;
     const Eigen::Index n = x_.size();
     for (Eigen::Index i = 0; i < n; ++i)
       out(i) = x_old_(i) + th * (D_[0](i) + th1 * (D_[1](i) + th * (D_[2](i) + th1 * D_[3](i))));
   }
 
-  Scalar t() const noexcept { return t_; }
-  Scalar t_old() const noexcept { return t_old_; }     ///< start of the last accepted step
-  const State& state() const noexcept { return x_; }
   const State& derivative() const noexcept { return fx_; }  ///< f(t(), state())
-  Scalar next_step() const noexcept { return h_; }      ///< the step the controller proposes next
   const Dop853Stats& stats() const noexcept { return stats_; }  ///< dense_steps stays 0: its dense output is free
   bool stiff() const noexcept { return stiffness_.stiff; }        ///< the stiffness test has fired
   Scalar stiff_time() const noexcept { return stiffness_.t; }      ///< where it fired
@@ -272,13 +255,10 @@ class Dopri5 {
 
   F f_;
   Options opt_;
-  State atol_;
-  Scalar t_ = 0, t_old_ = 0, h_ = 0, h_last_ = 0, facold_ = Scalar(1e-4);
-  State x_, x_old_, fx_, tmp_, ysti_;
+  Scalar facold_ = Scalar(1e-4);
+  State fx_, tmp_, ysti_;
   State K_[7];  // the stages of the last step; K_[6] = f(t + h, x_new)
   State D_[4];  // the dense output's coefficients
-  bool have_step_ = false;
-  long work_ = 0;
   explicit_rk_detail::StiffnessTest<Scalar> stiffness_;
   Dop853Stats stats_;
 };

@@ -34,18 +34,14 @@
 #include <Eigen/Core>
 #include <Eigen/LU>
 
-#include "frictionctl/integrate/dop853.hpp"  // Dop853Status, Dop853Stats, explicit_rk_detail::initial_step
+#include "frictionctl/integrate/one_step.hpp"  // Dop853Status, Dop853Stats, OneStepOptions, one_step_detail
 
 namespace frictionctl {
 
+/// RODAS's options: those of every one-step integrator (the first step guessed by Hairer's HINIT
+/// for order 4 at the start), and what a restart does with the step.
 template <typename Scalar>
-struct Rodas4Options {
-  Scalar rtol = Scalar(1e-6);                                 ///< relative tolerance, > 0
-  Scalar max_step = std::numeric_limits<Scalar>::infinity();  ///< largest step, > 0
-  long max_steps = 100000;  ///< attempted steps allowed between reset_work() calls, >= 1
-  /// The first step after the start: guessed (Hairer's HINIT for order 4) unless one is given.
-  bool guess_first_step = true;
-  Scalar first_step = Scalar(0);  ///< used when guess_first_step is false; > 0
+struct Rodas4Options : OneStepOptions<Scalar> {
   /// After reinit(): go on with the step the controller proposed before it (true), or guess anew.
   bool keep_step_on_reinit = true;
 };
@@ -96,7 +92,10 @@ constexpr bool jac_nothrow_v =
 /// capacity, or dynamic: then the constructor allocates the workspace, and nothing after).
 /// Per-component absolute tolerances; the error norm is the RMS of the scaled 3rd-order estimate.
 template <typename System, typename State>
-class Rodas4 {
+class Rodas4 : public one_step_detail::Core<State> {
+  using Base = one_step_detail::Core<State>;
+  using Base::atol_, Base::t_, Base::h_, Base::x_, Base::x_old_, Base::work_;
+
  public:
   using Scalar = typename State::Scalar;
   using Options = Rodas4Options<Scalar>;
@@ -109,11 +108,9 @@ class Rodas4 {
   static constexpr double stiffness_limit = 0.0;  ///< no stiffness test: the method is for stiff systems
 
   Rodas4(System sys, Scalar t0, const State& x0, const State& atol, const Options& opt)
-      : sys_(std::move(sys)),
+      : Base(x0, atol),
+        sys_(std::move(sys)),
         opt_(opt),
-        atol_(atol),
-        x_(x0),
-        x_old_(x0),
         fx_(x0),
         dfdt_(x0),
         tmp_(x0),
@@ -123,7 +120,6 @@ class Rodas4 {
         lu_(x0.size()) {
     for (State& k : K_) k = x0;
     for (State& d : D_) d = x0;
-    h_ = Scalar(0);
     reinit(t0, x0);
     --stats_.restarts;
   }
@@ -132,26 +128,20 @@ class Rodas4 {
   /// step the controller proposed is kept (keep_step_on_reinit) unless there is none; the dense
   /// output is dropped. The derivative at t0 is evaluated by the next step (or here, for a guess).
   void reinit(Scalar t0, const State& x0) noexcept(nothrow) {
-    t_ = t_old_ = t0;
-    x_ = x_old_ = x0;
+    this->start(t0, x0);
     fx_valid_ = false;
     if (!(opt_.keep_step_on_reinit && h_ > Scalar(0))) {
       if (opt_.guess_first_step) {
         sys_(t_, x_, fx_);
         fx_valid_ = true;
-        h_ = explicit_rk_detail::initial_step(sys_, t_, x_, fx_, atol_, opt_.rtol, opt_.max_step, Scalar(4), tmp_,
-                                              fs_);
+        h_ = one_step_detail::initial_step(sys_, t_, x_, fx_, atol_, opt_.rtol, opt_.max_step, Scalar(4), tmp_, fs_);
         stats_.rhs_evals += 2;
       } else {
         h_ = opt_.first_step;
       }
     }
-    have_step_ = false;
     ++stats_.restarts;
   }
-
-  /// Starts a new work budget of max_steps attempted steps.
-  void reset_work() noexcept { work_ = 0; }
 
   /// One accepted step from t() towards t_stop (> t()), never beyond it; a step that would end
   /// within 1 % of its length before t_stop ends at t_stop exactly.
@@ -178,10 +168,9 @@ class Rodas4 {
       return h;
     };
     auto too_small = [&](Scalar h) { return Scalar(0.1) * abs(h) <= abs(t_) * eps || !(h > Scalar(0)); };
-    {
-      bool last = false;
-      if (too_small(attempt(last))) return Dop853Status::step_too_small;
-    }
+    bool last = false;
+    Scalar h = attempt(last);
+    if (too_small(h)) return Dop853Status::step_too_small;
     // f, the Jacobian and df/dt at the step's start, kept for its repeated attempts: none depends on
     // the step, so a non-finite one ends the step at once.
     if (!fx_valid_) {
@@ -201,11 +190,9 @@ class Rodas4 {
     }
     if (!fx_.allFinite() || !J_.allFinite() || !dfdt_.allFinite()) return Dop853Status::non_finite;
     bool nan_seen = false;
-    for (;;) {
+    for (;; h = attempt(last)) {  // h_ is the step proposed after a rejection
       if (work_ >= opt_.max_steps) return Dop853Status::too_much_work;
       const Scalar h_proposed = min(h_, opt_.max_step);
-      bool last = false;
-      const Scalar h = attempt(last);
       if (too_small(h)) return nan_seen ? Dop853Status::non_finite : Dop853Status::step_too_small;
       ++work_;
       ++stats_.steps;
@@ -264,13 +251,8 @@ class Rodas4 {
         D_[r] = d[0] * K_[0];
         for (int j = 1; j < 5; ++j) D_[r] += d[j] * K_[j];
       }
-      x_old_ = x_;
-      t_old_ = t_;
-      x_ = tmp_;
-      t_ = last ? t_stop : t_ + h;
-      h_last_ = t_ - t_old_;
+      this->accept(last ? t_stop : t_ + h, tmp_);
       fx_valid_ = false;  // the next step's first stage, unless a restart comes first
-      have_step_ = true;
       Scalar hnew = fac * h;
       if (last && h < h_proposed) hnew = max(hnew, h_proposed);  // cut short to end on t_stop
       hnew = min(hnew, opt_.max_step);
@@ -289,22 +271,12 @@ class Rodas4 {
   /// x(t) for t in [t_old(), t()] from the 3rd-order dense output of the last step (no extra
   /// right-hand side); x itself at t().
   void interpolate(Scalar t, State& out) const noexcept {
-    if (!have_step_ || t == t_) {
-      out = x_;
-      return;
-    }
-    if (t == t_old_) {
-      out = x_old_;
-      return;
-    }
-    const Scalar s = (t - t_old_) / h_last_, s1 = Scalar(1) - s;
+    Scalar s;
+    if (this->end_point(t, out, s)) return;
+    const Scalar s1 = Scalar(1) - s;
     out = s1 * x_old_ + s * (x_ + s1 * (D_[0] + s * D_[1]));
   }
 
-  Scalar t() const noexcept { return t_; }
-  Scalar t_old() const noexcept { return t_old_; }        ///< start of the last accepted step
-  const State& state() const noexcept { return x_; }
-  Scalar next_step() const noexcept { return h_; }          ///< the step the controller proposes next
   const Rodas4Stats& stats() const noexcept { return stats_; }
   bool stiff() const noexcept { return false; }
   Scalar stiff_time() const noexcept { return t_; }
@@ -323,16 +295,12 @@ class Rodas4 {
 
   System sys_;
   Options opt_;
-  State atol_;
-  Scalar t_ = 0, t_old_ = 0, h_ = 0, h_last_ = 0;
-  State x_, x_old_, fx_, dfdt_, tmp_, fs_;
+  State fx_, dfdt_, tmp_, fs_;
   State K_[6];
   State D_[2];  // the dense output's stage combinations of the last step
   bool fx_valid_ = false;  // fx_ = f(t_, x_)
   Matrix J_, E_;
   Eigen::PartialPivLU<Matrix> lu_;
-  bool have_step_ = false;
-  long work_ = 0;
   Rodas4Stats stats_;
 };
 

@@ -577,30 +577,20 @@ struct has_rate_force<Plant, std::void_t<decltype(std::declval<const Plant&>().f
                                  std::declval<const typename Plant::State&>(),
                                  std::declval<const typename Plant::State&>(), 0.0, 0.0))>> : std::true_type {};
 
-/// DOP853's settings from the run options (the atol vector as CVODE's: friction states scaled).
-inline Dop853Options<double> dop853_options(const RunSettings& opt) {
-  Dop853Options<double> o;
+/// What every adaptive one-step integrator takes from the run options: the relative tolerance, the
+/// step bound and the budget (the atol vector is built as CVODE's: friction states scaled).
+template <typename Options>
+Options one_step_options(const RunSettings& opt) {
+  Options o;
   o.rtol = opt.rtol;
   if (opt.max_step > 0.0) o.max_step = opt.max_step;
   o.max_steps = opt.max_steps;
   return o;
 }
-
-/// DOPRI5's: DOP853's, with Hairer's defaults for the rest.
-inline Dopri5Options<double> dopri5_options(const RunSettings& opt) {
-  Dopri5Options<double> o;
-  static_cast<Dop853Options<double>&>(o) = dop853_options(opt);
-  return o;
-}
-
-/// RODAS's: the tolerances, the step bound and budget of the run.
-inline Rodas4Options<double> rodas4_options(const RunSettings& opt) {
-  Rodas4Options<double> o;
-  o.rtol = opt.rtol;
-  if (opt.max_step > 0.0) o.max_step = opt.max_step;
-  o.max_steps = opt.max_steps;
-  return o;
-}
+inline Dop853Options<double> dop853_options(const RunSettings& opt) { return one_step_options<Dop853Options<double>>(opt); }
+/// DOPRI5's and RODAS's: the same, with Hairer's defaults for the rest.
+inline Dopri5Options<double> dopri5_options(const RunSettings& opt) { return one_step_options<Dopri5Options<double>>(opt); }
+inline Rodas4Options<double> rodas4_options(const RunSettings& opt) { return one_step_options<Rodas4Options<double>>(opt); }
 
 template <typename State>
 State dop853_atol(const std::vector<double>& a) {
