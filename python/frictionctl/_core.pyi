@@ -3116,7 +3116,9 @@ def integrate(plant: typing.Any, x0: typing.Any, t: typing.Any, u: typing.Any = 
     jacobian : {'auto', 'analytic', 'dq'} or None, default None ('auto')
         The plant's analytic Jacobian, or difference quotients (CVODE's own; for RODAS forward
         differences of the right-hand side). 'auto' uses the analytic one unless u or d is a callable
-        (which may depend on x). CVODE and RODAS only. 'analytic' with a callable that reads x leaves
+        (which may depend on x). A ChainedPlant has none: 'auto' takes its central differences of f
+        and g (stats jacobian 'central-difference', 2 nx calls each in jac_rhs_evals), 'analytic' is
+        refused. CVODE and RODAS only. 'analytic' with a callable that reads x leaves
         du/dx out of J: CVODE's Newton iteration then only converges more slowly, but RODAS builds J
         into its steps and its error estimate, and loses accuracy without a sign; keep 'auto' there.
     init_step : float or None, default None
@@ -3140,10 +3142,10 @@ def integrate(plant: typing.Any, x0: typing.Any, t: typing.Any, u: typing.Any = 
     stats : dict
         Solver statistics: steps, rhs_evals, lin_rhs_evals (RHS calls for difference-quotient
         Jacobians), total_rhs_evals, jac_evals, lin_setups, err_test_fails, nonlin_iters,
-        nonlin_conv_fails, last_step, last_order, method, jacobian (DOP853, DOPRI5: method, steps,
-        accepted, rejected, rhs_evals, total_rhs_evals; RODAS adds jac_evals, decompositions, jacobian
-        and jac_rhs_evals, the calls of its difference Jacobian, with total_rhs_evals = rhs_evals +
-        jac_rhs_evals); with a Gms friction model also friction_mode_switches (its element modes
+        nonlin_conv_fails, last_step, last_order, method, jacobian, and for a ChainedPlant
+        jac_rhs_evals (DOP853, DOPRI5: method, steps, accepted, rejected, rhs_evals, total_rhs_evals;
+        RODAS adds jac_evals, decompositions, jacobian and jac_rhs_evals, the calls of its difference
+        or central-difference Jacobian, with total_rhs_evals = rhs_evals + jac_rhs_evals); with a Gms friction model also friction_mode_switches (its element modes
         switch at CVODE's roots, or after every step of the other methods);
         and settings: the options the run used (None where the solver chose: max_step unbounded,
         init_step estimated).

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include <pybind11/numpy.h>
@@ -125,14 +126,29 @@ struct SignalRef {  // the system keeps references: Signals hold Python objects 
 };
 
 /// RODAS's system: a PlantSystem's right-hand side and its Jacobian, the plant's analytic one or
-/// (an input that reads x) forward differences of the whole right-hand side, counted in *rhs.
+/// (an input that reads x) forward differences of the whole right-hand side, counted in *rhs. The
+/// differences start from f(t, x) of the last right-hand side when it was taken at the same point:
+/// RODAS evaluates f at a step's start just before it asks for the Jacobian there.
 template <typename Sys>
 struct JacobianOf {
   using State = typename Sys::State;
   Sys* sys;
   bool analytic;
   long* rhs;
-  void operator()(double t, const State& x, State& dx) { (*sys)(t, x, dx); }
+  double last_t = std::numeric_limits<double>::quiet_NaN();
+  State last_x, last_f;  // the last call of operator(), at last_t
+
+  JacobianOf(Sys* s, bool analytic_jacobian, long* rhs_count, const State& x0)
+      : sys(s), analytic(analytic_jacobian), rhs(rhs_count), last_x(x0), last_f(x0) {}
+
+  void operator()(double t, const State& x, State& dx) {
+    (*sys)(t, x, dx);
+    if (!analytic) {
+      last_t = t;
+      last_x = x;
+      last_f = dx;
+    }
+  }
   template <typename Matrix>
   void jacobian(double t, const State& x, Matrix& J) {
     if (analytic) {
@@ -143,14 +159,19 @@ struct JacobianOf {
     // states (LuGre's z is of order 1e-5) get a small one
     const double eps = std::numeric_limits<double>::epsilon();
     State f0(x), f1(x), xp(x);
-    (*sys)(t, x, f0);
+    if (t == last_t && x == last_x) {
+      f0 = last_f;
+    } else {
+      (*sys)(t, x, f0);
+      ++*rhs;
+    }
     for (Eigen::Index j = 0; j < x.size(); ++j) {
       xp = x;
       xp(j) += std::sqrt(eps * std::max(1e-5, std::abs(x(j))));
       (*sys)(t, xp, f1);
       J.col(j) = (f1 - f0) / (xp(j) - x(j));
     }
-    *rhs += 1 + x.size();
+    *rhs += x.size();
   }
 };
 
@@ -195,6 +216,13 @@ py::tuple run(const Plant& plant, const Request& r) {
   put(0, x0);
   py::dict stats;
   auto sys = fc::make_plant_system(plant, SignalRef{&r.u}, SignalRef{&r.d});
+  // A ChainedPlant's own Jacobian is central differences of its Python f and g: 2 n right-hand
+  // sides each, counted, and named as what it is.
+  constexpr bool central = std::is_same_v<Plant, fc::py_bind::PyChained>;
+  if (central && r.jacobian == "analytic")
+    throw py::value_error("jacobian = 'analytic': a ChainedPlant has no analytic Jacobian (f and g are Python "
+                          "callables); use 'auto' (central differences of f and g) or 'dq'");
+  const char* plant_jacobian = central ? "central-difference" : "analytic";
 
   if (r.method == "cvode") {
     const bool analytic =
@@ -225,11 +253,13 @@ py::tuple run(const Plant& plant, const Request& r) {
     }
     const fc::CvodeStats s = ode.stats();
     stats["method"] = r.opt.method == fc::CvodeMethod::bdf ? "cvode-bdf" : "cvode-adams";
-    stats["jacobian"] = analytic ? "analytic" : "difference-quotient";
+    stats["jacobian"] = analytic ? plant_jacobian : "difference-quotient";
     stats["steps"] = s.steps;
     stats["rhs_evals"] = s.rhs_evals;
     stats["lin_rhs_evals"] = s.lin_rhs_evals;
-    stats["total_rhs_evals"] = s.total_rhs_evals();
+    const long jac_rhs = central && analytic ? 2L * n * s.jac_evals : 0L;
+    if (central && analytic) stats["jac_rhs_evals"] = jac_rhs;
+    stats["total_rhs_evals"] = s.total_rhs_evals() + jac_rhs;
     stats["jac_evals"] = s.jac_evals;
     stats["lin_setups"] = s.lin_setups;
     stats["err_test_fails"] = s.err_test_fails;
@@ -303,24 +333,21 @@ py::tuple run(const Plant& plant, const Request& r) {
       const bool analytic =
           r.jacobian == "analytic" || (r.jacobian == "auto" && !r.u.depends_on_state() && !r.d.depends_on_state());
       long jac_rhs = 0;
-      JacobianOf<decltype(sys)> js{&sys, analytic, &jac_rhs};
+      JacobianOf<decltype(sys)> js(&sys, analytic, &jac_rhs, x0);
       fc::Rodas4Options<double> o4;
-      o4.rtol = o.rtol;
-      o4.max_step = o.max_step;
-      o4.max_steps = o.max_steps;
-      o4.guess_first_step = o.guess_first_step;
-      o4.first_step = o.first_step;
+      static_cast<fc::OneStepOptions<double>&>(o4) = o;
       o4.keep_step_on_reinit = o.guess_first_step;  // a given init_step is the first step after a restart too
       fc::Rodas4<decltype(js), State> ode(js, r.t.front(), x0, atol, o4);
       run(ode);
-      stats["jacobian"] = analytic ? "analytic" : "difference-quotient";
+      if (central && analytic) jac_rhs = 2L * n * ode.stats().jac_evals;
+      stats["jacobian"] = analytic ? plant_jacobian : "difference-quotient";
       stats["jac_evals"] = ode.stats().jac_evals;
       stats["decompositions"] = ode.stats().decompositions;
       stats["jac_rhs_evals"] = jac_rhs;
       stats["total_rhs_evals"] = ode.stats().rhs_evals + jac_rhs;
     } else {
       fc::Dopri5Options<double> o5;
-      static_cast<fc::Dop853Options<double>&>(o5) = o;
+      static_cast<fc::OneStepOptions<double>&>(o5) = o;
       fc::Dopri5<decltype(f), State> ode(f, r.t.front(), x0, atol, o5);
       run(ode);
     }
@@ -575,7 +602,9 @@ lmm : {'bdf', 'adams'} or None, default None ('bdf')
 jacobian : {'auto', 'analytic', 'dq'} or None, default None ('auto')
     The plant's analytic Jacobian, or difference quotients (CVODE's own; for RODAS forward
     differences of the right-hand side). 'auto' uses the analytic one unless u or d is a callable
-    (which may depend on x). CVODE and RODAS only. 'analytic' with a callable that reads x leaves
+    (which may depend on x). A ChainedPlant has none: 'auto' takes its central differences of f
+    and g (stats jacobian 'central-difference', 2 nx calls each in jac_rhs_evals), 'analytic' is
+    refused. CVODE and RODAS only. 'analytic' with a callable that reads x leaves
     du/dx out of J: CVODE's Newton iteration then only converges more slowly, but RODAS builds J
     into its steps and its error estimate, and loses accuracy without a sign; keep 'auto' there.
 init_step : float or None, default None
@@ -599,10 +628,10 @@ x : ndarray, shape (nt, nx)
 stats : dict
     Solver statistics: steps, rhs_evals, lin_rhs_evals (RHS calls for difference-quotient
     Jacobians), total_rhs_evals, jac_evals, lin_setups, err_test_fails, nonlin_iters,
-    nonlin_conv_fails, last_step, last_order, method, jacobian (DOP853, DOPRI5: method, steps,
-    accepted, rejected, rhs_evals, total_rhs_evals; RODAS adds jac_evals, decompositions, jacobian
-    and jac_rhs_evals, the calls of its difference Jacobian, with total_rhs_evals = rhs_evals +
-    jac_rhs_evals); with a Gms friction model also friction_mode_switches (its element modes
+    nonlin_conv_fails, last_step, last_order, method, jacobian, and for a ChainedPlant
+    jac_rhs_evals (DOP853, DOPRI5: method, steps, accepted, rejected, rhs_evals, total_rhs_evals;
+    RODAS adds jac_evals, decompositions, jacobian and jac_rhs_evals, the calls of its difference
+    or central-difference Jacobian, with total_rhs_evals = rhs_evals + jac_rhs_evals); with a Gms friction model also friction_mode_switches (its element modes
     switch at CVODE's roots, or after every step of the other methods);
     and settings: the options the run used (None where the solver chose: max_step unbounded,
     init_step estimated).

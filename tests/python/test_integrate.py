@@ -208,7 +208,10 @@ def test_rodas4_matches_the_exact_solution_and_refuses_cvodes_own_options():
     res = fc.integrate(decay_plant(), None, t, method="rodas4", rtol=1e-10, atol=1e-12)
     np.testing.assert_allclose(res.y, exact_decay(t), atol=1e-9)
     st = res.stats
-    assert st["method"] == "rodas4" and st["jacobian"] == "analytic" and st["jac_evals"] == st["accepted"] >= 1
+    assert st["method"] == "rodas4" and st["jac_evals"] == st["accepted"] >= 1
+    # a ChainedPlant's Jacobian is central differences of its f and g: 2 nx calls each, counted
+    assert st["jacobian"] == "central-difference" and st["jac_rhs_evals"] == 4 * st["jac_evals"]
+    assert st["total_rhs_evals"] == st["rhs_evals"] + st["jac_rhs_evals"]
     for opt in (dict(lmm="adams"), dict(kernels="eigen"), dict(jac_eval_frequency=5)):
         with pytest.raises(ValueError, match=rf"^{next(iter(opt))} applies to method = 'cvode' only, not method = "
                                              r"'rodas4'; drop it$"):
@@ -225,7 +228,10 @@ def test_rodas4_with_a_state_feedback_input_takes_a_difference_jacobian():
     ref = solve_ivp(lambda tt, y: [y[1], -0.4 * y[1] - y[0]], (0, 10), [0.0, 1.0], method="DOP853", t_eval=t,
                     rtol=1e-12, atol=1e-14)
     np.testing.assert_allclose(res.y, ref.y, atol=1e-7)
-    assert res.stats["jacobian"] == "difference-quotient" and res.stats["jac_rhs_evals"] == 3 * res.stats["jac_evals"]
+    # forward differences, n calls each: f at the step's start is RODAS's own, except on the first
+    # step, whose f the first-step guess took
+    assert res.stats["jacobian"] == "difference-quotient"
+    assert res.stats["jac_rhs_evals"] == 2 * res.stats["jac_evals"] + 1
     # a RODAS failure names its status and does not send a stiff solver to CVODE
     with pytest.raises(fc.IntegrationError, match=r"^rodas4: too much work at t = [0-9.e-]+: 2 steps \(max_steps\) did "
                                                   r"not reach the next output at t = 0\.1 \(next step [0-9.e-]+\); "
@@ -304,3 +310,23 @@ def test_rk4_blames_the_step_when_a_state_feedback_input_overflows_with_the_stat
     with pytest.raises(fc.IntegrationError, match=r"RK4 state became non-finite .*too long for this system"):
         fc.integrate(fc.CoulombMass(), [0.0, 1.0], np.linspace(0, 100, 1001), u=lambda t, x: -1e3 * x[1],
                      method="rk4")
+
+
+def test_a_chained_plants_jacobian_is_named_and_counted_as_central_differences():
+    # f and g are Python callables: 'auto' takes central differences (2 nx calls of the plant a
+    # Jacobian, in jac_rhs_evals and total_rhs_evals); asking for an analytic one is refused
+    t = np.linspace(0, 5, 11)
+    for method in ("cvode", "rodas4"):
+        res = fc.integrate(decay_plant(), None, t, method=method, rtol=1e-10, atol=1e-12)
+        np.testing.assert_allclose(res.y, exact_decay(t), atol=1e-8)
+        st = res.stats
+        assert st["jacobian"] == "central-difference" and st["jac_evals"] >= 1
+        assert st["jac_rhs_evals"] == 4 * st["jac_evals"]
+        with pytest.raises(ValueError, match=r"^jacobian = 'analytic': a ChainedPlant has no analytic Jacobian \(f and "
+                                             r"g are Python callables\); use 'auto' \(central differences of f and g\) "
+                                             r"or 'dq'$"):
+            fc.integrate(decay_plant(), None, t, method=method, jacobian="analytic")
+    cv = fc.integrate(decay_plant(), None, t, rtol=1e-10, atol=1e-12).stats
+    assert cv["total_rhs_evals"] == cv["rhs_evals"] + cv["lin_rhs_evals"] + cv["jac_rhs_evals"]
+    # the compiled plants' Jacobians are analytic, and say so
+    assert fc.integrate(fc.InductionMotor(), None, t[:3], u=6.0, d=0.8).stats["jacobian"] == "analytic"

@@ -112,7 +112,9 @@ def test_open_loop_motor_under_rodas4_matches_radau(jacobian):
     assert (st["jac_rhs_evals"] == 0) == (jacobian == "analytic")
     assert st["jac_evals"] == st["accepted"] and st["decompositions"] == st["steps"]
     assert st["total_rhs_evals"] == st["rhs_evals"] + st["jac_rhs_evals"]
-    assert st["jac_rhs_evals"] in (0, 5 * st["jac_evals"])  # f at x and at one shift per state (4 states)
+    # one shift per state (4 states); f at x is RODAS's own, but for the first step, whose f the
+    # first-step guess took
+    assert st["jac_rhs_evals"] in (0, 4 * st["jac_evals"] + 1)
     assert res.stats["settings"]["jacobian"] == jacobian
 
 
