@@ -12,7 +12,10 @@ namespace frictionctl {
 namespace {
 std::string num(double x) { return io::format_number(x); }
 void require_range(bool ok, const char* what, double value, const std::string& range) {
-  if (!ok) throw std::invalid_argument(std::string(what) + " = " + num(value) + ": must be " + range);
+  // inf and nan fail every range here; "inf: must be > 0" would read as a contradiction
+  if (!ok)
+    throw std::invalid_argument(std::string(what) + " = " + num(value) + ": must be " +
+                                (std::isfinite(value) ? range : "finite and " + range));
 }
 }  // namespace
 

@@ -90,7 +90,7 @@ def _options(options: Dict[str, Any]) -> str:
                 except OverflowError:
                     a = float("inf")
                 if not np.isfinite(a):
-                    raise ValueError(f"atol_states.{state} = {a:g}: must be in (0, 1)")
+                    raise ValueError(f"atol_states.{state} = {a:g}: must be finite and in (0, 1)")
                 checked[state] = a
             v = checked
         elif key == "window":

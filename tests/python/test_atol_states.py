@@ -79,9 +79,9 @@ def test_sidecar_round_trip_and_sweep(tmp_path):
     ({"v": 1e-6}, "atol_states.v: not a state of this plant; its states are x1, x2, x3, z"),
     ({"x2": -1.0}, "atol_states.x2 = -1: must be in (0, 1)"),
     ({"x2": 0.0}, "atol_states.x2 = 0: must be in (0, 1)"),
-    ({"x2": float("nan")}, "atol_states.x2 = nan: must be in (0, 1)"),
+    ({"x2": float("nan")}, "atol_states.x2 = nan: must be finite and in (0, 1)"),
     ({"x2": "small"}, "atol_states.x2: expected a number, got 'small'"),
-    ({"x2": 10 ** 400}, "atol_states.x2 = inf: must be in (0, 1)"),
+    ({"x2": 10 ** 400}, "atol_states.x2 = inf: must be finite and in (0, 1)"),
     ({"": 1e-6}, "atol_states: a state name is empty; the states are x1, x2, x3, z"),
     (1e-6, "atol_states: expected a dict of state names and tolerances"),
 ])

@@ -22,6 +22,10 @@ import pytest
         (["curve", "lugre", "--v-max", "inf"], "--v-max = inf: must be finite"),
         (["curve", "lugre", "--v-min", "-inf"], "--v-min = -inf: must be finite"),
         (["curve", "lugre", "--v-max", "nan"], "--v-max = nan: must be finite"),
+        # a run option at inf or nan is named as not finite, not as out of a range it satisfies
+        (["run", "coulomb-mass", "--max-step", "inf"], "max_step = inf: must be finite and >= 0 (0 = unlimited)"),
+        (["run", "coulomb-mass", "--t-end", "inf"], "t_end = inf: must be finite and > 0"),
+        (["run", "coulomb-mass", "--rtol", "nan"], "rtol = nan: must be finite and in [1e-14, 1)"),
         (["plot"], "plot: the following arguments are required: trace, -o/--out"),
     ],
 )
