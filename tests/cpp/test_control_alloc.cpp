@@ -207,7 +207,7 @@ struct HeldMotor {
 TEST_CASE("integrate: RODAS steps and restarts allocate nothing, fixed-size and fixed-capacity" *
           doctest::skip(!FC_ALLOC_COUNTING)) {
   using X = HeldMotor::Plant::State;
-  const HeldMotor sys{};
+  const HeldMotor sys = HeldMotor();
   X atol = X::Constant(1e-9);
   atol(3) = 1e-14;
   fc::Rodas4Options<double> o;
@@ -234,7 +234,7 @@ TEST_CASE("integrate: RODAS steps and restarts allocate nothing, fixed-size and 
   double sink = 0.0;
   for (int k = 1; k <= 200; ++k) {  // 0.2 s in samples of 1 ms, a restart at each
     const double tk = 1e-3 * k;
-    X x;
+    X x = X::Zero();
     VC xd(4);
     REQUIRE(ros.advance(tk, tk, x) == fc::Dop853Status::ok);
     REQUIRE(rd.advance(tk, tk, xd) == fc::Dop853Status::ok);
@@ -270,7 +270,14 @@ struct Chain {
 
 TEST_CASE("integrate: RODAS on 20 states of fixed capacity (Eigen's blocked LU) allocates nothing" *
           doctest::skip(!FC_ALLOC_COUNTING)) {
-  const VChain x0 = VChain::Zero(kChain), atol = VChain::Constant(kChain, 1e-9);
+  // the chain's steady state, x_i = x_(i-1) / lambda_i with x_(-1) = 1 (from 0.1 down to 1e-60),
+  // is reached by t = 5 (e^-50); atol at 1e-6 of it holds every state to its own scale
+  VChain xs(kChain), atol(kChain);
+  for (int i = 0; i < kChain; ++i) {
+    xs(i) = (i == 0 ? 1.0 : xs(i - 1)) / Chain::lambda(i);
+    atol(i) = 1e-6 * xs(i);
+  }
+  const VChain x0 = VChain::Zero(kChain);
   fc::Rodas4Options<double> o;
   fc::Rodas4<Chain, VChain> ros(Chain{}, 0.0, x0, atol, o);
   const long start = g_allocations.load();
@@ -282,10 +289,5 @@ TEST_CASE("integrate: RODAS on 20 states of fixed capacity (Eigen's blocked LU) 
   const long used = g_allocations.load() - start;
   CHECK(used == 0);
   CHECK(ros.stats().decompositions > 20);
-  // the chain's steady state, x_i = x_(i-1) / lambda_i with x_(-1) = 1, is reached by t = 5 (e^-50)
-  double xs = 1.0;
-  for (int i = 0; i < kChain; ++i) {
-    xs /= Chain::lambda(i);
-    CHECK(std::abs(x(i) - xs) <= 1e-8 + 1e-4 * xs);
-  }
+  for (int i = 0; i < kChain; ++i) CHECK(std::abs(x(i) - xs(i)) <= 1e-4 * xs(i));
 }

@@ -100,7 +100,7 @@ TEST_CASE("rodas4: order 4 on a problem forced in t (the stage times and the df/
     auto o = with_tol(1.0);
     o.max_step = h;
     Rodas4<Forced, V1> s(Forced{}, 0.0, V1(1.0), V1::Constant(1.0), o);
-    V1 y;
+    V1 y = V1::Zero();
     REQUIRE(s.advance(2.0, 2.0, y) == Dop853Status::ok);
     CHECK(s.stats().rejected == 0);
     return std::abs(y(0) - Forced::exact(2.0));
@@ -179,7 +179,7 @@ TEST_CASE("rodas4: a stiff linear system (stiffness ratio 1e6) against its matri
   for (double tol : {1e-5, 1e-7, 1e-9}) {
     Rodas4<StiffLinear, V3> s(sys, 0.0, x0, V3::Constant(tol * 1e-3), with_tol(tol));
     double err = 0.0;
-    V3 x;
+    V3 x = V3::Zero();
     for (int k = 1; k <= 100; ++k) {
       const double t = 0.1 * k;
       REQUIRE(s.advance(t, 10.0, x) == Dop853Status::ok);
@@ -197,7 +197,7 @@ TEST_CASE("rodas4: Prothero-Robinson (stiff, forced in t) at the tolerance, and 
     // from y = 2, off the solution cos t: a transient of time constant 1e-6 first
     Rodas4<ProtheroRobinson, V1> s(ProtheroRobinson{}, 0.0, V1(2.0), V1::Constant(tol), with_tol(tol));
     double err = 0.0;
-    V1 y;
+    V1 y = V1::Zero();
     // Steps end on the outputs: here the error estimate sees only the stiff component, which a
     // stiffly accurate method puts on cos t at every step's end, so steps grow to the length of
     // the interval, far beyond what a 3rd-order dense output follows.
@@ -260,7 +260,7 @@ TEST_CASE("rodas4: a non-finite right-hand side and a blow-up end with a status"
     void jacobian(double, const V1&, M1& J) const noexcept { J(0, 0) = -1.0; }
   };
   Rodas4<Nan, V1> s(Nan{}, 0.0, V1(1.0), V1::Constant(1e-8), with_tol(1e-8));
-  V1 y;
+  V1 y = V1::Zero();
   const Dop853Status st = s.advance(1.0, 1.0, y);
   CAPTURE(std::string(frictionctl::to_string(st)));
   CHECK(st == Dop853Status::non_finite);
@@ -357,7 +357,7 @@ TEST_CASE("rodas4: a runtime-sized state with a fixed capacity, and float") {
   Rodas4Options<float> o1;
   o1.rtol = 1e-4f;
   Rodas4<ForcedF, F1> s1(ForcedF{}, 0.0f, F1(1.0f), F1::Constant(1e-5f), o1);
-  F1 y1;
+  F1 y1 = F1::Zero();
   double err = 0.0;
   for (int k = 1; k <= 20; ++k) {
     const float t = 0.25f * static_cast<float>(k);

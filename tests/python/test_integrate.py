@@ -313,20 +313,34 @@ def test_rk4_blames_the_step_when_a_state_feedback_input_overflows_with_the_stat
 
 
 def test_a_chained_plants_jacobian_is_named_and_counted_as_central_differences():
-    # f and g are Python callables: 'auto' takes central differences (2 nx calls of the plant a
-    # Jacobian, in jac_rhs_evals and total_rhs_evals); asking for an analytic one is refused
+    # f and g are Python callables: 'auto' takes central differences of them, named as such, and
+    # every call of f is in total_rhs_evals (jac_rhs_evals the Jacobians' share); asking for an
+    # analytic Jacobian is refused
+    calls = [0]
+
+    def f(x, d):
+        calls[0] += 1
+        return [0.0, -0.4 * x[1] + d]
+
+    plant = fc.ChainedPlant(f, lambda x: [1.0, 1.0], n=2, x0=[0.0, 1.0])
     t = np.linspace(0, 5, 11)
     for method in ("cvode", "rodas4"):
-        res = fc.integrate(decay_plant(), None, t, method=method, rtol=1e-10, atol=1e-12)
+        calls[0] = 0
+        res = fc.integrate(plant, None, t, method=method, rtol=1e-10, atol=1e-12)
         np.testing.assert_allclose(res.y, exact_decay(t), atol=1e-8)
         st = res.stats
         assert st["jacobian"] == "central-difference" and st["jac_evals"] >= 1
-        assert st["jac_rhs_evals"] == 4 * st["jac_evals"]
+        assert st["total_rhs_evals"] == calls[0]
+        assert st["jac_rhs_evals"] == 4 * st["jac_evals"]  # 2 calls per state, 2 states
+        assert st["total_rhs_evals"] == st["rhs_evals"] + st.get("lin_rhs_evals", 0) + st["jac_rhs_evals"]
         with pytest.raises(ValueError, match=r"^jacobian = 'analytic': a ChainedPlant has no analytic Jacobian \(f and "
                                              r"g are Python callables\); use 'auto' \(central differences of f and g\) "
                                              r"or 'dq'$"):
-            fc.integrate(decay_plant(), None, t, method=method, jacobian="analytic")
-    cv = fc.integrate(decay_plant(), None, t, rtol=1e-10, atol=1e-12).stats
-    assert cv["total_rhs_evals"] == cv["rhs_evals"] + cv["lin_rhs_evals"] + cv["jac_rhs_evals"]
+            fc.integrate(plant, None, t, method=method, jacobian="analytic")
+    # RODAS's forward differences (a callable input may read x): nx calls each, counted in full
+    calls[0] = 0
+    res = fc.integrate(plant, None, t, d=lambda tt, x: 0.0, method="rodas4", rtol=1e-10, atol=1e-12)
+    assert res.stats["jacobian"] == "difference-quotient"
+    assert res.stats["total_rhs_evals"] == calls[0] == res.stats["rhs_evals"] + res.stats["jac_rhs_evals"]
     # the compiled plants' Jacobians are analytic, and say so
     assert fc.integrate(fc.InductionMotor(), None, t[:3], u=6.0, d=0.8).stats["jacobian"] == "analytic"

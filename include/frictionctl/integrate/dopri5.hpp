@@ -19,7 +19,7 @@
 
 #include <Eigen/Core>
 
-#include "frictionctl/integrate/dop853.hpp"  // Dop853Status, Dop853Options, Dop853Stats
+#include "frictionctl/integrate/dop853.hpp"  // Dop853Options, explicit_rk_detail::StiffnessTest (and one_step.hpp)
 
 namespace frictionctl {
 

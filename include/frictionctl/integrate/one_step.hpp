@@ -34,7 +34,6 @@ inline const char* to_string(Dop853Status s) noexcept {
   return "?";
 }
 
-
 /// The options every adaptive one-step integrator takes; each adds its own (Dop853Options,
 /// Dopri5Options, Rodas4Options).
 template <typename Scalar>
@@ -42,8 +41,8 @@ struct OneStepOptions {
   Scalar rtol = Scalar(1e-6);                                 ///< relative tolerance, > 0
   Scalar max_step = std::numeric_limits<Scalar>::infinity();  ///< largest step, > 0
   long max_steps = 100000;  ///< attempted steps allowed between reset_work() calls, >= 1
-  /// The first step after a start (and, for the explicit methods, after every restart): guessed
-  /// by Hairer's HINIT unless one is given.
+  /// The first step after a start (and after every restart, except for RODAS with
+  /// keep_step_on_reinit): guessed by Hairer's HINIT unless one is given.
   bool guess_first_step = true;
   Scalar first_step = Scalar(0);  ///< used when guess_first_step is false; > 0
 };

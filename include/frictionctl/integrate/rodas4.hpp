@@ -15,7 +15,8 @@
 //
 // Header-only, allocation-free for fixed-size or fixed-capacity Eigen states, exception-free when the
 // right-hand side and the Jacobian are, usable with float. The interface, statuses and statistics are
-// DOP853's and DOPRI5's (dop853.hpp, dopri5.hpp), so the loop runner drives all three alike.
+// DOP853's and DOPRI5's (one_step.hpp holds what the three share), so the loop runner drives all
+// three alike.
 // Step-size control: safety 0.9, err^(-1/4), a new step between 0.2 and 6 times the last (0.1 from
 // the third rejection in a row on), no increase right after a rejection, and after a step cut short
 // to end on t_stop the step proposed before the cut (a restart there goes on with it); a

@@ -588,7 +588,7 @@ Options one_step_options(const RunSettings& opt) {
   return o;
 }
 inline Dop853Options<double> dop853_options(const RunSettings& opt) { return one_step_options<Dop853Options<double>>(opt); }
-/// DOPRI5's and RODAS's: the same, with Hairer's defaults for the rest.
+/// DOPRI5's and RODAS's: the same; the rest (DOPRI5's beta, RODAS's keep_step_on_reinit) their defaults.
 inline Dopri5Options<double> dopri5_options(const RunSettings& opt) { return one_step_options<Dopri5Options<double>>(opt); }
 inline Rodas4Options<double> rodas4_options(const RunSettings& opt) { return one_step_options<Rodas4Options<double>>(opt); }
 
