@@ -279,7 +279,8 @@ py::tuple run(const Plant& plant, const Request& r) {
     } else {
       atol.setConstant(r.opt.atol);
     }
-    fc::Dop853Options<double> o;
+    // What the three share, from the request; each method's options extend it.
+    fc::OneStepOptions<double> o;
     o.rtol = r.opt.rtol;
     if (r.opt.max_step > 0.0) o.max_step = r.opt.max_step;
     o.max_steps = r.opt.max_steps;
@@ -324,8 +325,12 @@ py::tuple run(const Plant& plant, const Request& r) {
       stats["rhs_evals"] = s.rhs_evals;
       stats["total_rhs_evals"] = s.rhs_evals;
     };
+    auto options = [&o](auto with) {
+      static_cast<fc::OneStepOptions<double>&>(with) = o;
+      return with;
+    };
     if (r.method == "dop853") {
-      fc::Dop853<decltype(f), State> ode(f, r.t.front(), x0, atol, o);
+      fc::Dop853<decltype(f), State> ode(f, r.t.front(), x0, atol, options(fc::Dop853Options<double>{}));
       run(ode);
     } else if (r.method == "rodas4") {
       // The plant's Jacobian as for CVODE ('auto': analytic unless an input is a callable that may
@@ -334,8 +339,7 @@ py::tuple run(const Plant& plant, const Request& r) {
           r.jacobian == "analytic" || (r.jacobian == "auto" && !r.u.depends_on_state() && !r.d.depends_on_state());
       long jac_rhs = 0;
       JacobianOf<decltype(sys)> js(&sys, analytic, &jac_rhs, x0);
-      fc::Rodas4Options<double> o4;
-      static_cast<fc::OneStepOptions<double>&>(o4) = o;
+      fc::Rodas4Options<double> o4 = options(fc::Rodas4Options<double>{});
       o4.keep_step_on_reinit = o.guess_first_step;  // a given init_step is the first step after a restart too
       fc::Rodas4<decltype(js), State> ode(js, r.t.front(), x0, atol, o4);
       run(ode);
@@ -346,9 +350,7 @@ py::tuple run(const Plant& plant, const Request& r) {
       stats["jac_rhs_evals"] = jac_rhs;
       stats["total_rhs_evals"] = ode.stats().rhs_evals + jac_rhs;
     } else {
-      fc::Dopri5Options<double> o5;
-      static_cast<fc::OneStepOptions<double>&>(o5) = o;
-      fc::Dopri5<decltype(f), State> ode(f, r.t.front(), x0, atol, o5);
+      fc::Dopri5<decltype(f), State> ode(f, r.t.front(), x0, atol, options(fc::Dopri5Options<double>{}));
       run(ode);
     }
   } else {  // rk4: each output interval split into equal steps no longer than max_step

@@ -213,7 +213,7 @@ class Dop853 : public one_step_detail::Core<State> {
       // evaluations at t + h: f(x_new) - f(y11) against x_new - y11)
       stiffness_.after_step(stats_.accepted, opt_.stiffness_test_interval, t_, h, (K_[12] - K_[11]).squaredNorm(),
                             (tmp_ - y11_).squaredNorm(), stiffness_limit);
-      this->accept(last ? t_stop : t_ + h, tmp_);
+      this->commit_step(last ? t_stop : t_ + h, tmp_);
       fx_ = K_[12];
       dense_ready_ = false;
       // h_new = h / clamp(fac11 / safe, 1 / fac2, 1 / fac1), fac2 = 6

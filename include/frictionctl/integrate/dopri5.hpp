@@ -203,7 +203,7 @@ class Dopri5 : public one_step_detail::Core<State> {
       Scalar hnew = h / fac;
       facold_ = max(err, Scalar(1e-4));
       build_dense(h);
-      this->accept(last ? t_stop : t_ + h, tmp_);
+      this->commit_step(last ? t_stop : t_ + h, tmp_);
       fx_ = k7;
       hnew = min(hnew, opt_.max_step);
       if (rejected) hnew = min(hnew, h);

@@ -107,7 +107,7 @@ Dop853Status advance(Solver& s, Scalar tout, Scalar t_stop, State& xout) noexcep
 }
 
 /// The state a one-step integrator carries between steps, and what reads it. The integrator sets
-/// h_ (the step its control proposes next), calls start() on a (re)start and accept() when a step
+/// h_ (the step its control proposes next), calls start() on a (re)start and commit_step() when a step
 /// is taken; its interpolate() asks end_point() first and evaluates its own dense formula at the
 /// fraction of the step returned otherwise.
 template <typename State>
@@ -132,7 +132,7 @@ class Core {
     have_step_ = false;
   }
   /// The step to (t_new, x_new) is taken.
-  void accept(Scalar t_new, const State& x_new) noexcept {
+  void commit_step(Scalar t_new, const State& x_new) noexcept {
     x_old_ = x_;
     t_old_ = t_;
     x_ = x_new;

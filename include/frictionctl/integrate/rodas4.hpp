@@ -252,7 +252,7 @@ class Rodas4 : public one_step_detail::Core<State> {
         D_[r] = d[0] * K_[0];
         for (int j = 1; j < 5; ++j) D_[r] += d[j] * K_[j];
       }
-      this->accept(last ? t_stop : t_ + h, tmp_);
+      this->commit_step(last ? t_stop : t_ + h, tmp_);
       fx_valid_ = false;  // the next step's first stage, unless a restart comes first
       Scalar hnew = fac * h;
       if (last && h < h_proposed) hnew = max(hnew, h_proposed);  // cut short to end on t_stop
