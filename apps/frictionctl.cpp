@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 #include <iostream>
+#include <new>
 #include <stdexcept>
 #include <string>
 #include <type_traits>
@@ -63,6 +64,9 @@ void write_curve(const CurveOptions& o, const fc::io::OutputTarget& target) {
     const double s = o.points == 1 ? 0.0 : static_cast<double>(i) / (o.points - 1);
     v[i] = o.v_min + s * (o.v_max - o.v_min);
     f[i] = model.steady_force(v[i]);
+    if (!std::isfinite(f[i]))
+      throw InputError("--v-min/--v-max: the steady force at v = " + fc::io::format_number(v[i]) + " is " +
+                       fc::io::format_number(f[i]) + " (not finite); narrow the velocity range");
   }
   if (target.kind == fc::io::OutputTarget::Kind::none) {
     fc::io::write_csv(stdout, {"v", "F"}, {v, f});
@@ -95,6 +99,9 @@ void run_curve(const CurveOptions& o) {
   if (!std::isfinite(o.v_min)) throw InputError("--v-min = " + fc::io::format_number(o.v_min) + ": must be finite");
   if (!std::isfinite(o.v_max)) throw InputError("--v-max = " + fc::io::format_number(o.v_max) + ": must be finite");
   if (!(o.v_max > o.v_min)) throw InputError("--v-max must be greater than --v-min");
+  if (!std::isfinite(o.v_max - o.v_min))
+    throw InputError("--v-max - --v-min = " + fc::io::format_number(o.v_max - o.v_min) +
+                     ": the velocity range must have a finite width");
   if (o.points < 1 || o.points > 10000000) throw InputError("--points must be in [1, 10000000]");
   fc::io::OutputTarget target;
   try {
@@ -208,6 +215,12 @@ int main(int argc, char** argv) {
     return 2;
   } catch (const fc::SolverFailure& e) {
     std::cerr << "frictionctl: solver failed: " << e.what() << '\n';
+    return 1;
+  } catch (const std::bad_alloc&) {
+    // The trace is held in memory until it is written (with the CSV text of a row at a time):
+    // what runs out first for a very long run.
+    std::cerr << "frictionctl: failed: out of memory (std::bad_alloc); a long run's trace is held in memory: raise "
+                 "--dt-out or shorten --t-end\n";
     return 1;
   } catch (const std::exception& e) {
     std::cerr << "frictionctl: failed: " << e.what() << '\n';

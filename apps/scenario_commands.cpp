@@ -50,7 +50,7 @@ nlohmann::json read_json_file(const std::string& path, const char* what) {
   if (in.bad()) throw InputError(std::string(what) + ": cannot read '" + path + "'");
   try {
     return io::parse_json(text);  // depth-bounded: later copies and dumps recurse
-  } catch (const io::JsonTooDeep& e) {
+  } catch (const io::JsonRefused& e) {  // too deep, or a key given twice
     throw InputError(std::string(what) + ": '" + path + "': " + e.what());
   } catch (const nlohmann::json::exception& e) {
     std::string msg = e.what();
@@ -81,10 +81,28 @@ nlohmann::json description_of_sidecar(const nlohmann::json& side) {
   return d;
 }
 
+/// A table term's relative `file` is relative to the description that names it, as `dir` is:
+/// rewritten to dir/file (the working directory's own path is left as it is).
+void resolve_table_files(nlohmann::json& j, const std::filesystem::path& dir) {
+  if (j.is_object()) {
+    const auto type = j.find("type"), file = j.find("file");
+    if (type != j.end() && *type == "table" && file != j.end() && file->is_string()) {
+      const std::filesystem::path p = file->get<std::string>();
+      if (p.is_relative() && !dir.empty()) *file = (dir / p).lexically_normal().string();
+    }
+  }
+  if (j.is_structured())
+    for (auto& v : j) resolve_table_files(v, dir);
+}
+
 std::unique_ptr<Scenario> load(const std::string& name) {
+  nlohmann::json j;
+  if (names_a_file(name)) {  // its errors name the file already
+    j = read_json_file(name, "loop");
+    resolve_table_files(j, std::filesystem::path(name).parent_path());
+  }
   try {
     if (!names_a_file(name)) return make_scenario(name);
-    const nlohmann::json j = read_json_file(name, "loop");
     if (j.is_object() && j.contains("parameters")) return make_loop(description_of_sidecar(j));
     return make_loop(j);
   } catch (const std::invalid_argument& e) {
@@ -585,8 +603,12 @@ int run_scenario_command(const ScenarioCommands& cmd) {
       const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       if (cmd.quiet || el < 2.0) continue;
       const double t = control.t.load(), rate = t / el;
-      std::fprintf(stderr, "\r%s: t = %.4g of %.4g s, %.3g s/s, about %.0f s to go   ", s->name().c_str(), t,
-                   resolved.t_end, rate, rate > 0 ? (resolved.t_end - t) / rate : 0.0);
+      if (rate > 0)
+        std::fprintf(stderr, "\r%s: t = %.4g of %.4g s, %.3g s/s, about %.0f s to go   ", s->name().c_str(), t,
+                     resolved.t_end, rate, (resolved.t_end - t) / rate);
+      else  // no output row reached yet: nothing to estimate from
+        std::fprintf(stderr, "\r%s: t = %.4g of %.4g s, time to go not known yet   ", s->name().c_str(), t,
+                     resolved.t_end);
       shown = true;
     }
     if (shown) std::fprintf(stderr, "\n");

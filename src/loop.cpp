@@ -238,7 +238,9 @@ json normalize_term(const json& in, const std::string& prefix) {
     } catch (const std::exception& e) {
       fail(prefix + "file: " + e.what());
     }
-    if (tr.cols() < 2) fail(prefix + "file: '" + path + "' needs two columns (t and the value)");
+    if (tr.cols() != 2)
+      fail(prefix + "file: '" + path + "' has " + std::to_string(tr.cols()) +
+           " columns: a table needs two (t and the value)");
     std::size_t it = 0;
     for (std::size_t j = 0; j < tr.cols(); ++j)
       if (tr.names()[j] == "t") it = j;

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cctype>
 #include <cstdlib>
+#include <set>
 #include <sstream>
 
 namespace frictionctl::io {
@@ -71,10 +72,17 @@ double parse_number(const std::string& text, const std::string& what) {
   while (*begin == ' ') ++begin;
   char* end = nullptr;
   errno = 0;
-  const double v = std::strtod(begin, &end);
+  // Decimal only, as JSON writes numbers (strtod would take 0x10 as 16 as well).
+  const char* digits = begin + (*begin == '+' || *begin == '-');
+  const bool hex = digits[0] == '0' && (digits[1] == 'x' || digits[1] == 'X');
+  const double v = hex ? 0.0 : std::strtod(begin, &end);
+  const bool range = errno == ERANGE;
   while (end && *end == ' ') ++end;
-  if (end == begin || *end != '\0' || errno == ERANGE)
-    throw std::invalid_argument(what + ": expected a number, got '" + text + "'");
+  if (hex) throw std::invalid_argument(what + ": expected a decimal number, got '" + text + "'");
+  if (end == begin || *end != '\0') throw std::invalid_argument(what + ": expected a number, got '" + text + "'");
+  // ERANGE: an overflow is refused; an underflow (a subnormal, or below it: 0) is the value read.
+  if (range && std::isinf(v))
+    throw std::invalid_argument(what + ": '" + text + "' is out of range (beyond 1.8e308)");
   return v;
 }
 
@@ -104,40 +112,72 @@ void throw_unknown_key(const std::string& key, const std::string& prefix, const 
 }
 
 namespace {
-/// Only counts nesting: a first pass over the text that stops at the first level too deep.
-struct DepthCheck : nlohmann::json_sax<nlohmann::json> {
-  int max_depth, depth = 0;
+/// A first pass over the text, before any DOM is built: stops at the first level nested too deep,
+/// and at the first key given twice in one object (nlohmann's parser keeps the last silently).
+struct StructureCheck : nlohmann::json_sax<nlohmann::json> {
+  struct Frame {
+    bool array;
+    long index = -1;        // the element being parsed (arrays)
+    std::string key;        // the key being parsed (objects)
+    std::set<std::string> keys;
+  };
+  int max_depth;
   bool too_deep = false;
-  explicit DepthCheck(int max) : max_depth(max) {}
-  bool open() {
-    too_deep = ++depth > max_depth;
+  std::string duplicate;  // the path of the key given twice, if one is
+  std::vector<Frame> frames;
+  explicit StructureCheck(int max) : max_depth(max) {}
+  void value() {
+    if (!frames.empty() && frames.back().array) ++frames.back().index;
+  }
+  bool open(bool array) {
+    value();
+    too_deep = static_cast<int>(frames.size()) + 1 > max_depth;
+    if (!too_deep) frames.push_back({array, -1, {}, {}});
     return !too_deep;
   }
   bool close() {
-    --depth;
+    frames.pop_back();
     return true;
   }
-  bool null() override { return true; }
-  bool boolean(bool) override { return true; }
-  bool number_integer(number_integer_t) override { return true; }
-  bool number_unsigned(number_unsigned_t) override { return true; }
-  bool number_float(number_float_t, const string_t&) override { return true; }
-  bool string(string_t&) override { return true; }
-  bool binary(binary_t&) override { return true; }
-  bool start_object(std::size_t) override { return open(); }
-  bool key(string_t&) override { return true; }
+  bool scalar() {
+    value();
+    return true;
+  }
+  bool null() override { return scalar(); }
+  bool boolean(bool) override { return scalar(); }
+  bool number_integer(number_integer_t) override { return scalar(); }
+  bool number_unsigned(number_unsigned_t) override { return scalar(); }
+  bool number_float(number_float_t, const string_t&) override { return scalar(); }
+  bool string(string_t&) override { return scalar(); }
+  bool binary(binary_t&) override { return scalar(); }
+  bool start_object(std::size_t) override { return open(false); }
+  bool key(string_t& k) override {
+    Frame& f = frames.back();
+    if (!f.keys.insert(k).second) {
+      const auto name = [](const std::string& s) { return s.empty() ? std::string("\"\"") : s; };
+      for (std::size_t i = 0; i + 1 < frames.size(); ++i)
+        duplicate += frames[i].array ? "[" + std::to_string(frames[i].index) + "]"
+                                     : (duplicate.empty() ? "" : ".") + name(frames[i].key);
+      duplicate += (duplicate.empty() ? "" : ".") + name(k);
+      return false;
+    }
+    f.key = k;
+    return true;
+  }
   bool end_object() override { return close(); }
-  bool start_array(std::size_t) override { return open(); }
+  bool start_array(std::size_t) override { return open(true); }
   bool end_array() override { return close(); }
   bool parse_error(std::size_t, const std::string&, const nlohmann::detail::exception&) override { return false; }
 };
 }  // namespace
 
 nlohmann::json parse_json(const std::string& text, int max_depth) {
-  DepthCheck check(max_depth);
+  StructureCheck check(max_depth);
   nlohmann::json::sax_parse(text, &check);
   if (check.too_deep)
     throw JsonTooDeep("JSON nested deeper than " + std::to_string(max_depth) + " levels");
+  if (!check.duplicate.empty())
+    throw JsonDuplicateKey(check.duplicate + ": given twice (the keys of a JSON object must differ)");
   return nlohmann::json::parse(text);  // malformed text: the parser's own error
 }
 

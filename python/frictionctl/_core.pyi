@@ -3165,11 +3165,11 @@ def metrics(t: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], e: typin
     Parameters
     ----------
     t, e, u : array_like
-        Sample times, tracking error and control input, of equal length.
+        Sample times (finite, non-decreasing), tracking error and control input (finite), of equal length.
     saturated : array_like of bool, optional
         Where the input was at a limit (for the saturated fraction).
     t0, t1 : float
-        Window; samples outside it are ignored.
+        Window, t0 < t1, holding at least one sample; samples outside it are ignored.
     
     Returns
     -------
@@ -3177,6 +3177,12 @@ def metrics(t: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], e: typin
         iae, ise, itae (trapezoidal integrals), rms_error, max_abs_error, chattering (total variation
         of u per unit time), control_energy (integral of u^2), saturated_fraction, and the window
         actually covered.
+    
+    Raises
+    ------
+    ValueError
+        A window that is not t0 < t1 or holds no sample, a t that decreases, or a value that is not
+        finite (named by its index).
     """
 __version__: str = '0.1.0'
 sundials_version: str = '6.4.1'

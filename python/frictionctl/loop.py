@@ -106,12 +106,14 @@ class Signal:
         return SignalSum(_terms(_as_signal(other)) + _terms(self))
 
     def __call__(self, t: Any) -> np.ndarray:
-        v, _, _ = _core._signal(json.dumps(self.to_json()), np.asarray(t, dtype=float).ravel())
+        from .scenarios import _checked_json
+        v, _, _ = _core._signal(_checked_json(self.to_json(), "signal"), np.asarray(t, dtype=float).ravel())
         return np.asarray(v).reshape(np.shape(t))
 
     def derivative(self, t: Any) -> np.ndarray:
         """The time derivative the controllers' feed-forward uses (steps contribute none)."""
-        _, dv, _ = _core._signal(json.dumps(self.to_json()), np.asarray(t, dtype=float).ravel())
+        from .scenarios import _checked_json
+        _, dv, _ = _core._signal(_checked_json(self.to_json(), "signal"), np.asarray(t, dtype=float).ravel())
         return np.asarray(dv).reshape(np.shape(t))
 
     def __repr__(self) -> str:
@@ -420,8 +422,23 @@ class Loop:
     def read(cls, path: Union[str, os.PathLike], plant: Any = None) -> "Loop":
         """A description file, or the sidecar of an earlier run (which reproduces that run).
         ``plant``: as in :meth:`from_description`, for a ``"chained"`` plant."""
-        with open(os.fspath(path)) as f:
-            d = json.load(f)
+        path = os.fspath(path)
+
+        def unique(pairs: List[Tuple[str, Any]]) -> dict:
+            keys = [k for k, _ in pairs]
+            for k in keys:
+                if keys.count(k) > 1:
+                    raise ValueError(f"{path}: '{k}' given twice in one object (the keys of a JSON object must differ)")
+            return dict(pairs)
+
+        with open(path) as f:
+            try:
+                d = json.load(f, object_pairs_hook=unique)
+            except json.JSONDecodeError as e:
+                raise ValueError(f"{path}: not valid JSON: {e}") from None
+        if not isinstance(d, dict):
+            raise ValueError(f"{path}: a loop description is a JSON object, got {type(d).__name__}")
+        _resolve_table_files(d, os.path.dirname(path))
         if "parameters" in d:
             side, d = d, dict(d["parameters"])
             for k in ("name", "summary"):
@@ -514,8 +531,23 @@ def _differentiator_json(diff: Any) -> dict:
                     f"dict with 'channel' and its parameters, got {diff!r}")
 
 
+def _resolve_table_files(v: Any, directory: str) -> None:
+    """A table term's relative ``file`` is relative to the description file that names it (as the
+    CLI reads it): rewritten to directory/file in place."""
+    if isinstance(v, dict):
+        f = v.get("file")
+        if v.get("type") == "table" and isinstance(f, str) and directory and not os.path.isabs(f):
+            v["file"] = os.path.normpath(os.path.join(directory, f))
+        for x in v.values():
+            _resolve_table_files(x, directory)
+    elif isinstance(v, list):
+        for x in v:
+            _resolve_table_files(x, directory)
+
+
 def _normalize(d: dict) -> dict:
-    return json.loads(_core._normalize(json.dumps(d)))
+    from .scenarios import _checked_json
+    return json.loads(_core._normalize(_checked_json(d)))
 
 
 def _options_json(options: dict) -> dict:

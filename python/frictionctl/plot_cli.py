@@ -31,7 +31,10 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
     args = ap.parse_args(argv)
     try:
         tr = read_trace(args.trace)
-    except (OSError, RuntimeError, ValueError) as e:
+    except OSError as e:  # a missing file or a directory, as the C++ reader words it
+        print(f"frictionctl: error: cannot read '{e.filename}': {e.strerror}", file=sys.stderr)
+        return 2
+    except (RuntimeError, ValueError) as e:
         print(f"frictionctl: error: {e}", file=sys.stderr)
         return 2
     is_sweep = "sweep" in tr.meta  # a `frictionctl sweep` table: the sweep's figure

@@ -29,7 +29,7 @@ def _loop_arg(name: Any):
     if isinstance(name, Loop):
         return json.dumps(name._desc), True
     if isinstance(name, dict):
-        return json.dumps(name), True
+        return _checked_json(name), True
     kind = type(name).__name__
     raise TypeError(f"expected a preset name (fc.scenarios()), an fc.Loop or a description dict, got {kind}; "
                     f"build a loop with fc.Loop(plant=..., controller=...)")
@@ -132,7 +132,7 @@ def _json_value(v: Any, what: str, depth: int = 0, seen: Optional[set] = None) -
         raise ValueError(f"{what}: a value that contains itself")
     if isinstance(v, dict):
         seen = seen | {id(v)}
-        return {str(k): _json_value(x, f"{what}.{k}", depth + 1, seen) for k, x in v.items()}
+        return {str(k): _json_value(x, f"{what}.{k}" if what else str(k), depth + 1, seen) for k, x in v.items()}
     if isinstance(v, (list, tuple)):
         seen = seen | {id(v)}
         return [_json_value(x, f"{what}[{i}]", depth + 1, seen) for i, x in enumerate(v)]
@@ -140,6 +140,30 @@ def _json_value(v: Any, what: str, depth: int = 0, seen: Optional[set] = None) -
     if isinstance(v, Signal):
         return v.to_json()
     raise ValueError(f"{what}: expected a number, string, bool, list or dict, got {type(v).__name__}")
+
+
+def _checked_json(v: Any, what: str = "") -> str:
+    """A description (or a part of one, named `what`) as JSON text for the core, every value checked
+    as an override's is: a NaN, an infinity or a value of no JSON type is refused by its path
+    ("plant.m = nan: must be finite"), numpy values become Python ones."""
+    return json.dumps(_json_value(v, what), allow_nan=False)
+
+
+_RUN_OPTIONS = ("t_end", "integrator", "rtol", "atol", "atol_states", "dt", "dt_out", "sample_time", "max_step",
+                "max_steps", "kernels", "stick_slip", "saturation", "window", "progress")
+
+
+def _run_option_hint(message: str, overrides: Mapping[str, Any]) -> Optional[str]:
+    """For a keyword the core refused as an unknown parameter that reads like a misspelt run option
+    (fc.run(name, integator="rk4")), the message that names the option; else None."""
+    import difflib
+    for k in overrides:
+        if "." in k or not message.startswith(f"unknown parameter '{k}'"):
+            continue
+        close = difflib.get_close_matches(k, _RUN_OPTIONS, n=1, cutoff=0.6)
+        if close:
+            return f"unknown parameter '{k}' (did you mean the run option {close[0]}=...?)"
+    return None
 
 
 def _overrides(overrides: Dict[str, Any]) -> str:
@@ -160,7 +184,7 @@ def run(name: Any, *, t_end: Optional[float] = None, integrator: Optional[str] =
     ----------
     name : str, Loop or dict
         A preset (``fc.scenarios()``: ``"coulomb-mass"``, ``"pendulum"``, ``"induction-motor"``,
-        ``"maglev"``), an :class:`fc.Loop`, or a loop description dict.
+        ``"maglev"``, ``"induction-motor-encoder"``), an :class:`fc.Loop`, or a loop description dict.
     t_end, integrator, rtol, atol, dt, dt_out, sample_time, max_step, max_steps, kernels, stick_slip, saturation : optional
         Run options, as the CLI's ``--t-end``, ``--integrator`` (``"cvode"``, ``"dop853"``, ``"dopri5"``, ``"rodas4"`` or ``"rk4"``) etc.;
         unset ones take the loop's defaults (see ``describe(name)["run_defaults"]``).
@@ -218,6 +242,11 @@ def run(name: Any, *, t_end: Optional[float] = None, integrator: Optional[str] =
             bar.update(t - bar.n)
     try:
         cols, meta, wall = _core._run(text, is_desc, _overrides(overrides), options, update, _python_plant(name))
+    except KeyError as e:
+        hint = _run_option_hint(str(e.args[0]) if e.args else "", overrides)
+        if hint:
+            raise KeyError(hint) from None
+        raise
     finally:
         if bar is not None:
             bar.close()

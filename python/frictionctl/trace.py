@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import errno
 import json
 import os
 from typing import Dict, Iterator, List, Optional
@@ -156,6 +157,9 @@ class Trace:
         return self._write(path, sidecar)
 
     def _write(self, path: str, sidecar: bool) -> str:
+        parent = os.path.dirname(os.path.abspath(path))
+        if not os.path.isdir(parent):
+            raise FileNotFoundError(errno.ENOENT, "no such directory to write the trace into", path)
         with_side = bool(sidecar and self.meta)
         _core._write_trace(path, self.names, [self._cols[n] for n in self.names],
                            json.dumps(self.meta, indent=2) + "\n" if with_side else "", with_side)
@@ -210,10 +214,23 @@ def _sidecar_path(path: str) -> str:
     return (root if ext else path) + ".json"
 
 
+def _exists(path: str) -> None:
+    """A missing file or a directory as Python's own errors (FileNotFoundError, IsADirectoryError)."""
+    if os.path.isdir(path):
+        raise IsADirectoryError(errno.EISDIR, "a directory, not a trace file", path)
+    if not os.path.exists(path):
+        raise FileNotFoundError(errno.ENOENT, os.strerror(errno.ENOENT), path)
+
+
 def read_trace(path: str | os.PathLike) -> Trace:
     """Reads a trace written by ``frictionctl run --out`` (CSV, or .npz) or :meth:`Trace.to_csv` /
-    :meth:`Trace.to_npz`, with its sidecar if present."""
+    :meth:`Trace.to_npz`, with its sidecar if present.
+
+    A missing file raises FileNotFoundError, a directory IsADirectoryError; a CSV that is not a
+    trace raises RuntimeError naming the file and the fault, an archive or a sidecar that is not
+    one ValueError."""
     path = os.fspath(path)
+    _exists(path)
     if path.lower().endswith(".npz"):
         try:
             with np.load(path) as z:

@@ -229,7 +229,7 @@ void def_controller_methods(Cls& cls) {
       .def(
           "step",
           [](P& p, const py::object& y, double r, double dr, double dt) {
-            if (!(dt > 0.0)) throw py::value_error("dt = " + std::to_string(dt) + ": must be > 0");
+            if (!(dt > 0.0)) throw py::value_error("dt = " + fc::io::format_number(dt) + ": must be > 0");
             return std::visit(
                 [&](auto& c) {
                   using C = std::decay_t<decltype(c)>;

@@ -303,7 +303,7 @@ void bind_plants(py::module_& m) {
               if (!PyCallable_Check(g.ptr())) throw py::type_error("g must be callable: g(x) -> j values");
               if (n < 1) throw py::value_error("n = " + std::to_string(n) + ": must be >= 1");
               const int jj = j.value_or(n);
-              if (jj < 1 || jj > n) throw py::value_error("j = " + std::to_string(jj) + ": must be in [1, n]");
+              if (jj < 1 || jj > n) throw py::value_error("j = " + std::to_string(jj) + ": must be in [1, n] = [1, " + std::to_string(n) + "]");
               PyChained c;
               c.n = n;
               c.j = jj;

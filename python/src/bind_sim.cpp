@@ -1,6 +1,7 @@
 // The scenarios for Python: the same registry, parameter trees and driver as the CLI.
 // The Python-facing API (fc.run, fc.Trace, ...) is in python/frictionctl/scenarios.py.
 #include <algorithm>
+#include <cmath>
 
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
@@ -335,9 +336,28 @@ void bind_sim(py::module_& m) {
           sat = py::array_t<bool>::ensure(saturated);
           if (!sat || sat.size() != n) throw py::value_error("saturated must be a boolean array like t");
         }
+        // What the sum would otherwise turn into a silent answer (a reversed window gives zeros, a
+        // NaN in e hides from max |e|) is refused by name.
+        const auto num = [](double v) { return fc::io::format_number(v); };
+        if (!(t0 < t1))
+          throw py::value_error("window = [" + num(t0) + ", " + num(t1) + "]: must be [t0, t1] with t0 < t1");
+        const double *tp = t.data(), *ep = e.data(), *up = u.data();
+        long inside = 0;
+        for (py::ssize_t i = 0; i < n; ++i) {
+          const std::string at = "[" + std::to_string(i) + "] = ";
+          if (!std::isfinite(tp[i])) throw py::value_error("t" + at + num(tp[i]) + ": must be finite");
+          if (i > 0 && tp[i] < tp[i - 1])
+            throw py::value_error("t" + at + num(tp[i]) + ": t must not decrease (t[" + std::to_string(i - 1) +
+                                  "] = " + num(tp[i - 1]) + ")");
+          if (!std::isfinite(ep[i])) throw py::value_error("e" + at + num(ep[i]) + ": must be finite");
+          if (!std::isfinite(up[i])) throw py::value_error("u" + at + num(up[i]) + ": must be finite");
+          if (tp[i] >= t0 && tp[i] <= t1) ++inside;
+        }
+        if (inside == 0)
+          throw py::value_error("window = [" + num(t0) + ", " + num(t1) + "]: holds no sample of t" +
+                                (n > 0 ? " (t runs over [" + num(tp[0]) + ", " + num(tp[n - 1]) + "])" : std::string()));
         fc::MetricsAccumulator<double> acc(t0, t1);
-        for (py::ssize_t i = 0; i < n; ++i)
-          acc.add(t.data()[i], e.data()[i], u.data()[i], saturated.is_none() ? false : sat.data()[i]);
+        for (py::ssize_t i = 0; i < n; ++i) acc.add(tp[i], ep[i], up[i], saturated.is_none() ? false : sat.data()[i]);
         const auto r = acc.result();
         py::dict d;
         d["window"] = py::make_tuple(r.t_begin, r.t_end);
@@ -358,11 +378,11 @@ void bind_sim(py::module_& m) {
 Parameters
 ----------
 t, e, u : array_like
-    Sample times, tracking error and control input, of equal length.
+    Sample times (finite, non-decreasing), tracking error and control input (finite), of equal length.
 saturated : array_like of bool, optional
     Where the input was at a limit (for the saturated fraction).
 t0, t1 : float
-    Window; samples outside it are ignored.
+    Window, t0 < t1, holding at least one sample; samples outside it are ignored.
 
 Returns
 -------
@@ -370,5 +390,11 @@ dict
     iae, ise, itae (trapezoidal integrals), rms_error, max_abs_error, chattering (total variation
     of u per unit time), control_energy (integral of u^2), saturated_fraction, and the window
     actually covered.
+
+Raises
+------
+ValueError
+    A window that is not t0 < t1 or holds no sample, a t that decreases, or a value that is not
+    finite (named by its index).
 )");
 }

@@ -25,3 +25,27 @@ TEST_CASE("io.parse_json: nesting is bounded before a DOM is built, the parser's
   CHECK(io::parse_json(nested(3), 3).is_array());
   CHECK_THROWS_AS(io::parse_json(nested(4), 3), io::JsonTooDeep);
 }
+
+TEST_CASE("io.parse_json: a key given twice in one object is refused by its path") {
+  const auto refused = [](const std::string& text) {
+    try {
+      io::parse_json(text);
+    } catch (const io::JsonDuplicateKey& e) {
+      return std::string(e.what());
+    }
+    return std::string("accepted");
+  };
+  const std::string rule = ": given twice (the keys of a JSON object must differ)";
+  CHECK(refused(R"({"plant": {"type": "a"}, "plant": {"type": "b"}})") == "plant" + rule);
+  CHECK(refused(R"({"plant": {"m": 1, "c": 2, "m": 3}})") == "plant.m" + rule);
+  // arrays count their elements, scalars and containers alike
+  CHECK(refused(R"({"schedule": [1, {"t": 1}, [], {"t": 2, "t": 3}]})") == "schedule[3].t" + rule);
+  CHECK(refused(R"([[0], {"a": {"b": [{"c": 1, "c": 1}]}}])") == "[1].a.b[0].c" + rule);
+  CHECK(refused(R"({"": {"": 1, "": 2}})") == "\"\".\"\"" + rule);  // an empty key, shown as ""
+
+  // the same key in different objects, and keys after a closed object, are not duplicates
+  CHECK(refused(R"({"a": {"x": 1}, "b": {"x": 2}, "c": [{"x": 1}, {"x": 2}]})") == "accepted");
+  CHECK(refused(R"({"a": {"a": {"a": 1}}})") == "accepted");
+  CHECK_THROWS_AS(io::parse_json(R"({"k": 1, "k": 1})"), io::JsonRefused);
+  CHECK_THROWS_AS(io::parse_json(R"({"k": 1, "k": 1})"), std::invalid_argument);
+}

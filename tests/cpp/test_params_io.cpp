@@ -33,6 +33,16 @@ TEST_CASE("params_io: unknown keys suggest the closest, bad values name the fiel
     CHECK(std::string(e.what()) == "unknown parameter 'Fcc' (did you mean 'Fc'?)");
   }
   CHECK_THROWS_WITH_AS(io::set_field_text(p, "Fc", "abc"), "Fc: expected a number, got 'abc'", std::invalid_argument);
+  // decimal only (strtod reads hexadecimal too); an overflow is refused, an underflow is the number read
+  CHECK_THROWS_WITH_AS(io::parse_number("0x10", "Fc"), "Fc: expected a decimal number, got '0x10'", std::invalid_argument);
+  CHECK_THROWS_WITH_AS(io::parse_number("-0X1p3", "Fc"), "Fc: expected a decimal number, got '-0X1p3'",
+                       std::invalid_argument);
+  CHECK_THROWS_WITH_AS(io::parse_number("1e999", "Fc"), "Fc: '1e999' is out of range (beyond 1.8e308)",
+                       std::invalid_argument);
+  CHECK(io::parse_number("1e-320", "Fc") == 1e-320);
+  CHECK(io::parse_number("-1e-400", "Fc") == 0.0);
+  CHECK(io::parse_number(" 0.5 ", "Fc") == 0.5);
+  CHECK(std::isinf(io::parse_number("inf", "Fc")));  // the range check names it: "must be finite"
   CHECK_THROWS_WITH_AS(io::set_field(p, "Fc", nlohmann::json("x")), "Fc: expected a number, got \"x\"",
                        std::invalid_argument);
   CHECK_THROWS_WITH_AS(io::update_from_json(p, nlohmann::json::array()), doctest::Contains("expected a JSON object"),

@@ -131,6 +131,11 @@ void fuzz_config(fc::Scenario& s) {
   } catch (const io::JsonTooDeep&) {
     if (!mutated && generated <= io::kMaxJsonDepth) fail("JsonTooDeep for a document within the limit");
     return;
+  } catch (const io::JsonDuplicateKey& e) {  // the generator draws keys from a short list
+    const std::string what = e.what();
+    if (what.rfind(": given twice (the keys of a JSON object must differ)") == std::string::npos)
+      fail("a duplicate key's message of another form: " + what);
+    return;
   } catch (const nlohmann::json::exception&) {
     if (!mutated) fail("a generated well-formed document did not parse");
     return;

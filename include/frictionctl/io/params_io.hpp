@@ -35,13 +35,22 @@ bool parse_bool(const std::string& text, const std::string& what);
 /// document from overflowing the stack.
 inline constexpr int kMaxJsonDepth = 64;
 
-/// Thrown by parse_json for a document nested deeper than the limit.
-struct JsonTooDeep : std::invalid_argument {
+/// Thrown by parse_json for a well-formed document it refuses.
+struct JsonRefused : std::invalid_argument {
   using std::invalid_argument::invalid_argument;
 };
+/// ... nested deeper than the limit.
+struct JsonTooDeep : JsonRefused {
+  using JsonRefused::JsonRefused;
+};
+/// ... with a key given twice in one object ("plant.m: given twice ...").
+struct JsonDuplicateKey : JsonRefused {
+  using JsonRefused::JsonRefused;
+};
 
-/// Parses JSON text, refusing (JsonTooDeep, before any DOM is built) nesting deeper than
-/// max_depth; malformed text throws nlohmann::json::parse_error as json::parse does.
+/// Parses JSON text, refusing before any DOM is built nesting deeper than max_depth (JsonTooDeep)
+/// and a key given twice in one object (JsonDuplicateKey, where json::parse would keep the last);
+/// malformed text throws nlohmann::json::parse_error as json::parse does.
 nlohmann::json parse_json(const std::string& text, int max_depth = kMaxJsonDepth);
 
 /// "(0, inf)", "[0, inf)", "[1, 2]"...: the allowed range of a field, as text.

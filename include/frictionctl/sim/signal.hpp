@@ -211,9 +211,10 @@ struct Table {
   ParamError validate() const noexcept {
     ParamError e = check_fields(*this);
     if (!e.ok()) return e;
-    if (t.size() < 2) return {"t", "must have at least 2 samples, has", static_cast<double>(t.size())};
+    // "len(reference.t) = 1: must be >= 2", "len(reference.y) = 3: must equal len(t) = 2"
+    if (t.size() < 2) return {"len(t)", "must be >=", static_cast<double>(t.size()), 2.0};
     if (y.size() != t.size())
-      return {"y", "must have as many samples as t:", static_cast<double>(y.size()), static_cast<double>(t.size())};
+      return {"len(y)", "must equal len(t) =", static_cast<double>(y.size()), static_cast<double>(t.size())};
     for (std::size_t k = 1; k < t.size(); ++k)
       if (!(t[k] > t[k - 1])) return {"t", "must be > the previous entry", t[k], t[k - 1], static_cast<int>(k)};
     return {};

@@ -902,8 +902,8 @@ RunResult simulate(const Loop& loop, const typename Loop::PlantState& x0, const 
           if (at_event) handle_event(events[ev++], Xs);
         }
         if (!Xs.allFinite())
-          throw SolverFailure("rk4: state became non-finite before t = " + std::to_string(tk) +
-                              " (step dt = " + std::to_string(opt.dt) + " too large for this stiffness?)");
+          throw SolverFailure("rk4: state became non-finite before t = " + io::format_number(tk) +
+                              " (step dt = " + io::format_number(opt.dt) + " too large for this stiffness?)");
         output(tk, Xs.template head<nx>(), [&] { return live.probe(tk, Xs, keep_trace); });
       }
       solver["steps"] = steps;
@@ -1265,7 +1265,12 @@ RunResult simulate(const Loop& loop, const typename Loop::PlantState& x0, const 
         if (restart && dp5) dp5->reinit(t, x);
         if (restart && ros) ros->reinit(t, x);
       }
-      if (!x.allFinite()) throw SolverFailure("state became non-finite before t = " + std::to_string(tk));
+      if (!x.allFinite())
+        throw SolverFailure(opt.integrator + ": the plant's state became non-finite before t = " +
+                            io::format_number(tk) +
+                            (opt.integrator == "rk4" ? " (step dt = " + io::format_number(opt.dt) +
+                                                           " too large for this stiffness?)"
+                                                     : std::string()));
       output(tk, x, [&] { return make_probe(tk); });
     }
     if (ode || dop || dp5 || ros) {  // the plant's tolerances between samples (the controller's states are held)

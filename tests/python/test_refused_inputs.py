@@ -1,0 +1,230 @@
+"""Inputs that used to pass silently or fail obscurely, found by a hostile-input review: each is
+refused in one line that names the field, or now does what a user would expect."""
+import json
+import os
+import re
+import resource
+import subprocess
+import time
+
+import numpy as np
+import pytest
+
+import frictionctl as fc
+
+nan = float("nan")
+
+
+def one_line(e):
+    text = str(e.value)
+    assert len(text.splitlines()) == 1, text
+    return text
+
+
+# -- loop descriptions from Python: a NaN, a numpy value, deep nesting ----------------------------
+
+@pytest.mark.parametrize(
+    "make, message",
+    [
+        (lambda: fc.Loop(plant=fc.CoulombMass(), controller=fc.Cascade(), reference=fc.Sines(nan, 1)),
+         "reference.amplitude[0] = nan: must be finite"),
+        (lambda: fc.Loop(plant=fc.CoulombMass(), controller=fc.Cascade(), reference=fc.Step(t=nan, height=1)),
+         "reference.t = nan: must be finite"),
+        (lambda: fc.Loop(plant=fc.CoulombMass(), controller=fc.Cascade(), reference=fc.Table([0, 1, 2], [0, nan, 0])),
+         "reference.y[1] = nan: must be finite"),
+        (lambda: fc.Loop(plant=fc.CoulombMass(), controller=fc.Cascade(), options={"t_end": nan}),
+         "options.t_end = nan: must be finite"),
+        (lambda: fc.run({"plant": {"type": "coulomb-mass", "m": nan}}), "plant.m = nan: must be finite"),
+        (lambda: fc.describe({"plant": {"type": "coulomb-mass", "m": float("inf")}}), "plant.m = inf: must be finite"),
+        (lambda: fc.Loop.from_description({"plant": {"type": "coulomb-mass", "m": -nan}}), "plant.m = nan: must be finite"),
+        (lambda: fc.Sines(nan, 1)(np.array([0.0, 1.0])), "signal.amplitude[0] = nan: must be finite"),
+    ],
+)
+def test_a_non_finite_value_in_a_description_is_named(make, message):
+    # before: the C++ JSON parser's "parse error at line 1, column 467: syntax error ... 'NaN'"
+    with pytest.raises(ValueError, match="^" + re.escape(message)) as e:
+        make()
+    one_line(e)
+
+
+def test_numpy_values_in_a_description_are_numbers():
+    d = {"plant": {"type": "coulomb-mass", "x10": np.float32(0.25)}, "options": {"t_end": np.int64(1)}}
+    tr = fc.run(d)  # before: TypeError: Object of type float32 is not JSON serializable
+    assert tr.params["plant"]["x10"] == 0.25 and tr.options["t_end"] == 1.0
+    assert fc.Loop.from_description(d).description["plant"]["x10"] == 0.25
+
+
+def test_a_deeply_nested_description_is_a_value_error():
+    d = x = {}
+    for _ in range(5000):
+        x["a"] = {}
+        x = x["a"]
+    with pytest.raises(ValueError, match="nested too deeply") as e:  # before: RecursionError
+        fc.run(d)
+    assert len(one_line(e)) < 300
+
+
+def test_a_misspelt_run_option_is_named_as_one():
+    for kw, option in [({"integator": "rk4"}, "integrator"), ({"tend": 3}, "t_end"), ({"rtl": 1e-3}, "rtol")]:
+        with pytest.raises(KeyError, match=f"did you mean the run option {option}=") as e:
+            fc.run("coulomb-mass", **kw)
+        one_line(e)
+    with pytest.raises(KeyError, match=r"did you mean 'plant.m'"):  # a parameter's own suggestion stays
+        fc.run("coulomb-mass", **{"plantt.m": 1.0})
+    with pytest.raises(ValueError, match=r"^options.tend: unknown run option \(did you mean 't_end'\?\)$"):
+        fc.Loop(plant=fc.CoulombMass(), controller=fc.Cascade(), options={"tend": 1})
+
+
+# -- metrics over a window ---------------------------------------------------------------------
+
+@pytest.fixture(scope="module")
+def trace():
+    return fc.run("coulomb-mass", t_end=2.0)
+
+
+@pytest.mark.parametrize(
+    "window, message",
+    [((1.5, 0.5), r"window = \[1.5, 0.5\]: must be \[t0, t1\] with t0 < t1"),
+     ((nan, 1.0), r"window = \[nan, 1\]: must be"),
+     ((5.0, 6.0), r"window = \[5, 6\]: holds no sample of t \(t runs over \[0, 2\]\)")],
+)
+def test_a_window_that_covers_nothing_is_refused(trace, window, message):
+    # before: every metric 0.0, which reads as perfect tracking
+    with pytest.raises(ValueError, match="^" + message) as e:
+        trace.metrics_over(*window)
+    one_line(e)
+    assert trace.metrics_over(0.5, 1.5)["window"] == pytest.approx((0.5, 1.5))
+
+
+def test_metrics_refuse_decreasing_times_and_non_finite_samples():
+    t = np.linspace(0.0, 1.0, 11)
+    e = np.sin(t)
+    with pytest.raises(ValueError, match=r"^t\[1\] = 0.9: t must not decrease \(t\[0\] = 1\)"):
+        fc.metrics(t[::-1], e, e)
+    bad = e.copy()
+    bad[3] = nan
+    with pytest.raises(ValueError, match=r"^e\[3\] = nan: must be finite"):  # before: max |e| 0, iae nan
+        fc.metrics(t, bad, e)
+    with pytest.raises(ValueError, match=r"^u\[3\] = nan: must be finite"):
+        fc.metrics(t, e, bad)
+    m = fc.metrics(t, e, e)
+    assert m["max_abs_error"] == pytest.approx(np.sin(1.0))
+    assert m["iae"] == pytest.approx(np.sum((np.abs(e[1:]) + np.abs(e[:-1])) / 2 * np.diff(t)))
+
+
+# -- JSON files: a key given twice, a table next to its description ---------------------------
+
+def test_a_key_given_twice_is_refused(cli, tmp_path):
+    p = tmp_path / "dup.json"
+    p.write_text('{"plant": {"type": "coulomb-mass"}, "plant": {"type": "maglev"}}')
+    code, out, err = cli("run", p, "-q", "-o", tmp_path / "x.csv")  # before: ran maglev, the last one
+    assert code == 2 and out == "" and not (tmp_path / "x.csv").exists()
+    assert err.strip() == f"frictionctl: error: loop: '{p}': plant: given twice (the keys of a JSON object must differ)"
+    p.write_text('{"plant": {"type": "coulomb-mass"}, "schedule": [{"controller": "c"}, {"t": 1, "t": 2}]}')
+    code, _, err = cli("run", p, "-q", "-o", tmp_path / "x.csv")
+    assert code == 2 and "schedule[1].t: given twice" in err
+    p.write_text('{"plant": {}, "plant": {}}')
+    with pytest.raises(ValueError, match="'plant' given twice in one object") as e:
+        fc.Loop.read(p)
+    assert str(p) in one_line(e)
+
+
+def test_a_table_file_is_found_beside_its_description(cli, tmp_path):
+    sub = tmp_path / "loops"
+    sub.mkdir()
+    (sub / "profile.csv").write_text("t,r\n0,0\n1,0.5\n2,0.5\n")
+    d = fc.Loop.preset("coulomb-mass").description
+    d["reference"] = {"type": "table", "file": "profile.csv"}
+    d["options"] = {"t_end": 2.0}
+    (sub / "loop.json").write_text(json.dumps(d))
+    out = tmp_path / "out.csv"
+    # run from elsewhere: the relative name is the description's neighbour, not the working directory's
+    p = subprocess.run(["frictionctl", "run", str(sub / "loop.json"), "-q", "-o", str(out)], cwd=tmp_path,
+                       capture_output=True, text=True, env=_cli_env())
+    assert p.returncode == 0, p.stderr
+    tr = fc.read_trace(out)
+    assert tr.params["reference"]["y"] == [0.0, 0.5, 0.5]
+    cwd = os.getcwd()
+    try:
+        os.chdir(tmp_path)
+        assert fc.Loop.read(sub / "loop.json").description["reference"]["y"] == [0.0, 0.5, 0.5]
+    finally:
+        os.chdir(cwd)
+
+
+def _cli_env():
+    import sys
+    from pathlib import Path
+    return dict(os.environ, PATH=str(Path(sys.executable).parent) + os.pathsep + os.environ.get("PATH", ""))
+
+
+@pytest.mark.parametrize(
+    "rows, message",
+    [("t,r,extra\n0,0,9\n1,1,9\n", "has 3 columns: a table needs two (t and the value)"),
+     ("t,r\n0,0\n", "len(reference.t) = 1: must be >= 2")],
+)
+def test_a_table_of_the_wrong_shape_is_refused(tmp_path, rows, message):
+    (tmp_path / "tab.csv").write_text(rows)
+    with pytest.raises(ValueError, match=re.escape(message)) as e:
+        fc.Loop(plant=fc.CoulombMass(), controller=fc.Cascade(),
+                reference={"type": "table", "file": str(tmp_path / "tab.csv")})
+    one_line(e)
+    with pytest.raises(ValueError, match=r"^len\(reference.y\) = 1: must equal len\(t\) = 2"):
+        fc.Loop(plant=fc.CoulombMass(), controller=fc.Cascade(), reference=fc.Table([0, 1], [0]))
+
+
+# -- the CLI's numbers, curve and memory ------------------------------------------------------
+
+def test_cli_numbers_are_decimal_and_subnormals_are_numbers(cli, tmp_path):
+    code, _, err = cli("run", "coulomb-mass", "--set", "plant.m=0x10", "-q", "-o", tmp_path / "a.csv")
+    assert code == 2 and err.strip() == "frictionctl: error: plant.m: expected a decimal number, got '0x10'"
+    # a subnormal is a number (strtod's ERANGE on underflow was taken for "not a number")
+    code, _, err = cli("run", "coulomb-mass", "--set", "plant.x10=1e-320", "--t-end", "0.01", "-q", "-o",
+                       tmp_path / "b.csv")
+    assert code == 0, err
+    assert fc.read_trace(tmp_path / "b.csv").params["plant"]["x10"] == 1e-320
+    code, _, err = cli("run", "coulomb-mass", "--set", "plant.m=1e999", "-q", "-o", tmp_path / "c.csv")
+    assert code == 2 and "'1e999' is out of range" in err
+
+
+def test_curve_refuses_a_range_it_cannot_compute(cli, tmp_path):
+    out = tmp_path / "c.csv"
+    code, _, err = cli("curve", "lugre", "--v-min", "-1e308", "--v-max", "1e308", "--points", "3", "-o", out)
+    assert code == 2 and "the velocity range must have a finite width" in err and not out.exists()
+    code, _, err = cli("curve", "stribeck", "--set", "Fv=1e300", "--v-min", "-1e10", "--v-max", "1e10", "-o", out)
+    assert code == 2 and "is -inf (not finite); narrow the velocity range" in err and not out.exists(), err
+
+
+def test_out_of_memory_is_one_line(tmp_path):
+    # a trace of about 2 GiB (under the 4 GiB refusal) in a process limited to 1 GiB of address space
+    def limit():
+        resource.setrlimit(resource.RLIMIT_AS, (1 << 30, 1 << 30))
+    out = tmp_path / "big.csv"
+    p = subprocess.run(["frictionctl", "run", "coulomb-mass", "--t-end", "2e5", "-q", "-o", str(out)],
+                       capture_output=True, text=True, env=_cli_env(), preexec_fn=limit, timeout=120)
+    assert p.returncode == 1, p.stderr
+    assert p.stderr.strip().startswith("frictionctl: failed: out of memory (std::bad_alloc)"), p.stderr
+    assert len(p.stderr.strip().splitlines()) == 1 and not out.exists()
+
+
+def test_progress_before_the_first_row_does_not_guess(tmp_path):
+    # a sampled run at 1 ns: no output row within the first seconds
+    p = subprocess.Popen(["frictionctl", "run", "coulomb-mass", "--t-end", "1", "--sample-time", "1e-9",
+                          "-o", str(tmp_path / "s.csv")], stderr=subprocess.PIPE, stdout=subprocess.DEVNULL,
+                         text=True, env=_cli_env())
+    time.sleep(3.5)
+    p.kill()
+    err = p.communicate()[1]
+    assert "time to go not known yet" in err and "about 0 s to go" not in err, err
+
+
+# -- files from Python ------------------------------------------------------------------------
+
+def test_missing_files_are_python_file_errors(trace, tmp_path):
+    with pytest.raises(FileNotFoundError):
+        fc.read_trace(tmp_path / "missing.csv")
+    with pytest.raises(IsADirectoryError):
+        fc.read_trace(tmp_path)
+    with pytest.raises(FileNotFoundError):
+        trace.to_csv(tmp_path / "no-such-dir" / "t.csv")
+    assert not (tmp_path / "no-such-dir").exists()
