@@ -120,8 +120,11 @@ def _json_value(v: Any, what: str, depth: int = 0, seen: Optional[set] = None) -
     if v is None or isinstance(v, (bool, str)):
         return v
     if isinstance(v, int):
-        if abs(v) > 2 ** 63:
-            raise ValueError(f"{what} = {v:.6g}: out of range" if abs(v) < 10 ** 300 else f"{what}: a number out of range")
+        if abs(v) >= 2 ** 63:  # beyond a 64-bit integer: the number it is, as a float (1e20 is)
+            try:
+                return float(v)
+            except OverflowError:
+                raise ValueError(f"{what}: an integer too large for a float") from None
         return v
     if isinstance(v, float):
         if not np.isfinite(v):

@@ -228,3 +228,12 @@ def test_missing_files_are_python_file_errors(trace, tmp_path):
     with pytest.raises(FileNotFoundError):
         trace.to_csv(tmp_path / "no-such-dir" / "t.csv")
     assert not (tmp_path / "no-such-dir").exists()
+
+
+def test_an_integer_beyond_64_bits_is_the_number_it_is():
+    # before: "plant.x10 = 1e+20: out of range" for a parameter whose range is (-inf, inf)
+    assert fc.Loop.preset("coulomb-mass").set("plant.x10", 10 ** 20).description["plant"]["x10"] == 1e20
+    with pytest.raises(ValueError, match="^plant.m = -1.84467440737e\\+19: must be > 0"):
+        fc.run("coulomb-mass", t_end=0.1, plant={"m": -2 ** 64})
+    with pytest.raises(ValueError, match="^plant.m: an integer too large for a float"):
+        fc.run("coulomb-mass", t_end=0.1, plant={"m": 10 ** 400})
