@@ -3,6 +3,7 @@
 // Exit codes: 0 success; 2 bad input (unknown name, bad value, unwritable output);
 // 1 a failure while computing (e.g. the solver gave up). Errors are one line on stderr.
 
+#include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <iostream>
@@ -161,6 +162,26 @@ std::string parse_error_line(const CLI::App& app, const CLI::ParseError& e) {
   return (command.empty() ? "" : command + ": ") + msg + " (see " + where + " --help)";
 }
 
+/// Numbers on the command line are decimal, as in JSON and in --set: CLI11 would read 0x10 as 16
+/// and 0x1p3 as 8. Checked on every numeric option of every command.
+void decimal_numbers_only(CLI::App& app) {
+  const CLI::Validator decimal(
+      [](std::string& text) -> std::string {
+        std::size_t i = 0;
+        while (i < text.size() && std::isspace(static_cast<unsigned char>(text[i]))) ++i;
+        if (i < text.size() && (text[i] == '+' || text[i] == '-')) ++i;
+        const bool prefixed = i + 1 < text.size() && text[i] == '0' && std::isalpha(static_cast<unsigned char>(text[i + 1])) &&
+                              text[i + 1] != 'e' && text[i + 1] != 'E';
+        return prefixed ? "expected a decimal number, got '" + text + "'" : std::string();
+      },
+      "", "decimal");
+  for (CLI::Option* o : app.get_options()) {
+    const std::string type = o->get_type_name();
+    if (type == "FLOAT" || type == "INT" || type == "UINT" || type == "NUMBER") o->check(decimal);
+  }
+  for (CLI::App* sub : app.get_subcommands({})) decimal_numbers_only(*sub);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -187,6 +208,7 @@ int main(int argc, char** argv) {
   CLI::App* identify_cmd = fc::cli::add_python_command(
       app, "identify", "Fit a friction model to measured data: frictionctl identify DATA.csv --model lugre --out fit.json");
 
+  decimal_numbers_only(app);
   try {
     check_command_name(app, argc, argv);
     app.parse(argc, argv);

@@ -81,6 +81,17 @@ nlohmann::json description_of_sidecar(const nlohmann::json& side) {
   return d;
 }
 
+/// Where a description file's relative table files are: its directory; the working directory (an
+/// empty path) for one read from a stream (/dev/stdin, a pipe, /proc/self/fd/N), whose name has
+/// no neighbours.
+std::filesystem::path description_directory(const std::string& name) {
+  const auto stream = [](const std::string& p) { return p.rfind("/dev/", 0) == 0 || p.rfind("/proc/", 0) == 0; };
+  std::error_code ec;
+  const std::filesystem::path real = std::filesystem::canonical(name, ec);
+  if (ec || stream(name) || stream(real.string()) || !std::filesystem::is_regular_file(real, ec)) return {};
+  return std::filesystem::path(name).parent_path();
+}
+
 /// A table term's relative `file` is relative to the description that names it, as `dir` is:
 /// rewritten to dir/file (the working directory's own path is left as it is).
 void resolve_table_files(nlohmann::json& j, const std::filesystem::path& dir) {
@@ -88,7 +99,8 @@ void resolve_table_files(nlohmann::json& j, const std::filesystem::path& dir) {
     const auto type = j.find("type"), file = j.find("file");
     if (type != j.end() && *type == "table" && file != j.end() && file->is_string()) {
       const std::filesystem::path p = file->get<std::string>();
-      if (p.is_relative() && !dir.empty()) *file = (dir / p).lexically_normal().string();
+      // not normalised: a '..' after a symbolic link is the file system's to resolve
+      if (p.is_relative() && !dir.empty()) *file = (dir / p).string();
     }
   }
   if (j.is_structured())
@@ -99,7 +111,7 @@ std::unique_ptr<Scenario> load(const std::string& name) {
   nlohmann::json j;
   if (names_a_file(name)) {  // its errors name the file already
     j = read_json_file(name, "loop");
-    resolve_table_files(j, std::filesystem::path(name).parent_path());
+    resolve_table_files(j, description_directory(name));
   }
   try {
     if (!names_a_file(name)) return make_scenario(name);

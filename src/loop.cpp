@@ -505,7 +505,17 @@ json normalize_unchecked(const json& in) {
     try {
       out["options"] = options_to_json(options_from_json(in["options"], true));
     } catch (const std::invalid_argument& e) {
-      fail(std::string("options.") + e.what());
+      // "options.t_end = -1: must be > 0"; an unknown one as --set names it: "unknown run option
+      // 'options.tend' (did you mean 'options.t_end'?)"
+      std::string msg = e.what();
+      const std::string unknown = "unknown run option '";
+      if (msg.rfind(unknown, 0) == 0) {
+        msg.insert(unknown.size(), "options.");
+        const auto guess = msg.find("(did you mean '");
+        if (guess != std::string::npos) msg.insert(guess + 15, "options.");
+        fail(msg);
+      }
+      fail("options." + msg);
     }
   }
   return out;

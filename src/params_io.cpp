@@ -69,7 +69,7 @@ std::string closest_match(const std::string& key, const std::vector<std::string>
 
 double parse_number(const std::string& text, const std::string& what) {
   const char* begin = text.c_str();
-  while (*begin == ' ') ++begin;
+  while (std::isspace(static_cast<unsigned char>(*begin))) ++begin;  // as strtod skips: tabs too
   char* end = nullptr;
   errno = 0;
   // Decimal only, as JSON writes numbers (strtod would take 0x10 as 16 as well).
@@ -77,7 +77,7 @@ double parse_number(const std::string& text, const std::string& what) {
   const bool hex = digits[0] == '0' && (digits[1] == 'x' || digits[1] == 'X');
   const double v = hex ? 0.0 : std::strtod(begin, &end);
   const bool range = errno == ERANGE;
-  while (end && *end == ' ') ++end;
+  while (end && std::isspace(static_cast<unsigned char>(*end))) ++end;
   if (hex) throw std::invalid_argument(what + ": expected a decimal number, got '" + text + "'");
   if (end == begin || *end != '\0') throw std::invalid_argument(what + ": expected a number, got '" + text + "'");
   // ERANGE: an overflow is refused; an underflow (a subnormal, or below it: 0) is the value read.

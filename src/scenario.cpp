@@ -377,8 +377,7 @@ RunOptions options_from_json(const nlohmann::json& obj, bool strict) {
       const auto& keys = option_keys();
       if (std::find(keys.begin(), keys.end(), it.key()) == keys.end()) {
         const std::string guess = io::closest_match(it.key(), keys);
-        // the key first, as in every option's message (a description's reads "options.<key>: ...")
-        throw std::invalid_argument(it.key() + ": unknown run option" +
+        throw std::invalid_argument("unknown run option '" + it.key() + "'" +
                                     (guess.empty() ? std::string() : " (did you mean '" + guess + "'?)"));
       }
     }

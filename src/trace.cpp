@@ -134,6 +134,14 @@ Trace read_csv(const std::string& path) {
       if (end == p || j >= row.size())
         throw std::runtime_error("'" + path + "' line " + std::to_string(lineno) + ": expected " +
                                  std::to_string(row.size()) + " numbers");
+      {  // decimal only, as CSV writers write them (strtod reads 0x10 as 16 too)
+        const char* q = p;
+        while (*q == ' ' || *q == '\t') ++q;
+        q += (*q == '+' || *q == '-');
+        if (q[0] == '0' && (q[1] == 'x' || q[1] == 'X'))
+          throw std::runtime_error("'" + path + "' line " + std::to_string(lineno) + ": '" + std::string(p, static_cast<const char*>(end)) +
+                                   "' is not a decimal number");
+      }
       row[j++] = v;
       if (*end == ',') {
         p = end + 1;

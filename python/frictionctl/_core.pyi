@@ -3165,7 +3165,8 @@ def metrics(t: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], e: typin
     Parameters
     ----------
     t, e, u : array_like
-        Sample times (finite, non-decreasing), tracking error and control input (finite), of equal length.
+        Sample times (non-decreasing), tracking error and control input, of equal length; every sample
+        finite, inside the window or not.
     saturated : array_like of bool, optional
         Where the input was at a limit (for the saturated fraction).
     t0, t1 : float

@@ -92,11 +92,14 @@ def _number(text: str, what: str) -> float:
 
 def _read_fit(path: str, what: str) -> dict:
     """The friction section of a fit.json (or of a --report file, or a loop description)."""
+    from .loop import _DuplicateKey, _unique_keys
     try:
         with open(path, encoding="utf-8") as f:
-            d = json.load(f)
+            d = json.load(f, object_pairs_hook=_unique_keys)
     except OSError as e:
         raise _Usage(f"{what} {path}: cannot read: {e.strerror or e}") from None
+    except _DuplicateKey as e:
+        raise _Usage(f"{what} {path}: {e}") from None
     except ValueError as e:
         raise _Usage(f"{what} {path}: not JSON: {e}") from None
     sec = d.get("friction") if isinstance(d, dict) else None

@@ -423,22 +423,16 @@ class Loop:
         """A description file, or the sidecar of an earlier run (which reproduces that run).
         ``plant``: as in :meth:`from_description`, for a ``"chained"`` plant."""
         path = os.fspath(path)
-
-        def unique(pairs: List[Tuple[str, Any]]) -> dict:
-            keys = [k for k, _ in pairs]
-            for k in keys:
-                if keys.count(k) > 1:
-                    raise ValueError(f"{path}: '{k}' given twice in one object (the keys of a JSON object must differ)")
-            return dict(pairs)
-
         with open(path) as f:
             try:
-                d = json.load(f, object_pairs_hook=unique)
+                d = json.load(f, object_pairs_hook=_unique_keys)
+            except _DuplicateKey as e:
+                raise ValueError(f"{path}: {e}") from None
             except json.JSONDecodeError as e:
                 raise ValueError(f"{path}: not valid JSON: {e}") from None
         if not isinstance(d, dict):
             raise ValueError(f"{path}: a loop description is a JSON object, got {type(d).__name__}")
-        _resolve_table_files(d, os.path.dirname(path))
+        _resolve_table_files(d, _description_directory(path))
         if "parameters" in d:
             side, d = d, dict(d["parameters"])
             for k in ("name", "summary"):
@@ -531,13 +525,38 @@ def _differentiator_json(diff: Any) -> dict:
                     f"dict with 'channel' and its parameters, got {diff!r}")
 
 
+class _DuplicateKey(ValueError):
+    pass
+
+
+def _unique_keys(pairs: List[Tuple[str, Any]]) -> dict:
+    """json.load's object_pairs_hook that refuses a key given twice in one object (the CLI's
+    parser does; Python's would keep the last)."""
+    d = dict(pairs)
+    if len(d) != len(pairs):
+        keys = [k for k, _ in pairs]
+        k = next(k for k in keys if keys.count(k) > 1)
+        raise _DuplicateKey(f"'{k}' given twice in one object (the keys of a JSON object must differ)")
+    return d
+
+
+def _description_directory(path: str) -> str:
+    """Where a description file's relative table files are: its directory; the working directory
+    ('') for one read from a stream (/dev/stdin, a pipe, /proc/self/fd/N), whose name has no
+    neighbours."""
+    real = os.path.realpath(path)
+    if any(p.startswith(("/dev/", "/proc/")) for p in (os.path.abspath(path), real)) or not os.path.isfile(real):
+        return ""
+    return os.path.dirname(path)
+
+
 def _resolve_table_files(v: Any, directory: str) -> None:
     """A table term's relative ``file`` is relative to the description file that names it (as the
     CLI reads it): rewritten to directory/file in place."""
     if isinstance(v, dict):
         f = v.get("file")
         if v.get("type") == "table" and isinstance(f, str) and directory and not os.path.isabs(f):
-            v["file"] = os.path.normpath(os.path.join(directory, f))
+            v["file"] = os.path.join(directory, f)  # not normalised: '..' after a symbolic link is the OS's
         for x in v.values():
             _resolve_table_files(x, directory)
     elif isinstance(v, list):

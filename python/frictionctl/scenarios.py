@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import math
 from typing import Any, Dict, List, Mapping, Optional, Tuple
 
 import numpy as np
@@ -120,7 +121,7 @@ def _json_value(v: Any, what: str, depth: int = 0, seen: Optional[set] = None) -
     if v is None or isinstance(v, (bool, str)):
         return v
     if isinstance(v, int):
-        if abs(v) >= 2 ** 63:  # beyond a 64-bit integer: the number it is, as a float (1e20 is)
+        if not -2 ** 63 <= v < 2 ** 64:  # beyond the 64-bit integers (seeds): the number it is, as a float
             try:
                 return float(v)
             except OverflowError:
@@ -138,10 +139,16 @@ def _json_value(v: Any, what: str, depth: int = 0, seen: Optional[set] = None) -
         return {str(k): _json_value(x, f"{what}.{k}" if what else str(k), depth + 1, seen) for k, x in v.items()}
     if isinstance(v, (list, tuple)):
         seen = seen | {id(v)}
-        return [_json_value(x, f"{what}[{i}]", depth + 1, seen) for i, x in enumerate(v)]
+        out = []
+        for i, x in enumerate(v):  # plain numbers without a path string each (a table of 10^6 samples)
+            if type(x) is float and math.isfinite(x):
+                out.append(x)
+            else:
+                out.append(_json_value(x, f"{what}[{i}]", depth + 1, seen))
+        return out
     from .loop import Signal
-    if isinstance(v, Signal):
-        return v.to_json()
+    if isinstance(v, Signal):  # its own values checked too: fc.Step(t=nan) as an override
+        return _json_value(v.to_json(), what, depth, seen)
     raise ValueError(f"{what}: expected a number, string, bool, list or dict, got {type(v).__name__}")
 
 
@@ -160,17 +167,20 @@ def _run_option_hint(message: str, overrides: Mapping[str, Any]) -> Optional[str
     """For a keyword the core refused as an unknown parameter that reads like a misspelt run option
     (fc.run(name, integator="rk4")), the message that names the option; else None."""
     import difflib
+    sections = message.split("; sections: ", 1)[1].split() if "; sections: " in message else []
     for k in overrides:
         if "." in k or not message.startswith(f"unknown parameter '{k}'"):
             continue
-        close = difflib.get_close_matches(k, _RUN_OPTIONS, n=1, cutoff=0.6)
-        if close:
+        close = difflib.get_close_matches(k, list(_RUN_OPTIONS) + sections, n=1, cutoff=0.6)
+        if close and close[0] in _RUN_OPTIONS:
             return f"unknown parameter '{k}' (did you mean the run option {close[0]}=...?)"
+        if close:
+            return f"unknown parameter '{k}' (did you mean the section {close[0]}=...?)"
     return None
 
 
 def _overrides(overrides: Dict[str, Any]) -> str:
-    return json.dumps([[k, _json_value(v, k)] for k, v in overrides.items()])
+    return json.dumps([[k, _json_value(v, k)] for k, v in overrides.items()], allow_nan=False)
 
 
 def run(name: Any, *, t_end: Optional[float] = None, integrator: Optional[str] = None,

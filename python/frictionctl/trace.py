@@ -5,6 +5,7 @@ from __future__ import annotations
 import errno
 import json
 import os
+import zipfile
 from typing import Dict, Iterator, List, Optional
 
 import numpy as np
@@ -236,8 +237,8 @@ def read_trace(path: str | os.PathLike) -> Trace:
             with np.load(path) as z:
                 names = [f[:-4] if f.endswith(".npy") else f for f in z.files]
                 cols = {n: z[f] for n, f in zip(names, z.files)}
-        except (OSError, ValueError) as e:
-            raise ValueError(f"{path}: not a trace archive: {e}") from None
+        except (OSError, ValueError, EOFError, zipfile.BadZipFile) as e:  # an empty file: EOFError
+            raise ValueError(f"{path}: not a trace archive: {e or type(e).__name__}") from None
     else:
         names, cols = _core._read_trace_csv(path)
     meta = {}

@@ -92,7 +92,7 @@ Signal make_signal(const py::object& obj, const Grid& t, const char* name) {
   }
   if (py::isinstance<py::float_>(obj) || py::isinstance<py::int_>(obj)) {
     s.value = obj.cast<double>();
-    if (!std::isfinite(s.value)) throw py::value_error(std::string(name) + " = " + std::to_string(s.value) + " is not finite");
+    if (!std::isfinite(s.value)) throw py::value_error(std::string(name) + " = " + fc::io::format_number(s.value) + ": must be finite");
     return s;
   }
   auto a = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(obj);
@@ -392,8 +392,9 @@ py::tuple run(const Plant& plant, const Request& r) {
         }
       }
       if (!x.allFinite())
-        throw fc::CvodeError("RK4 state became non-finite between t=" + std::to_string(r.t[k - 1]) + " and t=" +
-                                 std::to_string(r.t[k]) + " (step " + std::to_string(dt / static_cast<double>(m)) +
+        throw fc::CvodeError("RK4 state became non-finite between t=" + fc::io::format_number(r.t[k - 1]) +
+                                 " and t=" + fc::io::format_number(r.t[k]) + " (step " +
+                                 fc::io::format_number(dt / static_cast<double>(m)) +
                                  " too long for this system? lower max_step or use method='cvode')",
                              r.t[k - 1], 0, "RK4_NONFINITE");
       put(k, x);

@@ -343,14 +343,15 @@ void bind_sim(py::module_& m) {
           throw py::value_error("window = [" + num(t0) + ", " + num(t1) + "]: must be [t0, t1] with t0 < t1");
         const double *tp = t.data(), *ep = e.data(), *up = u.data();
         long inside = 0;
+        const auto at = [&num](const char* name, py::ssize_t i, double v) {
+          return std::string(name) + "[" + std::to_string(i) + "] = " + num(v);
+        };
         for (py::ssize_t i = 0; i < n; ++i) {
-          const std::string at = "[" + std::to_string(i) + "] = ";
-          if (!std::isfinite(tp[i])) throw py::value_error("t" + at + num(tp[i]) + ": must be finite");
+          if (!std::isfinite(tp[i])) throw py::value_error(at("t", i, tp[i]) + ": must be finite");
           if (i > 0 && tp[i] < tp[i - 1])
-            throw py::value_error("t" + at + num(tp[i]) + ": t must not decrease (t[" + std::to_string(i - 1) +
-                                  "] = " + num(tp[i - 1]) + ")");
-          if (!std::isfinite(ep[i])) throw py::value_error("e" + at + num(ep[i]) + ": must be finite");
-          if (!std::isfinite(up[i])) throw py::value_error("u" + at + num(up[i]) + ": must be finite");
+            throw py::value_error(at("t", i, tp[i]) + ": t must not decrease (" + at("t", i - 1, tp[i - 1]) + ")");
+          if (!std::isfinite(ep[i])) throw py::value_error(at("e", i, ep[i]) + ": must be finite");
+          if (!std::isfinite(up[i])) throw py::value_error(at("u", i, up[i]) + ": must be finite");
           if (tp[i] >= t0 && tp[i] <= t1) ++inside;
         }
         if (inside == 0)
@@ -378,7 +379,8 @@ void bind_sim(py::module_& m) {
 Parameters
 ----------
 t, e, u : array_like
-    Sample times (finite, non-decreasing), tracking error and control input (finite), of equal length.
+    Sample times (non-decreasing), tracking error and control input, of equal length; every sample
+    finite, inside the window or not.
 saturated : array_like of bool, optional
     Where the input was at a limit (for the saturated fraction).
 t0, t1 : float

@@ -2,6 +2,7 @@
 // keyword-argument constructors, read-only properties, dict views and reprs.
 #pragma once
 
+#include <algorithm>
 #include <sstream>
 #include <string>
 #include <type_traits>
@@ -40,9 +41,13 @@ py::object member_to_py(const T& member) {
 template <typename P>
 P params_from_kwargs(const py::kwargs& kw, const std::string& prefix = "") {
   P p{};
+  const std::vector<std::string> names = frictionctl::io::field_names<P>();
   for (auto item : kw) {
     const std::string key = py::str(item.first);
     try {
+      // the name first: an unknown keyword is a KeyError whatever its value (fc.Pendulum(friction=fc.LuGre()))
+      if (std::find(names.begin(), names.end(), key) == names.end())
+        frictionctl::io::throw_unknown_key(key, prefix, names);
       frictionctl::io::set_field(p, key, to_json(item.second, prefix + key), prefix);
     } catch (const frictionctl::io::UnknownKey& e) {
       throw py::key_error(e.what());

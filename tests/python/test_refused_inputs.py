@@ -71,7 +71,8 @@ def test_a_misspelt_run_option_is_named_as_one():
         one_line(e)
     with pytest.raises(KeyError, match=r"did you mean 'plant.m'"):  # a parameter's own suggestion stays
         fc.run("coulomb-mass", **{"plantt.m": 1.0})
-    with pytest.raises(ValueError, match=r"^options.tend: unknown run option \(did you mean 't_end'\?\)$"):
+    # the form --set gives it (before: "options.unknown run option 'tend' ...")
+    with pytest.raises(ValueError, match=r"^unknown run option 'options.tend' \(did you mean 'options.t_end'\?\)$"):
         fc.Loop(plant=fc.CoulombMass(), controller=fc.Cascade(), options={"tend": 1})
 
 
@@ -237,3 +238,92 @@ def test_an_integer_beyond_64_bits_is_the_number_it_is():
         fc.run("coulomb-mass", t_end=0.1, plant={"m": -2 ** 64})
     with pytest.raises(ValueError, match="^plant.m: an integer too large for a float"):
         fc.run("coulomb-mass", t_end=0.1, plant={"m": 10 ** 400})
+
+
+def test_an_unknown_keyword_is_named_before_its_value_is_read():
+    # before: "friction: expected a number, got LuGre(...)" (the pendulum's friction law is fixed)
+    with pytest.raises(KeyError, match="unknown parameter 'friction'; known: m l g v_s p_s x10 x20"):
+        fc.Pendulum(friction=fc.LuGre())
+    with pytest.raises(KeyError, match=r"unknown parameter 'Fcc' \(did you mean 'Fc'\?\)"):
+        fc.LuGre(Fcc=fc.LuGre())
+    with pytest.raises(ValueError, match="^Fc: expected a number"):
+        fc.LuGre(Fc="a")
+
+
+# -- the second review: what the first fix missed ---------------------------------------------
+
+def test_a_signal_given_as_an_override_is_checked_too():
+    with pytest.raises(ValueError, match=re.escape("reference.t = nan: must be finite")) as e:
+        fc.run("coulomb-mass", t_end=0.1, reference=fc.Step(t=nan, height=1))
+    one_line(e)
+    with pytest.raises(ValueError, match=re.escape("reference.amplitude[0] = inf: must be finite")):
+        fc.Loop.preset("coulomb-mass").set("reference", fc.Sines(float("inf"), 1))
+    with pytest.raises(ValueError, match=re.escape("reference.t = nan: must be finite")):
+        fc.run({"plant": {"type": "coulomb-mass"}, "reference": fc.Step(t=nan, height=1)})
+
+
+def test_a_64_bit_seed_passes_through_a_description_exactly(tmp_path):
+    seed = 2 ** 63 + 12345  # a uint64, beyond int64
+    d = fc.Loop.preset("induction-motor-encoder").description
+    d["sensors"]["y1"]["seed"] = seed
+    assert fc.Loop.from_description(d).description["sensors"]["y1"]["seed"] == seed
+    p = tmp_path / "seed.json"
+    p.write_text(json.dumps(d))
+    assert fc.Loop.read(p).description["sensors"]["y1"]["seed"] == seed
+
+
+def test_a_misspelt_section_is_named_as_one():
+    with pytest.raises(KeyError, match=r"did you mean the section disturbance=") as e:
+        fc.run("coulomb-mass", disturbanc=1)
+    one_line(e)
+
+
+@pytest.mark.parametrize("args", [["--set", "plant.m=\t0x2"], ["--t-end", "0x10"], ["--rtol", "0x1p-20"],
+                                  ["--dt-out", "0x1"]])
+def test_no_hexadecimal_on_the_command_line(cli, tmp_path, args):
+    code, _, err = cli("run", "coulomb-mass", *args, "-q", "-o", tmp_path / "x.csv")
+    assert code == 2 and "expected a decimal number" in err and len(err.strip().splitlines()) == 1, err
+    assert not (tmp_path / "x.csv").exists()
+    code, _, err = cli("curve", "lugre", "--points", "0x3", "-o", tmp_path / "c.csv")
+    assert code == 2 and "expected a decimal number" in err
+    code, _, err = cli("run", "coulomb-mass", "--max-steps", "0x100", "-q", "-o", tmp_path / "x.csv")
+    assert code == 2 and "max_steps: expected an integer, got '0x100'" in err
+
+
+def test_no_hexadecimal_in_a_table_file(tmp_path):
+    (tmp_path / "tab.csv").write_text("t,r\n0,0\n1,0x10\n")
+    with pytest.raises(ValueError, match=r"line 3: '0x10' is not a decimal number"):
+        fc.Loop(plant=fc.CoulombMass(), controller=fc.Cascade(),
+                reference={"type": "table", "file": str(tmp_path / "tab.csv")})
+
+
+def test_a_description_on_standard_input_finds_its_table_in_the_working_directory(tmp_path):
+    (tmp_path / "d").mkdir()
+    (tmp_path / "profile.csv").write_text("t,r\n0,0\n1,0.25\n")
+    d = fc.Loop.preset("coulomb-mass").description
+    d["reference"] = {"type": "table", "file": "profile.csv"}
+    d["options"] = {"t_end": 1.0}
+    (tmp_path / "d" / "loop.json").write_text(json.dumps(d))
+    with open(tmp_path / "d" / "loop.json") as f:  # /dev/stdin names no directory of its own
+        p = subprocess.run(["frictionctl", "run", "/dev/stdin", "-q", "-o", str(tmp_path / "o.csv")], stdin=f,
+                           cwd=tmp_path, capture_output=True, text=True, env=_cli_env())
+    assert p.returncode == 0, p.stderr
+    assert fc.read_trace(tmp_path / "o.csv").params["reference"]["y"] == [0.0, 0.25]
+
+
+def test_a_bad_archive_is_a_value_error(tmp_path):
+    (tmp_path / "empty.npz").write_bytes(b"")
+    (tmp_path / "junk.npz").write_bytes(b"PK\x03\x04 not a zip")
+    for name in ("empty.npz", "junk.npz"):
+        with pytest.raises(ValueError, match="not a trace archive"):
+            fc.read_trace(tmp_path / name)
+
+
+def test_identify_refuses_a_fit_with_a_key_given_twice(tmp_path, capsys):
+    from frictionctl import identify_cli
+    fit = tmp_path / "fit.json"
+    fit.write_text('{"friction": {"model": "lugre", "Fc": 0.3, "Fc": 0.5}}')
+    data = fc.experiments.velocity_steps(fc.LuGre(), seed=1).to_csv(tmp_path / "v.csv")
+    assert identify_cli.main([data, "-m", "lugre", "--fixed-from", str(fit), "-o", str(tmp_path / "o.json")]) == 2
+    assert "'Fc' given twice in one object" in capsys.readouterr().err
+    assert not (tmp_path / "o.json").exists()

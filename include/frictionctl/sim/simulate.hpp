@@ -738,12 +738,12 @@ RunResult simulate(const Loop& loop, const typename Loop::PlantState& x0, const 
     if (spec.control) {
       spec.control->t.store(t, std::memory_order_relaxed);
       if (spec.control->cancel.load(std::memory_order_relaxed))
-        throw RunInterrupted("interrupted at t = " + std::to_string(t));
+        throw RunInterrupted("interrupted at t = " + io::format_number(t));
     }
   };
   auto pass = [&](double t, const typename Loop::PlantState& x) {
     progress(t);
-    if (!x.allFinite()) throw SolverFailure("state became non-finite at t = " + std::to_string(t));
+    if (!x.allFinite()) throw SolverFailure("state became non-finite at t = " + io::format_number(t));
   };
 
   auto record = [&](double t, const typename Loop::PlantState& x, const typename Loop::Probe& p) {
@@ -772,7 +772,7 @@ RunResult simulate(const Loop& loop, const typename Loop::PlantState& x0, const 
     }
     progress(t);
     if (!std::isfinite(e) || !std::isfinite(p.out.u))
-      throw SolverFailure("state became non-finite at t = " + std::to_string(t));
+      throw SolverFailure("state became non-finite at t = " + io::format_number(t));
     acc.add(t, e, p.out.u, p.out.u != p.out.u_unsat);
   };
   // The output row at t: recorded from probe() where it is wanted, passed elsewhere.
