@@ -163,21 +163,30 @@ std::string parse_error_line(const CLI::App& app, const CLI::ParseError& e) {
 }
 
 /// Numbers on the command line are decimal, as in JSON and in --set: CLI11 would read 0x10 as 16
-/// and 0x1p3 as 8. Checked on every numeric option of every command.
+/// and 0x1p3 as 8, and an integer option's 010 as 8 (octal). Checked on every numeric option that
+/// CLI11 parses (the others are strings our own parsers read decimal); call it after every option
+/// is added, before any other check is (a check changes the type name it looks for).
 void decimal_numbers_only(CLI::App& app) {
-  const CLI::Validator decimal(
-      [](std::string& text) -> std::string {
-        std::size_t i = 0;
-        while (i < text.size() && std::isspace(static_cast<unsigned char>(text[i]))) ++i;
-        if (i < text.size() && (text[i] == '+' || text[i] == '-')) ++i;
-        const bool prefixed = i + 1 < text.size() && text[i] == '0' && std::isalpha(static_cast<unsigned char>(text[i + 1])) &&
-                              text[i + 1] != 'e' && text[i + 1] != 'E';
-        return prefixed ? "expected a decimal number, got '" + text + "'" : std::string();
-      },
-      "", "decimal");
+  const auto validator = [](bool integer) {
+    return CLI::Validator(
+        [integer](std::string& text) -> std::string {
+          std::size_t i = 0;
+          while (i < text.size() && std::isspace(static_cast<unsigned char>(text[i]))) ++i;
+          if (i < text.size() && (text[i] == '+' || text[i] == '-')) ++i;
+          if (i + 1 >= text.size() || text[i] != '0') return {};
+          const auto next = static_cast<unsigned char>(text[i + 1]);
+          const bool prefixed = std::isalpha(next) && next != 'e' && next != 'E';  // 0x, 0b, 0o
+          const bool octal = integer && std::isdigit(next);
+          if (!prefixed && !octal) return {};
+          return "expected a decimal number" + std::string(octal ? " without a leading 0" : "") + ", got '" + text + "'";
+        },
+        "", integer ? "decimal integer" : "decimal");
+  };
+  const CLI::Validator decimal = validator(false), decimal_integer = validator(true);
   for (CLI::Option* o : app.get_options()) {
     const std::string type = o->get_type_name();
-    if (type == "FLOAT" || type == "INT" || type == "UINT" || type == "NUMBER") o->check(decimal);
+    if (type == "FLOAT" || type == "NUMBER") o->check(decimal);
+    if (type == "INT" || type == "UINT") o->check(decimal_integer);
   }
   for (CLI::App* sub : app.get_subcommands({})) decimal_numbers_only(*sub);
 }

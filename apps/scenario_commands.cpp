@@ -82,13 +82,16 @@ nlohmann::json description_of_sidecar(const nlohmann::json& side) {
 }
 
 /// Where a description file's relative table files are: its directory; the working directory (an
-/// empty path) for one read from a stream (/dev/stdin, a pipe, /proc/self/fd/N), whose name has
-/// no neighbours.
+/// empty path) for one read from a stream (a pipe, /dev/stdin, /dev/fd/N, /proc/PID/fd/N, even
+/// when that stands for a regular file), whose name has no neighbours.
 std::filesystem::path description_directory(const std::string& name) {
-  const auto stream = [](const std::string& p) { return p.rfind("/dev/", 0) == 0 || p.rfind("/proc/", 0) == 0; };
   std::error_code ec;
-  const std::filesystem::path real = std::filesystem::canonical(name, ec);
-  if (ec || stream(name) || stream(real.string()) || !std::filesystem::is_regular_file(real, ec)) return {};
+  const std::string abs = std::filesystem::absolute(name, ec).lexically_normal().string();
+  const auto fd = abs.find("/fd/");
+  const bool stream = abs == "/dev/stdin" || abs.rfind("/dev/fd/", 0) == 0 ||
+                      (abs.rfind("/proc/", 0) == 0 && fd != std::string::npos &&
+                       abs.find('/', 6) == fd);  // /proc/<pid or self>/fd/N
+  if (ec || stream || !std::filesystem::is_regular_file(name, ec)) return {};
   return std::filesystem::path(name).parent_path();
 }
 

@@ -67,6 +67,28 @@ std::string closest_match(const std::string& key, const std::vector<std::string>
   return best_d <= limit ? best : std::string();
 }
 
+namespace {
+/// The text as a message quotes it: on one line (a control character as \n, \t or \xHH).
+std::string quoted_text(const std::string& text) {
+  std::string out;
+  for (const char ch : text) {
+    const auto c = static_cast<unsigned char>(ch);
+    if (c == '\n') out += "\\n";
+    else if (c == '\t') out += "\\t";
+    else if (c == '\r') out += "\\r";
+    else if (c < 0x20 || c == 0x7f) {
+      static const char* hex = "0123456789abcdef";
+      out += "\\x";
+      out += hex[c >> 4];
+      out += hex[c & 15];
+    } else {
+      out += ch;
+    }
+  }
+  return out;
+}
+}  // namespace
+
 double parse_number(const std::string& text, const std::string& what) {
   const char* begin = text.c_str();
   while (std::isspace(static_cast<unsigned char>(*begin))) ++begin;  // as strtod skips: tabs too
@@ -78,11 +100,12 @@ double parse_number(const std::string& text, const std::string& what) {
   const double v = hex ? 0.0 : std::strtod(begin, &end);
   const bool range = errno == ERANGE;
   while (end && std::isspace(static_cast<unsigned char>(*end))) ++end;
-  if (hex) throw std::invalid_argument(what + ": expected a decimal number, got '" + text + "'");
-  if (end == begin || *end != '\0') throw std::invalid_argument(what + ": expected a number, got '" + text + "'");
+  if (hex) throw std::invalid_argument(what + ": expected a decimal number, got '" + quoted_text(text) + "'");
+  if (end == begin || *end != '\0')
+    throw std::invalid_argument(what + ": expected a number, got '" + quoted_text(text) + "'");
   // ERANGE: an overflow is refused; an underflow (a subnormal, or below it: 0) is the value read.
   if (range && std::isinf(v))
-    throw std::invalid_argument(what + ": '" + text + "' is out of range (beyond 1.8e308)");
+    throw std::invalid_argument(what + ": '" + quoted_text(text) + "' is out of range (beyond 1.8e308)");
   return v;
 }
 

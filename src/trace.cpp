@@ -1,6 +1,8 @@
 #include "frictionctl/io/trace.hpp"
 
+#include <cctype>
 #include <cstdlib>
+#include <cstring>
 #include <fstream>
 #include <stdexcept>
 
@@ -136,11 +138,11 @@ Trace read_csv(const std::string& path) {
                                  std::to_string(row.size()) + " numbers");
       {  // decimal only, as CSV writers write them (strtod reads 0x10 as 16 too)
         const char* q = p;
-        while (*q == ' ' || *q == '\t') ++q;
+        while (std::isspace(static_cast<unsigned char>(*q))) ++q;  // as strtod skips
         q += (*q == '+' || *q == '-');
         if (q[0] == '0' && (q[1] == 'x' || q[1] == 'X'))
-          throw std::runtime_error("'" + path + "' line " + std::to_string(lineno) + ": '" + std::string(p, static_cast<const char*>(end)) +
-                                   "' is not a decimal number");
+          throw std::runtime_error("'" + path + "' line " + std::to_string(lineno) + ": '" +
+                                   std::string(q, std::strcspn(q, ",\r")) + "' is not a decimal number");
       }
       row[j++] = v;
       if (*end == ',') {

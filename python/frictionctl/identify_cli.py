@@ -100,6 +100,8 @@ def _read_fit(path: str, what: str) -> dict:
         raise _Usage(f"{what} {path}: cannot read: {e.strerror or e}") from None
     except _DuplicateKey as e:
         raise _Usage(f"{what} {path}: {e}") from None
+    except RecursionError:
+        raise _Usage(f"{what} {path}: JSON nested too deeply") from None
     except ValueError as e:
         raise _Usage(f"{what} {path}: not JSON: {e}") from None
     sec = d.get("friction") if isinstance(d, dict) else None

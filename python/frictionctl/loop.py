@@ -422,14 +422,18 @@ class Loop:
     def read(cls, path: Union[str, os.PathLike], plant: Any = None) -> "Loop":
         """A description file, or the sidecar of an earlier run (which reproduces that run).
         ``plant``: as in :meth:`from_description`, for a ``"chained"`` plant."""
-        path = os.fspath(path)
-        with open(path) as f:
+        path = os.fsdecode(path)
+        with open(path, encoding="utf-8") as f:
             try:
                 d = json.load(f, object_pairs_hook=_unique_keys)
             except _DuplicateKey as e:
                 raise ValueError(f"{path}: {e}") from None
             except json.JSONDecodeError as e:
                 raise ValueError(f"{path}: not valid JSON: {e}") from None
+            except UnicodeDecodeError as e:
+                raise ValueError(f"{path}: not UTF-8 text: {e}") from None
+            except RecursionError:
+                raise ValueError(f"{path}: JSON nested too deeply") from None
         if not isinstance(d, dict):
             raise ValueError(f"{path}: a loop description is a JSON object, got {type(d).__name__}")
         _resolve_table_files(d, _description_directory(path))
@@ -542,10 +546,12 @@ def _unique_keys(pairs: List[Tuple[str, Any]]) -> dict:
 
 def _description_directory(path: str) -> str:
     """Where a description file's relative table files are: its directory; the working directory
-    ('') for one read from a stream (/dev/stdin, a pipe, /proc/self/fd/N), whose name has no
-    neighbours."""
-    real = os.path.realpath(path)
-    if any(p.startswith(("/dev/", "/proc/")) for p in (os.path.abspath(path), real)) or not os.path.isfile(real):
+    ('') for one read from a stream (a pipe, /dev/stdin, /dev/fd/N, /proc/PID/fd/N, even when that
+    stands for a regular file), whose name has no neighbours."""
+    import re
+    name = os.path.normpath(os.path.abspath(path))
+    stream = name == "/dev/stdin" or name.startswith("/dev/fd/") or re.match(r"^/proc/[^/]+/fd/", name)
+    if stream or not os.path.isfile(path):
         return ""
     return os.path.dirname(path)
 
@@ -572,7 +578,7 @@ def _normalize(d: dict) -> dict:
 def _options_json(options: dict) -> dict:
     out = {}
     for k, v in options.items():
-        if k == "window" and v is not None:
-            v = [None if x is None else float(x) for x in v]
+        if k == "window" and isinstance(v, tuple):
+            v = list(v)  # its values are the core's to check: "window: expected [t0, t1] (numbers; ...)"
         out[k] = _plain(v)
     return out

@@ -73,6 +73,8 @@ def _options(options: Dict[str, Any]) -> str:
             if isinstance(v, bool) or not isinstance(v, (int, np.integer)):
                 raise ValueError(f"max_steps: expected an integer, got {v!r}")
             v = int(v)
+            if not 0 < v < 2 ** 63:
+                raise ValueError(f"max_steps = {v}: must be an integer > 0" + (" and < 2**63" if v > 0 else ""))
         elif key in _TEXT_OPTIONS:
             if not isinstance(v, str):
                 raise ValueError(f"{key}: expected {_TEXT_OPTIONS[key]}, got {v!r}")

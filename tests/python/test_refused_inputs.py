@@ -327,3 +327,63 @@ def test_identify_refuses_a_fit_with_a_key_given_twice(tmp_path, capsys):
     assert identify_cli.main([data, "-m", "lugre", "--fixed-from", str(fit), "-o", str(tmp_path / "o.json")]) == 2
     assert "'Fc' given twice in one object" in capsys.readouterr().err
     assert not (tmp_path / "o.json").exists()
+
+
+# -- the third review --------------------------------------------------------------------------
+
+def test_no_octal_integers_on_the_command_line(cli, tmp_path):
+    code, _, err = cli("curve", "lugre", "--points", "010", "-o", tmp_path / "c.csv")  # CLI11 read 8
+    assert code == 2 and "expected a decimal number without a leading 0, got '010'" in err
+    code, out, _ = cli("curve", "lugre", "--points", "10")
+    assert code == 0 and len(out.splitlines()) == 11
+    code, _, err = cli("run", "coulomb-mass", "--t-end", "010", "-q", "-o", tmp_path / "x.csv")  # a float: 10
+    assert code == 0, err
+
+
+def test_a_control_character_in_a_refused_value_stays_on_one_line(cli, tmp_path):
+    code, _, err = cli("run", "coulomb-mass", "--set", "plant.m=\n0x2", "-q", "-o", tmp_path / "x.csv")
+    assert code == 2 and err.strip() == "frictionctl: error: plant.m: expected a decimal number, got '\\n0x2'"
+
+
+@pytest.mark.parametrize("space", ["\r", "\v", "\f"])
+def test_no_hexadecimal_in_a_csv_after_any_space(tmp_path, space):
+    (tmp_path / "tab.csv").write_text(f"t,r\n0,0\n1,{space}0x10junk\n")
+    with pytest.raises(ValueError, match=r"line 3: '0x10junk' is not a decimal number"):
+        fc.Loop(plant=fc.CoulombMass(), controller=fc.Cascade(),
+                reference={"type": "table", "file": str(tmp_path / "tab.csv")})
+
+
+def test_a_stream_is_told_from_a_file_by_its_name():
+    from frictionctl.loop import _description_directory
+    assert _description_directory("/dev/stdin") == ""
+    assert _description_directory("/dev/fd/0") == ""
+    assert _description_directory("/proc/self/fd/0") == ""
+    assert _description_directory(__file__) == os.path.dirname(__file__)
+    if os.path.isdir("/dev/shm"):  # a regular file under /dev is a file, with neighbours
+        import tempfile
+        with tempfile.NamedTemporaryFile(dir="/dev/shm", suffix=".json") as f:
+            assert _description_directory(f.name) == "/dev/shm"
+
+
+def test_loop_read_names_the_file_for_what_json_cannot_read(tmp_path):
+    p = tmp_path / "deep.json"
+    p.write_text('{"plant": ' * 200000 + "1" + "}" * 200000)
+    with pytest.raises(ValueError, match="JSON nested too deeply") as e:
+        fc.Loop.read(p)
+    assert str(p) in one_line(e)
+    p.write_bytes(b'{"name": "\xff"}')
+    with pytest.raises(ValueError, match="not UTF-8 text") as e:
+        fc.Loop.read(p)
+    assert str(p) in str(e.value)
+    p.write_text(json.dumps(fc.Loop.preset("coulomb-mass").description))
+    assert fc.Loop.read(os.fsencode(p)).description["plant"]["type"] == "coulomb-mass"  # a bytes path
+
+
+def test_options_window_and_max_steps_name_their_field():
+    with pytest.raises(ValueError, match=r"^options.window: expected \[t0, t1\]") as e:
+        fc.Loop(plant=fc.CoulombMass(), controller=fc.Cascade(), options={"window": [0, "a"]})
+    one_line(e)
+    for v, message in [(0, "max_steps = 0: must be an integer > 0"),
+                       (2 ** 63, "max_steps = 9223372036854775808: must be an integer > 0 and < 2**63")]:
+        with pytest.raises(ValueError, match="^" + re.escape(message)):
+            fc.run("coulomb-mass", t_end=0.1, max_steps=v)
