@@ -331,8 +331,12 @@ void print_describe(const nlohmann::json& d) {
     }
   }
   std::cout << "\n[run defaults]\n";
-  for (auto it = d["run_defaults"].begin(); it != d["run_defaults"].end(); ++it)
-    std::printf("  %-16s = %s\n", it.key().c_str(), it.value().dump().c_str());
+  for (auto it = d["run_defaults"].begin(); it != d["run_defaults"].end(); ++it) {
+    // no limit on the step: inf in memory, null in JSON; the command line writes it inf
+    const auto& v = it.value();
+    const bool no_limit = it.key() == "max_step" && (v.is_null() || (v.is_number_float() && std::isinf(v.get<double>())));
+    std::printf("  %-16s = %s\n", it.key().c_str(), no_limit ? "inf (no limit)" : v.dump().c_str());
+  }
   std::fflush(stdout);
 }
 
@@ -494,7 +498,7 @@ void add_loop_options(CLI::App& r, ScenarioCommands& cmd, const char* what) {
   r.add_option("--dt", a.dt, "RK4 step [s] (at most dt_out; rk4 only)");
   r.add_option("--dt-out", a.dt_out, "Trace output spacing [s]");
   r.add_option("--sample-time", a.sample_time, "Controller sample time Ts [s]; 0 = continuous controller");
-  r.add_option("--max-step", a.max_step, "Largest step [s] of cvode, dop853, dopri5 and rodas4; 0 = unlimited");
+  r.add_option("--max-step", a.max_step, "Largest step [s] of cvode, dop853, dopri5 and rodas4, > 0; inf = unlimited");
   r.add_option("--max-steps", a.max_steps, "Steps allowed per output interval (cvode, dop853, dopri5, rodas4)");
   r.add_option("--kernels", a.kernels,
                "CVODE vector and dense-LU code: eigen (default) or sundials (the linked library's own); cvode only");

@@ -1,6 +1,7 @@
 // The loop subcommands of the frictionctl program: list, describe, new, run.
 #pragma once
 
+#include <limits>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -27,7 +28,8 @@ long long integer_arg(const std::string& text, const char* what, long long lo, l
 
 /// Run options as typed on the command line; only those given (count() > 0) are used.
 struct OptionArgs {
-  double t_end = 0, rtol = 0, atol = 0, dt = 0, dt_out = 0, sample_time = 0, max_step = 0;
+  double t_end = 0, rtol = 0, atol = 0, dt = 0, dt_out = 0, sample_time = 0,
+         max_step = std::numeric_limits<double>::infinity();
   std::string max_steps;  ///< an integer, parsed by integer_arg (CLI11 would wrap or clamp it)
   std::string integrator, kernels, stick_slip, saturation, window;
   std::vector<std::string> atol_states;  ///< --atol-state NAME=VALUE, repeatable

@@ -9,6 +9,7 @@ largest |x1| of that run. A work count, not a timing; nothing asserted.
     .venv/bin/python bench/explicit_orders.py [coulomb-mass|maglev]
 """
 
+import math
 import sys
 from pathlib import Path
 
@@ -47,7 +48,7 @@ def run(name, cls, t_grid, rtol, atol):
 def main(name: str) -> None:
     t_end = {"coulomb-mass": 100.0, "maglev": 200.0}[name]
     tg = np.linspace(0.0, t_end, int(round(t_end / 0.01)) + 1)
-    ref = np.asarray(fc.run(name, integrator="dop853", max_step=0, rtol=1e-11, atol=1e-13)["x1"])
+    ref = np.asarray(fc.run(name, integrator="dop853", max_step=math.inf, rtol=1e-11, atol=1e-13)["x1"])
     scale = float(np.max(np.abs(ref)))
     print(f"{name} (the band law stepped across, as the peers), atol = rtol / 100:")
     for cls, rtols in ((DOP853, (1e-6, 1e-7)), (RK45, (1e-6, 1e-7, 1e-8)), (RK23, (1e-6,))):

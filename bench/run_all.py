@@ -274,7 +274,7 @@ def bench_peers(repeat, lines, budget):
         t, rtol, atol = ref.t, o["rtol"], o["atol"]
         sampled_run = name in peers.SAMPLED
         scale, scale_txt = peers.output_scale(name, P, ref.x1)
-        ms = o["max_step"] if o["max_step"] > 0 else math.inf
+        ms = math.inf if o["max_step"] is None else o["max_step"]
         ours_label = {"cvode": "frictionctl CVODE BDF (fc.run)", "rodas4": "frictionctl RODAS (fc.run)"}.get(
             o["integrator"], f"frictionctl RK4, dt = {o['dt']:g} (fc.run)")
         fns = [(ours_label, lambda: fc.run(name)),
@@ -282,13 +282,13 @@ def bench_peers(repeat, lines, budget):
         if name in NON_STIFF:
             fns.append(("numba + numbalsoda DOP853", lambda: peers.run_numba(name, P, t, rtol, atol, method="dop853")))
         if math.isfinite(ms) and o["integrator"] == "cvode":
-            fns.append(("frictionctl CVODE BDF, no max_step (as numbalsoda)", lambda: fc.run(name, max_step=0.0)))
+            fns.append(("frictionctl CVODE BDF, no max_step (as numbalsoda)", lambda: fc.run(name, max_step=math.inf)))
         if name in NON_STIFF:  # the same method as the DOP853 peer, with its settings
             fns.append(("frictionctl DOP853, no max_step (as numbalsoda)",
-                        lambda: fc.run(name, integrator="dop853", max_step=0.0)))
+                        lambda: fc.run(name, integrator="dop853", max_step=math.inf)))
             # the order-5 pair, which numbalsoda does not have
             fns.append(("frictionctl DOPRI5, no max_step",
-                        lambda: fc.run(name, integrator="dopri5", max_step=0.0)))
+                        lambda: fc.run(name, integrator="dopri5", max_step=math.inf)))
         if o["integrator"] == "rk4":
             fns.append((f"numba RK4, dt = {o['dt']:g}", lambda: peers.run_numba_rk4(name, P, t, o["dt"])))
         if o["integrator"] == "rodas4":  # the preset under the integrator it ran before (docs/integrators.md)
@@ -608,7 +608,7 @@ def bench_sweep(repeat, lines):
               f"{int((df.status != 'ok').sum())} | 0 |"]
     # the peer has no maximum step (numbalsoda cannot set one): ours without it too
     c0, t0 = os.times(), time.perf_counter()
-    df0 = fc.sweep(name, jobs=2, max_step=0.0, **kw)
+    df0 = fc.sweep(name, jobs=2, max_step=math.inf, **kw)
     w0 = time.perf_counter() - t0
     c1 = os.times()
     cpu0 = c1.user - c0.user + c1.system - c0.system
@@ -632,18 +632,18 @@ def bench_sweep(repeat, lines):
 
     # the same method as the DOP853 peer, with its settings
     wd, cpud, _ = timed("fc.sweep, jobs = 2, DOP853, no max_step (the peer's method and settings)",
-                     integrator="dop853", max_step=0.0)
+                     integrator="dop853", max_step=math.inf)
     # the peer's band law with its jumps located (stick_slip = band-events): the same law, another way
     # of integrating it
     wb, cpub, df_band = timed("fc.sweep, jobs = 2, DOP853, no max_step, the band by events (stick_slip = band-events; the "
-                     "peer's law)", integrator="dop853", max_step=0.0, stick_slip="band-events")
+                     "peer's law)", integrator="dop853", max_step=math.inf, stick_slip="band-events")
     # exact stick/slip, located on DOP853's dense output: a sharper model than the peer's band (no
     # jumps to step across), so not like for like
     we, cpue, _ = timed("fc.sweep, jobs = 2, DOP853, no max_step, exact stick/slip (stick_slip = events; not the "
-                     "peer's band)", integrator="dop853", max_step=0.0, stick_slip="events")
+                     "peer's band)", integrator="dop853", max_step=math.inf, stick_slip="events")
     # the same band by events under the order-5 pair, which wastes fewer stages at the loop's kinks
     w5, cpu5, df_d5 = timed("fc.sweep, jobs = 2, DOPRI5, no max_step, the band by events (integrator = dopri5; the "
-                            "peer's law)", integrator="dopri5", max_step=0.0, stick_slip="band-events")
+                            "peer's law)", integrator="dopri5", max_step=math.inf, stick_slip="band-events")
     peer_rate = {}
     paired = []
     if have_peer:
@@ -690,7 +690,7 @@ def bench_sweep(repeat, lines):
                     walls.append(time.perf_counter() - t0)
                     cpus.append(sum(r[3] for r in res))
                 if key == "dop853":  # the goal's ratio, ours and the peer back to back in each round
-                    paired = _paired_rounds(lambda: fc.sweep(name, jobs=2, integrator="dopri5", max_step=0.0,
+                    paired = _paired_rounds(lambda: fc.sweep(name, jobs=2, integrator="dopri5", max_step=math.inf,
                                                              stick_slip="band-events", **kw),
                                             lambda: pool.map(peers.sweep_one, ms), max(repeat, 7))
             wall, cpu = statistics.median(walls), statistics.median(cpus)
@@ -865,7 +865,7 @@ def bench_chained(repeat, lines):
         print(lines[-1], flush=True)
     t0 = time.perf_counter()
     Y, ok, msg, evals, steps = peers.run_scipy(name, P, ref.t, o["rtol"], o["atol"], method="LSODA",
-                                              max_step=o["max_step"] if o["max_step"] > 0 else math.inf)
+                                              max_step=math.inf if o["max_step"] is None else o["max_step"])
     w = time.perf_counter() - t0
     dev = f"{float(np.max(np.abs(Y[:, 0] - ref.x1))) / scale:.1e}" if ok else msg
     lines.append(f"| scipy LSODA, the whole loop in Python | {w:.3f} | {steps} | {evals} | {w / max(evals, 1) * 1e6:.2f} | "

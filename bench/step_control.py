@@ -123,7 +123,7 @@ def run(name: str, control: str, t_grid: np.ndarray, rtol: float = 1e-6, atol: f
 def main(name: str, controls) -> None:
     t_end = {"coulomb-mass": 100.0, "maglev": 200.0}[name]
     tg = np.linspace(0.0, t_end, int(round(t_end / 0.01)) + 1)
-    ref = np.asarray(fc.run(name, integrator="dop853", max_step=0, rtol=1e-11, atol=1e-13)["x1"])
+    ref = np.asarray(fc.run(name, integrator="dop853", max_step=math.inf, rtol=1e-11, atol=1e-13)["x1"])
     scale = float(np.max(np.abs(ref)))
     print(f"{name}, rtol 1e-6, atol 1e-8 (the band law stepped across, as the peers):")
     for c in controls:

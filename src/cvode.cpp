@@ -50,17 +50,18 @@ void validate_options(int n, const CvodeOptions& o) {
       if (!(std::isfinite(o.atol_vec[i]) && o.atol_vec[i] >= 0.0))
         bad_option("atol[" + std::to_string(i) + "] = " + num(o.atol_vec[i]) + ": must be >= 0 and finite");
   }
-  if (!(o.max_step >= 0.0)) bad_option("max_step = " + num(o.max_step) + ": must be >= 0 (0: unbounded)");
+  if (!(o.max_step > 0.0)) bad_option("max_step = " + num(o.max_step) + ": must be > 0 (inf: unbounded)");
   if (o.max_steps < 1)
     bad_option("max_steps = " + std::to_string(o.max_steps) +
                ": must be >= 1 (a budget of no steps cannot advance; CVODE itself would read it as 500)");
-  if (!(std::isfinite(o.init_step) && o.init_step >= 0.0))
-    bad_option("init_step = " + num(o.init_step) + ": must be >= 0 (0: estimated)");
+  if (o.init_step && !(std::isfinite(*o.init_step) && *o.init_step > 0.0))
+    bad_option("init_step = " + num(*o.init_step) + ": must be > 0 and finite (unset: estimated)");
   if (o.jac_eval_frequency < 1)
     bad_option("jac_eval_frequency = " + std::to_string(o.jac_eval_frequency) + ": must be >= 1 (steps)");
   const int qmax = o.method == CvodeMethod::bdf ? 5 : 12;
-  if (o.max_order < 0 || o.max_order > qmax)
-    bad_option("max_order = " + std::to_string(o.max_order) + ": must be in [0, " + std::to_string(qmax) + "]");
+  if (o.max_order && (*o.max_order < 1 || *o.max_order > qmax))
+    bad_option("max_order = " + std::to_string(*o.max_order) + ": must be in [1, " + std::to_string(qmax) +
+               "] (unset: " + std::to_string(qmax) + ")");
 }
 
 void check_finite_state(int n, const double* x, const char* what) {
@@ -338,9 +339,9 @@ Cvode::Cvode(int n, RhsFn rhs, void* user, double t0, const double* x0, const Cv
   I.check(CVodeSetUserData(I.mem, &I), "CVodeSetUserData");
   I.apply_tolerances();
   I.check(CVodeSetMaxNumSteps(I.mem, opt.max_steps), "CVodeSetMaxNumSteps");
-  if (opt.max_step > 0.0) I.check(CVodeSetMaxStep(I.mem, opt.max_step), "CVodeSetMaxStep");
-  if (opt.init_step > 0.0) I.check(CVodeSetInitStep(I.mem, opt.init_step), "CVodeSetInitStep");
-  if (opt.max_order > 0) I.check(CVodeSetMaxOrd(I.mem, opt.max_order), "CVodeSetMaxOrd");
+  if (std::isfinite(opt.max_step)) I.check(CVodeSetMaxStep(I.mem, opt.max_step), "CVodeSetMaxStep");
+  if (opt.init_step) I.check(CVodeSetInitStep(I.mem, *opt.init_step), "CVodeSetInitStep");
+  if (opt.max_order) I.check(CVodeSetMaxOrd(I.mem, *opt.max_order), "CVodeSetMaxOrd");
   I.check(CVodeSetMaxHnilWarns(I.mem, -1), "CVodeSetMaxHnilWarns");
 
   I.A = SUNDenseMatrix(static_cast<sunindextype>(n), static_cast<sunindextype>(n), I.ctx);
@@ -412,8 +413,8 @@ void Cvode::set_max_step(double max_step) {
   o.max_step = max_step;
   validate_options(impl_->n, o);
   impl_->opt = o;
-  // CVODE reads 0 as "no bound".
-  impl_->check(CVodeSetMaxStep(impl_->mem, max_step), "CVodeSetMaxStep");
+  // CVODE's own "no bound" is 0
+  impl_->check(CVodeSetMaxStep(impl_->mem, std::isfinite(max_step) ? max_step : 0.0), "CVodeSetMaxStep");
 }
 
 void Cvode::set_max_steps(long max_steps) {

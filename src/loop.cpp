@@ -6,6 +6,7 @@
 #include <cctype>
 #include <fstream>
 #include <functional>
+#include <limits>
 #include <set>
 #include <stdexcept>
 
@@ -531,7 +532,7 @@ RunOptions generic_defaults() {
   o.dt = 1e-4;
   o.dt_out = 0.01;
   o.sample_time = 0.0;
-  o.max_step = 0.0;
+  o.max_step = std::numeric_limits<double>::infinity();  // no limit
   o.max_steps = 100000;
   o.kernels = "eigen";
   o.stick_slip = "band";
@@ -715,6 +716,12 @@ json with_value(const json& desc, const std::string& dotted, const json& value) 
 /// Command-line text as the JSON type of the value it replaces ("25,10" for an array...).
 json text_value(const json& desc, const std::string& dotted, const std::string& text) {
   const json* cur = find_path(desc, split_dots(dotted));
+  // A numeric run option the loop leaves unset, or sets to null (max_step: no limit), is a number.
+  static const std::set<std::string> number_options{"t_end", "rtol", "atol", "dt", "dt_out", "sample_time",
+                                                    "max_step", "max_steps"};
+  const auto path = split_dots(dotted);
+  if ((!cur || cur->is_null()) && path.size() == 2 && path[0] == "options" && number_options.count(path[1]))
+    return io::parse_number(text, dotted);
   if (!cur || cur->is_string()) return text;
   if (cur->is_boolean()) return io::parse_bool(text, dotted);
   if (cur->is_number_integer()) {  // an integer field (an order, a delay, a seed) stays one

@@ -67,7 +67,7 @@ const char* const kInductionMotor = R"json({
                 "envelope_omega": 0.06283185307179587},
   "disturbance": {"type": "constant", "value": 0.8},
   "options": {"t_end": 100.0, "integrator": "cvode", "rtol": 1e-6, "atol": 1e-9, "dt": 2e-6, "dt_out": 0.01,
-              "sample_time": 0.0, "max_step": 0.0, "max_steps": 100000, "kernels": "eigen",
+              "sample_time": 0.0, "max_step": null, "max_steps": 100000, "kernels": "eigen",
               "stick_slip": "band", "saturation": "switch"}
 })json";
 

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 #include "frictionctl/io/build_info.hpp"
@@ -11,6 +12,8 @@ namespace frictionctl {
 
 namespace {
 std::string num(double x) { return io::format_number(x); }
+/// max_step as JSON: null for no limit (JSON has no inf).
+nlohmann::json max_step_json(double h) { return std::isinf(h) && h > 0 ? nlohmann::json() : nlohmann::json(h); }
 void require_range(bool ok, const char* what, double value, const std::string& range) {
   // inf and nan fail every range here; "inf: must be > 0" would read as a contradiction
   if (!ok)
@@ -200,9 +203,10 @@ RunSettings resolve_options(const RunOptions& request, const RunOptions& default
                 r.sample_time, "0 (continuous) or in [" + num(tiny) + ", t_end]");
   require_range(r.sample_time == 0.0 || r.sample_time >= tiny, "sample_time", r.sample_time,
                 "0 (continuous) or in [" + num(tiny) + ", t_end]");
-  require_range(std::isfinite(r.max_step) && r.max_step >= 0.0, "max_step", r.max_step, ">= 0 (0 = unlimited)");
-  require_range(r.max_step == 0.0 || r.max_step >= tiny, "max_step", r.max_step,
-                "0 (unlimited) or >= " + num(tiny));
+  // inf (JSON null) is no limit; 0 is a step of nothing, not a way of saying "unlimited"
+  if (!(r.max_step >= tiny))
+    throw std::invalid_argument("max_step = " + num(r.max_step) + ": must be >= " + num(tiny) +
+                                " (inf, or null in JSON: no limit)");
   if (r.max_steps < 1) throw std::invalid_argument("max_steps = " + std::to_string(r.max_steps) + ": must be > 0");
   if (r.kernels != "eigen" && r.kernels != "sundials")
     throw std::invalid_argument("kernels = '" + r.kernels + "': must be one of eigen, sundials");
@@ -274,7 +278,7 @@ std::vector<std::pair<std::size_t, double>> atol_state_indices(const std::map<st
 nlohmann::json options_to_json(const RunSettings& o) {
   nlohmann::json j = {{"t_end", o.t_end},   {"integrator", o.integrator}, {"rtol", o.rtol},
                       {"atol", o.atol},     {"dt", o.dt},                 {"dt_out", o.dt_out},
-                      {"sample_time", o.sample_time}, {"max_step", o.max_step}, {"max_steps", o.max_steps},
+                      {"sample_time", o.sample_time}, {"max_step", max_step_json(o.max_step)}, {"max_steps", o.max_steps},
                       {"kernels", o.kernels},   {"stick_slip", o.stick_slip},
                       {"saturation", o.saturation}, {"window", {o.window_t0, o.window_t1}}};
   if (!o.atol_states.empty()) j["atol_states"] = o.atol_states;
@@ -298,7 +302,7 @@ nlohmann::json options_to_json(const RunOptions& o) {
   put("dt", o.dt);
   put("dt_out", o.dt_out);
   put("sample_time", o.sample_time);
-  put("max_step", o.max_step);
+  put("max_step", o.max_step);  // inf in memory (given: a conflict to report), null when dumped
   put("max_steps", o.max_steps);
   put("kernels", o.kernels);
   put("stick_slip", o.stick_slip);
@@ -345,7 +349,10 @@ RunOptions options_from_json(const nlohmann::json& obj, bool strict) {
     o.atol_states = std::move(m);
   }
   number("sample_time", o.sample_time);
-  number("max_step", o.max_step);
+  if (obj.contains("max_step") && obj["max_step"].is_null())  // no limit
+    o.max_step = std::numeric_limits<double>::infinity();
+  else
+    number("max_step", o.max_step);
   if (obj.contains("max_steps")) {
     const auto& v = obj["max_steps"];
     // an integral float (a sweep's grid values are floats) is the same integer

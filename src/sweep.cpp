@@ -105,6 +105,9 @@ std::vector<SweepRow> expand_sweep(const nlohmann::json& base_description, const
   for (const auto& d : spec.draws) once(d.key);
   for (const auto& d : spec.draws) {
     base.push_back(base_value(d.key));
+    if ((d.kind == "rel" || d.kind == "relnormal") && !std::isfinite(base.back()))
+      fail("draw " + d.key + ": " + d.kind + ":F scales the loop's own value, which is " + io::format_number(base.back()) +
+           " (no limit), so every row would be too; use uniform:A:B or lognormal:MEAN:SD");
     if ((d.kind == "rel" || d.kind == "relnormal") && d.a > 0 && base.back() == 0.0)
       fail("draw " + d.key + ": " + d.kind + ":F scales the loop's own value, which is 0, so every row would be 0; "
            "use uniform:A:B or normal:MEAN:SD");

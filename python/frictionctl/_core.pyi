@@ -3107,8 +3107,8 @@ def integrate(plant: typing.Any, x0: typing.Any, t: typing.Any, u: typing.Any = 
     atol : float, array_like of shape (nx,) or None, default None (1e-9)
         The adaptive methods' absolute tolerance, a number > 0 or one per state. Refused with 'rk4'.
     max_step : float or None, default None
-        CVODE, DOP853, DOPRI5, RODAS: largest step (None: unbounded). RK4: each output interval is split
-        into equal steps no longer than max_step (None: one step per interval). A finite number > 0.
+        CVODE, DOP853, DOPRI5, RODAS: largest step (None or inf: unbounded). RK4: each output interval is
+        split into equal steps no longer than max_step (None or inf: one step per interval). A number > 0.
     max_steps : int or None, default None (100000)
         CVODE, DOP853, DOPRI5, RODAS: internal steps allowed between two output times (>= 1). Refused with 'rk4'.
     lmm : {'bdf', 'adams'} or None, default None ('bdf')

@@ -232,6 +232,11 @@ def _options(fsec: dict, options: Optional[dict]) -> dict:
     return o
 
 
+def _recorded(opts: dict) -> dict:
+    """Run options as the sidecar's JSON records them: no limit on the step (inf) as null."""
+    return {k: None if k == "max_step" and v == math.inf else v for k, v in opts.items()}
+
+
 def _positive(name: str, x: Any) -> float:
     if isinstance(x, bool) or not isinstance(x, (int, float, np.integer, np.floating)) or not (x > 0) or not math.isfinite(x):
         raise ValueError(f"{name} = {x!r}: must be a finite number > 0")
@@ -265,7 +270,7 @@ def _open_loop(kind: str, psec: dict, fsec: dict, force: Any, t_end: float, rate
     clean = _sample(tr, psec, applied)
     meta = {"kind": kind, "plant": psec, "friction": fsec, "noise": dict(noise or {}),
             "quantization": dict(quantization or {}), "seed": seed, "rate": rate, "t_end": t_end,
-            "force": sig.to_json(), "options": opts, **settings}
+            "force": sig.to_json(), "options": _recorded(opts), **settings}
     return Experiment(kind, measure(clean, noise, quantization, seed), clean, tr, meta)
 
 
@@ -337,7 +342,7 @@ def velocity_steps(friction: Any = None, *, plant: Any = None, velocities: Optio
     clean, _ = _plateaus(tr, plateaus, None, None, None)
     meta = {"kind": "steady", "plant": psec, "friction": fsec, "noise": dict(noise or {}),
             "quantization": dict(quantization or {}), "seed": seed, "rate": rate, "hold": hold, "settle": settle,
-            "velocities": vel.tolist(), "controller": ctrl, "options": opts, "plateaus": plateaus, **extra}
+            "velocities": vel.tolist(), "controller": ctrl, "options": _recorded(opts), "plateaus": plateaus, **extra}
     return Experiment("steady", data, clean, tr, meta)
 
 

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import inspect
 import json
 import math
 from typing import Any, Dict, List, Mapping, Optional, Tuple
@@ -67,7 +68,9 @@ def _options(options: Dict[str, Any]) -> str:
             if isinstance(v, bool) or not isinstance(v, (int, float, np.integer, np.floating)) or np.ndim(v) != 0:
                 raise ValueError(f"{key}: expected a number, got {v!r}")
             v = float(v)
-            if not np.isfinite(v):
+            if key == "max_step" and not np.isfinite(v):
+                v = _max_step_json(v, key)
+            elif not np.isfinite(v):
                 raise ValueError(f"{key} = {v:g}: must be finite")
         elif key == "max_steps":
             if isinstance(v, bool) or not isinstance(v, (int, np.integer)):
@@ -110,6 +113,13 @@ def _options(options: Dict[str, Any]) -> str:
     return json.dumps(out)
 
 
+def _max_step_json(v: float, what: str) -> None:
+    """A max_step that is not finite: inf is no limit (null in JSON); nan and -inf are refused."""
+    if v == math.inf:
+        return None
+    raise ValueError(f"{what} = {v:g}: must be a number > 0 (inf: no limit)")
+
+
 def _json_value(v: Any, what: str, depth: int = 0, seen: Optional[set] = None) -> Any:
     """A parameter value as JSON data, checked: finite numbers, strings, bools, lists, dicts."""
     if depth > 32:
@@ -130,6 +140,8 @@ def _json_value(v: Any, what: str, depth: int = 0, seen: Optional[set] = None) -
                 raise ValueError(f"{what}: an integer too large for a float") from None
         return v
     if isinstance(v, float):
+        if what == "options.max_step" and not np.isfinite(v):
+            return _max_step_json(v, what)
         if not np.isfinite(v):
             raise ValueError(f"{what} = {v}: must be finite")
         return v
@@ -161,8 +173,9 @@ def _checked_json(v: Any, what: str = "") -> str:
     return json.dumps(_json_value(v, what), allow_nan=False)
 
 
-_RUN_OPTIONS = ("t_end", "integrator", "rtol", "atol", "atol_states", "dt", "dt_out", "sample_time", "max_step",
-                "max_steps", "kernels", "stick_slip", "saturation", "window", "progress")
+def _run_options() -> List[str]:
+    """fc.run's keyword options (its signature is the one list of them)."""
+    return [p.name for p in inspect.signature(run).parameters.values() if p.kind is inspect.Parameter.KEYWORD_ONLY]
 
 
 def _run_option_hint(message: str, overrides: Mapping[str, Any]) -> Optional[str]:
@@ -173,8 +186,8 @@ def _run_option_hint(message: str, overrides: Mapping[str, Any]) -> Optional[str
     for k in overrides:
         if "." in k or not message.startswith(f"unknown parameter '{k}'"):
             continue
-        close = difflib.get_close_matches(k, list(_RUN_OPTIONS) + sections, n=1, cutoff=0.6)
-        if close and close[0] in _RUN_OPTIONS:
+        close = difflib.get_close_matches(k, _run_options() + sections, n=1, cutoff=0.6)
+        if close and close[0] in _run_options():
             return f"unknown parameter '{k}' (did you mean the run option {close[0]}=...?)"
         if close:
             return f"unknown parameter '{k}' (did you mean the section {close[0]}=...?)"
@@ -203,6 +216,8 @@ def run(name: Any, *, t_end: Optional[float] = None, integrator: Optional[str] =
     t_end, integrator, rtol, atol, dt, dt_out, sample_time, max_step, max_steps, kernels, stick_slip, saturation : optional
         Run options, as the CLI's ``--t-end``, ``--integrator`` (``"cvode"``, ``"dop853"``, ``"dopri5"``, ``"rodas4"`` or ``"rk4"``) etc.;
         unset ones take the loop's defaults (see ``describe(name)["run_defaults"]``).
+        ``max_step`` is a number > 0, ``math.inf`` for no limit (``null`` in a description's JSON).
+        ``sample_time = 0`` is a continuous controller (Ts = 0, as control toolboxes mark continuous time).
         ``kernels`` picks CVODE's vector and dense-LU code: ``"eigen"`` (default) or
         ``"sundials"`` (the linked library's own; same equations, slower here). ``stick_slip``:
         ``"band"`` (default: stiction by the Karnopp band), ``"events"`` (stick and slide phases

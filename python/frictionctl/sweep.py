@@ -11,6 +11,7 @@ rows whatever the job count or executor.
 from __future__ import annotations
 
 import json
+import math
 import os
 import warnings
 from typing import Any, Callable, Dict, List, Optional, Sequence, Tuple, Union
@@ -38,6 +39,14 @@ def _grid_values(key: Any, v: Any) -> List[float]:
     if arr.ndim != 1 or arr.size == 0 or not np.all(np.isfinite(arr)):
         raise ValueError(f"grid {key}: expected finite numbers, a range 'FROM:TO:N', or 'log:FROM:TO:N', got {v!r}")
     return arr.tolist()
+
+
+def _asked(opts: str) -> dict:
+    """The sweep's run options as given (its JSON's null max_step is no limit: inf, as fc.run takes it)."""
+    o = json.loads(opts)
+    if "max_step" in o and o["max_step"] is None:
+        o["max_step"] = math.inf
+    return o
 
 
 def _draw_text(key: Any, v: Any) -> str:
@@ -174,7 +183,7 @@ def sweep(loop: Any, *, grid: Optional[Dict[str, Any]] = None, draws: Optional[D
     elif callable(spec):
         df["passed"] = [bool(spec(r)) for r in df.to_dict("records")]
     df.attrs.update({"grid": grid or {}, "draws": {k: _draw_text(k, v) for k, v in (draws or {}).items()},
-                     "n": n, "seed": seed, "options": json.loads(opts), "interrupted": bool(interrupted),
+                     "n": n, "seed": seed, "options": _asked(opts), "interrupted": bool(interrupted),
                      "runs": len(rows), "description": json.loads(desc)})
     if executor is not None:
         df.attrs["batches"] = batches

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import errno
 import json
+import math
 import os
 import zipfile
 from typing import Dict, Iterator, List, Optional
@@ -33,7 +34,7 @@ class Trace:
     solver : dict
         Integrator name, mode and statistics.
     options : dict
-        The run options used (t_end, integrator, tolerances, steps).
+        The run options used (t_end, integrator, tolerances, steps; max_step inf: no limit).
     scenario : str or None
         The scenario name.
     meta : dict
@@ -105,7 +106,10 @@ class Trace:
 
     @property
     def options(self) -> dict:
-        return self.meta.get("options", {})
+        o = self.meta.get("options", {})
+        if "max_step" in o and o["max_step"] is None:  # the sidecar's null: no limit, as fc.run takes it
+            o = dict(o, max_step=math.inf)
+        return o
 
     @property
     def scenario(self) -> Optional[str]:

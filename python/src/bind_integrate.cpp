@@ -282,11 +282,11 @@ py::tuple run(const Plant& plant, const Request& r) {
     // What the three share, from the request; each method's options extend it.
     fc::OneStepOptions<double> o;
     o.rtol = r.opt.rtol;
-    if (r.opt.max_step > 0.0) o.max_step = r.opt.max_step;
+    o.max_step = r.opt.max_step;  // inf: unbounded
     o.max_steps = r.opt.max_steps;
-    if (r.opt.init_step > 0.0) {
+    if (r.opt.init_step) {
       o.guess_first_step = false;
-      o.first_step = r.opt.init_step;
+      o.first_step = *r.opt.init_step;
     }
     auto f = [&sys](double tt, const State& xs, State& dx) { sys(tt, xs, dx); };
     auto run = [&](auto& ode) {
@@ -371,7 +371,7 @@ py::tuple run(const Plant& plant, const Request& r) {
     };
     for (std::size_t k = 1; k < nt; ++k) {
       const double dt = r.t[k] - r.t[k - 1];
-      const long m = r.opt.max_step > 0 ? std::max(1L, static_cast<long>(std::ceil(dt / r.opt.max_step - 1e-9))) : 1L;
+      const long m = std::isfinite(r.opt.max_step) ? std::max(1L, static_cast<long>(std::ceil(dt / r.opt.max_step - 1e-9))) : 1L;
       if constexpr (modes) {
         const double h = dt / static_cast<double>(m);
         for (long i = 0; i < m; ++i) {
@@ -473,11 +473,11 @@ void bind_integrate(py::module_& m) {
           throw py::value_error("jacobian = '" + jac_s + "': must be 'auto', 'analytic' or 'dq'");
         if (kernels_s != "eigen" && kernels_s != "sundials")
           throw py::value_error("kernels = '" + kernels_s + "': must be 'eigen' or 'sundials'");
-        r.opt.max_step = 0.0;  // CVODE's "no bound"; the explicit methods and RK4 read it the same way
+        r.opt.max_step = std::numeric_limits<double>::infinity();  // unbounded, as every method reads it
         if (!max_step.is_none()) {
           const double h = number(max_step, "max_step");
-          if (!(std::isfinite(h) && h > 0.0))
-            throw py::value_error("max_step = " + fc::io::format_number(h) + ": must be a finite number > 0 (None: " +
+          if (!(h > 0.0))
+            throw py::value_error("max_step = " + fc::io::format_number(h) + ": must be a number > 0 (None or inf: " +
                                   (adaptive ? "unbounded)" : "one RK4 step per output interval)"));
           r.opt.max_step = h;
         }
@@ -527,7 +527,7 @@ void bind_integrate(py::module_& m) {
                                   ": must be a finite number > 0");
         // RK4 takes ceil(interval / max_step) steps in each output interval: bound their total as
         // fc.run bounds dt, so that a tiny max_step is refused instead of running for days.
-        if (method == "rk4" && r.opt.max_step > 0.0) {
+        if (method == "rk4" && std::isfinite(r.opt.max_step)) {
           double total = 0.0;
           double most = 0.0;  // the steps of one output interval are counted in an int
           for (std::size_t k = 1; k < r.t.size(); ++k) {
@@ -554,9 +554,9 @@ void bind_integrate(py::module_& m) {
           else
             used["atol"] = py::cast(r.opt.atol_vec);
           used["max_steps"] = r.opt.max_steps;
-          used["init_step"] = r.opt.init_step > 0.0 ? py::object(py::float_(r.opt.init_step)) : py::object(py::none());
+          used["init_step"] = r.opt.init_step ? py::object(py::float_(*r.opt.init_step)) : py::object(py::none());
         }
-        used["max_step"] = r.opt.max_step > 0.0 ? py::object(py::float_(r.opt.max_step)) : py::object(py::none());
+        used["max_step"] = std::isfinite(r.opt.max_step) ? py::object(py::float_(r.opt.max_step)) : py::object(py::none());
         if (method == "cvode") {
           used["lmm"] = lmm_s;
           used["jacobian"] = jac_s;
@@ -596,8 +596,8 @@ rtol : float or None, default None (1e-6)
 atol : float, array_like of shape (nx,) or None, default None (1e-9)
     The adaptive methods' absolute tolerance, a number > 0 or one per state. Refused with 'rk4'.
 max_step : float or None, default None
-    CVODE, DOP853, DOPRI5, RODAS: largest step (None: unbounded). RK4: each output interval is split
-    into equal steps no longer than max_step (None: one step per interval). A finite number > 0.
+    CVODE, DOP853, DOPRI5, RODAS: largest step (None or inf: unbounded). RK4: each output interval is
+    split into equal steps no longer than max_step (None or inf: one step per interval). A number > 0.
 max_steps : int or None, default None (100000)
     CVODE, DOP853, DOPRI5, RODAS: internal steps allowed between two output times (>= 1). Refused with 'rk4'.
 lmm : {'bdf', 'adams'} or None, default None ('bdf')

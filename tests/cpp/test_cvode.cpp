@@ -201,6 +201,57 @@ TEST_CASE("cvode: an exception thrown by the system reaches the caller unchanged
   CHECK_THROWS_WITH_AS(ode.advance(1.0), "model left its domain", std::domain_error);
 }
 
+TEST_CASE("cvode: max_step is a number > 0, and inf lifts the bound") {
+  fc::CvodeOptions zero;
+  zero.max_step = 0.0;  // not a way of saying "unbounded": that is inf, the default
+  CHECK_THROWS_WITH_AS(fc::CvodeOde<Oscillator>(Oscillator{}, 0.0, V2(1.0, 0.0), zero),
+                       doctest::Contains("max_step = 0: must be > 0 (inf: unbounded)"), std::invalid_argument);
+  CHECK(std::isinf(fc::CvodeOptions{}.max_step));
+  fc::CvodeOptions opt;
+  opt.max_step = 0.001;
+  fc::CvodeOde<Oscillator> ode(Oscillator{}, 0.0, V2(1.0, 0.0), opt);
+  ode.advance(1.0);
+  const long bounded = ode.stats().steps;
+  CHECK(bounded >= 1000);  // 1.0 / max_step
+  ode.solver().set_max_step(std::numeric_limits<double>::infinity());
+  ode.advance(2.0);
+  CHECK(ode.stats().steps - bounded < 500);  // the tolerances alone decide the steps now
+  CHECK(std::abs(ode.state()(0) - std::cos(2.0)) < 1e-4);
+  CHECK_THROWS_WITH_AS(ode.solver().set_max_step(0.0), doctest::Contains("max_step = 0: must be > 0"),
+                       std::invalid_argument);
+}
+
+TEST_CASE("cvode: init_step and max_order are unset or in range, never 0 for a default") {
+  for (double h : {0.0, -1e-3, std::nan("")}) {
+    fc::CvodeOptions o;
+    o.init_step = h;
+    const std::string want = "init_step = " + std::string(h == 0.0 ? "0" : std::isnan(h) ? "nan" : "-0.001") +
+                             ": must be > 0 and finite (unset: estimated)";
+    CHECK_THROWS_WITH_AS(fc::CvodeOde<Oscillator>(Oscillator{}, 0.0, V2(1.0, 0.0), o), doctest::Contains(want.c_str()),
+                         std::invalid_argument);
+  }
+  for (int q : {0, 6}) {
+    fc::CvodeOptions o;
+    o.max_order = q;
+    const std::string want = "max_order = " + std::to_string(q) + ": must be in [1, 5] (unset: 5)";
+    CHECK_THROWS_WITH_AS(fc::CvodeOde<Oscillator>(Oscillator{}, 0.0, V2(1.0, 0.0), o), doctest::Contains(want.c_str()),
+                         std::invalid_argument);
+  }
+  fc::CvodeOptions tight;
+  tight.rtol = 1e-10;
+  tight.atol = 1e-12;
+  fc::CvodeOde<Oscillator> free_order(Oscillator{}, 0.0, V2(1.0, 0.0), tight);
+  free_order.advance(2.0);
+  CHECK(free_order.stats().last_order > 2);  // a smooth problem at a tight tolerance climbs the orders
+  tight.max_order = 2;
+  tight.init_step = 1e-6;
+  fc::CvodeOde<Oscillator> capped(Oscillator{}, 0.0, V2(1.0, 0.0), tight);
+  capped.advance(2.0);
+  CHECK(capped.stats().last_order <= 2);
+  CHECK(capped.stats().steps > free_order.stats().steps);
+  CHECK(std::abs(capped.state()(0) - std::cos(2.0)) < 1e-7);
+}
+
 TEST_CASE("cvode: per-component absolute tolerances and max step are honoured") {
   fc::CvodeOptions opt;
   opt.atol_vec = {1e-12, 1e-12};

@@ -7,6 +7,7 @@ the solver's own error, the option reaches sampled runs, sweeps and sidecars, an
 refused with one line naming the field.
 """
 import json
+import math
 
 import numpy as np
 import pytest
@@ -55,8 +56,8 @@ def test_a_looser_velocity_tolerance_saves_steps_on_the_motor_within_the_solvers
 
 
 def test_dop853_and_the_sampled_controller_take_it_too():
-    base = fc.run("coulomb-mass", t_end=20.0, integrator="dop853", max_step=0.0)
-    loose = fc.run("coulomb-mass", t_end=20.0, integrator="dop853", max_step=0.0, atol_states={"x1": 1e-3, "x2": 1e-3})
+    base = fc.run("coulomb-mass", t_end=20.0, integrator="dop853", max_step=math.inf)
+    loose = fc.run("coulomb-mass", t_end=20.0, integrator="dop853", max_step=math.inf, atol_states={"x1": 1e-3, "x2": 1e-3})
     assert loose.solver["atol_per_state"][:2] == [1e-3, 1e-3]
     assert loose.solver["steps"] < base.solver["steps"]
     sampled = fc.run("coulomb-mass", t_end=5.0, sample_time=1e-3, atol_states={"x2": 1e-7})

@@ -7,6 +7,7 @@ and integrated by scipy's DOP853 at rtol 1e-11, stepping across the jumps with e
 """
 
 import json
+import math
 import sys
 from pathlib import Path
 
@@ -25,7 +26,7 @@ AMPLITUDE = 0.3  # the reference's
 @pytest.fixture(scope="module")
 def peer():
     """The tight independent solution of the preset's loop on the output grid, and that grid."""
-    base = fc.run(NAME, integrator="dop853", max_step=0.0)
+    base = fc.run(NAME, integrator="dop853", max_step=math.inf)
     P = peers.params_of(fc.describe(NAME))
     Y, ok, msg = peers.run_scipy(NAME, P, base.t, 1e-11, 1e-13, method="DOP853", budget=120)[:3]
     assert ok, msg
@@ -43,13 +44,13 @@ def test_band_events_integrate_the_band_law(peer, integ, bound):
     # at tight tolerances the phase-by-phase run lands on the independent solution of the band law:
     # 6.1e-9 of the amplitude measured under DOP853 at rtol 1e-10 (the stepped band run: 5.6e-9), and
     # 1.3e-7 under CVODE (its stepped band run: 1.2e-7), so the law is the band's
-    tr = fc.run(NAME, integrator=integ, max_step=0.0, stick_slip="band-events", rtol=1e-10, atol=1e-12)
+    tr = fc.run(NAME, integrator=integ, max_step=math.inf, stick_slip="band-events", rtol=1e-10, atol=1e-12)
     assert tr.options["stick_slip"] == "band-events"
     assert deviation(tr, peer) < bound
 
 
 def test_band_events_phases_and_their_log():
-    tr = fc.run(NAME, integrator="dop853", max_step=0.0, stick_slip="band-events")
+    tr = fc.run(NAME, integrator="dop853", max_step=math.inf, stick_slip="band-events")
     log = tr.solver["stick_slip"]["log"]
     modes = [m for _, m in log]
     assert set(modes) == {"stick", "band-move", "slide+", "slide-"}
@@ -80,13 +81,13 @@ def test_band_events_spare_dop853_the_jumps(peer):
     # stepped band's 36 589 at the preset's tolerances; its error there is larger (2.8e-5 of the
     # amplitude against 8.5e-6), and at equal error it still needs fewer: at rtol 3e-7 (atol rtol/100)
     # 23 403 right-hand sides for 5.2e-6
-    band = fc.run(NAME, integrator="dop853", max_step=0.0)
-    ev = fc.run(NAME, integrator="dop853", max_step=0.0, stick_slip="band-events")
+    band = fc.run(NAME, integrator="dop853", max_step=math.inf)
+    ev = fc.run(NAME, integrator="dop853", max_step=math.inf, stick_slip="band-events")
     assert band.solver["rhs_evals"] == pytest.approx(36589, rel=0.02)
     assert ev.solver["rhs_evals"] == pytest.approx(20209, rel=0.02)
     assert deviation(band, peer) == pytest.approx(8.5e-6, rel=0.2)
     assert deviation(ev, peer) == pytest.approx(2.8e-5, rel=0.2)
-    tighter = fc.run(NAME, integrator="dop853", max_step=0.0, stick_slip="band-events", rtol=3e-7, atol=3e-9)
+    tighter = fc.run(NAME, integrator="dop853", max_step=math.inf, stick_slip="band-events", rtol=3e-7, atol=3e-9)
     assert tighter.solver["rhs_evals"] == pytest.approx(23403, rel=0.02)
     assert deviation(tighter, peer) < deviation(band, peer)
     assert tighter.solver["rhs_evals"] < 0.7 * band.solver["rhs_evals"]
@@ -108,13 +109,13 @@ def test_band_events_where_they_cannot_apply(kwargs, message):
 
 def test_cli_band_events(cli, tmp_path):
     out = tmp_path / "cm.csv"
-    cli("run", NAME, "--integrator", "dop853", "--max-step", "0", "--stick-slip", "band-events", "-q", "-o", out,
+    cli("run", NAME, "--integrator", "dop853", "--max-step", "inf", "--stick-slip", "band-events", "-q", "-o", out,
         check=True)
     side = json.loads(out.with_suffix(".json").read_text())
     assert side["options"]["stick_slip"] == "band-events"
     assert side["solver"]["stick_slip"]["transitions"] > 40
     # and a sweep takes it too
-    sw = fc.sweep(NAME, draws={"plant.m": "rel:0.2"}, n=4, seed=1, integrator="dop853", max_step=0.0,
+    sw = fc.sweep(NAME, draws={"plant.m": "rel:0.2"}, n=4, seed=1, integrator="dop853", max_step=math.inf,
                   stick_slip="band-events")
     assert list(sw.status) == ["ok"] * 4
 
@@ -126,7 +127,7 @@ def test_band_events_on_the_motor_with_coulomb_stiction(ctrl):
     from test_loop import loop  # the combinations of tests/python/test_loop.py
 
     lp = loop("induction-motor", "coulomb", ctrl)
-    kw = dict(t_end=5.0, dt_out=0.01, max_step=0.0, rtol=1e-10, atol=1e-12)
+    kw = dict(t_end=5.0, dt_out=0.01, max_step=math.inf, rtol=1e-10, atol=1e-12)
     ref = fc.simulate(lp, **kw)
     scale = max(np.max(np.abs(ref.x1)), 1e-3)
     for integ in ("cvode", "dop853"):

@@ -2,6 +2,7 @@
 right-hand side (the same source numba compiles for the numbalsoda peer) against our bound plants,
 controllers and signals, and a short run with a hand-over against fc.run. No timing here."""
 
+import math
 import sys
 from pathlib import Path
 
@@ -61,7 +62,7 @@ def test_peer_metrics_are_ours():
     loop.set("controller.u_max", 3.0).set("controller.u_min", -3.0)
     P = peers.params_of(fc.describe(loop))
     window = (1.5, 4.0)
-    tr = fc.simulate(loop, t_end=4.0, rtol=1e-8, atol=1e-10, window=window, integrator="dop853", max_step=0.0)
+    tr = fc.simulate(loop, t_end=4.0, rtol=1e-8, atol=1e-10, window=window, integrator="dop853", max_step=math.inf)
     Y, ok, msg, _, _ = peers.run_scipy("coulomb-mass", P, tr.t, 1e-8, 1e-10, method="DOP853", budget=60)
     assert ok, msg
     m = peers.PLAIN.metrics_coulomb_mass(Y, np.asarray(tr.t), peers.pack("coulomb-mass", P), *window, 2.0)

@@ -23,7 +23,9 @@ import pytest
         (["curve", "lugre", "--v-min", "-inf"], "--v-min = -inf: must be finite"),
         (["curve", "lugre", "--v-max", "nan"], "--v-max = nan: must be finite"),
         # a run option at inf or nan is named as not finite, not as out of a range it satisfies
-        (["run", "coulomb-mass", "--max-step", "inf"], "max_step = inf: must be finite and >= 0 (0 = unlimited)"),
+        (["run", "coulomb-mass", "--max-step", "nan"], "max_step = nan: must be >= 1e-07 (inf, or null in JSON: no limit)"),
+        # 0 is not a way of saying "no limit": inf is
+        (["run", "coulomb-mass", "--max-step", "0"], "max_step = 0: must be >= 1e-07 (inf, or null in JSON: no limit)"),
         (["run", "coulomb-mass", "--t-end", "inf"], "t_end = inf: must be finite and > 0"),
         (["run", "coulomb-mass", "--rtol", "nan"], "rtol = nan: must be finite and in [1e-14, 1)"),
         (["plot"], "plot: the following arguments are required: trace, -o/--out"),

@@ -3,6 +3,7 @@ chose: the same loop integrated by scipy's DOP853 (bench/peers.py: the equations
 plain Python, scipy's own implementation of the method), a tight CVODE run, and Hairer's stiffness
 test on the stiff loops. The C++ tests (tests/cpp/test_dop853.cpp) check the method itself."""
 
+import math
 import sys
 from pathlib import Path
 
@@ -19,7 +20,7 @@ NON_STIFF = ["coulomb-mass", "maglev"]
 
 @pytest.mark.parametrize("name", NON_STIFF)
 def test_dop853_agrees_with_scipys_dop853_on_the_same_loop(name):
-    ours = fc.run(name, integrator="dop853", max_step=0.0)
+    ours = fc.run(name, integrator="dop853", max_step=math.inf)
     assert ours.solver["integrator"] == "dop853"
     P = peers.params_of(fc.describe(name))
     Y, ok, msg = peers.run_scipy(name, P, ours.t, ours.options["rtol"], ours.options["atol"], method="DOP853",
@@ -38,12 +39,12 @@ def test_dop853_is_closer_to_a_tight_reference_than_cvode_at_the_same_tolerances
     # use the preset's saturation = events (the sliding motion on u_min after the hand-over located:
     # by CVODE's root finder, or on DOP853's dense output); the tight reference is CVODE at 1e-11.
     if name == "maglev":
-        tight = fc.run(name, rtol=1e-11, atol=1e-13, max_step=0.0)
+        tight = fc.run(name, rtol=1e-11, atol=1e-13, max_step=math.inf)
     else:
-        tight = fc.run(name, rtol=1e-10, atol=1e-12, max_step=0.0)
+        tight = fc.run(name, rtol=1e-10, atol=1e-12, max_step=math.inf)
     scale = np.max(np.abs(tight.x1))
-    dop = fc.run(name, integrator="dop853", max_step=0.0)
-    bdf = fc.run(name, max_step=0.0)
+    dop = fc.run(name, integrator="dop853", max_step=math.inf)
+    bdf = fc.run(name, max_step=math.inf)
     assert np.max(np.abs(dop.x1 - tight.x1)) / scale < 2e-6
     assert np.max(np.abs(bdf.x1 - tight.x1)) / scale == pytest.approx(bdf_error, rel=0.25)
     assert bdf.solver["steps"] / dop.solver["steps"] == pytest.approx(step_ratio, abs=0.05)
@@ -76,7 +77,7 @@ def test_stiff_loops_are_refused_with_the_time_and_the_way_out(name, kwargs):
 
 
 def test_dop853_in_a_sampled_loop_matches_its_own_tight_run():
-    kw = dict(sample_time=1e-3, max_step=0.0, t_end=30.0)
+    kw = dict(sample_time=1e-3, max_step=math.inf, t_end=30.0)
     a = fc.run("coulomb-mass", integrator="dop853", **kw)
     b = fc.run("coulomb-mass", integrator="dop853", rtol=1e-10, atol=1e-12, **kw)
     c = fc.run("coulomb-mass", rtol=1e-10, atol=1e-12, **kw)
@@ -86,7 +87,7 @@ def test_dop853_in_a_sampled_loop_matches_its_own_tight_run():
 
 
 def test_dop853_with_hand_overs_restarts_at_each_event():
-    r = fc.run("coulomb-mass", integrator="dop853", max_step=0.0)
+    r = fc.run("coulomb-mass", integrator="dop853", max_step=math.inf)
     # the hand-over at 50 and the disturbance step at 75 are restarts, not smeared
     assert r.solver["stats"]["restarts"] == 2
     assert r.solver["switches"][0]["t"] == 50.0
@@ -96,7 +97,7 @@ def test_stick_slip_events_under_dop853_agree_with_cvode():
     # the chapter's run with exact stick/slip: DOP853 locates the transitions on its dense output
     # where CVODE locates them with its own root finder; at tight tolerances the two agree
     kw = dict(stick_slip="events", rtol=1e-10, atol=1e-12)
-    a = fc.run("coulomb-mass", integrator="dop853", max_step=0.0, **kw)
+    a = fc.run("coulomb-mass", integrator="dop853", max_step=math.inf, **kw)
     b = fc.run("coulomb-mass", integrator="cvode", **kw)
     la, lb = a.solver["stick_slip"]["log"], b.solver["stick_slip"]["log"]
     assert a.solver["stick_slip"]["transitions"] == b.solver["stick_slip"]["transitions"] > 10
@@ -117,11 +118,11 @@ def test_dop853_budget_and_unknown_integrator_messages():
 
 def test_cli_runs_dop853_and_records_it(cli, tmp_path):
     out = tmp_path / "cm.csv"
-    cli("run", "coulomb-mass", "--integrator", "dop853", "--max-step", "0", "-q", "-o", out, check=True)
+    cli("run", "coulomb-mass", "--integrator", "dop853", "--max-step", "inf", "-q", "-o", out, check=True)
     tr = fc.read_trace(out)
     assert tr.solver["integrator"] == "dop853"
-    assert tr.options["max_step"] == 0.0
-    ref = fc.run("coulomb-mass", integrator="dop853", max_step=0.0)
+    assert tr.options["max_step"] == math.inf  # null in the sidecar: no limit
+    ref = fc.run("coulomb-mass", integrator="dop853", max_step=math.inf)
     assert np.max(np.abs(tr.x1 - ref.x1)) < 1e-12
 
 
@@ -131,7 +132,7 @@ def test_every_non_stiff_plant_and_smooth_controller_agrees_with_tight_cvode(pla
     from test_loop import loop  # the combinations of tests/python/test_loop.py
 
     lp = loop(plant, model, ctrl)
-    a = fc.simulate(lp, t_end=5.0, dt_out=0.01, integrator="dop853", max_step=0.0, rtol=1e-8, atol=1e-10)
+    a = fc.simulate(lp, t_end=5.0, dt_out=0.01, integrator="dop853", max_step=math.inf, rtol=1e-8, atol=1e-10)
     b = fc.simulate(lp, t_end=5.0, dt_out=0.01, rtol=1e-10, atol=1e-12)
     scale = max(np.max(np.abs(b.x1)), 1e-3)
     assert np.max(np.abs(a.x1 - b.x1)) / scale < 1e-5
@@ -145,7 +146,7 @@ def test_a_bare_sign_where_the_body_sticks_stops_the_explicit_steps_with_a_messa
     from test_loop import loop
 
     with pytest.raises(fc.SolverError, match=r"dop853: too much work at t = 3\.1[0-9]*: 100000 steps"):
-        fc.simulate(loop("pendulum", None, "ihosmc"), t_end=5.0, dt_out=0.01, integrator="dop853", max_step=0.0,
+        fc.simulate(loop("pendulum", None, "ihosmc"), t_end=5.0, dt_out=0.01, integrator="dop853", max_step=math.inf,
                     rtol=1e-8, atol=1e-10)
 
 
@@ -153,8 +154,8 @@ def test_located_transitions_spare_dop853_the_band_jumps():
     # docs/integrators.md: exact stick/slip takes about half the right-hand sides of the band run
     # (19 492 against 36 589, 395 rejected steps against 1 277); the maglev's located sliding motion
     # 50 191 against 62 606 with saturation = switch
-    band = fc.run("coulomb-mass", integrator="dop853", max_step=0.0)
-    exact = fc.run("coulomb-mass", integrator="dop853", max_step=0.0, stick_slip="events")
+    band = fc.run("coulomb-mass", integrator="dop853", max_step=math.inf)
+    exact = fc.run("coulomb-mass", integrator="dop853", max_step=math.inf, stick_slip="events")
     assert band.solver["rhs_evals"] == pytest.approx(36589, rel=0.02)
     assert exact.solver["rhs_evals"] == pytest.approx(19492, rel=0.02)
     assert band.solver["stats"]["rejected"] == pytest.approx(1277, rel=0.05)
@@ -162,8 +163,8 @@ def test_located_transitions_spare_dop853_the_band_jumps():
     assert exact.solver["stick_slip"]["transitions"] == 40
     # the same tracking: the metrics move by less than the model's difference explains
     assert exact.metrics["max_abs_error"] == pytest.approx(band.metrics["max_abs_error"], rel=0.01)
-    sw = fc.run("maglev", integrator="dop853", max_step=0.0, saturation="switch")
-    ev = fc.run("maglev", integrator="dop853", max_step=0.0)
+    sw = fc.run("maglev", integrator="dop853", max_step=math.inf, saturation="switch")
+    ev = fc.run("maglev", integrator="dop853", max_step=math.inf)
     assert sw.solver["rhs_evals"] == pytest.approx(62606, rel=0.02)
     assert ev.solver["rhs_evals"] == pytest.approx(50191, rel=0.02)
     assert ev.solver["saturation"]["transitions"] >= 2

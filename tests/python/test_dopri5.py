@@ -4,6 +4,7 @@ scipy's own implementation, its classical step control), tight runs, and Hairer'
 The C++ tests (tests/cpp/test_dopri5.cpp) check the method itself. docs/integrators.md states the
 numbers asserted here."""
 
+import math
 import sys
 from pathlib import Path
 
@@ -18,7 +19,7 @@ import peers  # noqa: E402
 
 @pytest.mark.parametrize("name, measured", [("coulomb-mass", 5.6e-6), ("maglev", 1.3e-5)])
 def test_dopri5_agrees_with_scipys_rk45_on_the_same_loop(name, measured):
-    ours = fc.run(name, integrator="dopri5", max_step=0.0)
+    ours = fc.run(name, integrator="dopri5", max_step=math.inf)
     assert ours.solver["integrator"] == "dopri5"
     P = peers.params_of(fc.describe(name))
     Y, ok, msg = peers.run_scipy(name, P, ours.t, ours.options["rtol"], ours.options["atol"], method="RK45",
@@ -41,10 +42,10 @@ def test_dopri5_agrees_with_scipys_rk45_on_the_same_loop(name, measured):
     ("maglev", {}, 1e-5, 0.7, (32004, 50191, 7.0e-6, 1.1e-6)),
 ])
 def test_dopri5_against_a_tight_run_and_dop853s_work(name, opts, error, rhs_ratio, measured):
-    tight = fc.run(name, integrator="dop853", max_step=0.0, rtol=1e-11, atol=1e-13, **opts)
+    tight = fc.run(name, integrator="dop853", max_step=math.inf, rtol=1e-11, atol=1e-13, **opts)
     scale = np.max(np.abs(tight.x1))
-    d5 = fc.run(name, integrator="dopri5", max_step=0.0, **opts)
-    d8 = fc.run(name, integrator="dop853", max_step=0.0, **opts)
+    d5 = fc.run(name, integrator="dopri5", max_step=math.inf, **opts)
+    d8 = fc.run(name, integrator="dop853", max_step=math.inf, **opts)
     e5 = np.max(np.abs(d5.x1 - tight.x1)) / scale
     e8 = np.max(np.abs(d8.x1 - tight.x1)) / scale
     assert e5 < error and e8 < error
@@ -54,7 +55,7 @@ def test_dopri5_against_a_tight_run_and_dop853s_work(name, opts, error, rhs_rati
     assert d8.solver["rhs_evals"] == pytest.approx(rhs8, rel=0.02)
     assert e5 == pytest.approx(m5, rel=0.3) and e8 == pytest.approx(m8, rel=0.3)
     if name == "maglev":  # DOPRI5 at rtol 1e-7: closer, and still fewer right-hand sides than DOP853 at 1e-6
-        t7 = fc.run(name, integrator="dopri5", max_step=0.0, rtol=1e-7)
+        t7 = fc.run(name, integrator="dopri5", max_step=math.inf, rtol=1e-7)
         assert t7.solver["rhs_evals"] == pytest.approx(39504, rel=0.02) and t7.solver["rhs_evals"] < rhs8
         assert np.max(np.abs(t7.x1 - tight.x1)) / scale == pytest.approx(2.0e-6, rel=0.3)
     # the sidecar's counts: 6 right-hand sides an attempted step, 2 a (re)start, none for outputs
@@ -70,7 +71,7 @@ def test_dopri5_is_refused_on_stiff_loops_with_the_time_and_the_way_out():
 
 
 def test_dopri5_between_the_samples_of_a_sampled_loop():
-    kw = dict(sample_time=1e-3, max_step=0.0, t_end=30.0)
+    kw = dict(sample_time=1e-3, max_step=math.inf, t_end=30.0)
     a = fc.run("coulomb-mass", integrator="dopri5", **kw)
     c = fc.run("coulomb-mass", rtol=1e-10, atol=1e-12, **kw)
     assert a.solver["mode"] == "sampled" and a.solver["integrator"] == "dopri5"
@@ -79,7 +80,7 @@ def test_dopri5_between_the_samples_of_a_sampled_loop():
 
 def test_stick_slip_events_under_dopri5_agree_with_cvode():
     kw = dict(stick_slip="events", rtol=1e-10, atol=1e-12)
-    a = fc.run("coulomb-mass", integrator="dopri5", max_step=0.0, **kw)
+    a = fc.run("coulomb-mass", integrator="dopri5", max_step=math.inf, **kw)
     b = fc.run("coulomb-mass", integrator="cvode", **kw)
     la, lb = a.solver["stick_slip"]["log"], b.solver["stick_slip"]["log"]
     assert a.solver["stick_slip"]["transitions"] == b.solver["stick_slip"]["transitions"] > 10
@@ -92,8 +93,8 @@ def test_dopri5_budget_message_and_cli(cli, tmp_path):
     with pytest.raises(fc.SolverError, match=r"^dopri5: too much work at t = .*max_steps"):
         fc.run("coulomb-mass", integrator="dopri5", max_steps=5)
     out = tmp_path / "cm.csv"
-    cli("run", "coulomb-mass", "--integrator", "dopri5", "--max-step", "0", "-q", "-o", out, check=True)
+    cli("run", "coulomb-mass", "--integrator", "dopri5", "--max-step", "inf", "-q", "-o", out, check=True)
     tr = fc.read_trace(out)
     assert tr.solver["integrator"] == "dopri5"
     assert tr.metrics["max_abs_error"] == pytest.approx(fc.run("coulomb-mass", integrator="dopri5",
-                                                               max_step=0.0).metrics["max_abs_error"], rel=1e-12)
+                                                               max_step=math.inf).metrics["max_abs_error"], rel=1e-12)

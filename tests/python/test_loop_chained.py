@@ -94,7 +94,7 @@ def test_pendulum_as_callables_sampled_and_dop853():
                 -mp["gamma"] * (x[2] - mp["F0"] * math.exp(-x[0]) * (1 - h(x[1])))]
 
     chained = chained_loop(pre.description, fc.ChainedPlant(f, lambda x: [1.0, 1.0], n=3, j=2))
-    opts = dict(t_end=5.0, integrator="dop853", max_step=0.0)
+    opts = dict(t_end=5.0, integrator="dop853", max_step=math.inf)
     a, b = fc.simulate(chained, **opts), fc.simulate(pre, **opts)
     assert a.names[:5] == ["t", "x1", "x2", "x3", "r"]
     assert a.meta["solver"]["steps"] == b.meta["solver"]["steps"]

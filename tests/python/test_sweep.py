@@ -204,13 +204,13 @@ METRICS = ("iae", "ise", "itae", "rms_error", "max_abs_error", "chattering", "co
 
 @pytest.mark.parametrize("name, param, opts", [
     ("coulomb-mass", "plant.m", {}),  # CVODE, the disturbance step at t = 75 inside the window
-    ("coulomb-mass", "plant.m", dict(integrator="dop853", max_step=0.0, stick_slip="band-events")),
+    ("coulomb-mass", "plant.m", dict(integrator="dop853", max_step=math.inf, stick_slip="band-events")),
     ("coulomb-mass", "plant.m", dict(stick_slip="events")),  # CVODE, exact stick/slip
     ("coulomb-mass", "plant.m", dict(integrator="rk4")),
     ("coulomb-mass", "plant.m", dict(sample_time=1e-3)),  # sampled, CVODE between samples
     ("induction-motor", "plant.J", dict(t_end=30.0)),  # LuGre: F from the interpolated rates
-    ("maglev", "plant.gamma", dict(integrator="dop853", max_step=0.0)),  # hand-over, saturation events
-    ("coulomb-mass", "plant.m", dict(integrator="dopri5", max_step=0.0, stick_slip="band-events")),
+    ("maglev", "plant.gamma", dict(integrator="dop853", max_step=math.inf)),  # hand-over, saturation events
+    ("coulomb-mass", "plant.m", dict(integrator="dopri5", max_step=math.inf, stick_slip="band-events")),
     ("coulomb-mass", "plant.m", dict(integrator="dopri5", sample_time=1e-3)),  # sampled, DOPRI5 between samples
 ])
 def test_a_row_holds_the_metrics_of_its_run_bit_for_bit(name, param, opts):

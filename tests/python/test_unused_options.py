@@ -155,8 +155,9 @@ T = np.linspace(0.0, 2.0, 21)
     ("dop853", dict(kernels="sundials"), r"^kernels applies to method = 'cvode' only"),
     ("rk4", dict(jac_eval_frequency=5), r"^jac_eval_frequency applies to method = 'cvode' only"),
     ("cvode", dict(init_step=0.0), r"^init_step = 0: must be a finite number > 0 \(None: the solver estimates it\)"),
-    ("cvode", dict(max_step=0.0), r"^max_step = 0: must be a finite number > 0 \(None: unbounded\)"),
-    ("rk4", dict(max_step=-1.0), r"^max_step = -1: must be a finite number > 0 \(None: one RK4 step per output"),
+    ("cvode", dict(max_step=0.0), r"^max_step = 0: must be a number > 0 \(None or inf: unbounded\)"),
+    ("rk4", dict(max_step=-1.0), r"^max_step = -1: must be a number > 0 \(None or inf: one RK4 step per output"),
+    ("dopri5", dict(max_step=float("nan")), r"^max_step = nan: must be a number > 0 \(None or inf: unbounded\)"),
     ("dopri5", dict(max_steps=0), r"^max_steps = 0: must be >= 1"),
 ])
 def test_integrate_refuses_what_its_method_does_not_use(method, kw, msg):

@@ -6,7 +6,9 @@
 // plant plus input and disturbance signals into such a functor.
 #pragma once
 
+#include <limits>
 #include <memory>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <type_traits>
@@ -48,10 +50,10 @@ struct CvodeOptions {
   double rtol = 1e-6;                     ///< relative tolerance, >= 0
   double atol = 1e-9;                     ///< scalar absolute tolerance, >= 0 (used if atol_vec empty)
   std::vector<double> atol_vec;           ///< per-component absolute tolerances (size n), optional
-  double max_step = 0.0;                  ///< largest step; 0 means unbounded
+  double max_step = std::numeric_limits<double>::infinity();  ///< largest step, > 0; inf: unbounded
   long max_steps = 100000;                ///< internal steps allowed per advance()/step() call, >= 1
-  double init_step = 0.0;                 ///< first step; 0 lets CVODE estimate it
-  int max_order = 0;                      ///< 0: the method's maximum (5 for BDF, 12 for Adams)
+  std::optional<double> init_step;        ///< first step, > 0; unset: CVODE estimates it
+  std::optional<int> max_order;           ///< in [1, 5] for BDF, [1, 12] for Adams; unset: the method's maximum
   bool nan_recoverable = true;            ///< non-finite RHS: let CVODE retry with a smaller step
   /// Largest number of steps a Jacobian is reused for, >= 1 (CVodeSetJacEvalFrequency; CVODE's
   /// default is 51). CVODE only re-evaluates it when it sets up the linear solver (at most 20

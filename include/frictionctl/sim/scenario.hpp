@@ -4,6 +4,7 @@
 
 #include <atomic>
 #include <memory>
+#include <limits>
 #include <map>
 #include <optional>
 #include <string>
@@ -28,7 +29,7 @@ struct RunOptions {
   std::optional<double> dt;           ///< RK4 step [s] (at most; steps end at output and event times)
   std::optional<double> dt_out;       ///< output grid spacing of the trace [s]
   std::optional<double> sample_time;  ///< controller sample time Ts [s]; 0 = continuous controller
-  std::optional<double> max_step;     ///< the adaptive integrators' largest step [s]; 0 = unlimited
+  std::optional<double> max_step;     ///< the adaptive integrators' largest step [s], > 0; inf (JSON null): unlimited
   std::optional<long> max_steps;      ///< internal steps allowed per output interval (adaptive integrators)
   std::optional<std::string> kernels;     ///< CVODE linear algebra: "eigen" or "sundials" (see CvodeKernels)
   std::optional<std::string> stick_slip;  ///< stiction: "band" (Karnopp band), "events" (exact) or "band-events" (the band by events); events need an adaptive integrator, continuous
@@ -46,7 +47,8 @@ struct RunOptions {
 struct RunSettings {
   double t_end = 0.0;
   std::string integrator;
-  double rtol = 0.0, atol = 0.0, dt = 0.0, dt_out = 0.0, sample_time = 0.0, max_step = 0.0;
+  double rtol = 0.0, atol = 0.0, dt = 0.0, dt_out = 0.0, sample_time = 0.0;
+  double max_step = std::numeric_limits<double>::infinity();  ///< > 0; inf: unlimited
   long max_steps = 0;
   std::map<std::string, double> atol_states;  ///< named plant states' absolute tolerances (none: empty)
   std::string kernels, stick_slip, saturation;

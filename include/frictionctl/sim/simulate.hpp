@@ -583,7 +583,7 @@ template <typename Options>
 Options one_step_options(const RunSettings& opt) {
   Options o;
   o.rtol = opt.rtol;
-  if (opt.max_step > 0.0) o.max_step = opt.max_step;
+  o.max_step = opt.max_step;  // inf: no limit
   o.max_steps = opt.max_steps;
   return o;
 }
