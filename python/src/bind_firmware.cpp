@@ -12,6 +12,7 @@
 #include "frictionctl/control/sensor.hpp"
 #include "frictionctl/io/params_io.hpp"
 #include "params_binding.hpp"
+#include "vectorize.hpp"
 
 namespace py = pybind11;
 namespace fc = frictionctl;
@@ -27,6 +28,7 @@ using Diff = fc::Differentiator<double>;
 using Sensor = fc::Sensor<double>;
 
 DArray samples(const py::object& x, const char* name) {
+  fc::py_bind::require_numbers(x, name);
   DArray a = DArray::ensure(x);
   if (!a || a.ndim() != 1) throw py::value_error(std::string(name) + " must be a 1-D array");
   const double* p = a.data();

@@ -19,6 +19,7 @@
 #include "frictionctl/integrate/rodas4.hpp"
 #include "frictionctl/io/params_io.hpp"
 #include "plant_binding.hpp"
+#include "vectorize.hpp"
 
 namespace py = pybind11;
 namespace fc = frictionctl;
@@ -90,6 +91,7 @@ Signal make_signal(const py::object& obj, const Grid& t, const char* name) {
     s.fn = obj;
     return s;
   }
+  fc::py_bind::require_numbers(obj, name);  // u=True or u="1" is no input
   if (py::isinstance<py::float_>(obj) || py::isinstance<py::int_>(obj)) {
     s.value = obj.cast<double>();
     if (!std::isfinite(s.value)) throw py::value_error(std::string(name) + " = " + fc::io::format_number(s.value) + ": must be finite");
@@ -197,6 +199,7 @@ py::tuple run(const Plant& plant, const Request& r) {
   if constexpr (Plant::nx == Eigen::Dynamic) n = plant.n;
   State x0 = plant.initial_state();
   if (!r.x0.is_none()) {
+    fc::py_bind::require_numbers(r.x0, "x0");
     auto a = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(r.x0);
     if (!a || a.ndim() != 1 || a.shape(0) != n)
       throw py::value_error("x0 must be a 1-D array of " + std::to_string(n) + " states (the plant's nx)");
@@ -422,6 +425,7 @@ void bind_integrate(py::module_& m) {
          const py::object& max_steps, const py::object& lmm, const py::object& jacobian, const py::object& init_step,
          const py::object& kernels, const py::object& jac_eval_frequency) {
         Request r;
+        fc::py_bind::require_numbers(t, "t");
         auto ta = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(t);
         if (!ta || ta.ndim() != 1 || ta.shape(0) < 1) throw py::value_error("t must be a 1-D array of output times");
         r.t.assign(ta.data(), ta.data() + ta.shape(0));
@@ -512,6 +516,7 @@ void bind_integrate(py::module_& m) {
         } else if (py::isinstance<py::float_>(atol) || py::isinstance<py::int_>(atol)) {
           r.opt.atol = atol.cast<double>();
         } else {
+          fc::py_bind::require_numbers(atol, "atol");
           auto aa = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(atol);
           if (!aa || aa.ndim() != 1 || aa.shape(0) == 0)
             throw py::value_error("atol must be a number or a 1-D array (one per state)");

@@ -36,6 +36,7 @@ int state_size(const Plant& p) {
 template <typename Plant>
 typename Plant::State to_state(const Plant& p, const py::object& x) {
   const int n = state_size(p);
+  fc::py_bind::require_numbers(x, "x");
   auto a = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(x);
   if (!a || a.ndim() != 1 || a.shape(0) != n)
     throw py::value_error("x must be a 1-D array of " + std::to_string(n) + " states");
@@ -268,14 +269,14 @@ void bind_plants(py::module_& m) {
     cls.def(py::init([](const py::kwargs& kw) { return P(params_from_kwargs<P::Params>(kw)); }))
         .def(
             "hysteresis",
-            [](const P& p, const py::object& v) { return map_scalar(v, [&p](double x) { return p.hysteresis(x); }); },
+            [](const P& p, const py::object& v) { return map_scalar(v, [&p](double x) { return p.hysteresis(x); }, "v"); },
             py::arg("v"),
             "Velocity-direction switch h(v) of eq. (26).\n\nParameters\n----------\nv : float or array_like\n"
             "    Velocity x2.\n\nReturns\n-------\nfloat or ndarray")
         .def(
             "levitation_force",
             [](const P& p, double x1, const py::object& x2) {
-              return map_scalar(x2, [&p, x1](double v) { return p.levitation_force(x1, v); });
+              return map_scalar(x2, [&p, x1](double v) { return p.levitation_force(x1, v); }, "x2");
             },
             py::arg("x1"), py::arg("x2"),
             "Target force F(x1, x2) = F0 exp(-x1) (1 - h(x2)).\n\nParameters\n----------\nx1 : float\n    Gap.\n"

@@ -387,3 +387,32 @@ def test_options_window_and_max_steps_name_their_field():
                        (2 ** 63, "max_steps = 9223372036854775808: must be an integer > 0 and < 2**63")]:
         with pytest.raises(ValueError, match="^" + re.escape(message)):
             fc.run("coulomb-mass", t_end=0.1, max_steps=v)
+
+
+@pytest.mark.parametrize("call, message", [
+    # numpy's cast to float64 reads None as nan, "1" as 1.0 and True as 1.0: refused by name instead
+    (lambda: fc.Stribeck().force(None), "v: expected a number or an array of numbers, got None"),
+    (lambda: fc.LuGre().force(0.0, ["1", "2"]), "v: expected a number or an array of numbers, got an array of dtype <U1"),
+    (lambda: fc.Coulomb().sticks([None, 0.0], 0.1), "v: expected a number or an array of numbers, got an array of dtype object"),
+    (lambda: fc.LuGre().dz(0.0, True), "v: expected a number or an array of numbers, got True"),
+    (lambda: fc.Stribeck().steady_force(b"1"), "v: expected a number or an array of numbers, got b'1'"),
+    (lambda: fc.integrate(fc.Pendulum(), None, ["0", "1"]), "t: expected a number or an array of numbers, got an array of dtype <U1"),
+    (lambda: fc.integrate(fc.Pendulum(), ["0", "1"], [0.0, 1.0]), "x0: expected a number or an array of numbers, got an array of dtype <U1"),
+    (lambda: fc.integrate(fc.Pendulum(), None, [0.0, 1.0], u="1"), "u: expected a number or an array of numbers, got '1'"),
+    (lambda: fc.integrate(fc.Pendulum(), None, [0.0, 1.0], d=True), "d: expected a number or an array of numbers, got True"),
+    (lambda: fc.integrate(fc.Pendulum(), None, [0.0, 1.0], atol=["1e-9", "1e-9"]), "atol: expected a number or an array of numbers, got an array of dtype <U4"),
+    (lambda: fc.Pendulum().deriv([None, 0.0], 0.0, 0.0), "x: expected a number or an array of numbers, got an array of dtype object"),
+    (lambda: fc.Maglev().hysteresis("0.1"), "v: expected a number or an array of numbers, got '0.1'"),
+])
+def test_non_numbers_are_not_read_as_numbers(call, message):
+    with pytest.raises(TypeError) as e:
+        call()
+    assert one_line(e) == message
+
+
+def test_numbers_of_every_numeric_dtype_still_pass():
+    m = fc.LuGre()
+    for v in (0.1, 1, np.float32(0.1), np.int64(1), np.array([0.1, 0.2], dtype=np.float32), np.arange(3), [0.1, 1]):
+        assert np.all(np.isfinite(m.force(0.0, v)))
+    t = fc.integrate(fc.Pendulum(), None, np.arange(3)).t  # integer times
+    np.testing.assert_array_equal(t, [0.0, 1.0, 2.0])
