@@ -22,6 +22,7 @@
 #include "frictionctl/sim/scenario.hpp"
 #include "frictionctl/sim/sweep.hpp"
 #include "frictionctl/io/build_info.hpp"
+#include "frictionctl/io/description_files.hpp"
 
 #include <atomic>
 #include <future>
@@ -81,40 +82,11 @@ nlohmann::json description_of_sidecar(const nlohmann::json& side) {
   return d;
 }
 
-/// Where a description file's relative table files are: its directory; the working directory (an
-/// empty path) for one read from a stream (a pipe, /dev/stdin, /dev/fd/N, /proc/PID/fd/N, even
-/// when that stands for a regular file), whose name has no neighbours.
-std::filesystem::path description_directory(const std::string& name) {
-  std::error_code ec;
-  const std::string abs = std::filesystem::absolute(name, ec).lexically_normal().string();
-  const auto fd = abs.find("/fd/");
-  const bool stream = abs == "/dev/stdin" || abs.rfind("/dev/fd/", 0) == 0 ||
-                      (abs.rfind("/proc/", 0) == 0 && fd != std::string::npos &&
-                       abs.find('/', 6) == fd);  // /proc/<pid or self>/fd/N
-  if (ec || stream || !std::filesystem::is_regular_file(name, ec)) return {};
-  return std::filesystem::path(name).parent_path();
-}
-
-/// A table term's relative `file` is relative to the description that names it, as `dir` is:
-/// rewritten to dir/file (the working directory's own path is left as it is).
-void resolve_table_files(nlohmann::json& j, const std::filesystem::path& dir) {
-  if (j.is_object()) {
-    const auto type = j.find("type"), file = j.find("file");
-    if (type != j.end() && *type == "table" && file != j.end() && file->is_string()) {
-      const std::filesystem::path p = file->get<std::string>();
-      // not normalised: a '..' after a symbolic link is the file system's to resolve
-      if (p.is_relative() && !dir.empty()) *file = (dir / p).string();
-    }
-  }
-  if (j.is_structured())
-    for (auto& v : j) resolve_table_files(v, dir);
-}
-
 std::unique_ptr<Scenario> load(const std::string& name) {
   nlohmann::json j;
   if (names_a_file(name)) {  // its errors name the file already
     j = read_json_file(name, "loop");
-    resolve_table_files(j, description_directory(name));
+    io::resolve_table_files(j, io::description_directory(name));
   }
   try {
     if (!names_a_file(name)) return make_scenario(name);
@@ -341,8 +313,8 @@ void print_describe(const nlohmann::json& d) {
 }
 
 std::vector<SweepResult> fc_run_sweep(const nlohmann::json& d, const std::vector<SweepRow>& rows, const RunOptions& o,
-                                      int jobs, std::atomic<long>* done) {
-  return frictionctl::run_sweep(d, rows, o, jobs, done);
+                                      int jobs, std::atomic<long>* done, int* threads) {
+  return frictionctl::run_sweep(d, rows, o, jobs, done, nullptr, threads);
 }
 
 /// `frictionctl sweep`: the rows of fc.sweep as a numeric CSV (status 0 ok, 1 solver failed,
@@ -404,7 +376,8 @@ int run_sweep_command(const ScenarioCommands& cmd, Scenario& s) {
   spare_inputs(cmd, target, "swept");
   std::atomic<long> done{0};
   const auto t0 = std::chrono::steady_clock::now();
-  auto fut = std::async(std::launch::async, [&] { return fc_run_sweep(desc, rows, opt, jobs, &done); });
+  int threads = 0;
+  auto fut = std::async(std::launch::async, [&] { return fc_run_sweep(desc, rows, opt, jobs, &done, &threads); });
   bool shown = false;
   while (fut.wait_for(std::chrono::seconds(1)) != std::future_status::ready) {
     if (cmd.quiet) continue;
@@ -427,7 +400,7 @@ int run_sweep_command(const ScenarioCommands& cmd, Scenario& s) {
   for (const auto& m : metrics) names.push_back(m);
   if (!cmd.spec.empty()) names.emplace_back("passed");
   io::Trace table(names);
-  nlohmann::json failures = nlohmann::json::array();
+  nlohmann::json failures = nlohmann::json::array(), notes = nlohmann::json::array();
   long failed = 0, passed = 0;
   std::vector<double> row(names.size());
   for (const auto& r : res) {
@@ -436,7 +409,7 @@ int run_sweep_command(const ScenarioCommands& cmd, Scenario& s) {
     row[j++] = static_cast<double>(r.seed);
     for (const auto& kv : r.values) row[j++] = kv.second;
     row[j++] = r.status == "ok" ? 0.0 : r.status == "solver failed" ? 1.0 : 2.0;
-    row[j++] = static_cast<double>(r.steps);
+    row[j++] = r.status == "ok" ? static_cast<double>(r.steps) : std::nan("");  // a failed run has no count
     row[j++] = r.wall_seconds;
     for (const auto& m : metrics)
       row[j++] = r.metrics.contains(m) && r.metrics[m].is_number() ? r.metrics[m].get<double>() : std::nan("");
@@ -450,16 +423,20 @@ int run_sweep_command(const ScenarioCommands& cmd, Scenario& s) {
       ++failed;
       failures.push_back({{"index", r.index}, {"status", r.status}, {"error", r.error}});
     }
+    if (!r.note.empty()) notes.push_back({{"index", r.index}, {"note", r.note}});
   }
   nlohmann::json grid = nlohmann::json::object(), draws = nlohmann::json::object();
   for (const auto& g : spec.grid) grid[g.first] = g.second;
   for (const auto& d : spec.draws) draws[d.key] = {{"kind", d.kind}, {"a", d.a}, {"b", d.b}};
   const nlohmann::json side = {{"sweep", {{"grid", grid}, {"draws", draws}, {"n", spec.n}, {"seed", spec.seed},
-                                          {"jobs", jobs}, {"spec", cmd.spec}, {"runs", rows.size()}}},
+                                          {"jobs", jobs}, {"threads", threads},
+                                          {"spec", cmd.spec.empty() ? nlohmann::json() : nlohmann::json(cmd.spec)},
+                                          {"runs", rows.size()}}},
                                {"description", desc},
                                {"options", options_to_json(opt)},
                                {"status_codes", {{"0", "ok"}, {"1", "solver failed"}, {"2", "invalid"}}},
                                {"failures", failures},
+                               {"notes", notes},
                                {"wall_seconds", wall},
                                {"frictionctl_version", io::version()},
                                {"sundials_version", io::sundials_version()},

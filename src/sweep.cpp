@@ -214,7 +214,7 @@ bool SweepCondition::holds(const nlohmann::json& metrics) const {
 
 std::vector<SweepResult> run_sweep(const nlohmann::json& base_description, const std::vector<SweepRow>& rows,
                                    const RunOptions& options, int jobs, std::atomic<long>* done,
-                                   const std::atomic<bool>* stop) {
+                                   const std::atomic<bool>* stop, int* threads_used) {
   if (jobs < 1 || jobs > 1024) fail("jobs = " + std::to_string(jobs) + ": must be in [1, 1024]");
   std::vector<SweepResult> out(rows.size());
   std::vector<char> finished(rows.size(), 0);
@@ -246,6 +246,8 @@ std::vector<SweepResult> run_sweep(const nlohmann::json& base_description, const
         r.status = "ok";
         r.metrics = res.metrics;
         r.steps = res.solver.value("steps", 0L);
+        for (const char* k : {"window_note", "saturation_note"})
+          if (res.options.contains(k)) r.note += (r.note.empty() ? "" : "; ") + res.options[k].get<std::string>();
       } catch (const SolverFailure& e) {
         r.status = "solver failed";
         r.error = e.what();
@@ -265,6 +267,7 @@ std::vector<SweepResult> run_sweep(const nlohmann::json& base_description, const
   } catch (const std::system_error& e) {  // no more threads: finish with the ones there are
     if (pool.empty()) throw std::runtime_error(std::string("sweep: cannot start worker threads: ") + e.what());
   }
+  if (threads_used) *threads_used = static_cast<int>(pool.size()) + 1;
   worker();
   for (auto& t : pool) t.join();
   std::vector<SweepResult> kept;
@@ -292,7 +295,8 @@ nlohmann::json to_json(const SweepResult& r) {
   nlohmann::json v = nlohmann::json::object();
   for (const auto& [k, x] : r.values) v[k] = x;
   return {{"index", r.index}, {"seed", r.seed},   {"values", v},         {"status", r.status},
-          {"error", r.error}, {"metrics", r.metrics}, {"steps", r.steps}, {"wall_seconds", r.wall_seconds}};
+          {"error", r.error}, {"note", r.note},   {"metrics", r.metrics}, {"steps", r.steps},
+          {"wall_seconds", r.wall_seconds}};
 }
 
 }  // namespace frictionctl

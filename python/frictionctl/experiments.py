@@ -127,6 +127,7 @@ class Experiment:
     def remeasure(self, noise: Optional[Mapping[str, float]] = None, quantization: Optional[Mapping[str, float]] = None,
                   seed: Optional[int] = 0) -> "Experiment":
         """The same run measured again with other sensors or another seed (no new simulation)."""
+        seed = _seed(seed)
         meta = dict(self.meta, noise=dict(noise or {}), quantization=dict(quantization or {}), seed=seed)
         if self.kind == "steady":
             data, meta2 = _plateaus(self.trace, self.meta["plateaus"], noise, quantization, seed)
@@ -232,6 +233,22 @@ def _options(fsec: dict, options: Optional[dict]) -> dict:
     return o
 
 
+def _whole_samples(name: str, seconds: float, rate: float) -> int:
+    """The samples in `seconds` at `rate`; a time that is not a whole number of them is refused, where
+    the last sample would come early or late while the record says `rate`."""
+    n = seconds * rate
+    if abs(n - round(n)) > 1e-9 * max(1.0, n):
+        raise ValueError(f"{name} = {seconds:g} s at rate = {rate:g} Hz is {n:g} samples: must be a whole number of "
+                         f"samples (1 / rate = {1.0 / rate:g} s)")
+    return int(round(n))
+
+
+def _seed(seed: Optional[int]) -> int:
+    """The noise seed a measurement uses and records: the one given, or (None) one drawn from the
+    operating system's entropy, so that a run with fresh noise can still be repeated."""
+    return int(np.random.SeedSequence().entropy % 2 ** 63) if seed is None else seed
+
+
 def _recorded(opts: dict) -> dict:
     """Run options as the sidecar's JSON records them: no limit on the step (inf) as null."""
     return {k: None if k == "max_step" and v == math.inf else v for k, v in opts.items()}
@@ -256,7 +273,7 @@ def _open_loop(kind: str, psec: dict, fsec: dict, force: Any, t_end: float, rate
     drive = _DRIVE[psec["type"]]
     # The rig applies the force as a digital actuator does: its samples at the sensor rate,
     # linear in between; so the u column is exactly the input the plant got.
-    n = int(round(t_end * rate))
+    n = _whole_samples("duration", t_end, rate)
     ts = np.arange(n + 1) / rate
     ts[-1] = t_end
     applied = np.asarray(sig(ts), dtype=float)
@@ -264,6 +281,7 @@ def _open_loop(kind: str, psec: dict, fsec: dict, force: Any, t_end: float, rate
     loop = Loop.from_description({"plant": psec, "friction": fsec, "schedule": [{"t": 0.0, "controller": "none"}],
                                   "disturbance": scaled})
     opts = _options(fsec, options)
+    seed = _seed(seed)
     tr = simulate(loop, t_end=t_end, dt_out=1.0 / rate, **opts)
     if len(tr["t"]) != ts.size or not np.allclose(tr["t"], ts, rtol=0, atol=1e-9 * max(1.0, t_end)):
         applied = np.interp(tr["t"], ts, applied)
@@ -301,6 +319,8 @@ def velocity_steps(friction: Any = None, *, plant: Any = None, velocities: Optio
         Sensor noise (standard deviation) and quantisation step per sample column (``x``, ``v``,
         ``F``, ``u``); applied to the samples before averaging.
     seed : int or None
+        The noise stream; None draws one from the operating system's entropy and records it in
+        ``meta["seed"]``, so the readings can be made again.
     controller : controller or dict, optional
         The rig's velocity loop (default: a stiff IHOSMC cascade tracking the position ramp).
     options : dict, optional
@@ -327,6 +347,7 @@ def velocity_steps(friction: Any = None, *, plant: Any = None, velocities: Optio
     if not (0 <= settle < hold):
         raise ValueError(f"settle = {settle!r}: must be in [0, hold)")
     rate = _positive("rate", rate)
+    _whole_samples("hold", hold, rate)
     ts = [0.0]
     xs = [0.0]
     for v in vel:
@@ -338,6 +359,7 @@ def velocity_steps(friction: Any = None, *, plant: Any = None, velocities: Optio
     opts = _options(fsec, options)
     tr = simulate(loop, t_end=ts[-1], dt_out=1.0 / rate, **opts)
     plateaus = [[ts[k] + settle, ts[k + 1], float(v)] for k, v in enumerate(vel)]
+    seed = _seed(seed)
     data, extra = _plateaus(tr, plateaus, noise, quantization, seed)
     clean, _ = _plateaus(tr, plateaus, None, None, None)
     meta = {"kind": "steady", "plant": psec, "friction": fsec, "noise": dict(noise or {}),

@@ -203,7 +203,7 @@ class Table(_Term):
         names, cols = _core._read_trace_csv(os.fspath(path))
         if "t" not in names or len(names) < 2:
             raise ValueError(f"{os.fspath(path)}: needs a column 't' and a value column; columns: {' '.join(names)}")
-        col = column or next(n for n in names if n != "t")
+        col = next(n for n in names if n != "t") if column is None else column
         if col not in names:
             raise KeyError(f"{os.fspath(path)}: no column '{col}'; columns: {' '.join(names)}")
         return cls(cols["t"], cols[col])
@@ -436,7 +436,6 @@ class Loop:
                 raise ValueError(f"{path}: JSON nested too deeply") from None
         if not isinstance(d, dict):
             raise ValueError(f"{path}: a loop description is a JSON object, got {type(d).__name__}")
-        _resolve_table_files(d, _description_directory(path))
         if "parameters" in d:
             side, d = d, dict(d["parameters"])
             for k in ("name", "summary"):
@@ -444,6 +443,9 @@ class Loop:
                     d[k] = side["scenario" if k == "name" else k]
             if isinstance(side.get("options"), dict):
                 d["options"] = {k: v for k, v in side["options"].items() if k not in ("window_note", "saturation_note")}
+        # relative table files are beside the description, by the CLI's rule (the core's)
+        from .scenarios import _checked_json
+        d = json.loads(_core._resolve_table_files(_checked_json(d), path))
         return cls.from_description(d, plant)
 
     # -- the description ------------------------------------------------------------------------
@@ -542,32 +544,6 @@ def _unique_keys(pairs: List[Tuple[str, Any]]) -> dict:
         k = next(k for k in keys if keys.count(k) > 1)
         raise _DuplicateKey(f"'{k}' given twice in one object (the keys of a JSON object must differ)")
     return d
-
-
-def _description_directory(path: str) -> str:
-    """Where a description file's relative table files are: its directory; the working directory
-    ('') for one read from a stream (a pipe, /dev/stdin, /dev/fd/N, /proc/PID/fd/N, even when that
-    stands for a regular file), whose name has no neighbours."""
-    import re
-    name = os.path.normpath(os.path.abspath(path))
-    stream = name == "/dev/stdin" or name.startswith("/dev/fd/") or re.match(r"^/proc/[^/]+/fd/", name)
-    if stream or not os.path.isfile(path):
-        return ""
-    return os.path.dirname(path)
-
-
-def _resolve_table_files(v: Any, directory: str) -> None:
-    """A table term's relative ``file`` is relative to the description file that names it (as the
-    CLI reads it): rewritten to directory/file in place."""
-    if isinstance(v, dict):
-        f = v.get("file")
-        if v.get("type") == "table" and isinstance(f, str) and directory and not os.path.isabs(f):
-            v["file"] = os.path.join(directory, f)  # not normalised: '..' after a symbolic link is the OS's
-        for x in v.values():
-            _resolve_table_files(x, directory)
-    elif isinstance(v, list):
-        for x in v:
-            _resolve_table_files(x, directory)
 
 
 def _normalize(d: dict) -> dict:

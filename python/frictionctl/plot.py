@@ -131,7 +131,7 @@ def plot_trace(trace, path: Optional[str | os.PathLike] = None, *, title: Option
     path : path-like, optional
         Where to save the figure (format from the extension). Nothing is saved when omitted.
     title : str, optional
-        Figure title; defaults to the scenario name.
+        Figure title; defaults to the scenario name ("" for none).
     dpi : int
         Resolution when saving.
 
@@ -168,7 +168,7 @@ def plot_trace(trace, path: Optional[str | os.PathLike] = None, *, title: Option
     for a in (ax, ex, bx):
         a.grid(True, alpha=0.3)
         a.legend(loc="lower right" if (a is bx and inset) else "best", fontsize=8)
-    fig.suptitle(title or (trace.scenario or "trace"))
+    fig.suptitle((trace.scenario or "trace") if title is None else title)  # "": no title
     if path is not None:
         fig.savefig(os.fspath(path), dpi=dpi)
     return fig
@@ -379,7 +379,8 @@ def plot_sweep(sweep, path: Optional[str | os.PathLike] = None, *, metric: str =
         if spec_limit is not None:
             hx.axvline(spec_limit, color="0.3", ls="--", lw=1.0)
         hx.grid(True, alpha=0.3)
-    fig.suptitle(title or (f"sweep of {len(y)} runs" + (f", {failed} failed to run" if failed else "")))
+    fig.suptitle((f"sweep of {len(y)} runs" + (f", {failed} failed to run" if failed else "")) if title is None
+                 else title)  # "": no title
     if path is not None:
         fig.savefig(os.fspath(path), dpi=dpi)
     return fig

@@ -78,7 +78,7 @@ def sweep_rows(loop: Any, grid: Optional[Dict[str, Any]] = None, draws: Optional
 
 def _run_batch(desc: str, rows: str, options: str, jobs: int) -> str:
     """One batch on a (Dask) worker: the rows' results as JSON."""
-    out, _ = _core._sweep_run(desc, rows, options, jobs, None)
+    out, _, _ = _core._sweep_run(desc, rows, options, jobs, None)
     return out
 
 
@@ -126,9 +126,12 @@ def sweep(loop: Any, *, grid: Optional[Dict[str, Any]] = None, draws: Optional[D
     -------
     pandas.DataFrame
         Columns ``index``, ``seed``, the varied parameters, ``status`` ("ok", "solver failed",
-        "invalid"), ``error``, ``steps``, ``wall_seconds``, the metrics, and ``passed`` with a spec.
-        ``df.attrs`` holds the sweep's definition and whether it was interrupted (Ctrl-C returns the
-        runs that finished).
+        "invalid"), ``error`` (why a run failed; missing for one that ran), ``note`` (what a run's
+        options changed and said so, e.g. a default window that did not fit its t_end; else missing),
+        ``steps`` (NaN for a failed run), ``wall_seconds``, the metrics, and ``passed`` with a spec.
+        ``df.attrs`` holds the sweep's definition, whether it was interrupted (Ctrl-C returns the
+        runs that finished) and, for a local sweep, ``jobs`` and the ``threads`` that ran (fewer
+        than jobs for fewer rows).
     """
     try:
         import pandas as pd
@@ -167,8 +170,8 @@ def sweep(loop: Any, *, grid: Optional[Dict[str, Any]] = None, draws: Optional[D
     interrupted = False
     try:
         if executor is None:
-            out, interrupted = _core._sweep_run(desc, json.dumps(rows), opts, int(jobs),
-                                                bar.update if bar is not None else None)
+            out, interrupted, threads = _core._sweep_run(desc, json.dumps(rows), opts, int(jobs),
+                                                         bar.update if bar is not None else None)
             results = json.loads(out)
         else:
             results, batches = _run_on(executor, desc, rows, opts, batch_size, bar)
@@ -187,6 +190,8 @@ def sweep(loop: Any, *, grid: Optional[Dict[str, Any]] = None, draws: Optional[D
                      "runs": len(rows), "description": json.loads(desc)})
     if executor is not None:
         df.attrs["batches"] = batches
+    else:  # the threads that ran: jobs, or fewer for fewer rows (or where the system started no more)
+        df.attrs.update({"jobs": int(jobs), "threads": int(threads)})
     return df
 
 
@@ -240,14 +245,15 @@ def _frame(pd: Any, results: List[dict], rows: List[dict]):
     for r in results:
         rec: Dict[str, Any] = {"index": r["index"], "seed": r["seed"]}
         rec.update({k: r["values"].get(k) for k in keys})
-        rec.update({"status": r["status"], "error": r["error"], "steps": r["steps"], "wall_seconds": r["wall_seconds"]})
+        rec.update({"status": r["status"], "error": r["error"] or None, "note": r.get("note") or None,
+                    "steps": r["steps"] if r["status"] == "ok" else None, "wall_seconds": r["wall_seconds"]})
         m = r["metrics"]
         for name in _METRICS:
             rec[name] = m.get(name, np.nan)
         w = m.get("window", [np.nan, np.nan])
         rec["window_t0"], rec["window_t1"] = w[0], w[1]
         recs.append(rec)
-    cols = ["index", "seed", *keys, "status", "error", "steps", "wall_seconds", *_METRICS, "window_t0", "window_t1"]
+    cols = ["index", "seed", *keys, "status", "error", "note", "steps", "wall_seconds", *_METRICS, "window_t0", "window_t1"]
     return pd.DataFrame.from_records(recs, columns=cols)
 
 

@@ -2,6 +2,7 @@
 // stands for (Cascade: 1, 2 or 3 loops; Switcher: the supported controller pairs), so a Python user
 // sees one class per concept. Both forms are exposed: the sampled reset()/step() for a user's own
 // loop, and the continuous evaluate() -> (u, dxc) for a user's own ODE solver.
+#include <optional>
 #include <string>
 #include <tuple>
 #include <type_traits>
@@ -338,23 +339,26 @@ PyCascade make_cascade(const py::kwargs& kw) {
 }
 
 PyCascade cascade_from_kwargs(py::object n_loops, const py::kwargs& kw) {
-  int n = 0;
-  if (!n_loops.is_none()) n = n_loops.cast<int>();
+  std::optional<int> given;  // unset: the length of a list-valued gain, else 2
+  if (!n_loops.is_none()) {
+    given = n_loops.cast<int>();
+    if (*given < 1 || *given > 3) throw py::value_error("n_loops = " + std::to_string(*given) + ": must be 1, 2 or 3");
+  }
+  std::optional<int> n = given;
   for (auto item : kw) {
     const std::string key = py::str(item.first);
     if (!is_per_loop(key) || !py::hasattr(item.second, "__len__") || py::isinstance<py::str>(item.second)) continue;
     const int len = static_cast<int>(py::len(item.second));
-    if (n == 0) n = len;
-    if (len != n)
-      throw py::value_error(key + ": expected " + std::to_string(n) + " values (one per loop), got " +
+    if (!n) n = len;
+    if (len != *n)
+      throw py::value_error(key + ": expected " + std::to_string(*n) + " values (one per loop), got " +
                             std::to_string(len));
   }
-  if (n == 0) n = 2;
-  switch (n) {
+  switch (n.value_or(2)) {
     case 1: return make_cascade<1>(kw);
     case 2: return make_cascade<2>(kw);
     case 3: return make_cascade<3>(kw);
-    default: throw py::value_error("n_loops = " + std::to_string(n) + ": must be 1, 2 or 3");
+    default: throw py::value_error("the gains give " + std::to_string(*n) + " loops: a cascade has 1, 2 or 3");
   }
 }
 

@@ -7,6 +7,7 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include "frictionctl/io/description_files.hpp"
 #include "frictionctl/io/output.hpp"
 #include "frictionctl/io/params_io.hpp"
 #include "frictionctl/io/trace.hpp"
@@ -118,6 +119,13 @@ void bind_sim(py::module_& m) {
     return d;
   });
   m.def("_preset", [](const std::string& name) { return fc::preset(name).dump(); });
+  // The CLI's rule for a description file's relative table files (io/description_files.hpp).
+  m.def("_description_directory", [](const std::string& path) { return fc::io::description_directory(path).string(); });
+  m.def("_resolve_table_files", [](const std::string& desc, const std::string& path) {
+    nlohmann::json j = parse_json(desc);
+    fc::io::resolve_table_files(j, fc::io::description_directory(path));
+    return j.dump();
+  });
   m.def("_normalize", [](const std::string& desc) {
     return fc::loop_description(*fc::make_loop(parse_json(desc))).dump();
   });
@@ -252,7 +260,9 @@ void bind_sim(py::module_& m) {
         std::vector<fc::SweepResult> results;
         // The runs go on worker threads without the GIL; this thread wakes every 0.1 s to report
         // progress and to see a Ctrl-C, which stops the workers after their current run.
-        auto fut = std::async(std::launch::async, [&] { return fc::run_sweep(d, rows, opt, jobs, &done, &stop); });
+        int threads = 0;
+        auto fut = std::async(std::launch::async,
+                              [&] { return fc::run_sweep(d, rows, opt, jobs, &done, &stop, &threads); });
         long reported = 0;
         while (true) {
           std::future_status st;
@@ -284,7 +294,7 @@ void bind_sim(py::module_& m) {
         }
         nlohmann::json out = nlohmann::json::array();
         for (const auto& r : results) out.push_back(fc::to_json(r));
-        return py::make_tuple(out.dump(), interrupted);
+        return py::make_tuple(out.dump(), interrupted, threads);
       },
       py::arg("description"), py::arg("rows"), py::arg("options"), py::arg("jobs"), py::arg("progress") = py::none());
 

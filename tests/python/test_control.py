@@ -55,6 +55,10 @@ def test_cascade_loop_count_from_lists_or_n_loops():
         fc.Cascade(delta1=[25, 10], delta2=[2, 1, 1])
     with pytest.raises(ValueError, match="n_loops = 4: must be 1, 2 or 3"):
         fc.Cascade(n_loops=4)
+    with pytest.raises(ValueError, match="^n_loops = 0: must be 1, 2 or 3$"):  # not "unset": that is None
+        fc.Cascade(n_loops=0)
+    with pytest.raises(ValueError, match="^the gains give 4 loops: a cascade has 1, 2 or 3$"):
+        fc.Cascade(delta1=[1, 2, 3, 4])
 
 
 @pytest.mark.parametrize(

@@ -479,8 +479,8 @@ def test_a_progress_callback_that_raises_stops_the_sweep_at_once():
     def interrupt(k):
         raise KeyboardInterrupt
 
-    out, interrupted = _core._sweep_run(desc, rows, opts, 1, interrupt)
-    assert interrupted and 0 < len(json.loads(out)) < 12
+    out, interrupted, threads = _core._sweep_run(desc, rows, opts, 1, interrupt)
+    assert interrupted and 0 < len(json.loads(out)) < 12 and threads == 1
     t0 = time.monotonic()
     _core._sweep_run(desc, rows, opts, 1, None)
     assert one < 0.5 * (time.monotonic() - t0)  # it stopped after the run in flight, not after all 12

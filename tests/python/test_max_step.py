@@ -70,7 +70,7 @@ def test_the_motor_preset_has_no_limit(cli, tmp_path):
 def test_sweeps_with_no_limit():
     df = fc.sweep(NAME, grid={"plant.m": [0.9, 1.1]}, t_end=1.0, max_step=math.inf, jobs=1)
     assert df.attrs["options"]["max_step"] == math.inf
-    assert (df["status"] == "ok").all() if "status" in df else df["error"].isna().all()
+    assert (df["status"] == "ok").all()
     with pytest.raises(ValueError, match=r"^draw options.max_step: rel:F scales the loop's own value, which is inf "
                                          r"\(no limit\)"):
         fc.sweep("induction-motor", draws={"options.max_step": "rel:0.2"}, n=2, t_end=0.5, jobs=1)

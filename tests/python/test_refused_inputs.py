@@ -354,7 +354,7 @@ def test_no_hexadecimal_in_a_csv_after_any_space(tmp_path, space):
 
 
 def test_a_stream_is_told_from_a_file_by_its_name():
-    from frictionctl.loop import _description_directory
+    from frictionctl._core import _description_directory  # the CLI's rule, which Loop.read uses
     assert _description_directory("/dev/stdin") == ""
     assert _description_directory("/dev/fd/0") == ""
     assert _description_directory("/proc/self/fd/0") == ""

@@ -69,7 +69,8 @@ struct SweepResult {
   std::uint64_t seed = 0;
   std::vector<std::pair<std::string, double>> values;
   std::string status;  ///< "ok", "solver failed" or "invalid"
-  std::string error;   ///< one line, for a failed run
+  std::string error;   ///< one line, for a failed run (empty for one that ran)
+  std::string note;    ///< what the run's options said they changed (window_note, saturation_note), or empty
   nlohmann::json metrics = nlohmann::json::object();
   long steps = 0;
   double wall_seconds = 0.0;
@@ -78,9 +79,11 @@ struct SweepResult {
 /// Runs `rows` on `jobs` threads (each run builds its own loop from the description); a failing run
 /// is a row with its reason, never an exception. `done` counts finished runs; setting `stop`
 /// makes the workers finish their current run and return what finished (unrun rows are dropped).
+/// `threads_used` receives the threads that ran: jobs, or fewer for fewer rows or where the system
+/// would start no more.
 std::vector<SweepResult> run_sweep(const nlohmann::json& base_description, const std::vector<SweepRow>& rows,
                                    const RunOptions& options, int jobs, std::atomic<long>* done = nullptr,
-                                   const std::atomic<bool>* stop = nullptr);
+                                   const std::atomic<bool>* stop = nullptr, int* threads_used = nullptr);
 
 nlohmann::json to_json(const SweepRow& r);
 SweepRow sweep_row_from_json(const nlohmann::json& j);
