@@ -186,12 +186,6 @@ RunSettings resolve_options(const RunOptions& request, const RunOptions& default
   require_range(std::isfinite(r.dt_out) && r.dt_out > 0.0, "dt_out", r.dt_out, "> 0");
   require_range(r.dt_out <= r.t_end, "dt_out", r.dt_out, "in (0, t_end]");
   require_range(r.t_end / r.dt_out <= 1e8, "dt_out", r.dt_out, ">= t_end / 1e8 (at most 1e8 trace rows)");
-  // The rows are at k dt_out and the last at t_end: a dt_out that does not divide t_end would
-  // leave an odd last interval (or drop a row) while the sidecar records dt_out.
-  const double intervals = r.t_end / r.dt_out;
-  if (std::abs(intervals - std::round(intervals)) > 1e-9 * intervals)
-    throw std::invalid_argument("dt_out = " + num(r.dt_out) + ": must divide t_end = " + num(r.t_end) + " (it gives " +
-                                num(intervals) + " output intervals); the rows are at multiples of dt_out");
   require_range(std::isfinite(r.dt) && r.dt > 0.0, "dt", r.dt, "> 0");
   if (r.integrator == "rk4")  // the step count matters only where the step is taken
     require_range(r.t_end / r.dt <= 1e10, "dt", r.dt, ">= t_end / 1e10 (at most 1e10 RK4 steps)");

@@ -3162,7 +3162,7 @@ def integrate(plant: typing.Any, x0: typing.Any, t: typing.Any, u: typing.Any = 
     ValueError
         Bad arguments (the message names the option).
     """
-def metrics(t: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], e: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], u: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], saturated: typing.Any = None, t0: typing.SupportsFloat | typing.SupportsIndex = ..., t1: typing.SupportsFloat | typing.SupportsIndex = ...) -> dict:
+def metrics(t: typing.Any, e: typing.Any, u: typing.Any, saturated: typing.Any = None, t0: typing.SupportsFloat | typing.SupportsIndex = ..., t1: typing.SupportsFloat | typing.SupportsIndex = ...) -> dict:
     """
     Closed-loop metrics of an error e(t) and input u(t) over the window [t0, t1].
     

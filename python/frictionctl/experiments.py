@@ -238,8 +238,8 @@ def _whole_samples(name: str, seconds: float, rate: float) -> int:
     the last sample would come early or late while the record says `rate`."""
     n = seconds * rate
     if abs(n - round(n)) > 1e-9 * max(1.0, n):
-        raise ValueError(f"{name} = {seconds:g} s at rate = {rate:g} Hz is {n:g} samples: must be a whole number of "
-                         f"samples (1 / rate = {1.0 / rate:g} s)")
+        raise ValueError(f"{name} = {seconds!r} s at rate = {rate!r} Hz is {n!r} samples: must be a whole number of "
+                         f"samples (1 / rate = {1.0 / rate!r} s)")
     return int(round(n))
 
 

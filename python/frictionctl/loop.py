@@ -42,6 +42,20 @@ def parts() -> Dict[str, List[str]]:
     return dict(_core._parts())
 
 
+def _times(t: Any) -> np.ndarray:
+    """Times to evaluate a signal at, flat: numbers only (numpy's cast reads None as nan, "2" as 2.0
+    and True as 1.0)."""
+    import numbers
+    a = np.asarray(t)
+    real = (a.dtype.kind in "iuf" or
+            (a.dtype.kind == "O" and all(isinstance(x, numbers.Real) and not isinstance(x, (bool, np.bool_))
+                                         for x in a.ravel())))
+    if not real:
+        got = repr(t) if a.ndim == 0 else f"an array of dtype {a.dtype}"
+        raise TypeError(f"t: expected a number or an array of numbers, got {got[:40]}")
+    return a.astype(float).ravel()
+
+
 def _plain(v: Any) -> Any:
     """numpy scalars and arrays as JSON-ready Python values."""
     if isinstance(v, np.ndarray):
@@ -107,13 +121,13 @@ class Signal:
 
     def __call__(self, t: Any) -> np.ndarray:
         from .scenarios import _checked_json
-        v, _, _ = _core._signal(_checked_json(self.to_json(), "signal"), np.asarray(t, dtype=float).ravel())
+        v, _, _ = _core._signal(_checked_json(self.to_json(), "signal"), _times(t))
         return np.asarray(v).reshape(np.shape(t))
 
     def derivative(self, t: Any) -> np.ndarray:
         """The time derivative the controllers' feed-forward uses (steps contribute none)."""
         from .scenarios import _checked_json
-        _, dv, _ = _core._signal(_checked_json(self.to_json(), "signal"), np.asarray(t, dtype=float).ravel())
+        _, dv, _ = _core._signal(_checked_json(self.to_json(), "signal"), _times(t))
         return np.asarray(dv).reshape(np.shape(t))
 
     def __repr__(self) -> str:
@@ -445,7 +459,7 @@ class Loop:
                 d["options"] = {k: v for k, v in side["options"].items() if k not in ("window_note", "saturation_note")}
         # relative table files are beside the description, by the CLI's rule (the core's)
         from .scenarios import _checked_json
-        d = json.loads(_core._resolve_table_files(_checked_json(d), path))
+        d = json.loads(_core._resolve_table_files(_checked_json(d), os.fsencode(path)))  # bytes: any file name
         return cls.from_description(d, plant)
 
     # -- the description ------------------------------------------------------------------------

@@ -246,7 +246,7 @@ def _frame(pd: Any, results: List[dict], rows: List[dict]):
         rec: Dict[str, Any] = {"index": r["index"], "seed": r["seed"]}
         rec.update({k: r["values"].get(k) for k in keys})
         rec.update({"status": r["status"], "error": r["error"] or None, "note": r.get("note") or None,
-                    "steps": r["steps"] if r["status"] == "ok" else None, "wall_seconds": r["wall_seconds"]})
+                    "steps": r["steps"] if r["status"] == "ok" else np.nan, "wall_seconds": r["wall_seconds"]})
         m = r["metrics"]
         for name in _METRICS:
             rec[name] = m.get(name, np.nan)

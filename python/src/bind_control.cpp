@@ -341,8 +341,15 @@ PyCascade make_cascade(const py::kwargs& kw) {
 PyCascade cascade_from_kwargs(py::object n_loops, const py::kwargs& kw) {
   std::optional<int> given;  // unset: the length of a list-valued gain, else 2
   if (!n_loops.is_none()) {
-    given = n_loops.cast<int>();
-    if (*given < 1 || *given > 3) throw py::value_error("n_loops = " + std::to_string(*given) + ": must be 1, 2 or 3");
+    const bool integer = (py::isinstance<py::int_>(n_loops) && !py::isinstance<py::bool_>(n_loops)) ||
+                         py::isinstance(n_loops, py::module_::import("numpy").attr("integer"));
+    if (!integer)
+      throw py::type_error("n_loops: expected an integer 1, 2 or 3 (or None), got " +
+                           std::string(py::repr(n_loops)).substr(0, 40));
+    int overflow = 0;  // a huge one is out of range too
+    const long long v = PyLong_AsLongLongAndOverflow(py::int_(n_loops).ptr(), &overflow);
+    if (overflow != 0 || v < 1 || v > 3) throw py::value_error("n_loops = " + std::string(py::str(n_loops)) + ": must be 1, 2 or 3");
+    given = static_cast<int>(v);
   }
   std::optional<int> n = given;
   for (auto item : kw) {

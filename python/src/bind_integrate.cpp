@@ -54,8 +54,9 @@ struct Signal {
         py::array_t<double> xa(static_cast<py::ssize_t>(x.size()));
         std::copy(x.data(), x.data() + x.size(), xa.mutable_data());
         const py::object out = fn(tt, xa);  // a Python exception propagates as it is
-        // a float, int or numpy scalar; not None, a str or a sequence
-        if (!out.is_none() && !py::isinstance<py::str>(out) && !py::isinstance<py::list>(out) &&
+        // a float, int or numpy scalar; not None, a bool, a str or a sequence
+        const bool boolean = py::isinstance<py::bool_>(out) || py::isinstance(out, py::module_::import("numpy").attr("bool_"));
+        if (!out.is_none() && !boolean && !py::isinstance<py::str>(out) && !py::isinstance<py::list>(out) &&
             !py::isinstance<py::tuple>(out)) {
           const double v = PyFloat_AsDouble(out.ptr());
           if (!(v == -1.0 && PyErr_Occurred())) return v;
@@ -512,11 +513,11 @@ void bind_integrate(py::module_& m) {
           throw py::value_error("rtol = " + fc::io::format_number(r.opt.rtol) + ": must be in [0, 1)");
         r.opt.method = lmm_s == "bdf" ? fc::CvodeMethod::bdf : fc::CvodeMethod::adams;
         r.opt.kernels = kernels_s == "eigen" ? fc::CvodeKernels::eigen : fc::CvodeKernels::sundials;
+        if (!atol.is_none()) fc::py_bind::require_numbers(atol, "atol");  // atol=True is no tolerance
         if (atol.is_none()) {
         } else if (py::isinstance<py::float_>(atol) || py::isinstance<py::int_>(atol)) {
           r.opt.atol = atol.cast<double>();
         } else {
-          fc::py_bind::require_numbers(atol, "atol");
           auto aa = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(atol);
           if (!aa || aa.ndim() != 1 || aa.shape(0) == 0)
             throw py::value_error("atol must be a number or a 1-D array (one per state)");

@@ -23,6 +23,7 @@
 #include <thread>
 #include "params_binding.hpp"
 #include "plant_binding.hpp"
+#include "vectorize.hpp"
 
 namespace py = pybind11;
 namespace fc = frictionctl;
@@ -124,7 +125,12 @@ void bind_sim(py::module_& m) {
   m.def("_resolve_table_files", [](const std::string& desc, const std::string& path) {
     nlohmann::json j = parse_json(desc);
     fc::io::resolve_table_files(j, fc::io::description_directory(path));
-    return j.dump();
+    try {
+      return j.dump();
+    } catch (const nlohmann::json::type_error&) {  // a directory name that is not UTF-8, now in a table's file
+      throw py::value_error("a table file beside this description would be named by a path that is not UTF-8 text, "
+                            "which a JSON description cannot hold; give the table's file as an absolute UTF-8 path");
+    }
   });
   m.def("_normalize", [](const std::string& desc) {
     return fc::loop_description(*fc::make_loop(parse_json(desc))).dump();
@@ -335,14 +341,23 @@ void bind_sim(py::module_& m) {
 
   m.def(
       "metrics",
-      [](py::array_t<double, py::array::c_style | py::array::forcecast> t,
-         py::array_t<double, py::array::c_style | py::array::forcecast> e,
-         py::array_t<double, py::array::c_style | py::array::forcecast> u, py::object saturated, double t0,
+      [](const py::object& t_obj, const py::object& e_obj, const py::object& u_obj, py::object saturated, double t0,
          double t1) {
+        using DArray = py::array_t<double, py::array::c_style | py::array::forcecast>;
+        const auto numbers = [](const py::object& x, const char* name) {
+          fc::py_bind::require_numbers(x, name);  // None, text and bools are no samples
+          return DArray::ensure(x);
+        };
+        const DArray t = numbers(t_obj, "t"), e = numbers(e_obj, "e"), u = numbers(u_obj, "u");
         const py::ssize_t n = t.size();
         if (e.size() != n || u.size() != n) throw py::value_error("t, e and u must have the same length");
         py::array_t<bool> sat;
         if (!saturated.is_none()) {
+          const py::array raw = py::array::ensure(saturated);
+          if (!raw || raw.dtype().kind() != 'b')  // numpy would read "a" or 0.5 as true
+            throw py::type_error("saturated: expected a boolean array like t, got " +
+                                 (raw ? "an array of dtype " + std::string(py::str(raw.dtype()))
+                                      : std::string(py::str(py::type::of(saturated).attr("__name__")))));
           sat = py::array_t<bool>::ensure(saturated);
           if (!sat || sat.size() != n) throw py::value_error("saturated must be a boolean array like t");
         }

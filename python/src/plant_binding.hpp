@@ -14,6 +14,7 @@
 
 #include "frictionctl/friction.hpp"
 #include "frictionctl/plants.hpp"
+#include "vectorize.hpp"
 
 namespace frictionctl::py_bind {
 
@@ -74,7 +75,8 @@ struct PyChained {
     return a;
   }
   static Eigen::VectorXd call_vector(const py::object& fn, const py::tuple& args, int size, const char* what) {
-    auto out = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(fn(*args));
+    const py::object value = fn(*args);
+    auto out = numeric_array(value, std::string("what ") + what + " returned");  // [None, 0] is no derivative
     if (!out || out.ndim() != 1 || out.shape(0) != size)
       throw py::value_error(std::string(what) + " must return a sequence of " + std::to_string(size) + " numbers");
     return Eigen::Map<const Eigen::VectorXd>(out.data(), size);

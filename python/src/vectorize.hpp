@@ -11,20 +11,47 @@ namespace frictionctl::py_bind {
 
 namespace py = pybind11;
 
-/// Refuses, by name, what numpy's cast to float64 would read as numbers though they are none: None
-/// (as nan), text ("1" as 1.0), bools (True as 1.0), and lists or arrays of them. Numbers, numpy
-/// numbers and numeric arrays pass; anything else is left to the caller's own check.
-inline void require_numbers(const py::handle& obj, const std::string& name) {
-  if (py::isinstance<py::float_>(obj) || (py::isinstance<py::int_>(obj) && !py::isinstance<py::bool_>(obj))) return;
+/// `obj` as a C-contiguous float64 array (empty where numpy cannot read it as an array: the
+/// caller's own message then), refusing by name what numpy's cast would read as numbers though
+/// they are none: None (as nan), text ("1" as 1.0), bools (True as 1.0), and lists or arrays of
+/// them. Numbers, numpy numbers, numeric arrays and object arrays of real numbers (10**20,
+/// Fraction, Decimal) pass. One conversion: a list of floats becomes its array once.
+inline py::array_t<double, py::array::c_style | py::array::forcecast> numeric_array(const py::handle& obj,
+                                                                                  const std::string& name) {
+  using DArray = py::array_t<double, py::array::c_style | py::array::forcecast>;
+  if (py::isinstance<py::float_>(obj) || (py::isinstance<py::int_>(obj) && !py::isinstance<py::bool_>(obj)))
+    return DArray::ensure(obj);
+  // a real number that is not a bool (no static handles: they would outlive the interpreter)
+  const auto real = [](const py::handle& x) {
+    if (py::isinstance<py::bool_>(x)) return false;
+    if (py::isinstance<py::float_>(x) || py::isinstance<py::int_>(x)) return true;
+    const py::module_ numbers = py::module_::import("numbers");
+    if (py::isinstance(x, py::module_::import("numpy").attr("bool_"))) return false;
+    return py::isinstance(x, numbers.attr("Real")) ||
+           (py::isinstance(x, numbers.attr("Number")) && !py::isinstance(x, numbers.attr("Complex")));
+  };
   std::string got;
+  py::array raw;
   if (obj.is_none() || py::isinstance<py::bool_>(obj) || py::isinstance<py::str>(obj) || py::isinstance<py::bytes>(obj)) {
     got = py::repr(obj);
-  } else if (py::array raw = py::array::ensure(obj)) {
+    if (got.size() > 40) got = got.substr(0, 36) + " ...";  // a long text stays a one-line message
+  } else if ((raw = py::array::ensure(obj))) {
     const char k = raw.dtype().kind();
-    if (k != 'f' && k != 'i' && k != 'u') got = "an array of dtype " + std::string(py::str(raw.dtype()));
+    bool ok = k == 'f' || k == 'i' || k == 'u';
+    if (k == 'O') {  // objects: numbers that numpy keeps as objects pass, one by one
+      ok = true;
+      for (const py::handle x : raw.attr("ravel")()) ok = ok && real(x);
+    }
+    if (!ok) got = "an array of dtype " + std::string(py::str(raw.dtype()));
+  } else {
+    return DArray();
   }
   if (!got.empty()) throw py::type_error(name + ": expected a number or an array of numbers, got " + got);
+  return DArray::ensure(raw);
 }
+
+/// Refuses what numeric_array refuses; for the conversions that are the caller's own.
+inline void require_numbers(const py::handle& obj, const std::string& name) { (void)numeric_array(obj, name); }
 
 /// Applies fn(double) -> double to a Python float (returns a float) or to any array-like
 /// (returns a float64 array of the same shape). The GIL is released during the loop.

@@ -7,22 +7,24 @@ import pytest
 import frictionctl as fc
 
 
-def test_dt_out_must_divide_t_end():
-    # 1 / 0.45 = 2.2 intervals: the rows were 0, 0.45, 1.0 (0.9 dropped) while the record said 0.45
-    with pytest.raises(ValueError, match=r"^dt_out = 0.45: must divide t_end = 1 \(it gives 2.2+\d* output "
-                                         r"intervals\); the rows are at multiples of dt_out$"):
-        fc.run("coulomb-mass", t_end=1.0, dt_out=0.45)
-    tr = fc.run("coulomb-mass", t_end=0.9, dt_out=0.45)  # a divisor is used as given
-    np.testing.assert_allclose(tr.t, [0.0, 0.45, 0.9], rtol=0, atol=1e-12)
-    tr = fc.run("coulomb-mass", t_end=0.3, dt_out=0.1)  # 0.3 / 0.1 is 2.9999999999999996 in floating point
-    assert len(tr.t) == 4
+def test_a_dt_out_that_does_not_divide_t_end_drops_no_row():
+    # 1 / 0.45 = 2.2 intervals: the rows were 0, 0.45, 1.0 (0.9 dropped by rounding); now every
+    # multiple of dt_out before t_end is a row, and the last is at t_end
+    tr = fc.run("coulomb-mass", t_end=1.0, dt_out=0.45)
+    np.testing.assert_allclose(tr.t, [0.0, 0.45, 0.9, 1.0], rtol=0, atol=1e-12)
+    assert tr.options["dt_out"] == 0.45
+    tr = fc.run("coulomb-mass", t_end=1.0, dt_out=0.3)  # 3.33 intervals: it had the row at 0.9 already
+    np.testing.assert_allclose(tr.t, [0.0, 0.3, 0.6, 0.9, 1.0], rtol=0, atol=1e-12)
+    tr = fc.run("coulomb-mass", t_end=0.3, dt_out=0.1)  # 0.3 / 0.1 is 2.9999999999999996: no extra row
+    np.testing.assert_allclose(tr.t, [0.0, 0.1, 0.2, 0.3], rtol=0, atol=1e-12)
+    tr = fc.run("coulomb-mass", t_end=2.345)  # the preset's dt_out 0.01 with a t_end of the user's
+    assert len(tr.t) == 236 and tr.t[-1] == 2.345 and tr.t[-2] == pytest.approx(2.34)
 
 
-def test_cli_refuses_a_dt_out_that_does_not_divide_t_end(cli, tmp_path):
+def test_cli_rows_of_a_dt_out_that_does_not_divide_t_end(cli, tmp_path):
     out = tmp_path / "x.csv"
-    code, _, err = cli("run", "coulomb-mass", "--t-end", "1", "--dt-out", "0.3", "-q", "-o", out)
-    assert code == 2 and "dt_out = 0.3: must divide t_end = 1" in err and len(err.strip().splitlines()) == 1, err
-    assert not out.exists()
+    cli("run", "coulomb-mass", "--t-end", "1", "--dt-out", "0.45", "-q", "-o", out, check=True)
+    np.testing.assert_allclose(fc.read_trace(out).t, [0.0, 0.45, 0.9, 1.0], rtol=0, atol=1e-9)
 
 
 def test_a_default_window_end_beyond_t_end_says_so():
@@ -47,10 +49,10 @@ def test_cascade_n_loops_zero_is_not_unset():
 
 
 def test_an_experiment_is_a_whole_number_of_samples():
-    with pytest.raises(ValueError, match=r"^duration = 1.05 s at rate = 10 Hz is 10.5 samples: must be a whole "
+    with pytest.raises(ValueError, match=r"^duration = 1.05 s at rate = 10.0 Hz is 10.5 samples: must be a whole "
                                          r"number of samples \(1 / rate = 0.1 s\)$"):
         fc.experiments.force_ramp(fc.Coulomb(), duration=1.05, rate=10.0)
-    with pytest.raises(ValueError, match=r"^hold = 0.25 s at rate = 10 Hz is 2.5 samples"):
+    with pytest.raises(ValueError, match=r"^hold = 0.25 s at rate = 10.0 Hz is 2.5 samples"):
         fc.experiments.velocity_steps(fc.Coulomb(), velocities=[0.01], hold=0.25, rate=10.0)
     ex = fc.experiments.force_ramp(fc.Coulomb(), duration=1.0, rate=100.0)
     np.testing.assert_allclose(np.diff(ex.data["t"]), 0.01, rtol=1e-9)

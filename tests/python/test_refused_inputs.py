@@ -416,3 +416,56 @@ def test_numbers_of_every_numeric_dtype_still_pass():
         assert np.all(np.isfinite(m.force(0.0, v)))
     t = fc.integrate(fc.Pendulum(), None, np.arange(3)).t  # integer times
     np.testing.assert_array_equal(t, [0.0, 1.0, 2.0])
+
+
+def test_the_second_review_of_non_numbers():
+    from decimal import Decimal
+    from fractions import Fraction
+    cases = [
+        (lambda: fc.metrics(["0", "1"], [0.0, 1.0], [0.0, 0.0]), "t: expected a number or an array of numbers, got an array of dtype <U1"),
+        (lambda: fc.metrics([0.0, 1.0], [None, 1.0], [0.0, 0.0]), "e: expected a number or an array of numbers, got an array of dtype object"),
+        (lambda: fc.metrics([0.0, 1.0], [0.0, 1.0], [0.0, 0.0], ["a", "b"]), "saturated: expected a boolean array like t, got an array of dtype <U1"),
+        (lambda: fc.metrics([0.0, 1.0], [0.0, 1.0], [0.0, 0.0], [0.5, 2.0]), "saturated: expected a boolean array like t, got an array of dtype float64"),
+        (lambda: fc.Step(t=1.0)(None), "t: expected a number or an array of numbers, got None"),
+        (lambda: fc.Step(t=1.0).derivative("2"), "t: expected a number or an array of numbers, got '2'"),
+        (lambda: fc.integrate(fc.Pendulum(), None, [0.0, 1.0], atol=True), "atol: expected a number or an array of numbers, got True"),
+        (lambda: fc.integrate(fc.Pendulum(), None, [0.0, 1.0], u=lambda t, x: True), "u(t, x) must return a number, got bool"),
+        (lambda: fc.integrate(fc.Pendulum(), None, [0.0, 1.0], u=lambda t, x: np.True_), "u(t, x) must return a number, got bool"),
+        (lambda: fc.Cascade(n_loops=True), "n_loops: expected an integer 1, 2 or 3 (or None), got True"),
+        (lambda: fc.Cascade(n_loops=2.0), "n_loops: expected an integer 1, 2 or 3 (or None), got 2.0"),
+        (lambda: fc.Stribeck().force("x" * 10 ** 6), "v: expected a number or an array of numbers, got 'xxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxx ..."),
+        (lambda: fc.ChainedPlant(lambda x, d: [None, 0.0], lambda x: [1.0, 1.0], n=2).deriv([0.0, 0.0], 0.0, 0.0),
+         "what f(x, d) returned: expected a number or an array of numbers, got an array of dtype object"),
+    ]
+    for call, message in cases:
+        with pytest.raises(TypeError) as e:
+            call()
+        assert one_line(e) == message
+    with pytest.raises(ValueError, match=r"^n_loops = 1000000000000000000000000000000: must be 1, 2 or 3$"):
+        fc.Cascade(n_loops=10 ** 30)
+    assert fc.Cascade(n_loops=np.int64(3)).n_loops == 3
+    # real numbers that numpy holds as objects are numbers
+    m = fc.Stribeck()
+    ref = m.force(np.array([0.1, 0.0]))
+    for v in (np.array([0.1, 0.0], dtype=object), [Fraction(1, 10), 0], [Decimal("0.1"), 0]):
+        np.testing.assert_array_equal(m.force(v), ref)
+    assert np.isfinite(m.force([10 ** 20, 0])).all()
+    np.testing.assert_array_equal(fc.Step(t=1.0)(np.array([0, 2], dtype=object)), [0.0, 1.0])
+
+
+def test_loop_read_takes_a_file_name_that_is_not_utf8(tmp_path):
+    d = os.path.join(os.fsencode(tmp_path), b"\xff")
+    os.mkdir(d)
+    (tmp_path / "t.csv").write_text("t,r\n0,0\n1,1\n")
+    desc = fc.Loop.preset("coulomb-mass").description
+    desc["reference"] = {"type": "table", "file": "../t.csv"}
+    with open(os.path.join(d, b"loop.json"), "w") as f:
+        json.dump(desc, f)
+    with pytest.raises(ValueError, match="path that is not UTF-8 text") as e:
+        fc.Loop.read(os.path.join(d, b"loop.json"))  # the table beside it: its path cannot be JSON
+    one_line(e)
+    desc["reference"] = {"type": "table", "file": str(tmp_path / "t.csv")}  # an absolute path can
+    with open(os.path.join(d, b"loop.json"), "w") as f:
+        json.dump(desc, f)
+    tr = fc.run(fc.Loop.read(os.path.join(d, b"loop.json")), t_end=1.0)
+    assert tr["r"][-1] == pytest.approx(1.0) and tr["r"][0] == 0.0

@@ -716,7 +716,10 @@ RunResult simulate(const Loop& loop, const typename Loop::PlantState& x0, const 
     for (int i = 0; i < Loop::ny; ++i) names.push_back("y" + std::to_string(i + 1) + "_meas");
   RunResult res;
   res.trace = io::Trace(names);
-  const auto n_out = static_cast<std::size_t>(std::llround(opt.t_end / opt.dt_out));
+  // Rows at every multiple of dt_out before t_end, and the last at t_end: where dt_out does not
+  // divide t_end the last interval is the shorter one, and no row is dropped.
+  const double intervals = opt.t_end / opt.dt_out;
+  const auto n_out = static_cast<std::size_t>(std::ceil(intervals - 1e-9 * intervals));
   // The trace is held in memory (and reserved up front): refuse one that would not fit, by name,
   // before computing, instead of failing on an allocation later.
   constexpr double kMaxTraceBytes = 4.0 * 1024 * 1024 * 1024;
