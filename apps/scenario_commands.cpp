@@ -279,6 +279,7 @@ void print_summary(const Scenario& s, const RunResult& r, double write_seconds, 
   os << buf;
   if (r.options.contains("window_note")) os << "  (" << r.options["window_note"].get<std::string>() << ")\n";
   if (r.options.contains("saturation_note")) os << "  (" << r.options["saturation_note"].get<std::string>() << ")\n";
+  if (r.solver.contains("auto")) os << "  (" << r.solver["auto"]["note"].get<std::string>() << ")\n";
 }
 
 void print_describe(const nlohmann::json& d) {
@@ -465,20 +466,20 @@ void add_loop_options(CLI::App& r, ScenarioCommands& cmd, const char* what) {
                "Parameter override section.key=value (repeatable), e.g. controller.delta1=25,10 or friction.model=lugre")
       ->allow_extra_args(false);
   r.add_option("--config", cmd.config, "JSON file with parameters and options (a sidecar of an earlier run works)");
-  r.add_option("--integrator", a.integrator, "cvode (BDF, stiff loops), dop853 (explicit order 8, non-stiff loops), dopri5 (explicit order 5, non-stiff loops with kinks), rodas4 (Rosenbrock order 4, stiff loops, sampled ones above all) or rk4 (fixed step)");
-  r.add_option("--rtol", a.rtol, "Relative tolerance of cvode, dop853, dopri5 and rodas4 (refused with rk4)");
-  r.add_option("--atol", a.atol, "Absolute tolerance of cvode, dop853, dopri5 and rodas4 (refused with rk4)");
+  r.add_option("--integrator", a.integrator, "auto (dopri5, and the whole run again under cvode if dopri5 finds the loop stiff), cvode (BDF, stiff loops), dop853 (explicit order 8, non-stiff loops), dopri5 (explicit order 5, non-stiff loops with kinks), rodas4 (Rosenbrock order 4, stiff loops, sampled ones above all) or rk4 (fixed step)");
+  r.add_option("--rtol", a.rtol, "Relative tolerance of auto, cvode, dop853, dopri5 and rodas4 (refused with rk4)");
+  r.add_option("--atol", a.atol, "Absolute tolerance of auto, cvode, dop853, dopri5 and rodas4 (refused with rk4)");
   r.add_option("--atol-state", a.atol_states,
-               "Absolute tolerance of one plant state NAME=VALUE (repeatable; cvode, dop853, dopri5, rodas4), e.g. x2=1e-6, "
+               "Absolute tolerance of one plant state NAME=VALUE (repeatable; auto, cvode, dop853, dopri5, rodas4), e.g. x2=1e-6, "
                "used as given in place of atol")
       ->allow_extra_args(false);
   r.add_option("--dt", a.dt, "RK4 step [s] (at most dt_out; rk4 only)");
   r.add_option("--dt-out", a.dt_out, "Trace output spacing [s]");
   r.add_option("--sample-time", a.sample_time, "Controller sample time Ts [s]; 0 = continuous controller");
-  r.add_option("--max-step", a.max_step, "Largest step [s] of cvode, dop853, dopri5 and rodas4, > 0; inf = unlimited");
-  r.add_option("--max-steps", a.max_steps, "Steps allowed per output interval (cvode, dop853, dopri5, rodas4)");
+  r.add_option("--max-step", a.max_step, "Largest step [s] of auto, cvode, dop853, dopri5 and rodas4, > 0; inf = unlimited");
+  r.add_option("--max-steps", a.max_steps, "Steps allowed per output interval (auto, cvode, dop853, dopri5, rodas4)");
   r.add_option("--kernels", a.kernels,
-               "CVODE vector and dense-LU code: eigen (default) or sundials (the linked library's own); cvode only");
+               "CVODE vector and dense-LU code: eigen (default) or sundials (the linked library's own); cvode, and auto where it runs cvode");
   r.add_option("--stick-slip", a.stick_slip,
                "Stiction: band (Karnopp band, default), events (exact stick/slip by root finding) or band-events (the "
                "band's phases by root finding); the events need CVODE, DOP853, DOPRI5 or RODAS");

@@ -197,6 +197,7 @@ def _paired_rounds(ours, peer, rounds):
 
 # The presets without stiff states, for which a user would also try an explicit method.
 NON_STIFF = ("coulomb-mass", "maglev")
+AUTO_LABEL = "frictionctl auto, no max_step (DOPRI5, or the stiff method where DOPRI5 finds the loop stiff)"
 # A sampled preset's RK4 pair (ours and the numba peer, at the preset's dt between samples) runs to
 # this t_end, a tenth of the preset's.
 SAMPLED_RK4_T_END = 10.0
@@ -289,6 +290,8 @@ def bench_peers(repeat, lines, budget):
             # the order-5 pair, which numbalsoda does not have
             fns.append(("frictionctl DOPRI5, no max_step",
                         lambda: fc.run(name, integrator="dopri5", max_step=math.inf)))
+        if o["integrator"] != "rk4":  # DOPRI5, or the stiff method where DOPRI5 finds the loop stiff
+            fns.append((AUTO_LABEL, lambda: fc.run(name, integrator="auto", max_step=math.inf)))
         if o["integrator"] == "rk4":
             fns.append((f"numba RK4, dt = {o['dt']:g}", lambda: peers.run_numba_rk4(name, P, t, o["dt"])))
         if o["integrator"] == "rodas4":  # the preset under the integrator it ran before (docs/integrators.md)
@@ -334,7 +337,7 @@ def bench_peers(repeat, lines, budget):
                 ratio = f"{wall / ours_t:.2f}" if rows == len(ref.x1) else "-"
                 lines.append(f"| {name} | {label} | {wall:.4f} | {res.solver['steps']} | {res.solver['rhs_evals']} | "
                              f"{wall / res.solver['rhs_evals'] * 1e6:.2f} | {ratio} | {dev:.1e} |")
-                rec.setdefault("variants", {})[label] = {"wall": wall, "dev": dev}
+                rec.setdefault("variants", {})[label] = {"wall": wall, "dev": dev, "ran": res.solver["integrator"]}
                 if "CVODE" in label and "no max_step" in label:
                     rec["no_max_step"] = wall
                 continue
@@ -505,6 +508,20 @@ def _peer_goals(lines, out):
     # Ours under DOPRI5 (a pair numbalsoda does not offer) against the peer's DOP853, no max_step either side.
     explicit_row("frictionctl DOPRI5, no max_step",
                  "the non-stiff presets, ours under DOPRI5 against the numba DOP853 peer, no max_step: faster")
+    # integrator = auto (docs/integrators.md) against the fastest numba peer that finishes
+    parts, met = [], True
+    for name, rec in out.items():
+        ours = rec.get("variants", {}).get(AUTO_LABEL)
+        best = min(((p["wall"], label) for label, p in rec["peers"].items() if p["ok"] and label.startswith("numba")),
+                   default=None)
+        if ours is None or best is None:
+            continue
+        parts.append(f"{name} {best[0] / ours['wall']:.2f}x ({best[1].replace('numba + numbalsoda ', '')}; ran "
+                     f"{ours['ran']}; deviation of ours from the preset's run {ours['dev']:.1e})")
+        met &= best[0] > ours["wall"]
+    if parts:
+        lines.append(f"| every preset but the RK4 one under integrator = auto, no max_step, against its fastest numba "
+                     f"peer that finishes: faster | {'; '.join(parts)} | {'yes' if met else 'no'} |")
     lines.append("")
 
 

@@ -75,7 +75,7 @@ bool option_used_by(const std::string& key, const std::string& integrator) {
     switch (o.users) {
       case Users::adaptive: return integrator != "rk4";
       case Users::rk4: return integrator == "rk4";
-      case Users::cvode: return integrator == "cvode";
+      case Users::cvode: return integrator == "cvode" || integrator == "auto";  // auto: CVODE where stiff
     }
   }
   return true;
@@ -85,13 +85,13 @@ std::string unused_option_reason(const std::string& key, const std::string& inte
   std::string why, fix;
   if (key == "kernels") {
     why = "CVODE's vector and dense-LU code; integrator = " + integrator + " does not use it";
-    fix = "use integrator = cvode, or drop " + name;
+    fix = "use integrator = cvode or auto, or drop " + name;
   } else if (integrator == "rk4") {
     why = key == "max_step" ? "rk4 steps by dt"
                             : "rk4 takes fixed steps and has no " +
                                   std::string(key == "max_steps" ? "step budget" : "tolerances");
-    fix = key == "max_step" ? "set dt for the RK4 step, or use integrator = cvode, dop853, dopri5 or rodas4"
-                            : "use integrator = cvode, dop853, dopri5 or rodas4, or drop " + name;
+    fix = key == "max_step" ? "set dt for the RK4 step, or use integrator = auto, cvode, dop853, dopri5 or rodas4"
+                            : "use integrator = auto, cvode, dop853, dopri5 or rodas4, or drop " + name;
   } else {  // dt
     why = "the RK4 step; integrator = " + integrator + " chooses its own steps";
     fix = "use integrator = rk4, or max_step to bound the steps, or drop " + name;
@@ -173,9 +173,10 @@ RunSettings resolve_options(const RunOptions& request, const RunOptions& default
 
   require_range(std::isfinite(r.t_end) && r.t_end > 0.0, "t_end", r.t_end, "> 0");
   require_range(r.t_end <= 1e7, "t_end", r.t_end, "in (0, 1e7]");
-  if (r.integrator != "cvode" && r.integrator != "rk4" && r.integrator != "dop853" && r.integrator != "dopri5" &&
-      r.integrator != "rodas4")
-    throw std::invalid_argument("integrator = '" + r.integrator + "': must be one of cvode, dop853, dopri5, rodas4, rk4");
+  if (r.integrator != "auto" && r.integrator != "cvode" && r.integrator != "rk4" && r.integrator != "dop853" &&
+      r.integrator != "dopri5" && r.integrator != "rodas4")
+    throw std::invalid_argument("integrator = '" + r.integrator +
+                                "': must be one of auto, cvode, dop853, dopri5, rodas4, rk4");
   require_range(std::isfinite(r.rtol) && r.rtol >= 1e-14 && r.rtol < 1.0, "rtol", r.rtol, "in [1e-14, 1)");
   require_range(std::isfinite(r.atol) && r.atol > 0.0, "atol", r.atol, "> 0");
   require_range(r.atol < 1.0, "atol", r.atol, "in (0, 1)");
@@ -214,7 +215,7 @@ RunSettings resolve_options(const RunOptions& request, const RunOptions& default
     throw std::invalid_argument("stick_slip = '" + r.stick_slip + "': must be one of band, events, band-events");
   if (r.stick_slip != "band" && r.integrator == "rk4")
     throw std::invalid_argument("stick_slip = '" + r.stick_slip +
-                                "': needs integrator = cvode, dop853, dopri5 or rodas4 (root finding), got 'rk4'");
+                                "': needs integrator = auto, cvode, dop853, dopri5 or rodas4 (root finding), got 'rk4'");
   if (r.stick_slip != "band" && r.sample_time > 0.0)
     throw std::invalid_argument("stick_slip = '" + r.stick_slip +
                                 "': needs a continuous controller (sample_time = 0), got " + num(r.sample_time));
@@ -230,7 +231,7 @@ RunSettings resolve_options(const RunOptions& request, const RunOptions& default
   }
   if (r.saturation == "events" && r.integrator == "rk4")
     throw std::invalid_argument(
-        "saturation = 'events': needs integrator = cvode, dop853, dopri5 or rodas4 (root finding), got 'rk4'");
+        "saturation = 'events': needs integrator = auto, cvode, dop853, dopri5 or rodas4 (root finding), got 'rk4'");
   if (r.saturation == "events" && r.sample_time > 0.0)
     throw std::invalid_argument("saturation = 'events': needs a continuous controller (sample_time = 0), got " +
                                 num(r.sample_time) + "; a sampled law holds u for a whole sample");
@@ -371,7 +372,7 @@ RunOptions options_from_json(const nlohmann::json& obj, bool strict) {
       throw std::invalid_argument(std::string(key) + ": expected " + allowed + ", got " + io::detail::short_dump(obj[key]));
     out = obj[key].get<std::string>();
   };
-  text("integrator", "\"cvode\", \"dop853\", \"dopri5\", \"rodas4\" or \"rk4\"", o.integrator);
+  text("integrator", "\"auto\", \"cvode\", \"dop853\", \"dopri5\", \"rodas4\" or \"rk4\"", o.integrator);
   text("kernels", "\"eigen\" or \"sundials\"", o.kernels);
   text("stick_slip", "\"band\", \"events\" or \"band-events\"", o.stick_slip);
   text("saturation", "\"switch\" or \"events\"", o.saturation);

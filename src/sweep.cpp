@@ -248,6 +248,8 @@ std::vector<SweepResult> run_sweep(const nlohmann::json& base_description, const
         r.steps = res.solver.value("steps", 0L);
         for (const char* k : {"window_note", "saturation_note"})
           if (res.options.contains(k)) r.note += (r.note.empty() ? "" : "; ") + res.options[k].get<std::string>();
+        if (res.solver.contains("auto"))  // which integrator integrator = auto ran, and why
+          r.note += (r.note.empty() ? "" : "; ") + res.solver["auto"]["note"].get<std::string>();
       } catch (const SolverFailure& e) {
         r.status = "solver failed";
         r.error = e.what();

@@ -42,20 +42,6 @@ def parts() -> Dict[str, List[str]]:
     return dict(_core._parts())
 
 
-def _times(t: Any) -> np.ndarray:
-    """Times to evaluate a signal at, flat: numbers only (numpy's cast reads None as nan, "2" as 2.0
-    and True as 1.0)."""
-    import numbers
-    a = np.asarray(t)
-    real = (a.dtype.kind in "iuf" or
-            (a.dtype.kind == "O" and all(isinstance(x, numbers.Real) and not isinstance(x, (bool, np.bool_))
-                                         for x in a.ravel())))
-    if not real:
-        got = repr(t) if a.ndim == 0 else f"an array of dtype {a.dtype}"
-        raise TypeError(f"t: expected a number or an array of numbers, got {got[:40]}")
-    return a.astype(float).ravel()
-
-
 def _plain(v: Any) -> Any:
     """numpy scalars and arrays as JSON-ready Python values."""
     if isinstance(v, np.ndarray):
@@ -121,13 +107,13 @@ class Signal:
 
     def __call__(self, t: Any) -> np.ndarray:
         from .scenarios import _checked_json
-        v, _, _ = _core._signal(_checked_json(self.to_json(), "signal"), _times(t))
+        v, _, _ = _core._signal(_checked_json(self.to_json(), "signal"), t)
         return np.asarray(v).reshape(np.shape(t))
 
     def derivative(self, t: Any) -> np.ndarray:
         """The time derivative the controllers' feed-forward uses (steps contribute none)."""
         from .scenarios import _checked_json
-        _, dv, _ = _core._signal(_checked_json(self.to_json(), "signal"), _times(t))
+        _, dv, _ = _core._signal(_checked_json(self.to_json(), "signal"), t)
         return np.asarray(dv).reshape(np.shape(t))
 
     def __repr__(self) -> str:
@@ -381,6 +367,9 @@ class Loop:
         controller then reads from its estimates: position-only feedback. Sampled controllers only.
     options : dict, optional
         The loop's default run options (``t_end``, ``integrator``, ``rtol``, ..., ``window``).
+        Unset ones are ``t_end = 10``, ``integrator = "cvode"``, ``rtol = 1e-6``, ``atol = 1e-8``,
+        no ``max_step``, ``dt_out = 0.01``: docs/loops.md. ``integrator = "auto"`` is DOPRI5, or
+        CVODE where the loop is stiff (docs/integrators.md).
     name, summary : str, optional
 
     Every parameter is checked when the loop is built: a bad one raises ValueError (or KeyError for

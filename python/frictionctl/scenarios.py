@@ -54,7 +54,7 @@ def describe(name: Any) -> dict:
 
 
 _NUMBER_OPTIONS = ("t_end", "rtol", "atol", "dt", "dt_out", "sample_time", "max_step")
-_TEXT_OPTIONS = {"integrator": '"cvode", "dop853", "dopri5", "rodas4" or "rk4"', "kernels": '"eigen" or "sundials"',
+_TEXT_OPTIONS = {"integrator": '"auto", "cvode", "dop853", "dopri5", "rodas4" or "rk4"', "kernels": '"eigen" or "sundials"',
                  "stick_slip": '"band", "events" or "band-events"', "saturation": '"switch" or "events"'}
 
 
@@ -214,8 +214,10 @@ def run(name: Any, *, t_end: Optional[float] = None, integrator: Optional[str] =
         A preset (``fc.scenarios()``: ``"coulomb-mass"``, ``"pendulum"``, ``"induction-motor"``,
         ``"maglev"``, ``"induction-motor-encoder"``), an :class:`fc.Loop`, or a loop description dict.
     t_end, integrator, rtol, atol, dt, dt_out, sample_time, max_step, max_steps, kernels, stick_slip, saturation : optional
-        Run options, as the CLI's ``--t-end``, ``--integrator`` (``"cvode"``, ``"dop853"``, ``"dopri5"``, ``"rodas4"`` or ``"rk4"``) etc.;
+        Run options, as the CLI's ``--t-end``, ``--integrator`` (``"auto"``, ``"cvode"``, ``"dop853"``, ``"dopri5"``, ``"rodas4"`` or ``"rk4"``) etc.;
         unset ones take the loop's defaults (see ``describe(name)["run_defaults"]``).
+        ``"auto"`` runs DOPRI5 and, where its stiffness test fires, the whole run again under
+        CVODE; ``trace.solver["integrator"]`` and ``trace.solver["auto"]`` say which ran and why.
         ``max_step`` is a number > 0, ``math.inf`` for no limit (``null`` in a description's JSON).
         ``sample_time = 0`` is a continuous controller (Ts = 0, as control toolboxes mark continuous time).
         ``kernels`` picks CVODE's vector and dense-LU code: ``"eigen"`` (default) or
@@ -230,7 +232,7 @@ def run(name: Any, *, t_end: Optional[float] = None, integrator: Optional[str] =
         continuous controller, CVODE, DOP853, DOPRI5 or RODAS). See docs/control.md.
     atol_states : dict, optional
         Absolute tolerances of named plant states (the trace's state columns), used as given in
-        place of ``atol``, e.g. ``{"x2": 1e-6}``; cvode, dop853, dopri5 and rodas4 only. The tolerances a run used
+        place of ``atol``, e.g. ``{"x2": 1e-6}``; auto, cvode, dop853, dopri5 and rodas4 only. The tolerances a run used
         are ``trace.solver["atol_per_state"]``. See docs/integrators.md.
     window : (t0, t1), optional
         Metrics window [s]; either end may be None (the loop's default, or t_end).

@@ -55,8 +55,7 @@ using PySwitcher =
 // ---- numpy <-> fixed-size vectors ----------------------------------------------------------
 template <int N>
 fc::Vec<double, N> to_vec(const py::object& obj, const char* what) {
-  fc::py_bind::require_numbers(obj, what);
-  auto a = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(obj);
+  const auto a = fc::py_bind::numeric_array(obj, what);
   if (!a || a.ndim() > 1 || a.size() != N)
     throw py::value_error(std::string(what) + ": expected " + std::to_string(N) + " values, got " +
                           std::string(py::repr(obj)));

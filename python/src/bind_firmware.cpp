@@ -28,8 +28,7 @@ using Diff = fc::Differentiator<double>;
 using Sensor = fc::Sensor<double>;
 
 DArray samples(const py::object& x, const char* name) {
-  fc::py_bind::require_numbers(x, name);
-  DArray a = DArray::ensure(x);
+  DArray a = fc::py_bind::numeric_array(x, name);
   if (!a || a.ndim() != 1) throw py::value_error(std::string(name) + " must be a 1-D array");
   const double* p = a.data();
   for (py::ssize_t k = 0; k < a.size(); ++k)

@@ -22,13 +22,13 @@ using fc::py_bind::def_param_properties;
 using fc::py_bind::params_doc;
 using fc::py_bind::params_from_kwargs;
 using fc::py_bind::params_repr;
-using fc::py_bind::require_numbers;
+using fc::py_bind::numeric_array;
 
 namespace {
 
 using DArray = py::array_t<double, py::array::c_style | py::array::forcecast>;
 
-bool is_number(const py::handle& x) {  // a bool is refused by require_numbers, not read as 0 or 1
+bool is_number(const py::handle& x) {  // a bool is refused by numeric_array, not read as 0 or 1
   return py::isinstance<py::float_>(x) || (py::isinstance<py::int_>(x) && !py::isinstance<py::bool_>(x));
 }
 
@@ -86,7 +86,7 @@ std::array<py::object, K> broadcast(Fn&& fn, const Args&... args) {
   std::array<DArray, N> in;
   {
     std::size_t i = 0;
-    ((require_numbers(args.obj, args.name), in[i] = DArray::ensure(args.obj),
+    ((in[i] = numeric_array(args.obj, args.name),
       in[i] ? require_finite(args.name, in[i])
             : throw py::type_error(std::string(args.name) + ": expected a number or an array of numbers"),
       ++i),
@@ -133,8 +133,7 @@ py::object as_bool(const py::object& x) {
 }
 
 DArray one_d(const py::object& x, const char* name) {
-  require_numbers(x, name);
-  DArray a = DArray::ensure(x);
+  DArray a = numeric_array(x, name);
   if (!a || a.ndim() != 1) throw py::value_error(std::string(name) + " must be a 1-D array");
   return a;
 }
@@ -394,9 +393,7 @@ template <typename M>
 Batch<M> make_batch(const M& mdl, const py::object& z_obj, const py::object& v_obj) {
   Batch<M> b;
   b.ns = mdl.active_states();
-  require_numbers(z_obj, "z");
-  require_numbers(v_obj, "v");
-  DArray z = DArray::ensure(z_obj), v = DArray::ensure(v_obj);
+  DArray z = numeric_array(z_obj, "z"), v = numeric_array(v_obj, "v");
   if (!z) throw py::type_error("z: expected an array of numbers");
   if (!v) throw py::type_error("v: expected a number or an array of numbers");
   if (z.ndim() < 1 || z.shape(z.ndim() - 1) != b.ns)
@@ -442,8 +439,7 @@ template <typename M>
 typename M::State initial_of(const M& mdl, const py::object& z0) {
   typename M::State z = M::State::Zero();
   if (z0.is_none()) return z;
-  require_numbers(z0, "z0");
-  const DArray a = DArray::ensure(z0);
+  const DArray a = numeric_array(z0, "z0");
   const int ns = mdl.active_states();
   if (!a || a.ndim() != 1 || a.shape(0) != ns)
     throw py::value_error("z0 must be None or an array of " + std::to_string(ns) + " states (nz)");
@@ -536,8 +532,7 @@ py::class_<M> bind_elements(py::module_& m, const char* py_name, const std::stri
            "    ``ddz_dz`` (..., nz, nz), ``ddz_dv`` (..., nz), ``dF_dz`` (..., nz), ``dF_dv`` (...).")
       .def("steady_state",
            [](const M& s, const py::object& v) {
-             require_numbers(v, "v");
-             const DArray va = DArray::ensure(v);
+             const DArray va = numeric_array(v, "v");
              if (!va) throw py::type_error("v: expected a number or an array of numbers");
              require_finite("v", va);
              const int ns = s.active_states();

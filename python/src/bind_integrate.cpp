@@ -92,13 +92,12 @@ Signal make_signal(const py::object& obj, const Grid& t, const char* name) {
     s.fn = obj;
     return s;
   }
-  fc::py_bind::require_numbers(obj, name);  // u=True or u="1" is no input
+  const auto a = fc::py_bind::numeric_array(obj, name);  // u=True or u="1" is no input
   if (py::isinstance<py::float_>(obj) || py::isinstance<py::int_>(obj)) {
     s.value = obj.cast<double>();
     if (!std::isfinite(s.value)) throw py::value_error(std::string(name) + " = " + fc::io::format_number(s.value) + ": must be finite");
     return s;
   }
-  auto a = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(obj);
   if (!a) throw py::type_error(std::string(name) + " must be a number, an array aligned with t, or a callable f(t, x)");
   if (a.ndim() == 0) {
     s.value = *a.data();
@@ -200,8 +199,7 @@ py::tuple run(const Plant& plant, const Request& r) {
   if constexpr (Plant::nx == Eigen::Dynamic) n = plant.n;
   State x0 = plant.initial_state();
   if (!r.x0.is_none()) {
-    fc::py_bind::require_numbers(r.x0, "x0");
-    auto a = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(r.x0);
+    const auto a = fc::py_bind::numeric_array(r.x0, "x0");
     if (!a || a.ndim() != 1 || a.shape(0) != n)
       throw py::value_error("x0 must be a 1-D array of " + std::to_string(n) + " states (the plant's nx)");
     for (int i = 0; i < n; ++i) x0(i) = a.data()[i];
@@ -426,8 +424,7 @@ void bind_integrate(py::module_& m) {
          const py::object& max_steps, const py::object& lmm, const py::object& jacobian, const py::object& init_step,
          const py::object& kernels, const py::object& jac_eval_frequency) {
         Request r;
-        fc::py_bind::require_numbers(t, "t");
-        auto ta = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(t);
+        const auto ta = fc::py_bind::numeric_array(t, "t");
         if (!ta || ta.ndim() != 1 || ta.shape(0) < 1) throw py::value_error("t must be a 1-D array of output times");
         r.t.assign(ta.data(), ta.data() + ta.shape(0));
         for (std::size_t k = 0; k < r.t.size(); ++k) {
@@ -513,12 +510,11 @@ void bind_integrate(py::module_& m) {
           throw py::value_error("rtol = " + fc::io::format_number(r.opt.rtol) + ": must be in [0, 1)");
         r.opt.method = lmm_s == "bdf" ? fc::CvodeMethod::bdf : fc::CvodeMethod::adams;
         r.opt.kernels = kernels_s == "eigen" ? fc::CvodeKernels::eigen : fc::CvodeKernels::sundials;
-        if (!atol.is_none()) fc::py_bind::require_numbers(atol, "atol");  // atol=True is no tolerance
         if (atol.is_none()) {
-        } else if (py::isinstance<py::float_>(atol) || py::isinstance<py::int_>(atol)) {
+        } else if (const auto aa = fc::py_bind::numeric_array(atol, "atol");  // atol=True is no tolerance
+                   py::isinstance<py::float_>(atol) || py::isinstance<py::int_>(atol)) {
           r.opt.atol = atol.cast<double>();
         } else {
-          auto aa = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(atol);
           if (!aa || aa.ndim() != 1 || aa.shape(0) == 0)
             throw py::value_error("atol must be a number or a 1-D array (one per state)");
           r.opt.atol_vec.assign(aa.data(), aa.data() + aa.shape(0));

@@ -36,8 +36,7 @@ int state_size(const Plant& p) {
 template <typename Plant>
 typename Plant::State to_state(const Plant& p, const py::object& x) {
   const int n = state_size(p);
-  fc::py_bind::require_numbers(x, "x");
-  auto a = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(x);
+  const auto a = fc::py_bind::numeric_array(x, "x");
   if (!a || a.ndim() != 1 || a.shape(0) != n)
     throw py::value_error("x must be a 1-D array of " + std::to_string(n) + " states");
   typename Plant::State s(n);

@@ -204,7 +204,10 @@ void bind_sim(py::module_& m) {
       py::arg("progress") = py::none(), py::arg("plant") = py::none());
   m.def(
       "_signal",
-      [](const std::string& section, py::array_t<double, py::array::c_style | py::array::forcecast> t) {
+      [](const std::string& section, const py::object& t_obj) {
+        // numbers only, any shape, read flat (numpy's cast reads None as nan, "2" as 2.0, True as 1.0)
+        const auto t = fc::py_bind::numeric_array(t_obj, "t");
+        if (!t) throw py::type_error("t: expected a number or an array of numbers");
         const fc::SignalSum sig = fc::make_signal(parse_json(section), "signal");
         py::array_t<double> v(t.size()), dv(t.size());
         const double* tp = t.data();
@@ -345,8 +348,7 @@ void bind_sim(py::module_& m) {
          double t1) {
         using DArray = py::array_t<double, py::array::c_style | py::array::forcecast>;
         const auto numbers = [](const py::object& x, const char* name) {
-          fc::py_bind::require_numbers(x, name);  // None, text and bools are no samples
-          return DArray::ensure(x);
+          return fc::py_bind::numeric_array(x, name);  // None, text and bools are no samples
         };
         const DArray t = numbers(t_obj, "t"), e = numbers(e_obj, "e"), u = numbers(u_obj, "u");
         const py::ssize_t n = t.size();

@@ -50,16 +50,12 @@ inline py::array_t<double, py::array::c_style | py::array::forcecast> numeric_ar
   return DArray::ensure(raw);
 }
 
-/// Refuses what numeric_array refuses; for the conversions that are the caller's own.
-inline void require_numbers(const py::handle& obj, const std::string& name) { (void)numeric_array(obj, name); }
-
 /// Applies fn(double) -> double to a Python float (returns a float) or to any array-like
 /// (returns a float64 array of the same shape). The GIL is released during the loop.
 template <typename Fn>
 py::object map_scalar(const py::object& x, Fn&& fn, const char* name = "x") {
-  require_numbers(x, name);
+  const auto in = numeric_array(x, name);
   if (py::isinstance<py::float_>(x) || py::isinstance<py::int_>(x)) return py::float_(fn(x.cast<double>()));
-  auto in = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(x);
   if (!in) throw py::type_error("expected a number or an array of numbers");
   if (in.ndim() == 0) return py::float_(fn(*in.data()));
   py::array_t<double> out(std::vector<py::ssize_t>(in.shape(), in.shape() + in.ndim()));

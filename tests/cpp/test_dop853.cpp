@@ -2,6 +2,7 @@
 // step, 7 for the dense output), the periodicity of the Arenstorf orbit, Hairer's stiffness test, and
 // the root finder on the dense output against the closed-form crossing times.
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -302,4 +303,36 @@ TEST_CASE("dop853 roots: none, and float") {
   }
   REQUIRE(found);
   CHECK(std::abs(roots.t() - 0.5f * static_cast<float>(kPi)) < 1e-4f);
+}
+
+TEST_CASE("dop853 roots: a crossing inside one long step, found with a maximum gap") {
+  // x' = 0: the error estimate is 0 and the steps grow to the whole interval, while the root
+  // function moves with t alone. (t - 2)^2 - 0.25 falls through 0 at t = 1.5 and rises at 2.5,
+  // inside a step from 0 to 10 whose ends both see it positive.
+  auto still = [](double, const V1&, V1& dx) noexcept { dx.setZero(); };
+  auto g = [](double t, const V1&, double* out) { out[0] = (t - 2.0) * (t - 2.0) - 0.25; };
+  for (const double gap : {std::numeric_limits<double>::infinity(), 0.1}) {
+    Dop853Options<double> o;
+    o.rtol = 1e-8;
+    o.guess_first_step = false;
+    o.first_step = 10.0;  // the one step from 0 to 10
+    Dop853<decltype(still), V1> s(still, 0.0, V1::Zero(), V1::Constant(1e-10), o);
+    Dop853Roots<V1, 1> roots(1);
+    roots.set_max_gap(gap);
+    roots.start(0.0, V1::Zero(), g);
+    bool found = false;
+    int steps_over_the_pair = 0;
+    while (!found && s.t() < 10.0) {
+      REQUIRE(s.step(10.0) == Dop853Status::ok);
+      if (s.t_old() < 1.5 && s.t() > 2.5) ++steps_over_the_pair;
+      found = roots.check(s, g);
+    }
+    REQUIRE(steps_over_the_pair == 1);  // one step spans both crossings: what this case is about
+    if (std::isinf(gap)) {
+      CHECK_FALSE(found);  // the step's ends alone miss the pair
+    } else {
+      REQUIRE(found);
+      CHECK(std::abs(roots.t() - 1.5) < 1e-12);
+    }
+  }
 }

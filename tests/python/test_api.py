@@ -73,7 +73,7 @@ def test_errors_are_python_exceptions_with_the_cli_messages():
         fc.run("pendulum", plant={"m": -1})
     with pytest.raises(ValueError, match="unknown scenario 'nope'"):
         fc.run("nope")
-    with pytest.raises(ValueError, match="integrator = 'euler': must be one of cvode, dop853, dopri5, rodas4, rk4"):
+    with pytest.raises(ValueError, match="integrator = 'euler': must be one of auto, cvode, dop853, dopri5, rodas4, rk4"):
         fc.run("pendulum", integrator="euler")
     with pytest.raises(ValueError, match="t_end = 0: must be > 0"):
         fc.run("pendulum", t_end=0)

@@ -95,7 +95,7 @@ def test_wrong_values_are_refused_naming_the_field(value, message):
 
 def test_rk4_has_no_tolerances_and_says_so():
     with pytest.raises(ValueError, match=r"^atol_states: rk4 takes fixed steps and has no tolerances \(the run's "
-                                         r"integrator: rk4\); use integrator = cvode, dop853, dopri5 or rodas4, or drop "
+                                         r"integrator: rk4\); use integrator = auto, cvode, dop853, dopri5 or rodas4, or drop "
                                          r"atol_states$"):
         fc.run("pendulum", t_end=1.0, atol_states={"x2": 1e-6})
 
@@ -155,5 +155,5 @@ def test_a_sweep_refuses_an_unknown_state_before_any_run(cli, tmp_path):
     # fc.sweep too, as it refuses every run option that no row could use
     with pytest.raises(ValueError, match=r"^atol_states.v: not a state of this plant; its states are x1, x2$"):
         fc.sweep("coulomb-mass", grid={"plant.m": [0.9, 1.1]}, t_end=1.0, atol_states={"v": 1e-6}, jobs=1)
-    with pytest.raises(ValueError, match=r"^integrator = 'rk5': must be one of cvode, dop853, dopri5, rodas4, rk4$"):
+    with pytest.raises(ValueError, match=r"^integrator = 'rk5': must be one of auto, cvode, dop853, dopri5, rodas4, rk4$"):
         fc.sweep("coulomb-mass", grid={"plant.m": [0.9, 1.1]}, t_end=1.0, integrator="rk5", jobs=1)

@@ -97,7 +97,7 @@ def test_band_events_spare_dop853_the_jumps(peer):
 
 @pytest.mark.parametrize("kwargs, message", [
     (dict(name=NAME, integrator="rk4"),
-     r"stick_slip = 'band-events': needs integrator = cvode, dop853, dopri5 or rodas4 \(root finding\), got 'rk4'"),
+     r"stick_slip = 'band-events': needs integrator = auto, cvode, dop853, dopri5 or rodas4 \(root finding\), got 'rk4'"),
     (dict(name=NAME, sample_time=0.01), r"stick_slip = 'band-events': needs a continuous controller"),
     (dict(name="induction-motor"), r"stick_slip = 'band-events': this scenario's friction has no stiction"),
 ])

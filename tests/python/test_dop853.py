@@ -112,7 +112,7 @@ def test_stick_slip_events_under_dop853_agree_with_cvode():
 def test_dop853_budget_and_unknown_integrator_messages():
     with pytest.raises(fc.SolverError, match=r"dop853: too much work at t = .*max_steps"):
         fc.run("coulomb-mass", integrator="dop853", max_steps=5)
-    with pytest.raises(ValueError, match=r"integrator = 'dopri': must be one of cvode, dop853, dopri5, rodas4, rk4"):
+    with pytest.raises(ValueError, match=r"integrator = 'dopri': must be one of auto, cvode, dop853, dopri5, rodas4, rk4"):
         fc.run("coulomb-mass", integrator="dopri")
 
 

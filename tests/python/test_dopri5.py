@@ -66,7 +66,7 @@ def test_dopri5_against_a_tight_run_and_dop853s_work(name, opts, error, rhs_rati
 
 def test_dopri5_is_refused_on_stiff_loops_with_the_time_and_the_way_out():
     with pytest.raises(fc.SolverError, match=r"^dopri5: the system became stiff at t = [0-9.e-]+ \(\|h lambda\| = "
-                                             r"[0-9.]+ > 3\.25 on 15 tested steps.*use integrator = cvode$"):
+                                             r"[0-9.]+ > 3\.25 on 15 tested steps.*use integrator = cvode or auto$"):
         fc.run("induction-motor", integrator="dopri5")
 
 

@@ -90,7 +90,8 @@ def test_limits_of_a_law_without_integrals_stay_as_written():
     assert np.array_equal(a.x1, b.x1)
 
 
-def test_a_sliding_motion_is_decided_again_when_the_mass_sticks():
+@pytest.mark.parametrize("integ", ["cvode", "dop853", "dopri5", "rodas4"])
+def test_a_sliding_motion_is_decided_again_when_the_mass_sticks(integ):
     # PID on a Coulomb mass that starts on u_min, sliding, and sticks at t = 1/3 (|u| <= 1 < Fs):
     # the stuck mass changes the field the sliding rests on. The reference: the same loop by
     # explicit Euler steps (conditional integration as written, the mass held once it stops),
@@ -98,7 +99,13 @@ def test_a_sliding_motion_is_decided_again_when_the_mass_sticks():
     plant = fc.CoulombMass(friction=fc.Coulomb(Fc=0.5, Fs=1.5), m=1.0, alpha=0.0, x10=0.8, x20=0.5)
     loop = fc.Loop(plant=plant, controller=fc.Pid(kp=1.0, ki=5.0, kd=1.0, u_min=-1.0, u_max=1.0),
                    reference=fc.Sines(amplitude=[0.3], omega=[1.0], phase=[math.pi / 2]))
-    tr = fc.simulate(loop, t_end=7.0, dt_out=1e-3, saturation="events", stick_slip="events", rtol=1e-10, atol=1e-12)
+    tr = fc.simulate(loop, t_end=7.0, dt_out=1e-3, saturation="events", stick_slip="events", rtol=1e-10, atol=1e-12,
+                     integrator=integ)
+    # stuck from t = 1/3 the state stands still, and a one-step method's steps grow to seconds: the
+    # second sliding phase lies inside one of them (docs/integrators.md, DOP853's root finding)
+    log = [(t, m) for t, m in tr.solver["saturation"]["log"] if t > 1.0]
+    assert [m for _, m in log] == ["sliding on u_min", "at u_min"], tr.solver["saturation"]["log"]
+    assert log[0][0] == pytest.approx(4.38, abs=5e-3) and log[1][0] == pytest.approx(5.50, abs=5e-3)
     x1, x2, z, h = 0.8, 0.5, 0.0, 2e-5
     ref = {}
     for k in range(int(round(7.0 / h)) + 1):
@@ -134,7 +141,8 @@ def test_stick_slip_breakaway_sees_the_limited_input():
 def test_pid_sliding_motion_is_too_much_work_for_the_switching_law():
     # The law as written: CVODE resolves switch after switch at t1 until its step budget runs out.
     with pytest.raises(fc.SolverError, match=r"CV_TOO_MUCH_WORK") as err:
-        fc.simulate(double_integrator(10.0), t_end=4.5, dt_out=1e-3, saturation="switch", rtol=1e-6, atol=1e-12)
+        fc.simulate(double_integrator(10.0), t_end=4.5, dt_out=1e-3, saturation="switch", rtol=1e-6, atol=1e-12,
+                    integrator="cvode")
     t = float(str(err.value).split("at t=")[1].split(":")[0])
     assert abs(t - T1) < 1e-4
     # the message names the likely cause and the remedy, on its one line
@@ -185,7 +193,7 @@ def test_events_with_exact_stick_slip(integ):
 
 
 @pytest.mark.parametrize("kw, message", [
-    (dict(integrator="rk4"), r"saturation = 'events': needs integrator = cvode, dop853, dopri5 or rodas4 \(root finding\), got 'rk4'"),
+    (dict(integrator="rk4"), r"saturation = 'events': needs integrator = auto, cvode, dop853, dopri5 or rodas4 \(root finding\), got 'rk4'"),
     (dict(sample_time=1e-3), r"saturation = 'events': needs a continuous controller \(sample_time = 0\), got 0.001"),
 ])
 def test_asked_events_that_cannot_apply_are_refused(kw, message):

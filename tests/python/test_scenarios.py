@@ -125,7 +125,7 @@ def test_describe_json_lists_every_parameter(cli):
         (["run", "pendulum", "--set", "plant.m=-1"], "plant.m = -1: must be > 0"),
         (["run", "pendulum", "--set", "plant.m=nan"], "plant.m = nan: must be finite"),
         (["run", "pendulum", "--set", "controller.delta1=1,7"], "controller.delta1[0] = 1: must be > delta2"),
-        (["run", "pendulum", "--integrator", "euler"], "integrator = 'euler': must be one of cvode, dop853, dopri5, rodas4, rk4"),
+        (["run", "pendulum", "--integrator", "euler"], "integrator = 'euler': must be one of auto, cvode, dop853, dopri5, rodas4, rk4"),
         (["run", "pendulum", "--rtol", "-1"], "rtol = -1: must be in [1e-14, 1)"),
         (["run", "pendulum", "--t-end", "-3"], "t_end = -3: must be > 0"),
         (["run", "pendulum", "--t-end", "0"], "t_end = 0: must be > 0"),

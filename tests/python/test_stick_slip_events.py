@@ -199,7 +199,7 @@ def test_the_chapter_run_with_events_keeps_the_claims():
 
 
 @pytest.mark.parametrize("kwargs, message", [
-    (dict(name="coulomb-mass", integrator="rk4"), "stick_slip = 'events': needs integrator = cvode"),
+    (dict(name="coulomb-mass", integrator="rk4"), "stick_slip = 'events': needs integrator = auto, cvode"),
     (dict(name="coulomb-mass", sample_time=0.01), "stick_slip = 'events': needs a continuous controller"),
     (dict(name="induction-motor"), "stick_slip = 'events': this scenario's friction has no stiction"),
 ])

@@ -12,7 +12,7 @@ import frictionctl as fc
 @pytest.mark.parametrize("preset,kw,msg", [
     # the pendulum preset runs RK4
     ("pendulum", dict(rtol=1e-8), r"^rtol: rk4 takes fixed steps and has no tolerances \(the run's integrator: rk4\); "
-                                  r"use integrator = cvode, dop853, dopri5 or rodas4, or drop rtol$"),
+                                  r"use integrator = auto, cvode, dop853, dopri5 or rodas4, or drop rtol$"),
     ("pendulum", dict(atol=1e-10), r"^atol: rk4 takes fixed steps and has no tolerances"),
     ("pendulum", dict(max_steps=10), r"^max_steps: rk4 takes fixed steps and has no step budget"),
     ("pendulum", dict(max_step=1e-3), r"^max_step: rk4 steps by dt .*set dt for the RK4 step"),
@@ -110,7 +110,7 @@ def test_a_sweep_refuses_before_any_row_runs():
     # the pendulum preset runs RK4: its rows would all be the same run
     (dict(grid={"options.rtol": [1e-6, 1e-7]}),
      r"^grid options.rtol: varies rtol, which this sweep's runs do not use: rk4 takes fixed steps and has no "
-     r"tolerances \(the run's integrator: rk4\); use integrator = cvode, dop853, dopri5 or rodas4, or drop options.rtol$"),
+     r"tolerances \(the run's integrator: rk4\); use integrator = auto, cvode, dop853, dopri5 or rodas4, or drop options.rtol$"),
     (dict(draws={"options.max_steps": "rel:0.1"}), r"^draw options.max_steps: varies max_steps, .*no step budget"),
     (dict(grid={"options.dt": [1e-4, 2e-4]}, integrator="cvode"),
      r"^grid options.dt: varies dt, .*integrator = cvode chooses its own steps"),
@@ -193,7 +193,7 @@ def test_integrate_uses_a_given_first_step(method):
 
 @pytest.mark.parametrize("kw,msg", [
     ({"options.rtol": 1e-7}, r"^options.rtol: rk4 takes fixed steps and has no tolerances \(the run's integrator: rk4\); "
-                             r"use integrator = cvode, dop853, dopri5 or rodas4, or drop options.rtol$"),
+                             r"use integrator = auto, cvode, dop853, dopri5 or rodas4, or drop options.rtol$"),
     ({"options": {"max_step": 0.1}}, r"^options.max_step: rk4 steps by dt"),
     ({"options.max_steps": 7}, r"^options.max_steps: rk4 takes fixed steps and has no step budget"),
     ({"options.rtol": 1e-7, "integrator": "cvode", "rtol": 1e-8},

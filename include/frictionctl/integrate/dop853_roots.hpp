@@ -10,6 +10,13 @@
 // reported is the upper end of the final bracket, where the crossing function is already <= 0;
 // resume() looks for the next crossing in the rest of the same step, for a caller that goes on.
 //
+// The ends of a step alone miss a function that falls and rises again within it. That happens
+// where the state hardly moves and the step grows long while a root function moves with time
+// (a stuck body whose applied force follows a reference signal: the state's error estimate is
+// 0 and the step reaches seconds). set_max_gap(T) checks the functions at least every T along
+// the step's interpolant as well, so that a crossing is found wherever the function stays on
+// its other side for longer than T (the loop runner sets T to the output spacing).
+//
 // Fixed-size buffers (MaxRoots functions): nothing is allocated, nothing is thrown here.
 #pragma once
 
@@ -29,6 +36,9 @@ class Dop853Roots {
   explicit Dop853Roots(int n) noexcept : n_(n < 0 ? 0 : (n > MaxRoots ? MaxRoots : n)) {}
 
   int size() const noexcept { return n_; }
+
+  /// Check the functions at least every `gap` along a step (> 0; inf, the default: the step's ends only).
+  void set_max_gap(Scalar gap) noexcept { max_gap_ = gap > Scalar(0) ? gap : std::numeric_limits<Scalar>::infinity(); }
 
   /// The functions' values at a (re)start (t, x): the reference of the next step.
   /// g(t, x, Scalar* out) writes size() values.
@@ -71,19 +81,51 @@ class Dop853Roots {
  private:
   static bool falls(Scalar before, Scalar after) noexcept { return before > Scalar(0) && !(after > Scalar(0)); }
 
+  bool any_falls(const std::array<Scalar, MaxRoots>& a, const std::array<Scalar, MaxRoots>& b) const noexcept {
+    for (int i = 0; i < n_; ++i)
+      if (falls(a[i], b[i])) return true;
+    return false;
+  }
+
   // The earliest crossing in [ta, ode.t()], the functions being ga0 at ta and end_ at the step's end.
   template <typename Ode, typename G>
   bool search(Ode& ode, G& g, Scalar ta, const std::array<Scalar, MaxRoots>& ga0) {
+    using std::ceil;
     const Scalar tb0 = ode.t();
+    Scalar tb = tb0;
+    std::array<Scalar, MaxRoots> ga = ga0, gb = end_, gm{};
+    // The first piece of [ta, tb0], at most max_gap_ long, whose ends show a crossing (x_, which
+    // reports a crossing's state, is the scratch state meanwhile).
+    const Scalar pieces = (tb0 - ta) / max_gap_;
     bool crossing = false;
-    for (int i = 0; i < n_; ++i) crossing = crossing || falls(ga0[i], end_[i]);
+    if (pieces > Scalar(1)) {
+      const long n = static_cast<long>(ceil(pieces));
+      const Scalar t_from = ta;
+      for (long k = 1; k <= n && !crossing; ++k) {
+        const Scalar tk = k == n ? tb0 : t_from + (tb0 - t_from) * (static_cast<Scalar>(k) / static_cast<Scalar>(n));
+        if (k == n) {
+          gm = end_;
+        } else {
+          ode.interpolate(tk, x_);
+          g(tk, x_, gm.data());
+        }
+        if (any_falls(ga, gm)) {
+          crossing = true;
+          tb = tk;
+          gb = gm;
+        } else {
+          ta = tk;
+          ga = gm;
+        }
+      }
+    } else {
+      crossing = any_falls(ga0, end_);
+    }
     if (!crossing) {
       lo_ = end_;
       return false;
     }
-    Scalar tb = tb0;
-    std::array<Scalar, MaxRoots> ga = ga0, gb = end_, gm{};
-    const Scalar ttol = Scalar(100) * std::numeric_limits<Scalar>::epsilon() * (std::abs(tb) + std::abs(tb - ode.t_old()));
+    const Scalar ttol = Scalar(100) * std::numeric_limits<Scalar>::epsilon() * (std::abs(tb0) + std::abs(tb0 - ode.t_old()));
     Scalar wa = Scalar(1), wb = Scalar(1);  // Illinois weights of the two ends' values
     int last_side = 0;                      // which end moved last: -1 the lower, +1 the upper
     State xm = ode.state();
@@ -128,6 +170,7 @@ class Dop853Roots {
   }
 
   int n_;
+  Scalar max_gap_ = std::numeric_limits<Scalar>::infinity();
   std::array<Scalar, MaxRoots> lo_{}, end_{}, at_{};
   std::array<bool, MaxRoots> found_{};
   Scalar t_ = 0;

@@ -20,7 +20,7 @@ namespace frictionctl {
 /// member is used as given or refused with a message; it is never replaced silently.
 struct RunOptions {
   std::optional<double> t_end;        ///< end time [s]
-  std::optional<std::string> integrator;  ///< "cvode", "dop853", "dopri5", "rodas4" or "rk4"
+  std::optional<std::string> integrator;  ///< "auto", "cvode", "dop853", "dopri5", "rodas4" or "rk4"
   std::optional<double> rtol;         ///< relative tolerance of the adaptive integrators
   std::optional<double> atol;         ///< absolute tolerance of the adaptive integrators (all components)
   /// Absolute tolerances of named plant states (the adaptive integrators), used as given in place of atol
@@ -87,6 +87,17 @@ class SolverFailure : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+/// Raised when DOP853's or DOPRI5's stiffness test fires (Hairer's: |h lambda| above the method's
+/// stability limit on 15 tested steps). A SolverFailure to anyone who asked for that method;
+/// integrator = auto catches it and runs the loop again under CVODE.
+class StiffnessDetected : public SolverFailure {
+ public:
+  StiffnessDetected(const std::string& what, double t_stiff, double h_lambda)
+      : SolverFailure(what), t(t_stiff), hlamb(h_lambda) {}
+  double t;      ///< where the test fired
+  double hlamb;  ///< the last |h lambda| it measured
+};
+
 class Scenario {
  public:
   virtual ~Scenario() = default;
@@ -127,7 +138,8 @@ std::vector<std::string> scenario_names();
 std::unique_ptr<Scenario> make_scenario(const std::string& name);
 
 /// Whether a run with `integrator` uses the run option `key`: rtol, atol, atol_states, max_step and
-/// max_steps only the adaptive ones (cvode, dop853, dopri5, rodas4), dt only rk4, kernels only cvode; the
+/// max_steps only the adaptive ones (auto, cvode, dop853, dopri5, rodas4), dt only rk4, kernels only cvode
+/// and auto (which runs CVODE where the loop is stiff); the
 /// other options every integrator.
 bool option_used_by(const std::string& key, const std::string& integrator);
 /// The run options that only some integrators use (those option_used_by can refuse).

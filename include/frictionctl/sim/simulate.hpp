@@ -592,6 +592,15 @@ inline Dop853Options<double> dop853_options(const RunSettings& opt) { return one
 inline Dopri5Options<double> dopri5_options(const RunSettings& opt) { return one_step_options<Dopri5Options<double>>(opt); }
 inline Rodas4Options<double> rodas4_options(const RunSettings& opt) { return one_step_options<Rodas4Options<double>>(opt); }
 
+/// A one-step method's failure as a SolverFailure, or as StiffnessDetected where its stiffness test
+/// fired (which integrator = auto answers with CVODE).
+template <typename Solver>
+[[noreturn]] void throw_one_step_failure(Dop853Status st, const Solver& ode, double t_next, long max_steps) {
+  const std::string what = dop853_failure(st, ode, t_next, max_steps, "integrator = cvode or auto");
+  if (st == Dop853Status::stiff) throw StiffnessDetected(what, ode.stiff_time(), ode.stiffness_estimate());
+  throw SolverFailure(what);
+}
+
 template <typename State>
 State dop853_atol(const std::vector<double>& a) {
   State v(static_cast<Eigen::Index>(a.size()));
@@ -674,8 +683,11 @@ struct SimSpec {
   RunControl* control = nullptr;         ///< progress and stop requests (optional)
 };
 
+namespace sim_detail {
+/// One run under the integrator opt names (not auto).
 template <typename Loop>
-RunResult simulate(const Loop& loop, const typename Loop::PlantState& x0, const RunSettings& opt, const SimSpec& spec) {
+RunResult simulate_with(const Loop& loop, const typename Loop::PlantState& x0, const RunSettings& opt,
+                        const SimSpec& spec) {
   using S = typename Loop::Scalar;
   static_assert(std::is_same_v<S, double>, "the simulator runs in double");
   using X = typename Loop::State;
@@ -928,6 +940,9 @@ RunResult simulate(const Loop& loop, const typename Loop::PlantState& x0, const 
         hybrid.band_edges = band_edges;
         hybrid.limit_roots = limit_events;
         Dop853Roots<X, 4> roots(hybrid.count());
+        // a mode that lasts longer than an output interval is found, however long the step that
+        // spans it (a stuck body's steps grow to seconds while its applied force follows r(t))
+        roots.set_max_gap(opt.dt_out);
         auto g = [&hybrid](double t, const X& x, double* out) { sim_detail::loop_root_values(hybrid, t, x, out); };
         roots.start(0.0, X0, g);
         auto next_stop = [&] { return ev < events.size() ? events[ev] : opt.t_end; };
@@ -953,7 +968,7 @@ RunResult simulate(const Loop& loop, const typename Loop::PlantState& x0, const 
           const double stop = next_stop();
           const Dop853Status st = ode.step(stop);
           if (st != Dop853Status::ok)
-            throw SolverFailure(dop853_failure(st, ode, out_time(k), opt.max_steps, "integrator = cvode"));
+            sim_detail::throw_one_step_failure(st, ode, out_time(k), opt.max_steps);
           // Every crossing in the step, earliest first, until one restarts the integrator.
           for (bool crossed = roots.check(ode, g);;) {
             const bool reached = ev < events.size() && !before(ode.t(), stop);
@@ -1184,7 +1199,7 @@ RunResult simulate(const Loop& loop, const typename Loop::PlantState& x0, const 
       d.reset_work();
       while (before(d.t(), tb)) {
         const Dop853Status st = d.step(t_break);
-        if (st != Dop853Status::ok) throw SolverFailure(dop853_failure(st, d, tb, opt.max_steps, "integrator = cvode"));
+        if (st != Dop853Status::ok) sim_detail::throw_one_step_failure(st, d, tb, opt.max_steps);
         if (before(d.t(), tb)) settle();
       }
       d.interpolate(std::min(tb, d.t()), x);
@@ -1323,6 +1338,59 @@ RunResult simulate(const Loop& loop, const typename Loop::PlantState& x0, const 
                  {"saturated_fraction", m.saturated_fraction}};
   res.solver = solver;
   res.options = options_to_json(opt);
+  res.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  return res;
+}
+}  // namespace sim_detail
+
+/// Runs the loop from plant state x0 with settings opt (from resolve_options) and returns its trace,
+/// metrics and solver record.
+///
+/// integrator = auto runs DOPRI5 with its stiffness test. Where the test fires, or DOPRI5 fails
+/// otherwise (its step budget, a state that is not finite), the whole run starts again from t = 0
+/// under a stiff method: CVODE for a continuous loop, RODAS for a sampled one (between samples the
+/// plant alone runs with its input held, and a one-step method carries its step across the samples
+/// where BDF restarts at order 1). A loop DOPRI5 finishes gets DOPRI5's trace, any other the stiff
+/// method's, each to the bit. The solver record says which ran and why (solver.integrator,
+/// solver.auto); the options record keeps "auto", so a rerun from them decides the same way.
+template <typename Loop>
+RunResult simulate(const Loop& loop, const typename Loop::PlantState& x0, const RunSettings& opt, const SimSpec& spec) {
+  if (opt.integrator != "auto") return sim_detail::simulate_with(loop, x0, opt, spec);
+  const auto wall0 = std::chrono::steady_clock::now();
+  RunSettings o = opt;
+  o.integrator = "dopri5";
+  RunResult res;
+  nlohmann::json record;
+  std::string why;  // why DOPRI5's run was not the result
+  try {
+    res = sim_detail::simulate_with(loop, x0, o, spec);
+    record = {{"ran", "dopri5"}, {"note", "integrator = auto: dopri5 ran to the end"}};
+  } catch (const StiffnessDetected& s) {
+    why = "dopri5 found the loop stiff at t = " + io::format_number(s.t) + " (|h lambda| = " +
+          io::format_number(s.hlamb) + ")";
+    record = {{"stiff_at", s.t}, {"h_lambda", s.hlamb}};
+  } catch (const SolverFailure& e) {
+    // dopri5's own advice names auto among the ways out; here auto is what runs next
+    std::string what = e.what();
+    const std::string hint = "integrator = cvode or auto";
+    for (auto at = what.find(hint); at != std::string::npos; at = what.find(hint, at))
+      what.replace(at, hint.size(), "integrator = cvode");
+    why = "dopri5 failed (" + what + ")";
+    record = {{"dopri5_failure", what}};
+  }
+  if (!why.empty()) {
+    record["dopri5_seconds"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+    o.integrator = opt.sample_time > 0.0 ? "rodas4" : "cvode";
+    try {
+      res = sim_detail::simulate_with(loop, x0, o, spec);
+    } catch (const SolverFailure& e) {
+      throw SolverFailure("integrator = auto (" + o.integrator + ", after " + why + "): " + e.what());
+    }
+    record["ran"] = o.integrator;
+    record["note"] = "integrator = auto: " + why + ", ran " + o.integrator + " from t = 0";
+  }
+  res.solver["auto"] = record;
+  res.options["integrator"] = "auto";
   res.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   return res;
 }
