@@ -466,7 +466,7 @@ void add_loop_options(CLI::App& r, ScenarioCommands& cmd, const char* what) {
                "Parameter override section.key=value (repeatable), e.g. controller.delta1=25,10 or friction.model=lugre")
       ->allow_extra_args(false);
   r.add_option("--config", cmd.config, "JSON file with parameters and options (a sidecar of an earlier run works)");
-  r.add_option("--integrator", a.integrator, "auto (dopri5, and the whole run again under cvode if dopri5 finds the loop stiff), cvode (BDF, stiff loops), dop853 (explicit order 8, non-stiff loops), dopri5 (explicit order 5, non-stiff loops with kinks), rodas4 (Rosenbrock order 4, stiff loops, sampled ones above all) or rk4 (fixed step)");
+  r.add_option("--integrator", a.integrator, "auto (dopri5, and where dopri5 finds the loop stiff or fails, the whole run again under cvode, or rodas4 for a sampled loop), cvode (BDF, stiff loops), dop853 (explicit order 8, non-stiff loops), dopri5 (explicit order 5, non-stiff loops with kinks), rodas4 (Rosenbrock order 4, stiff loops, sampled ones above all) or rk4 (fixed step)");
   r.add_option("--rtol", a.rtol, "Relative tolerance of auto, cvode, dop853, dopri5 and rodas4 (refused with rk4)");
   r.add_option("--atol", a.atol, "Absolute tolerance of auto, cvode, dop853, dopri5 and rodas4 (refused with rk4)");
   r.add_option("--atol-state", a.atol_states,
@@ -479,7 +479,7 @@ void add_loop_options(CLI::App& r, ScenarioCommands& cmd, const char* what) {
   r.add_option("--max-step", a.max_step, "Largest step [s] of auto, cvode, dop853, dopri5 and rodas4, > 0; inf = unlimited");
   r.add_option("--max-steps", a.max_steps, "Steps allowed per output interval (auto, cvode, dop853, dopri5, rodas4)");
   r.add_option("--kernels", a.kernels,
-               "CVODE vector and dense-LU code: eigen (default) or sundials (the linked library's own); cvode, and auto where it runs cvode");
+               "CVODE vector and dense-LU code: eigen (default) or sundials (the linked library's own); cvode, and auto on a continuous loop (where it runs cvode)");
   r.add_option("--stick-slip", a.stick_slip,
                "Stiction: band (Karnopp band, default), events (exact stick/slip by root finding) or band-events (the "
                "band's phases by root finding); the events need CVODE, DOP853, DOPRI5 or RODAS");

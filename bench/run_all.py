@@ -260,7 +260,9 @@ def bench_peers(repeat, lines, budget):
               "right-hand side alone, in a compiled loop of 10^6 calls: "
               + ", ".join(f"{k}{' (the plant alone)' if k in peers.SAMPLED else ''} {v:.0f} ns"
                           for k, v in rhs_ns.items())
-              + " a call (ours: the RHS cost column of the table above).", "",
+              + " a call (ours: the RHS cost column of the table above). The rows of `integrator = auto` count "
+              "the steps and right-hand sides of both its runs where DOPRI5's attempt was handed over "
+              "(`solver.auto.dopri5_steps`, `dopri5_rhs_evals`).", "",
               "| preset | solver | wall [s] | steps | RHS evals | wall / RHS eval [us] | wall / frictionctl | "
               "max deviation / scale |",
               "|---|---|---|---|---|---|---|---|"]
@@ -335,8 +337,11 @@ def bench_peers(repeat, lines, budget):
                 rows = len(res.x1)  # a shorter run (the sampled RK4 pair): on its rows, no wall ratio
                 dev = float(np.max(np.abs(res.x1 - ref.x1[:rows])) / scale)
                 ratio = f"{wall / ours_t:.2f}" if rows == len(ref.x1) else "-"
-                lines.append(f"| {name} | {label} | {wall:.4f} | {res.solver['steps']} | {res.solver['rhs_evals']} | "
-                             f"{wall / res.solver['rhs_evals'] * 1e6:.2f} | {ratio} | {dev:.1e} |")
+                tried = res.solver.get("auto", {})  # auto: DOPRI5's attempt counts too where it was handed over
+                steps = res.solver["steps"] + tried.get("dopri5_steps", 0)
+                evals = res.solver["rhs_evals"] + tried.get("dopri5_rhs_evals", 0)
+                lines.append(f"| {name} | {label} | {wall:.4f} | {steps} | {evals} | "
+                             f"{wall / evals * 1e6:.2f} | {ratio} | {dev:.1e} |")
                 rec.setdefault("variants", {})[label] = {"wall": wall, "dev": dev, "ran": res.solver["integrator"]}
                 if "CVODE" in label and "no max_step" in label:
                     rec["no_max_step"] = wall

@@ -85,7 +85,7 @@ std::string unused_option_reason(const std::string& key, const std::string& inte
   std::string why, fix;
   if (key == "kernels") {
     why = "CVODE's vector and dense-LU code; integrator = " + integrator + " does not use it";
-    fix = "use integrator = cvode or auto, or drop " + name;
+    fix = "use integrator = cvode (or auto, on a continuous loop), or drop " + name;
   } else if (integrator == "rk4") {
     why = key == "max_step" ? "rk4 steps by dt"
                             : "rk4 takes fixed steps and has no " +
@@ -237,6 +237,11 @@ RunSettings resolve_options(const RunOptions& request, const RunOptions& default
                                 num(r.sample_time) + "; a sampled law holds u for a whole sample");
 
   refuse_unused(request, r.integrator);
+  // auto runs CVODE only on a continuous loop (a sampled one gets RODAS where it is stiff)
+  if (r.integrator == "auto" && r.sample_time > 0.0 && request.kernels)
+    throw std::invalid_argument("kernels: CVODE's vector and dense-LU code; a sampled integrator = auto run uses dopri5 "
+                                "or rodas4, never cvode (the run's integrator: auto, sample_time = " +
+                                num(r.sample_time) + "); use integrator = cvode, or drop kernels");
 
   // Metrics window: what the user asked for must fit the run; a default that does not fit t_end
   // (e.g. a preset's window starting at its hand-over, in a shorter run) widens to the whole run,

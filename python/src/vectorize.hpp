@@ -19,8 +19,12 @@ namespace py = pybind11;
 inline py::array_t<double, py::array::c_style | py::array::forcecast> numeric_array(const py::handle& obj,
                                                                                   const std::string& name) {
   using DArray = py::array_t<double, py::array::c_style | py::array::forcecast>;
-  if (py::isinstance<py::float_>(obj) || (py::isinstance<py::int_>(obj) && !py::isinstance<py::bool_>(obj)))
-    return DArray::ensure(obj);
+  const auto beyond = [&] { return py::value_error(name + ": a number beyond the range of float64 (about 1.8e308)"); };
+  if (py::isinstance<py::float_>(obj) || (py::isinstance<py::int_>(obj) && !py::isinstance<py::bool_>(obj))) {
+    DArray out = DArray::ensure(obj);
+    if (!out) throw beyond();  // an int such as 10**400
+    return out;
+  }
   // a real number that is not a bool (no static handles: they would outlive the interpreter)
   const auto real = [](const py::handle& x) {
     if (py::isinstance<py::bool_>(x)) return false;
@@ -42,12 +46,17 @@ inline py::array_t<double, py::array::c_style | py::array::forcecast> numeric_ar
       ok = true;
       for (const py::handle x : raw.attr("ravel")()) ok = ok && real(x);
     }
-    if (!ok) got = "an array of dtype " + std::string(py::str(raw.dtype()));
+    if (!ok) {
+      got = raw.ndim() == 0 ? std::string(py::repr(obj)) : "an array of dtype " + std::string(py::str(raw.dtype()));
+      if (got.size() > 40) got = got.substr(0, 36) + " ...";
+    }
   } else {
     return DArray();
   }
   if (!got.empty()) throw py::type_error(name + ": expected a number or an array of numbers, got " + got);
-  return DArray::ensure(raw);
+  DArray out = DArray::ensure(raw);
+  if (!out) throw beyond();  // numbers all, so what float64 cannot hold is too large (10**400)
+  return out;
 }
 
 /// Applies fn(double) -> double to a Python float (returns a float) or to any array-like

@@ -48,6 +48,9 @@ def test_a_stiff_loop_gets_cvodes_run_to_the_bit_and_says_where_it_was_found_sti
     assert 0.0 < rec["stiff_at"] < 0.1
     assert rec["h_lambda"] > 3.25
     assert 0.0 < rec["dopri5_seconds"] < auto.meta["wall_seconds"]
+    # docs/integrators.md: at least 1014 DOPRI5 steps before the test can fire, 6 right-hand sides each
+    assert rec["dopri5_steps"] >= 1014 and rec["dopri5_rhs_evals"] >= 6 * rec["dopri5_steps"]
+    assert auto.solver["steps"] == cv.solver["steps"]  # the stiff method's alone
     assert rec["note"].startswith("integrator = auto: dopri5 found the loop stiff at t = ")
     assert rec["note"].endswith("), ran cvode from t = 0")
     # DOPRI5 asked alone refuses the loop at the instant the record names
@@ -58,11 +61,11 @@ def test_a_stiff_loop_gets_cvodes_run_to_the_bit_and_says_where_it_was_found_sti
 
 def test_a_stiff_friction_model_on_a_loop_that_was_not_stiff():
     # coulomb-mass with LuGre's bristles: the bristles' rate sigma0 |v| / g(v) grows with the
-    # speed, and DOPRI5's test fires well into the run (t = 50.3 when this was written)
+    # speed, and DOPRI5's test fires half-way through the run (docs/integrators.md; t = 50.3)
     kw = dict(friction={"model": "lugre"}, max_step=math.inf)
     auto = fc.run("coulomb-mass", integrator="auto", **kw)
     assert auto.solver["integrator"] == "cvode"
-    assert 10.0 < auto.solver["auto"]["stiff_at"] < 100.0
+    assert 45.0 < auto.solver["auto"]["stiff_at"] < 55.0
     _same(auto, fc.run("coulomb-mass", integrator="cvode", **kw))
     assert fc.run("coulomb-mass", integrator="auto", max_step=math.inf).solver["integrator"] == "dopri5"
 
@@ -79,14 +82,26 @@ def test_a_sampled_loop_runs_its_plant_under_dopri5_or_else_rodas():
     assert enc.solver["integrator"] == "rodas4" and enc.solver["auto"]["ran"] == "rodas4"
     assert enc.solver["auto"]["note"].endswith("), ran rodas4 from t = 0")
     assert 0.0 < enc.solver["auto"]["stiff_at"] < 5.0
+    # the test restarts with the plant's integrator at every sample: in the first second it has not
+    # fired, and the run is DOPRI5's (docs/integrators.md: the choice can depend on t_end)
+    assert fc.run("induction-motor-encoder", integrator="auto", t_end=1.0).solver["integrator"] == "dopri5"
 
 
-def test_kernels_are_an_option_of_auto_not_an_unused_one():
-    # auto runs CVODE where the loop is stiff: its kernels are not refused as unused
+def test_kernels_are_an_option_of_auto_on_a_continuous_loop_and_recorded():
+    # auto runs CVODE where a continuous loop is stiff: its kernels are not refused as unused
     a = fc.run("induction-motor", integrator="auto", kernels="sundials", t_end=2.0)
     b = fc.run("induction-motor", integrator="cvode", kernels="sundials", t_end=2.0)
     _same(a, b)
     assert a.options["kernels"] == "sundials"
+    # recorded where DOPRI5 ran too: the options are the ones asked for
+    d = fc.run("coulomb-mass", integrator="auto", kernels="sundials", max_step=math.inf, t_end=5.0)
+    assert d.solver["integrator"] == "dopri5" and d.options["kernels"] == "sundials"
+    assert d.options["integrator"] == "auto" and "dt" not in d.options
+    # a sampled auto run never runs CVODE: its kernels are refused, by name
+    with pytest.raises(ValueError, match=r"^kernels: CVODE's vector and dense-LU code; a sampled integrator = auto run "
+                                         r"uses dopri5 or rodas4, never cvode \(the run's integrator: auto, sample_time = "
+                                         r"0\.001\); use integrator = cvode, or drop kernels$"):
+        fc.run("induction-motor-encoder", integrator="auto", kernels="sundials", t_end=1.0)
 
 
 def test_a_dopri5_failure_that_is_not_stiffness_also_hands_the_run_to_cvode():
@@ -97,10 +112,10 @@ def test_a_dopri5_failure_that_is_not_stiffness_also_hands_the_run_to_cvode():
     _same(auto, fc.run("induction-motor", integrator="cvode", **kw))
     rec = auto.solver["auto"]
     assert rec["ran"] == "cvode" and "stiff_at" not in rec
-    # dopri5's advice, as it would read alone, less the way out auto has just taken
+    # dopri5's message, less its advice to try another integrator (auto is taking it)
     assert re.fullmatch(r"dopri5: too much work at t = \S+: 1000 steps \(max_steps\) did not reach the next output "
-                        r"at t = 0\.1 \(next step \S+\); raise max_steps, or use integrator = cvode if the "
-                        r"system is stiff", rec["dopri5_failure"])
+                        r"at t = 0\.1 \(next step \S+\); raise max_steps", rec["dopri5_failure"])
+    assert rec["dopri5_steps"] == 1000 and rec["dopri5_rhs_evals"] > 6000
     assert rec["note"] == f"integrator = auto: dopri5 failed ({rec['dopri5_failure']}), ran cvode from t = 0"
 
 

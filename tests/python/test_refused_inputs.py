@@ -451,6 +451,18 @@ def test_the_second_review_of_non_numbers():
         np.testing.assert_array_equal(m.force(v), ref)
     assert np.isfinite(m.force([10 ** 20, 0])).all()
     np.testing.assert_array_equal(fc.Step(t=1.0)(np.array([0, 2], dtype=object)), [0.0, 1.0])
+    # a single value that is no number is shown as itself; a number beyond float64 is a range error
+    for call, message in [(lambda: fc.Step(t=1.0)(1 + 2j), "t: expected a number or an array of numbers, got (1+2j)"),
+                          (lambda: m.force(object()), "v: expected a number or an array of numbers, got <object object at"),
+                          (lambda: fc.Step(t=1.0)({}), "t: expected a number or an array of numbers, got {}")]:
+        with pytest.raises(TypeError) as e:
+            call()
+        assert one_line(e).startswith(message)
+    for call, name in [(lambda: fc.Step(t=1.0)(10 ** 400), "t"), (lambda: m.force([10 ** 400, 0]), "v")]:
+        with pytest.raises(ValueError) as e:
+            call()
+        assert one_line(e) == f"{name}: a number beyond the range of float64 (about 1.8e308)"
+    assert m.force(Decimal("0.1")) == m.force(0.1)  # a Decimal scalar is a number, as in a list
 
 
 def test_loop_read_takes_a_file_name_that_is_not_utf8(tmp_path):

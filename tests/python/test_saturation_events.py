@@ -126,6 +126,17 @@ def test_a_sliding_motion_is_decided_again_when_the_mass_sticks(integ):
             i = int(np.argmin(np.abs(tr.t - t)))
             assert abs(tr.u_unsat[i] - uu) < 2e-3, (t, tr.u_unsat[i], uu)
     assert np.all(tr.u >= -1.0) and np.all(tr.x2[tr.t > 0.34] == 0.0)
+    # the root functions are checked every dt_out (or max_step) along a step, no more often: with
+    # rows 3.5 s apart CVODE and DOPRI5 step over the phase (DOP853's and RODAS's shorter steps
+    # happen to land in it), and max_step resolves it under each (docs/integrators.md, DOP853's
+    # root finding)
+    kw = dict(t_end=7.0, dt_out=3.5, saturation="events", stick_slip="events", rtol=1e-10, atol=1e-12, integrator=integ)
+    coarse = [m for t, m in fc.simulate(loop, **kw).solver["saturation"]["log"] if t > 1.0]
+    bounded = [(t, m) for t, m in fc.simulate(loop, max_step=0.01, **kw).solver["saturation"]["log"] if t > 1.0]
+    if integ in ("cvode", "dopri5"):
+        assert coarse == []
+    assert [m for _, m in bounded] == ["sliding on u_min", "at u_min"]
+    assert bounded[0][0] == pytest.approx(4.38, abs=5e-3) and bounded[1][0] == pytest.approx(5.50, abs=5e-3)
 
 
 def test_stick_slip_breakaway_sees_the_limited_input():

@@ -99,9 +99,10 @@ class Dop853Roots {
     const Scalar pieces = (tb0 - ta) / max_gap_;
     bool crossing = false;
     if (pieces > Scalar(1)) {
-      const long n = static_cast<long>(ceil(pieces));
+      // (at most 2^62 pieces: a count a long long holds, for float too)
+      const long long n = pieces < Scalar(4.6e18) ? static_cast<long long>(ceil(pieces)) : (1LL << 62);
       const Scalar t_from = ta;
-      for (long k = 1; k <= n && !crossing; ++k) {
+      for (long long k = 1; k <= n && !crossing; ++k) {
         const Scalar tk = k == n ? tb0 : t_from + (tb0 - t_from) * (static_cast<Scalar>(k) / static_cast<Scalar>(n));
         if (k == n) {
           gm = end_;

@@ -205,6 +205,10 @@ struct PlantRunner {
     using Loop = DynLoop<Plant>;
     RhsRecorder<Loop> rec(make_loop(desc));
     opt.sample_time = 0.0;
+    if (opt.integrator == "auto") {  // the calls of the integrator auto settles on, not of its attempt
+      const auto loop = make_loop(desc);
+      opt.integrator = simulate(loop, loop.plant().initial_state(), opt, spec(loop.plant())).solver.at("integrator");
+    }
     try {
       simulate(rec, rec.plant().initial_state(), opt, spec(rec.plant()));
     } catch (const SolverFailure&) {

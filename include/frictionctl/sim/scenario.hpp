@@ -87,13 +87,23 @@ class SolverFailure : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+/// Raised when a one-step method (DOP853, DOPRI5, RODAS) fails in a loop run: a SolverFailure
+/// that also carries the work done until then (integrator = auto records it for DOPRI5's attempt).
+class OneStepFailure : public SolverFailure {
+ public:
+  OneStepFailure(const std::string& what, long steps_done, long rhs_done)
+      : SolverFailure(what), steps(steps_done), rhs_evals(rhs_done) {}
+  long steps;      ///< attempted steps until the failure
+  long rhs_evals;  ///< right-hand sides until the failure
+};
+
 /// Raised when DOP853's or DOPRI5's stiffness test fires (Hairer's: |h lambda| above the method's
 /// stability limit on 15 tested steps). A SolverFailure to anyone who asked for that method;
-/// integrator = auto catches it and runs the loop again under CVODE.
-class StiffnessDetected : public SolverFailure {
+/// integrator = auto catches it and runs the loop again under a stiff method.
+class StiffnessDetected : public OneStepFailure {
  public:
-  StiffnessDetected(const std::string& what, double t_stiff, double h_lambda)
-      : SolverFailure(what), t(t_stiff), hlamb(h_lambda) {}
+  StiffnessDetected(const std::string& what, long steps_done, long rhs_done, double t_stiff, double h_lambda)
+      : OneStepFailure(what, steps_done, rhs_done), t(t_stiff), hlamb(h_lambda) {}
   double t;      ///< where the test fired
   double hlamb;  ///< the last |h lambda| it measured
 };

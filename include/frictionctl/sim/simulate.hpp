@@ -597,8 +597,10 @@ inline Rodas4Options<double> rodas4_options(const RunSettings& opt) { return one
 template <typename Solver>
 [[noreturn]] void throw_one_step_failure(Dop853Status st, const Solver& ode, double t_next, long max_steps) {
   const std::string what = dop853_failure(st, ode, t_next, max_steps, "integrator = cvode or auto");
-  if (st == Dop853Status::stiff) throw StiffnessDetected(what, ode.stiff_time(), ode.stiffness_estimate());
-  throw SolverFailure(what);
+  const auto& done = ode.stats();
+  if (st == Dop853Status::stiff)
+    throw StiffnessDetected(what, done.steps, done.rhs_evals, ode.stiff_time(), ode.stiffness_estimate());
+  throw OneStepFailure(what, done.steps, done.rhs_evals);
 }
 
 template <typename State>
@@ -940,9 +942,10 @@ RunResult simulate_with(const Loop& loop, const typename Loop::PlantState& x0, c
         hybrid.band_edges = band_edges;
         hybrid.limit_roots = limit_events;
         Dop853Roots<X, 4> roots(hybrid.count());
-        // a mode that lasts longer than an output interval is found, however long the step that
-        // spans it (a stuck body's steps grow to seconds while its applied force follows r(t))
-        roots.set_max_gap(opt.dt_out);
+        // a mode that lasts longer than an output interval (or max_step, if shorter) is found,
+        // however long the step that spans it (a stuck body's steps grow to seconds while its
+        // applied force follows r(t))
+        roots.set_max_gap(std::min(opt.dt_out, opt.max_step));
         auto g = [&hybrid](double t, const X& x, double* out) { sim_detail::loop_root_values(hybrid, t, x, out); };
         roots.start(0.0, X0, g);
         auto next_stop = [&] { return ev < events.size() ? events[ev] : opt.t_end; };
@@ -1352,7 +1355,8 @@ RunResult simulate_with(const Loop& loop, const typename Loop::PlantState& x0, c
 /// plant alone runs with its input held, and a one-step method carries its step across the samples
 /// where BDF restarts at order 1). A loop DOPRI5 finishes gets DOPRI5's trace, any other the stiff
 /// method's, each to the bit. The solver record says which ran and why (solver.integrator,
-/// solver.auto); the options record keeps "auto", so a rerun from them decides the same way.
+/// solver.auto, with the attempt's work); the options record is the one asked for, "auto"
+/// included, so a rerun from it decides the same way.
 template <typename Loop>
 RunResult simulate(const Loop& loop, const typename Loop::PlantState& x0, const RunSettings& opt, const SimSpec& spec) {
   if (opt.integrator != "auto") return sim_detail::simulate_with(loop, x0, opt, spec);
@@ -1362,6 +1366,10 @@ RunResult simulate(const Loop& loop, const typename Loop::PlantState& x0, const 
   RunResult res;
   nlohmann::json record;
   std::string why;  // why DOPRI5's run was not the result
+  auto work = [&record](const OneStepFailure& e) {
+    record["dopri5_steps"] = e.steps;
+    record["dopri5_rhs_evals"] = e.rhs_evals;
+  };
   try {
     res = sim_detail::simulate_with(loop, x0, o, spec);
     record = {{"ran", "dopri5"}, {"note", "integrator = auto: dopri5 ran to the end"}};
@@ -1369,14 +1377,16 @@ RunResult simulate(const Loop& loop, const typename Loop::PlantState& x0, const 
     why = "dopri5 found the loop stiff at t = " + io::format_number(s.t) + " (|h lambda| = " +
           io::format_number(s.hlamb) + ")";
     record = {{"stiff_at", s.t}, {"h_lambda", s.hlamb}};
+    work(s);
   } catch (const SolverFailure& e) {
-    // dopri5's own advice names auto among the ways out; here auto is what runs next
+    // dopri5's advice to try another integrator: auto is taking it
     std::string what = e.what();
-    const std::string hint = "integrator = cvode or auto";
-    for (auto at = what.find(hint); at != std::string::npos; at = what.find(hint, at))
-      what.replace(at, hint.size(), "integrator = cvode");
+    for (const std::string advice : {", or use integrator = cvode or auto if the system is stiff",
+                                     "; use integrator = cvode or auto"})
+      for (auto at = what.find(advice); at != std::string::npos; at = what.find(advice, at)) what.erase(at, advice.size());
     why = "dopri5 failed (" + what + ")";
     record = {{"dopri5_failure", what}};
+    if (const auto* one = dynamic_cast<const OneStepFailure*>(&e)) work(*one);
   }
   if (!why.empty()) {
     record["dopri5_seconds"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
@@ -1390,7 +1400,7 @@ RunResult simulate(const Loop& loop, const typename Loop::PlantState& x0, const 
     record["note"] = "integrator = auto: " + why + ", ran " + o.integrator + " from t = 0";
   }
   res.solver["auto"] = record;
-  res.options["integrator"] = "auto";
+  res.options = options_to_json(opt);  // as asked: auto, and kernels, which DOPRI5 does not use
   res.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   return res;
 }
