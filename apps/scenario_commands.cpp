@@ -180,8 +180,10 @@ RunOptions apply_config(const nlohmann::json& cfg, Scenario& s, std::vector<std:
     // (rtol of an RK4 run): they had no effect on that run, and asking for them now would be refused.
     if (options.is_object() && options.contains("integrator") && options["integrator"].is_string()) {
       const std::string integ = options["integrator"].get<std::string>();
+      const bool sampled = options.contains("sample_time") && options["sample_time"].is_number() &&
+                           options["sample_time"].get<double>() > 0.0;
       for (const auto& k : integrator_option_keys())
-        if (!option_used_by(k, integ)) options.erase(k);
+        if (!option_used_by(k, integ, sampled)) options.erase(k);
     }
   } else {
     for (auto it = cfg.begin(); it != cfg.end(); ++it) {
@@ -339,7 +341,7 @@ int run_sweep_command(const ScenarioCommands& cmd, Scenario& s) {
     s.validate();
     const RunSettings resolved = resolve_options(opt, s);
     (void)atol_state_indices(resolved.atol_states, s.state_names());
-    check_option_overrides(overridden, opt, resolved.integrator);
+    check_option_overrides(overridden, opt, resolved);
     desc = loop_description(s);
     for (const auto& g : cmd.grids) {
       const auto [k, v] = key_value(g, "--grid", "key=spec");
@@ -577,7 +579,7 @@ int run_scenario_command(const ScenarioCommands& cmd) {
   try {
     s->validate();
     resolved = resolve_options(opt, *s);
-    check_option_overrides(overridden, opt, resolved.integrator);
+    check_option_overrides(overridden, opt, resolved);
   } catch (const std::invalid_argument& e) {
     throw InputError(e.what());
   }

@@ -932,22 +932,76 @@ def bench_precision(repeat, lines):
         rows.append((rtol, {k: res[k][0] for k in res}, err))
     peer = [(r[2]["lsoda"], r[1]["lsoda"]) for r in rows if math.isfinite(r[2]["lsoda"])]
 
-    def peer_wall_at(e):
-        for (e0, w0), (e1, w1) in zip(peer, peer[1:]):
-            if min(e0, e1) <= e <= max(e0, e1) and e0 != e1:
-                f = (math.log(e) - math.log(e0)) / (math.log(e1) - math.log(e0))
-                return math.exp(math.log(w0) + f * (math.log(w1) - math.log(w0)))
-        return None
-
     for rtol, w, e in rows:
         ratios = []
         for k in ("ours", "x2"):
-            pw = peer_wall_at(e[k])
+            pw = _wall_at(peer, e[k])
             ratios.append(f"{pw / w[k]:.2f}x" if pw else "")
         lines.append(f"| {rtol:g} | {w['ours']:.4f} | {e['ours']:.1e} | {w['x2']:.4f} | {e['x2']:.1e} | "
                      f"{w['lsoda']:.4f} | {e['lsoda']:.1e} | {', '.join(r or '-' for r in ratios)} |")
         print(lines[-1], flush=True)
     lines.append("")
+    bench_precision_non_stiff(repeat, lines, nb)
+
+
+def _wall_at(curve, e):
+    """The wall time at error e on a work-error curve [(error, wall), ...], interpolated log-log
+    between the two points that bracket e; None outside the curve."""
+    for (e0, w0), (e1, w1) in zip(curve, curve[1:]):
+        if min(e0, e1) <= e <= max(e0, e1) and e0 != e1:
+            f = (math.log(e) - math.log(e0)) / (math.log(e1) - math.log(e0))
+            return math.exp(math.log(w0) + f * (math.log(w1) - math.log(w0)))
+    return None
+
+
+def bench_precision_non_stiff(repeat, lines, nb):
+    """Issue #17 on coulomb-mass and maglev at equal error: integrator = auto (which runs DOPRI5 there)
+    against the numba peer under numbalsoda's DOP853, both without max_step, over a range of
+    tolerances, errors against a reference nobody here chose the method of (DOP853 at rtol 1e-12)."""
+    lines += ["### Work against error: the non-stiff presets under integrator = auto (issue #17)", "",
+              "coulomb-mass and maglev at rtol 1e-5 ... 1e-8, atol = the preset's atol x rtol / 1e-6, no max_step: "
+              "frictionctl under `integrator = auto` (DOPRI5 ran on every row: its `solver.integrator`), frictionctl "
+              "under DOP853, and the numba peer under numbalsoda's DOP853. Error: max |x1 - x1_ref| on the output "
+              "grid over the preset's scale (as in the peers table), against frictionctl's DOP853 at rtol 1e-12, "
+              "atol 1e-14 (the peer's DOP853 at those tolerances: its distance from that reference in the heading "
+              f"of each preset). Wall times: medians of at least {repeat} alternating rounds. The last column: "
+              "the peer's wall time at the error of our auto row, interpolated log-log between the two peer rows "
+              "that bracket it (blank outside their range), over ours.", ""]
+    for name in NON_STIFF:
+        P = peers.params_of(fc.describe(name))
+        atol0 = float(fc.describe(name)["run_defaults"]["atol"])
+        ref = fc.run(name, integrator="dop853", rtol=1e-12, atol=1e-14, max_step=math.inf)
+        t = np.asarray(ref.t)
+        scale, scale_txt = peers.output_scale(name, P, ref.x1)
+        Yr, ok_r, msg_r, _ = peers.run_numba(name, P, t, 1e-12, 1e-14, method="dop853", nb=nb, mxstep=10**7)
+        ref_check = f"{float(np.max(np.abs(Yr[:, 0] - ref.x1))) / scale:.1e} from the reference" if ok_r else msg_r
+        dp5 = fc.run(name, integrator="dopri5", rtol=1e-11, atol=1e-13, max_step=math.inf)
+        dp5_check = float(np.max(np.abs(dp5.x1 - ref.x1))) / scale
+        lines += [f"{name} (scale: {scale_txt}; the peer at rtol 1e-12: {ref_check}; frictionctl's DOPRI5 at "
+                  f"rtol 1e-11: {dp5_check:.1e} from the reference)", "",
+                  "| rtol | frictionctl auto [s] | ran | error | frictionctl DOP853 [s] | error | "
+                  "numbalsoda DOP853 [s] | error | DOP853 peer at our auto row's error / ours |",
+                  "|---|---|---|---|---|---|---|---|---|"]
+        rows = []
+        for rtol in (1e-5, 1e-6, 1e-7, 1e-8):
+            atol = atol0 * rtol / 1e-6
+            kw = dict(rtol=rtol, atol=atol, max_step=math.inf)
+            res = _alternate([("auto", lambda: fc.run(name, integrator="auto", **kw)),
+                              ("dop853", lambda: fc.run(name, integrator="dop853", **kw)),
+                              ("peer", lambda: peers.run_numba(name, P, t, rtol, atol, method="dop853", nb=nb))],
+                             repeat)
+            err = {k: float(np.max(np.abs(res[k][1].x1 - ref.x1))) / scale for k in ("auto", "dop853")}
+            Y, ok, msg, _ = res["peer"][1]
+            err["peer"] = float(np.max(np.abs(Y[:, 0] - ref.x1))) / scale if ok else math.nan
+            rows.append((rtol, {k: res[k][0] for k in res}, err, res["auto"][1].solver["integrator"]))
+        curve = [(r[2]["peer"], r[1]["peer"]) for r in rows if math.isfinite(r[2]["peer"])]
+        for rtol, w, e, ran in rows:
+            pw = _wall_at(curve, e["auto"])
+            ratio = f"{pw / w['auto']:.2f}x" if pw else "-"
+            lines.append(f"| {rtol:g} | {w['auto']:.4f} | {ran} | {e['auto']:.1e} | {w['dop853']:.4f} | "
+                         f"{e['dop853']:.1e} | {w['peer']:.4f} | {e['peer']:.1e} | {ratio} |")
+            print(lines[-1], flush=True)
+        lines.append("")
 
 
 SECTIONS = ("scenarios", "peers", "step", "loop-rhs", "chained", "memory", "sweep", "precision")

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iterator>
 #include <limits>
 #include <stdexcept>
 
@@ -69,34 +70,61 @@ const std::vector<std::string>& integrator_option_keys() {
   return keys;
 }
 
-bool option_used_by(const std::string& key, const std::string& integrator) {
+namespace {
+constexpr const char* kAdaptiveIntegrators[] = {"auto", "cvode", "dop853", "dopri5", "rodas4"};
+}  // namespace
+
+const std::string& adaptive_integrators_text() {
+  static const std::string text = [] {
+    std::string t;
+    const std::size_t n = std::size(kAdaptiveIntegrators);
+    for (std::size_t i = 0; i < n; ++i) t += (i == 0 ? "" : i + 1 == n ? " or " : ", ") + std::string(kAdaptiveIntegrators[i]);
+    return t;
+  }();
+  return text;
+}
+
+namespace {
+bool known_integrator(const std::string& name) {
+  return name == "rk4" || std::find(std::begin(kAdaptiveIntegrators), std::end(kAdaptiveIntegrators), name) !=
+                              std::end(kAdaptiveIntegrators);
+}
+}  // namespace
+
+bool option_used_by(const std::string& key, const std::string& integrator, bool sampled) {
   for (const auto& o : kIntegratorOptions) {
     if (key != o.key) continue;
     switch (o.users) {
       case Users::adaptive: return integrator != "rk4";
       case Users::rk4: return integrator == "rk4";
-      case Users::cvode: return integrator == "cvode" || integrator == "auto";  // auto: CVODE where stiff
+      // auto runs CVODE where a continuous loop is stiff; a sampled one gets RODAS there
+      case Users::cvode: return integrator == "cvode" || (integrator == "auto" && !sampled);
     }
   }
   return true;
 }
 
-std::string unused_option_reason(const std::string& key, const std::string& integrator, const std::string& name) {
+std::string unused_option_reason(const std::string& key, const std::string& integrator, bool sampled,
+                                 const std::string& name) {
   std::string why, fix;
+  const std::string adaptive = "use integrator = " + adaptive_integrators_text();
   if (key == "kernels") {
-    why = "CVODE's vector and dense-LU code; integrator = " + integrator + " does not use it";
-    fix = "use integrator = cvode (or auto, on a continuous loop), or drop " + name;
+    why = integrator == "auto" && sampled
+              ? "CVODE's vector and dense-LU code; a sampled integrator = auto run uses dopri5 or rodas4, never cvode"
+              : "CVODE's vector and dense-LU code; integrator = " + integrator + " does not use it";
+    fix = integrator == "auto" && sampled ? "use integrator = cvode, or drop " + name
+                                          : "use integrator = cvode (or auto, on a continuous loop), or drop " + name;
   } else if (integrator == "rk4") {
     why = key == "max_step" ? "rk4 steps by dt"
                             : "rk4 takes fixed steps and has no " +
                                   std::string(key == "max_steps" ? "step budget" : "tolerances");
-    fix = key == "max_step" ? "set dt for the RK4 step, or use integrator = auto, cvode, dop853, dopri5 or rodas4"
-                            : "use integrator = auto, cvode, dop853, dopri5 or rodas4, or drop " + name;
+    fix = key == "max_step" ? "set dt for the RK4 step, or " + adaptive : adaptive + ", or drop " + name;
   } else {  // dt
     why = "the RK4 step; integrator = " + integrator + " chooses its own steps";
     fix = "use integrator = rk4, or max_step to bound the steps, or drop " + name;
   }
-  return why + " (the run's integrator: " + integrator + "); " + fix;
+  const bool sampled_auto = key == "kernels" && integrator == "auto" && sampled;  // where sampled decides
+  return why + " (the run's integrator: " + integrator + (sampled_auto ? ", sampled" : "") + "); " + fix;
 }
 
 std::pair<std::string, std::string> option_of_key(const std::string& key) {
@@ -122,12 +150,13 @@ std::string option_value_text(const nlohmann::json& v) {
 }
 
 void check_option_overrides(const std::vector<std::string>& keys, const RunOptions& request,
-                            const std::string& integrator) {
+                            const RunSettings& resolved) {
+  const bool sampled = resolved.sample_time > 0.0;
   for (const auto& key : keys) {
     const auto [option, sub] = option_of_key(key);
     if (option.empty()) continue;
-    if (!option_used_by(option, integrator))
-      throw std::invalid_argument(key + ": " + unused_option_reason(option, integrator, key));
+    if (!option_used_by(option, resolved.integrator, sampled))
+      throw std::invalid_argument(key + ": " + unused_option_reason(option, resolved.integrator, sampled, key));
     const nlohmann::json v = requested_value(request, option, sub);
     if (!v.is_null())
       throw std::invalid_argument(key + ": the run option " + option + (sub.empty() ? "" : "." + sub) + " = " +
@@ -137,11 +166,12 @@ void check_option_overrides(const std::vector<std::string>& keys, const RunOptio
 
 namespace {
 /// Refuses an option asked for (set in the request) that the run's integrator would not use.
-void refuse_unused(const RunOptions& request, const std::string& integrator) {
+void refuse_unused(const RunOptions& request, const RunSettings& resolved) {
   const nlohmann::json asked = options_to_json(request);
+  const bool sampled = resolved.sample_time > 0.0;
   for (const auto& key : integrator_option_keys())
-    if (asked.contains(key) && !asked[key].empty() && !option_used_by(key, integrator))  // {} asks nothing
-      throw std::invalid_argument(key + ": " + unused_option_reason(key, integrator, key));
+    if (asked.contains(key) && !asked[key].empty() && !option_used_by(key, resolved.integrator, sampled))  // {} asks nothing
+      throw std::invalid_argument(key + ": " + unused_option_reason(key, resolved.integrator, sampled, key));
 }
 }  // namespace
 
@@ -173,10 +203,11 @@ RunSettings resolve_options(const RunOptions& request, const RunOptions& default
 
   require_range(std::isfinite(r.t_end) && r.t_end > 0.0, "t_end", r.t_end, "> 0");
   require_range(r.t_end <= 1e7, "t_end", r.t_end, "in (0, 1e7]");
-  if (r.integrator != "auto" && r.integrator != "cvode" && r.integrator != "rk4" && r.integrator != "dop853" &&
-      r.integrator != "dopri5" && r.integrator != "rodas4")
-    throw std::invalid_argument("integrator = '" + r.integrator +
-                                "': must be one of auto, cvode, dop853, dopri5, rodas4, rk4");
+  if (!known_integrator(r.integrator)) {
+    std::string names;
+    for (const char* n : kAdaptiveIntegrators) names += std::string(n) + ", ";
+    throw std::invalid_argument("integrator = '" + r.integrator + "': must be one of " + names + "rk4");
+  }
   require_range(std::isfinite(r.rtol) && r.rtol >= 1e-14 && r.rtol < 1.0, "rtol", r.rtol, "in [1e-14, 1)");
   require_range(std::isfinite(r.atol) && r.atol > 0.0, "atol", r.atol, "> 0");
   require_range(r.atol < 1.0, "atol", r.atol, "in (0, 1)");
@@ -215,7 +246,7 @@ RunSettings resolve_options(const RunOptions& request, const RunOptions& default
     throw std::invalid_argument("stick_slip = '" + r.stick_slip + "': must be one of band, events, band-events");
   if (r.stick_slip != "band" && r.integrator == "rk4")
     throw std::invalid_argument("stick_slip = '" + r.stick_slip +
-                                "': needs integrator = auto, cvode, dop853, dopri5 or rodas4 (root finding), got 'rk4'");
+                                "': needs integrator = " + adaptive_integrators_text() + " (root finding), got 'rk4'");
   if (r.stick_slip != "band" && r.sample_time > 0.0)
     throw std::invalid_argument("stick_slip = '" + r.stick_slip +
                                 "': needs a continuous controller (sample_time = 0), got " + num(r.sample_time));
@@ -231,17 +262,12 @@ RunSettings resolve_options(const RunOptions& request, const RunOptions& default
   }
   if (r.saturation == "events" && r.integrator == "rk4")
     throw std::invalid_argument(
-        "saturation = 'events': needs integrator = auto, cvode, dop853, dopri5 or rodas4 (root finding), got 'rk4'");
+        "saturation = 'events': needs integrator = " + adaptive_integrators_text() + " (root finding), got 'rk4'");
   if (r.saturation == "events" && r.sample_time > 0.0)
     throw std::invalid_argument("saturation = 'events': needs a continuous controller (sample_time = 0), got " +
                                 num(r.sample_time) + "; a sampled law holds u for a whole sample");
 
-  refuse_unused(request, r.integrator);
-  // auto runs CVODE only on a continuous loop (a sampled one gets RODAS where it is stiff)
-  if (r.integrator == "auto" && r.sample_time > 0.0 && request.kernels)
-    throw std::invalid_argument("kernels: CVODE's vector and dense-LU code; a sampled integrator = auto run uses dopri5 "
-                                "or rodas4, never cvode (the run's integrator: auto, sample_time = " +
-                                num(r.sample_time) + "); use integrator = cvode, or drop kernels");
+  refuse_unused(request, r);
 
   // Metrics window: what the user asked for must fit the run; a default that does not fit t_end
   // (e.g. a preset's window starting at its hand-over, in a shorter run) widens to the whole run,
@@ -293,7 +319,7 @@ nlohmann::json options_to_json(const RunSettings& o) {
                       {"saturation", o.saturation}, {"window", {o.window_t0, o.window_t1}}};
   if (!o.atol_states.empty()) j["atol_states"] = o.atol_states;
   for (const auto& k : integrator_option_keys())
-    if (!option_used_by(k, o.integrator)) j.erase(k);
+    if (!option_used_by(k, o.integrator, o.sample_time > 0.0)) j.erase(k);
   if (!o.window_note.empty()) j["window_note"] = o.window_note;
   if (!o.saturation_note.empty()) j["saturation_note"] = o.saturation_note;
   return j;

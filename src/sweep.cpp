@@ -155,13 +155,15 @@ std::vector<SweepRow> expand_sweep(const nlohmann::json& base_description, const
 }
 
 void check_varied_options(const Scenario& base, const SweepSpec& spec, const RunOptions& options) {
-  const std::string integrator = resolve_options(options, base).integrator;
+  const RunSettings resolved = resolve_options(options, base);
+  const std::string& integrator = resolved.integrator;
+  const bool sampled = resolved.sample_time > 0.0;
   auto check = [&](const std::string& what, const std::string& key) {
     const auto [option, sub] = option_of_key(key);
     if (option.empty()) return;
-    if (!option_used_by(option, integrator))
+    if (!option_used_by(option, integrator, sampled))
       fail(what + " " + key + ": varies " + option + ", which this sweep's runs do not use: " +
-           unused_option_reason(option, integrator, key));
+           unused_option_reason(option, integrator, sampled, key));
     const nlohmann::json v = requested_value(options, option, sub);
     if (!v.is_null())
       fail(what + " " + key + ": the run option " + option + (sub.empty() ? "" : "." + sub) + " = " +

@@ -152,7 +152,7 @@ void bind_sim(py::module_& m) {
         const fc::RunOptions opt = fc::options_from_json(parse_json(options_json), true);
         s->validate();
         const fc::RunSettings resolved = fc::resolve_options(opt, *s);
-        fc::check_option_overrides(option_override_keys(overrides), opt, resolved.integrator);
+        fc::check_option_overrides(option_override_keys(overrides), opt, resolved);
         // A "chained" plant runs with the callables of the fc.ChainedPlant given (held by `plant`
         // until the run has ended); any other plant from the description alone.
         const fc::py_bind::PyChained* chained = plant.is_none() ? nullptr : &plant.cast<const fc::py_bind::PyChained&>();

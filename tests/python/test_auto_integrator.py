@@ -99,9 +99,13 @@ def test_kernels_are_an_option_of_auto_on_a_continuous_loop_and_recorded():
     assert d.options["integrator"] == "auto" and "dt" not in d.options
     # a sampled auto run never runs CVODE: its kernels are refused, by name
     with pytest.raises(ValueError, match=r"^kernels: CVODE's vector and dense-LU code; a sampled integrator = auto run "
-                                         r"uses dopri5 or rodas4, never cvode \(the run's integrator: auto, sample_time = "
-                                         r"0\.001\); use integrator = cvode, or drop kernels$"):
+                                         r"uses dopri5 or rodas4, never cvode \(the run's integrator: auto, sampled\); "
+                                         r"use integrator = cvode, or drop kernels$"):
         fc.run("induction-motor-encoder", integrator="auto", kernels="sundials", t_end=1.0)
+    # and it records none (its sidecar once recorded kernels = eigen, which a rerun from it refused)
+    e = fc.run("induction-motor-encoder", integrator="auto", t_end=1.0)
+    assert e.options["integrator"] == "auto" and "kernels" not in e.options
+    assert "kernels" in fc.run("induction-motor-encoder", integrator="cvode", t_end=1.0).options
 
 
 def test_a_dopri5_failure_that_is_not_stiffness_also_hands_the_run_to_cvode():
@@ -147,6 +151,20 @@ def test_the_command_line_prints_the_choice_and_a_rerun_from_the_sidecar_decides
     assert r.returncode == 0, r.stderr
     assert again.read_text() == out.read_text()
     assert json.loads((tmp_path / "again.json").read_text())["solver"]["auto"]["ran"] == "cvode"
+
+
+def test_a_sampled_auto_run_reruns_from_its_sidecar(tmp_path):
+    out = tmp_path / "e.csv"
+    r = subprocess.run(["frictionctl", "run", "induction-motor-encoder", "--integrator", "auto", "--t-end", "1",
+                        "-o", str(out)], capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    side = json.loads((tmp_path / "e.json").read_text())
+    assert side["options"]["integrator"] == "auto" and "kernels" not in side["options"]
+    again = tmp_path / "again.csv"
+    r = subprocess.run(["frictionctl", "run", "induction-motor-encoder", "--config", str(tmp_path / "e.json"), "-o",
+                        str(again)], capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    assert again.read_text() == out.read_text()
 
 
 def test_a_loop_without_options_runs_the_documented_defaults_and_auto_on_request():

@@ -147,17 +147,22 @@ std::vector<std::string> scenario_names();
 /// A fresh scenario with default parameters; throws std::invalid_argument listing the known names.
 std::unique_ptr<Scenario> make_scenario(const std::string& name);
 
+/// The integrators that choose their own steps (every one but rk4), as messages name them:
+/// "auto, cvode, dop853, dopri5 or rodas4".
+const std::string& adaptive_integrators_text();
+
 /// Whether a run with `integrator` uses the run option `key`: rtol, atol, atol_states, max_step and
-/// max_steps only the adaptive ones (auto, cvode, dop853, dopri5, rodas4), dt only rk4, kernels only cvode
-/// and auto (which runs CVODE where the loop is stiff); the
-/// other options every integrator.
-bool option_used_by(const std::string& key, const std::string& integrator);
+/// max_steps only the adaptive ones (adaptive_integrators_text), dt only rk4, kernels only cvode
+/// and a continuous auto run (which runs CVODE where the loop is stiff; a sampled one runs DOPRI5
+/// or RODAS, never CVODE); the other options every integrator. `sampled`: the run's sample_time > 0.
+bool option_used_by(const std::string& key, const std::string& integrator, bool sampled);
 /// The run options that only some integrators use (those option_used_by can refuse).
 const std::vector<std::string>& integrator_option_keys();
 /// Why a run with `integrator` does not use the option `key`, and what to do instead, in one line
 /// ("rk4 takes fixed steps and has no tolerances (the run's integrator: rk4); use ..., or drop
 /// NAME"), where NAME is how the caller spelled the option.
-std::string unused_option_reason(const std::string& key, const std::string& integrator, const std::string& name);
+std::string unused_option_reason(const std::string& key, const std::string& integrator, bool sampled,
+                                 const std::string& name);
 
 /// The run option a key of a loop's options section names, and the rest of the key:
 /// "options.rtol" -> {"rtol", ""}, "options.atol_states.x2" -> {"atol_states", "x2"},
@@ -174,7 +179,7 @@ std::string option_value_text(const nlohmann::json& v);
 /// option, and when `request` gives the same option too (it would win, silently). The loop's own
 /// options section, its defaults, is never refused. Throws std::invalid_argument naming the key.
 void check_option_overrides(const std::vector<std::string>& keys, const RunOptions& request,
-                            const std::string& integrator);
+                            const RunSettings& resolved);
 
 /// Fills unset members of `opt` from `defaults`, then checks every value;
 /// throws std::invalid_argument naming the option and its allowed range. An option set in `opt`

@@ -592,11 +592,16 @@ inline Dop853Options<double> dop853_options(const RunSettings& opt) { return one
 inline Dopri5Options<double> dopri5_options(const RunSettings& opt) { return one_step_options<Dopri5Options<double>>(opt); }
 inline Rodas4Options<double> rodas4_options(const RunSettings& opt) { return one_step_options<Rodas4Options<double>>(opt); }
 
+/// What a one-step method's failure advises: another integrator, or nothing where integrator = auto
+/// is taking that way itself.
+inline const char* way_out(bool auto_attempt) { return auto_attempt ? "" : "integrator = cvode or auto"; }
+
 /// A one-step method's failure as a SolverFailure, or as StiffnessDetected where its stiffness test
-/// fired (which integrator = auto answers with CVODE).
+/// fired (which integrator = auto answers with CVODE). `advice`: way_out's.
 template <typename Solver>
-[[noreturn]] void throw_one_step_failure(Dop853Status st, const Solver& ode, double t_next, long max_steps) {
-  const std::string what = dop853_failure(st, ode, t_next, max_steps, "integrator = cvode or auto");
+[[noreturn]] void throw_one_step_failure(Dop853Status st, const Solver& ode, double t_next, long max_steps,
+                                         const char* advice) {
+  const std::string what = dop853_failure(st, ode, t_next, max_steps, advice);
   const auto& done = ode.stats();
   if (st == Dop853Status::stiff)
     throw StiffnessDetected(what, done.steps, done.rhs_evals, ode.stiff_time(), ode.stiffness_estimate());
@@ -686,10 +691,11 @@ struct SimSpec {
 };
 
 namespace sim_detail {
-/// One run under the integrator opt names (not auto).
+/// One run under the integrator opt names (not auto); `auto_attempt`: integrator = auto's DOPRI5 run,
+/// whose failure messages do not advise another integrator (auto takes one).
 template <typename Loop>
 RunResult simulate_with(const Loop& loop, const typename Loop::PlantState& x0, const RunSettings& opt,
-                        const SimSpec& spec) {
+                        const SimSpec& spec, bool auto_attempt) {
   using S = typename Loop::Scalar;
   static_assert(std::is_same_v<S, double>, "the simulator runs in double");
   using X = typename Loop::State;
@@ -971,7 +977,7 @@ RunResult simulate_with(const Loop& loop, const typename Loop::PlantState& x0, c
           const double stop = next_stop();
           const Dop853Status st = ode.step(stop);
           if (st != Dop853Status::ok)
-            sim_detail::throw_one_step_failure(st, ode, out_time(k), opt.max_steps);
+            sim_detail::throw_one_step_failure(st, ode, out_time(k), opt.max_steps, sim_detail::way_out(auto_attempt));
           // Every crossing in the step, earliest first, until one restarts the integrator.
           for (bool crossed = roots.check(ode, g);;) {
             const bool reached = ev < events.size() && !before(ode.t(), stop);
@@ -1202,7 +1208,7 @@ RunResult simulate_with(const Loop& loop, const typename Loop::PlantState& x0, c
       d.reset_work();
       while (before(d.t(), tb)) {
         const Dop853Status st = d.step(t_break);
-        if (st != Dop853Status::ok) sim_detail::throw_one_step_failure(st, d, tb, opt.max_steps);
+        if (st != Dop853Status::ok) sim_detail::throw_one_step_failure(st, d, tb, opt.max_steps, sim_detail::way_out(auto_attempt));
         if (before(d.t(), tb)) settle();
       }
       d.interpolate(std::min(tb, d.t()), x);
@@ -1359,40 +1365,40 @@ RunResult simulate_with(const Loop& loop, const typename Loop::PlantState& x0, c
 /// included, so a rerun from it decides the same way.
 template <typename Loop>
 RunResult simulate(const Loop& loop, const typename Loop::PlantState& x0, const RunSettings& opt, const SimSpec& spec) {
-  if (opt.integrator != "auto") return sim_detail::simulate_with(loop, x0, opt, spec);
+  if (opt.integrator != "auto") return sim_detail::simulate_with(loop, x0, opt, spec, false);
   const auto wall0 = std::chrono::steady_clock::now();
   RunSettings o = opt;
   o.integrator = "dopri5";
   RunResult res;
   nlohmann::json record;
   std::string why;  // why DOPRI5's run was not the result
+  auto failed = [&](const std::string& what) {
+    why = "dopri5 failed (" + what + ")";
+    record = {{"dopri5_failure", what}};
+  };
   auto work = [&record](const OneStepFailure& e) {
     record["dopri5_steps"] = e.steps;
     record["dopri5_rhs_evals"] = e.rhs_evals;
   };
   try {
-    res = sim_detail::simulate_with(loop, x0, o, spec);
+    res = sim_detail::simulate_with(loop, x0, o, spec, true);
     record = {{"ran", "dopri5"}, {"note", "integrator = auto: dopri5 ran to the end"}};
   } catch (const StiffnessDetected& s) {
     why = "dopri5 found the loop stiff at t = " + io::format_number(s.t) + " (|h lambda| = " +
           io::format_number(s.hlamb) + ")";
     record = {{"stiff_at", s.t}, {"h_lambda", s.hlamb}};
     work(s);
-  } catch (const SolverFailure& e) {
-    // dopri5's advice to try another integrator: auto is taking it
-    std::string what = e.what();
-    for (const std::string advice : {", or use integrator = cvode or auto if the system is stiff",
-                                     "; use integrator = cvode or auto"})
-      for (auto at = what.find(advice); at != std::string::npos; at = what.find(advice, at)) what.erase(at, advice.size());
-    why = "dopri5 failed (" + what + ")";
-    record = {{"dopri5_failure", what}};
-    if (const auto* one = dynamic_cast<const OneStepFailure*>(&e)) work(*one);
+  } catch (const OneStepFailure& e) {  // its step budget, a step that shrank to nothing, a non-finite state
+    failed(e.what());
+    work(e);
+  } catch (const SolverFailure& e) {  // the loop runner's own checks (a non-finite state at a sample)
+    failed(e.what());
   }
   if (!why.empty()) {
     record["dopri5_seconds"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
     o.integrator = opt.sample_time > 0.0 ? "rodas4" : "cvode";
     try {
-      res = sim_detail::simulate_with(loop, x0, o, spec);
+      res = sim_detail::simulate_with(loop, x0, o, spec, false);
     } catch (const SolverFailure& e) {
       throw SolverFailure("integrator = auto (" + o.integrator + ", after " + why + "): " + e.what());
     }
@@ -1400,7 +1406,7 @@ RunResult simulate(const Loop& loop, const typename Loop::PlantState& x0, const 
     record["note"] = "integrator = auto: " + why + ", ran " + o.integrator + " from t = 0";
   }
   res.solver["auto"] = record;
-  res.options = options_to_json(opt);  // as asked: auto, and kernels, which DOPRI5 does not use
+  res.options = options_to_json(opt);  // as asked: auto, and kernels on a continuous loop (DOPRI5 does not use them)
   res.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   return res;
 }
