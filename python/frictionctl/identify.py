@@ -387,6 +387,11 @@ class FrictionFit:
     initial_state : dict
         For a trajectory: the initial position ``x10`` and velocity ``x20``, fitted with the
         parameters (the first samples are as noisy as the others).
+    weights : dict
+        For a trajectory: the noise level each channel's residuals were divided by (``x``, ``v``),
+        as given or estimated; empty for the other experiments.
+    weights_estimated : list of str
+        The channels whose level was estimated from the residuals (those ``weights`` left out).
     warnings : list of str
     """
 
@@ -473,6 +478,7 @@ class FrictionFit:
             "fixed": dict(self.fixed), "held": dict(self.held), "undetermined": list(self.undetermined),
             "residual_rms": self.residual_rms, "channel_rms": dict(self.channel_rms), "condition": self.condition, "n": self.n, "dof": self.dof,
             "correlation": np.asarray(self.correlation).tolist(), "nfev": self.nfev, "warnings": list(self.warnings),
+            "weights": dict(self.weights), "weights_estimated": list(self.weights_estimated),
         }
 
     def to_json(self, path: Union[str, os.PathLike, None] = None) -> str:
@@ -771,7 +777,11 @@ def identify(data: Any, model: Any = "lugre", experiment: Optional[str] = None, 
     data : str, path, dict of arrays, pandas DataFrame, fc.Trace or an fc.experiments result
         The measurements; a CSV has a header row (``t, x, v, F, u`` as needed, see below).
     model : str or friction model object
-        ``"coulomb"``, ``"stribeck"``, ``"lugre"``, ``"dahl"`` or ``"stick-slip"``.
+        ``"coulomb"``, ``"stribeck"``, ``"lugre"``, ``"dahl"`` or ``"stick-slip"``, or an object
+        such as ``fc.LuGre(vd=0.01)``: its switches (LuGre ``vd``, the Karnopp band ``dv``) are
+        held at its values; its other parameters are what the fit estimates, and the search starts
+        from the data, not from them (``initial=`` the object starts it there; the fit's
+        ``warnings`` say so where the object's values are not the model's defaults).
     experiment : str, optional
         ``"steady"``: columns ``v`` and ``F``, one row per steady sliding velocity.
         ``"presliding"`` or ``"breakaway"``: a time series ``t``, ``v`` (or ``x``, differentiated)
@@ -799,8 +809,9 @@ def identify(data: Any, model: Any = "lugre", experiment: Optional[str] = None, 
     substeps : int
         Exact integration steps per sample interval for presliding/breakaway data.
     weights : dict, optional
-        For a trajectory: the noise level of the ``x`` and ``v`` channels (default: estimated
-        from the residuals).
+        For a trajectory: the noise level (> 0, in the channel's unit) of the ``x`` and ``v``
+        channels; a channel left out is estimated from the residuals. The levels used are the
+        fit's ``weights``, the estimated ones named in ``weights_estimated``.
 
     Returns
     -------
@@ -815,6 +826,7 @@ def identify(data: Any, model: Any = "lugre", experiment: Optional[str] = None, 
         The data cannot determine some parameters; the message names them and what data would.
     """
     optimize, stats = _scipy()
+    model_obj = None if isinstance(model, str) else model
     model = _model_name(model)
     if experiment is None:
         d0 = _as_data(data)
@@ -851,6 +863,7 @@ def identify(data: Any, model: Any = "lugre", experiment: Optional[str] = None, 
 
     fixed_v = _values_of(fixed, "fixed", model)
     init_v = _values_of(initial, "initial", model)
+    obj_v = _values_of(model_obj, "model", model)
     all_names = [f[0] for f in _fields(model)]
     structural = set(_NOT_IN_STEADY[model]) if exp == "steady" else set()
     if params is None:
@@ -877,8 +890,16 @@ def identify(data: Any, model: Any = "lugre", experiment: Optional[str] = None, 
                 f"{'it' if len(absent) == 1 else 'them'}; " + _hint_text(absent), absent)
     if not fit_names:
         raise IdentificationError("params: nothing to fit (every parameter is fixed)")
-    held = {n: fixed_v.get(n, init_v.get(n, 0.0)) for n in _OPTIONS.get(model, ()) if n not in fit_names
+    held = {n: init_v.get(n, obj_v.get(n, 0.0)) for n in _OPTIONS.get(model, ()) if n not in fit_names
             and n not in fixed_v and n not in structural}
+    defaults0 = _defaults(model)
+    unused = [n for n in fit_names if n in obj_v and n not in init_v and obj_v[n] != defaults0[n]]
+    model_note = (f"model: the object's {', '.join(unused)} {'is' if len(unused) == 1 else 'are'} fitted from the data's "
+                  f"start, not from the object's value{'s' if len(unused) > 1 else ''} (initial= the object starts there)"
+                  if unused else None)
+    if weights is not None and exp != "trajectory":
+        raise IdentificationError(f"weights: the channels' noise levels of a trajectory fit; a {exp} fit has one "
+                                  f"channel, F, and takes none")
     undetermined = [n for n in all_names if n not in fit_names and n not in fixed_v and n not in held]
 
     # -- the data of each experiment, checked
@@ -938,10 +959,19 @@ def identify(data: Any, model: Any = "lugre", experiment: Optional[str] = None, 
     else:
         sim = _TrajectorySim(plant, model, inputs)
         chans = [c for c in ("x", "v") if c in inputs]
-        w = {c: float((weights or {}).get(c, 0.0)) for c in chans}
-        for c, val in w.items():
-            if not (val >= 0 and math.isfinite(val)):
-                raise IdentificationError(f"weights.{c} = {val}: must be a finite noise level >= 0")
+        if weights is not None and not isinstance(weights, Mapping):
+            raise IdentificationError(f"weights: expected a dict of channel noise levels, e.g. {{'x': 1e-4}}, "
+                                      f"got {weights!r}")
+        given = dict(weights or {})
+        for c, val in given.items():
+            if c not in chans:
+                raise IdentificationError(f"weights.{c}: not a channel of this fit; its channels: {', '.join(chans)}")
+            if isinstance(val, bool) or not isinstance(val, (int, float, np.integer, np.floating)) or np.ndim(val) != 0:
+                raise IdentificationError(f"weights.{c}: expected a number, got {val!r}")
+            if not (math.isfinite(float(val)) and float(val) > 0):
+                raise IdentificationError(f"weights.{c} = {float(val):g}: must be a finite noise level > 0 "
+                                          f"(leave {c} out of weights to estimate it from the residuals)")
+        w = {c: float(given[c]) for c in given}
 
         def predict(theta):
             return sim.run(theta)
@@ -1002,17 +1032,17 @@ def identify(data: Any, model: Any = "lugre", experiment: Optional[str] = None, 
 
     if exp == "trajectory":
         # channel weights: the data's spread first, then the residuals' own level
-        for c in chans:
-            if w[c] == 0:
-                w[c] = float(np.std(inputs[c])) or 1.0
+        estimated = [c for c in chans if c not in w]
+        for c in estimated:
+            w[c] = float(np.std(inputs[c])) or 1.0
         q0 = prob.clip_q(prob.q_of(start))
         nt = len(inputs["t"])
         res = _solve_trajectory(optimize, prob, lambda q, m: _trajectory_res(sim, prob.theta(q), inputs, chans, w, m),
                                 q0, nt)
-        if not (weights and all(c in weights for c in chans)):
+        if estimated:
             r = fun(res.x)
             for j, c in enumerate(chans):
-                if c not in (weights or {}):
+                if c in estimated:
                     w[c] *= float(np.sqrt(np.mean(r[j * nt:(j + 1) * nt] ** 2))) or 1.0
             res = optimize.least_squares(fun, res.x, bounds=(prob.lb, prob.ub), x_scale=1.0, diff_step=_TRAJ_DIFF,
                                          method="trf", max_nfev=20 * (len(fit_names) + 1))
@@ -1098,6 +1128,8 @@ def identify(data: Any, model: Any = "lugre", experiment: Optional[str] = None, 
     at_bound = [k for j, k in enumerate(friction_names) if res.active_mask[j] != 0]
     if at_bound:
         warn.append(f"{', '.join(at_bound)} at the edge of the allowed range: the interval is one-sided")
+    if model_note:
+        warn.append(model_note)
     for msg in warn:
         warnings.warn(msg, RuntimeWarning, stacklevel=2)
     if exp == "trajectory":  # in the data's units, per channel (the weighted residuals are ~1 by design)
@@ -1114,7 +1146,8 @@ def identify(data: Any, model: Any = "lugre", experiment: Optional[str] = None, 
         intervals=intervals, fixed=dict(fixed_v), held=dict(held), undetermined=undetermined,
         residual_rms=resid_rms, channel_rms=channel_rms, condition=cond, correlation=corr, covariance=cov, n=int(n), dof=int(dof),
         nfev=int(res.nfev), warnings=warn, success=bool(res.success), message=str(res.message),
-        jacobian=J,
+        jacobian=J, weights={c: float(w[c]) for c in chans} if exp == "trajectory" else {},
+        weights_estimated=list(estimated) if exp == "trajectory" else [],
     )
     fit.params = {k: float(theta[k]) for k in all_names if k in fit.estimates or k in fixed_v or k in held}
     fit.friction_names = friction_names

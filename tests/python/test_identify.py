@@ -6,6 +6,7 @@ the integrator it uses itself (the pre-sliding fit integrates with the models' o
 """
 
 import json
+import math
 import os
 import re
 import shlex
@@ -405,6 +406,56 @@ def test_trajectory_data_from_a_trace():
         fit = fc.identify(tr, "coulomb", plant=fc.CoulombMass(), initial={"Fc": 1.02, "Fs": 1.53, "Fv": 0.31})
     assert fit.experiment == "trajectory" and set(inside(fit, truth.params)) == {"Fc", "Fs", "Fv"}, fit.table()
     assert fit.channel_rms["x"] == pytest.approx(1e-4, rel=0.1)
+
+
+def test_a_model_objects_switches_are_held_at_its_values():
+    """fc.LuGre(vd=0.01) as the model holds vd at 0.01 (it held 0, the default, silently), and the
+    fit then finds the truth it was simulated with."""
+    truth = fc.LuGre(vd=0.01)
+    ex = fc.experiments.force_ramp(truth, duration=5.0, rate=2000.0, noise={"F": 0.02}, seed=0)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")  # the object's other values are the defaults: nothing to say
+        fit = fc.identify(ex, fc.LuGre(vd=0.01), "breakaway")
+    assert fit.held == {"vd": 0.01}
+    assert set(inside(fit, truth.params)) == set(fit.estimates), fit.table()
+    # initial= wins over the object, as for any other parameter
+    assert fc.identify(ex, fc.LuGre(vd=0.01), "breakaway", initial={"vd": 0.02}).held == {"vd": 0.02}
+    # the object's other values are not the start: said, not done silently
+    with pytest.warns(RuntimeWarning, match=r"^model: the object's Fc is fitted from the data's start, not from the "
+                                            r"object's value \(initial= the object starts there\)$"):
+        fc.identify(ex, fc.LuGre(Fc=0.9, vd=0.01), "breakaway")
+
+
+def test_trajectory_weights_are_checked_and_recorded():
+    truth = fc.Coulomb(Fv=0.3)
+    ex = fc.experiments.trajectory(truth, duration=6.0, rate=50.0, options={"stick_slip": "events", "integrator": "cvode"})
+    rng = np.random.default_rng(0)
+    data = {"t": ex["t"], "x": ex["x"] + 1e-4 * rng.standard_normal(len(ex)), "u": ex["u"]}
+    kw = dict(plant=fc.CoulombMass(), initial={"Fc": 1.02, "Fs": 1.53, "Fv": 0.31})
+    for weights, msg in [({"x": 0}, r"^weights\.x = 0: must be a finite noise level > 0 \(leave x out of weights to "
+                                    r"estimate it from the residuals\)$"),
+                         ({"x": -1e-4}, r"^weights\.x = -0\.0001: must be a finite noise level > 0"),
+                         ({"x": math.nan}, r"^weights\.x = nan: must be a finite noise level > 0"),
+                         ({"x": True}, r"^weights\.x: expected a number, got True$"),
+                         ({"v": 1e-3}, r"^weights\.v: not a channel of this fit; its channels: x$"),
+                         ([1e-4], r"^weights: expected a dict of channel noise levels")]:
+        with pytest.raises(IdentificationError, match=msg):
+            fc.identify(data, "coulomb", weights=weights, **kw)
+    steady = fc.experiments.velocity_steps(fc.Coulomb(), noise={"F": 0.01}, seed=0)
+    with pytest.raises(IdentificationError, match=r"^weights: the channels' noise levels of a trajectory fit; a steady "
+                                                  r"fit has one channel, F, and takes none$"):
+        fc.identify(steady, "coulomb", weights={"F": 0.01})
+    given = fc.identify(data, "coulomb", weights={"x": 2e-4}, **kw)
+    assert given.weights == {"x": 2e-4} and given.weights_estimated == []
+    est = fc.identify(data, "coulomb", **kw)
+    # estimated from the residuals: the noise the data were given
+    assert est.weights_estimated == ["x"] and est.weights["x"] == pytest.approx(1e-4, rel=0.1)
+    assert est.to_dict()["weights"] == est.weights and est.to_dict()["weights_estimated"] == ["x"]
+    # with one channel the weight only scales the residuals, and the variance is estimated from
+    # them: the same fit, to the search's tolerance (far inside the uncertainty)
+    for k in est.estimates:
+        assert abs(given.estimates[k] - est.estimates[k]) < 0.2 * est.stderr[k], k
+    assert fc.identify(steady, "coulomb").weights == {}
 
 
 # ---- the worked example of docs/friction.md ----------------------------------------------------
