@@ -299,7 +299,12 @@ void print_describe(const nlohmann::json& d) {
     std::cout << "\n[" << key << "]\n";
     for (const auto& p : params[key]) {
       const std::string unit = p["unit"].get<std::string>();
-      const std::string value = p["value"].is_string() ? p["value"].get<std::string>() : p["value"].dump();
+      // an absent limit (u_max, LuGre's vd) is inf in memory (null in JSON); the command line writes
+      // it as it takes it
+      const auto& pv = p["value"];
+      const std::string value = pv.is_string()                                       ? pv.get<std::string>()
+                                : pv.is_number_float() && std::isinf(pv.get<double>()) ? (pv.get<double>() > 0 ? "inf" : "-inf")
+                                                                                       : pv.dump();
       std::printf("  %-16s = %-22s %-12s %-14s %s\n", p["name"].get<std::string>().c_str(), value.c_str(),
                   unit.empty() || unit == "-" ? "" : ("[" + unit + "]").c_str(), p["range"].get<std::string>().c_str(),
                   p["doc"].get<std::string>().c_str());

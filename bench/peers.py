@@ -234,7 +234,7 @@ def equations(jit: Callable = _identity) -> SimpleNamespace:
 
     @jit
     def rhs_induction_motor(t, X, dX, p):
-        """Eq. (21)-(23) with LuGre (sigma1 constant: vd = 0), 3-loop cascade from t = 0."""
+        """Eq. (21)-(23) with LuGre (sigma1 constant: vd = inf, null in JSON), 3-loop cascade from t = 0."""
         p[P_COUNT] += 1.0
         r, dr = signal(t, p, P_REF)
         d, _ = signal(t, p, P_DIST)
@@ -445,7 +445,7 @@ def pack(name: str, P: Dict[str, dict], **plant_overrides: float) -> np.ndarray:
         tw = P["twisting"]
         p[P_TWIST:P_TWIST + 4] = [tw["r1"], tw["r2"], tw["u_min"], tw["u_max"]]
     elif name in ("induction-motor", "induction-motor-encoder"):
-        assert fr["model"] == "lugre" and fr["vd"] == 0.0
+        assert fr["model"] == "lugre" and fr["vd"] is None
         p[o:o + 11] = [pl["J"], pl["K_T"], pl["a1"], pl["a2"], pl["b"],
                        fr["sigma0"], fr["sigma1"], fr["sigma2"], fr["Fc"], fr["Fs"], fr["vs"]]
     elif name == "maglev":

@@ -722,6 +722,8 @@ json text_value(const json& desc, const std::string& dotted, const std::string& 
   const auto path = split_dots(dotted);
   if ((!cur || cur->is_null()) && path.size() == 2 && path[0] == "options" && number_options.count(path[1]))
     return io::parse_number(text, dotted);
+  // a parameter at an infinity it admits (u_max: no limit) is written null, or "inf" from Python
+  if (cur && (cur->is_null() || *cur == "inf" || *cur == "+inf" || *cur == "-inf")) return io::parse_number(text, dotted);
   if (!cur || cur->is_string()) return text;
   if (cur->is_boolean()) return io::parse_bool(text, dotted);
   if (cur->is_number_integer()) {  // an integer field (an order, a delay, a seed) stays one

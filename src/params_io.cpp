@@ -118,8 +118,8 @@ bool parse_bool(const std::string& text, const std::string& what) {
 }
 
 std::string range_text(const Field& f) {
-  return std::string(f.lo_open || std::isinf(f.lo) ? "(" : "[") + num(f.lo) + ", " + num(f.hi) +
-         (f.hi_open || std::isinf(f.hi) ? ")" : "]");
+  // an infinite end is closed only where the field admits that infinity (an absent limit)
+  return std::string(f.lo_open ? "(" : "[") + num(f.lo) + ", " + num(f.hi) + (f.hi_open ? ")" : "]");
 }
 
 void throw_unknown_key(const std::string& key, const std::string& prefix, const std::vector<std::string>& known) {

@@ -59,7 +59,7 @@ const char* const kInductionMotor = R"json({
   "plant": {"type": "induction-motor", "J": 0.01, "K_T": 1.0, "a1": -50.0, "a2": -100.0, "b": 50.0,
             "x10": 0.0, "x20": 0.0, "x30": 0.0},
   "friction": {"model": "lugre", "sigma0": 1e5, "sigma1": 316.22776601683796, "sigma2": 0.4, "Fc": 1.0, "Fs": 1.5,
-               "vs": 1e-3, "vd": 0.0},
+               "vs": 1e-3, "vd": null},
   "controller": {"type": "ihosmc", "delta1": [25.0, 100.0, 500.0], "delta2": [2.3, 10.0, 50.0],
                  "lambda": [5.0, 20.0, 50.0], "g": [1.0, 100.0, 50.0], "p": [2.0, 2.0, 2.0], "ff": [1.0, 0.0, 0.0],
                  "u_min": -100.0, "u_max": 100.0, "observer": true, "anti_windup": true},

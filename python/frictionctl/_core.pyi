@@ -516,7 +516,7 @@ class LuGre:
     LuGre dynamic friction, eq. (4)/(22)-(23) (Canudas de Wit et al. 1995):
     
         dz/dt = v - sigma0 |v| z / g(v),   g(v) = Fc + (Fs - Fc) exp(-(v/vs)^2)
-        F = sigma0 z + sigma1(v) dz/dt + sigma2 v,   sigma1(v) = sigma1 exp(-(v/vd)^2) (vd > 0)
+        F = sigma0 z + sigma1(v) dz/dt + sigma2 v,   sigma1(v) = sigma1 exp(-(v/vd)^2) (vd = inf: sigma1)
     
     Parameters
     ----------
@@ -532,8 +532,8 @@ class LuGre:
         stiction (breakaway) level, >= Fc; allowed (0, inf).
     vs : float, default 0.001 [m/s]
         Stribeck velocity; allowed (0, inf).
-    vd : float, default 0.0 [m/s]
-        velocity scale of the passive damping sigma1 exp(-(v/vd)^2); 0 = off; allowed [0, inf).
+    vd : float, default float('inf') [m/s]
+        velocity scale of the passive damping sigma1 exp(-(v/vd)^2); inf: constant sigma1; allowed (0, inf].
     
     Notes
     -----
@@ -548,7 +548,7 @@ class LuGre:
         ...
     def damping(self, v: typing.Any) -> typing.Any:
         """
-        Velocity-dependent bristle damping sigma1(v) [N s/m] (constant sigma1 when vd = 0).
+        Velocity-dependent bristle damping sigma1(v) [N s/m] (constant sigma1 when vd = inf).
         """
     def displacement_response(self, x: typing.Any, t: typing.Any = None, z0: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> tuple[numpy.typing.NDArray[numpy.float64], numpy.typing.NDArray[numpy.float64]]:
         """
@@ -699,7 +699,7 @@ class LuGre:
     @property
     def vd(self) -> typing.Any:
         """
-        velocity scale of the passive damping sigma1 exp(-(v/vd)^2); 0 = off [m/s]
+        velocity scale of the passive damping sigma1 exp(-(v/vd)^2); inf: constant sigma1 [m/s]
         """
     @property
     def vs(self) -> typing.Any:
@@ -2103,15 +2103,15 @@ class Cascade:
         integrand exponent is 1/p, per loop; allowed (1, inf).
     ff : array_like, default [1.0,0.0]
         reference-derivative feed-forward weight per loop; allowed [0, 1].
-    u_min : float, default -1000000000.0 [input unit]
-        actuator lower limit; allowed (-inf, inf).
-    u_max : float, default 1000000000.0 [input unit]
-        actuator upper limit, > u_min; allowed (-inf, inf).
-    observer : bool, default true
+    u_min : float, default -float('inf') [input unit]
+        actuator lower limit; -inf: none; allowed [-inf, inf).
+    u_max : float, default float('inf') [input unit]
+        actuator upper limit, > u_min; inf: none; allowed (-inf, inf].
+    observer : bool, default True
         use the uncertainty observer of eq. (16); allowed [0, 1].
-    anti_windup : bool, default true
+    anti_windup : bool, default True
         freeze integrals that would wind up while saturated; allowed [0, 1].
-    implicit : bool, default false
+    implicit : bool, default False
         sampled form: implicit Euler step of the integrals' Hoelder term; allowed [0, 1].
     
     Examples
@@ -2256,12 +2256,12 @@ class Cascade:
     @property
     def u_max(self) -> typing.Any:
         """
-        actuator upper limit, > u_min [input unit]
+        actuator upper limit, > u_min; inf: none [input unit]
         """
     @property
     def u_min(self) -> typing.Any:
         """
-        actuator lower limit [input unit]
+        actuator lower limit; -inf: none [input unit]
         """
 class NullController:
     """
@@ -2367,13 +2367,13 @@ class Twisting:
         gain on sign(e), > r2; allowed (0, inf).
     r2 : float, default 1.0 [input unit]
         gain on sign(de/dt); allowed (0, inf).
-    u_min : float, default -1000000000.0 [input unit]
-        actuator lower limit; allowed (-inf, inf).
-    u_max : float, default 1000000000.0 [input unit]
-        actuator upper limit, > u_min; allowed (-inf, inf).
+    u_min : float, default -float('inf') [input unit]
+        actuator lower limit; -inf: none; allowed [-inf, inf).
+    u_max : float, default float('inf') [input unit]
+        actuator upper limit, > u_min; inf: none; allowed (-inf, inf].
     g : float, default 1.0 [1/input unit]
         nominal input gain of the error's second derivative (implicit form); allowed (0, inf).
-    implicit : bool, default false
+    implicit : bool, default False
         sampled form: solve the set-valued sign implicitly each sample (no numerical chattering); allowed [0, 1].
     """
     def __init__(self, **kwargs) -> None:
@@ -2482,12 +2482,12 @@ class Twisting:
     @property
     def u_max(self) -> typing.Any:
         """
-        actuator upper limit, > u_min [input unit]
+        actuator upper limit, > u_min; inf: none [input unit]
         """
     @property
     def u_min(self) -> typing.Any:
         """
-        actuator lower limit [input unit]
+        actuator lower limit; -inf: none [input unit]
         """
 class SuperTwisting:
     """
@@ -2501,15 +2501,15 @@ class SuperTwisting:
         gain on |s|^(1/2) sign(s); allowed (0, inf).
     k2 : float, default 2.0
         integral gain on sign(s); allowed (0, inf).
-    u_min : float, default -1000000000.0 [input unit]
-        actuator lower limit; allowed (-inf, inf).
-    u_max : float, default 1000000000.0 [input unit]
-        actuator upper limit, > u_min; allowed (-inf, inf).
-    anti_windup : bool, default true
+    u_min : float, default -float('inf') [input unit]
+        actuator lower limit; -inf: none; allowed [-inf, inf).
+    u_max : float, default float('inf') [input unit]
+        actuator upper limit, > u_min; inf: none; allowed (-inf, inf].
+    anti_windup : bool, default True
         freeze the integral while saturated and winding up; allowed [0, 1].
     g : float, default 1.0 [1/input unit]
         nominal input gain of the sliding variable's derivative (implicit form); allowed (0, inf).
-    implicit : bool, default false
+    implicit : bool, default False
         sampled form: solve the set-valued sign implicitly each sample (no numerical chattering); allowed [0, 1].
     """
     def __init__(self, **kwargs) -> None:
@@ -2628,12 +2628,12 @@ class SuperTwisting:
     @property
     def u_max(self) -> typing.Any:
         """
-        actuator upper limit, > u_min [input unit]
+        actuator upper limit, > u_min; inf: none [input unit]
         """
     @property
     def u_min(self) -> typing.Any:
         """
-        actuator lower limit [input unit]
+        actuator lower limit; -inf: none [input unit]
         """
 class Pid:
     """
@@ -2647,11 +2647,11 @@ class Pid:
         integral gain; allowed [0, inf).
     kd : float, default 10.0 [s]
         derivative gain (on the measured y_1 - dr); allowed [0, inf).
-    u_min : float, default -1000000000.0 [input unit]
-        actuator lower limit; allowed (-inf, inf).
-    u_max : float, default 1000000000.0 [input unit]
-        actuator upper limit, > u_min; allowed (-inf, inf).
-    anti_windup : bool, default true
+    u_min : float, default -float('inf') [input unit]
+        actuator lower limit; -inf: none; allowed [-inf, inf).
+    u_max : float, default float('inf') [input unit]
+        actuator upper limit, > u_min; inf: none; allowed (-inf, inf].
+    anti_windup : bool, default True
         freeze the integral while saturated and winding up; allowed [0, 1].
     """
     def __init__(self, **kwargs) -> None:
@@ -2760,12 +2760,12 @@ class Pid:
     @property
     def u_max(self) -> typing.Any:
         """
-        actuator upper limit, > u_min [input unit]
+        actuator upper limit, > u_min; inf: none [input unit]
         """
     @property
     def u_min(self) -> typing.Any:
         """
-        actuator lower limit [input unit]
+        actuator lower limit; -inf: none [input unit]
         """
 class Switcher:
     """
@@ -2779,7 +2779,7 @@ class Switcher:
         Supported pairs: NullController(n) -> Cascade with n loops; Twisting, SuperTwisting or Pid -> 2-loop Cascade; NullController(2) -> Twisting, SuperTwisting or Pid.
     t_switch : float, default 50.0 [s]
         time at which the second controller takes over; allowed [0, inf).
-    bumpless : bool, default true
+    bumpless : bool, default True
         initialise the second controller so that u is continuous; allowed [0, 1].
     """
     def __init__(self, first: typing.Any, second: typing.Any, **kwargs) -> None:
@@ -2910,7 +2910,7 @@ class Differentiator:
         filtering order nf (0: classical differentiator); order + filter <= 7; allowed [0, 6].
     L : float, default 1.0 [signal unit / s^(order+1)]
         bound of the (order+1)-th derivative of the signal; allowed (0, inf).
-    taylor : bool, default true
+    taylor : bool, default True
         discrete form with the Taylor terms (exact on polynomials of degree order); allowed [0, 1].
     
     Notes
@@ -2995,7 +2995,7 @@ class Sensor:
     
     Parameters
     ----------
-    quantize : bool, default false
+    quantize : bool, default False
         round the measurement to whole counts; allowed [0, 1].
     counts_per_unit : float, default 1.0 [counts / unit]
         quantiser resolution (used when quantize is on); allowed (0, inf).

@@ -364,7 +364,7 @@ def velocity_steps(friction: Any = None, *, plant: Any = None, velocities: Optio
     clean, _ = _plateaus(tr, plateaus, None, None, None)
     meta = {"kind": "steady", "plant": psec, "friction": fsec, "noise": dict(noise or {}),
             "quantization": dict(quantization or {}), "seed": seed, "rate": rate, "hold": hold, "settle": settle,
-            "velocities": vel.tolist(), "controller": ctrl, "options": _recorded(opts), "plateaus": plateaus, **extra}
+            "velocities": vel.tolist(), "controller": loop.description["controller"], "options": _recorded(opts), "plateaus": plateaus, **extra}
     return Experiment("steady", data, clean, tr, meta)
 
 

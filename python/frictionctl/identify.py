@@ -49,7 +49,8 @@ _CLASSES = {"coulomb": "Coulomb", "stribeck": "Stribeck", "lugre": "LuGre", "dah
 # them). They are reported as `undetermined` and left out of fit.json.
 _NOT_IN_STEADY = {"coulomb": ("Fs", "dv"), "stribeck": (), "lugre": ("sigma0", "sigma1", "vd"),
                   "dahl": ("sigma0", "delta"), "stick-slip": ("beta1", "beta2", "beta3", "dv")}
-# Switches of the model rather than physical constants (0 = off): held at their value unless asked for.
+# Switches of the model rather than physical constants (LuGre's vd = inf and the band dv = 0: off):
+# held at their value unless asked for.
 _OPTIONS = {"coulomb": ("dv",), "lugre": ("vd",), "stick-slip": ("dv",)}
 # Cross-field rules of validate(): the first name is >= the sum of the others.
 _ORDER = {"coulomb": [("Fs", ("Fc",))], "stribeck": [("Fs", ("Fc",))], "lugre": [("Fs", ("Fc",))],
@@ -152,6 +153,11 @@ def _range_text(f) -> str:
     return f"{'(' if lo_open else '['}{lo:g}, {hi:g}{')' if hi_open else ']'}"
 
 
+def _json_numbers(values: Mapping[str, float]) -> Dict[str, Optional[float]]:
+    """Parameter values as JSON takes them: an infinity (LuGre's vd = inf) as None, JSON's null."""
+    return {k: (None if math.isinf(v) else float(v)) for k, v in values.items()}
+
+
 def _defaults(model: str) -> Dict[str, float]:
     return dict(getattr(_core, _CLASSES[model])().params)
 
@@ -187,9 +193,15 @@ def _values_of(obj: Any, what: str, model: str) -> Dict[str, float]:
             hint = f" (did you mean '{close[0]}'?)" if close else ""
             raise IdentificationError(f"{what}.{k}: model '{model}' has no parameter '{k}'{hint}; parameters: "
                                       f"{', '.join(fields)}")
-        if isinstance(v, bool) or not isinstance(v, (int, float, np.integer, np.floating)) or not math.isfinite(float(v)):
-            raise IdentificationError(f"{what}.{k}: expected a finite number, got {v!r}")
         f = fields[k]
+        # a number, or the infinity a field admits (LuGre's vd = inf: sigma1 constant), which a
+        # description and fit.json write as null
+        admits_inf = math.isinf(f[2]) and not f[4]
+        if v is None and admits_inf:
+            v = math.inf
+        if isinstance(v, bool) or not isinstance(v, (int, float, np.integer, np.floating)) or not (
+                math.isfinite(float(v)) or (admits_inf and float(v) == math.inf)):
+            raise IdentificationError(f"{what}.{k}: expected a finite number{' or inf' if admits_inf else ''}, got {v!r}")
         x = float(v)
         if x < f[1] or x > f[2] or (f[3] and x == f[1]) or (f[4] and x == f[2]):
             raise IdentificationError(f"{what}.{k} = {x:g}: outside the allowed range {_range_text(f)}")
@@ -368,8 +380,8 @@ class FrictionFit:
         95 % confidence intervals ``(lo, hi)`` (Student t on the residual degrees of freedom),
         clipped to each parameter's allowed range.
     fixed, held : dict
-        Parameters given by the caller, and model switches held at their value (LuGre's ``vd``,
-        the Karnopp band ``dv``: 0 = off).
+        Parameters given by the caller, and model switches held at their value (LuGre's ``vd``:
+        inf = off; the Karnopp band ``dv``: 0 = off).
     undetermined : list of str
         Parameters this kind of experiment cannot determine at all (they do not enter its
         equation, e.g. LuGre's sigma0 in steady sliding). They are not in ``params`` nor in fit.json.
@@ -402,7 +414,8 @@ class FrictionFit:
     @property
     def section(self) -> dict:
         """The loop description's ``friction`` section: ``{"model": ..., parameters...}``."""
-        return {"model": self.model, **{k: float(v) for k, v in self.params.items()}}
+        # JSON has no inf: an infinite value (LuGre's vd: sigma1 constant) is null, as the library writes it
+        return {"model": self.model, **_json_numbers(self.params)}
 
     def friction(self, **missing: float):
         """The fitted model as an object (``fc.LuGre(...)``). Parameters the experiment did not
@@ -475,7 +488,7 @@ class FrictionFit:
             "friction": self.section,
             "estimates": dict(self.estimates), "stderr": dict(self.stderr),
             "intervals": {k: list(v) for k, v in self.intervals.items()},
-            "fixed": dict(self.fixed), "held": dict(self.held), "undetermined": list(self.undetermined),
+            "fixed": _json_numbers(self.fixed), "held": _json_numbers(self.held), "undetermined": list(self.undetermined),
             "residual_rms": self.residual_rms, "channel_rms": dict(self.channel_rms), "condition": self.condition, "n": self.n, "dof": self.dof,
             "correlation": np.asarray(self.correlation).tolist(), "nfev": self.nfev, "warnings": list(self.warnings),
             "weights": dict(self.weights), "weights_estimated": list(self.weights_estimated),
@@ -890,9 +903,9 @@ def identify(data: Any, model: Any = "lugre", experiment: Optional[str] = None, 
                 f"{'it' if len(absent) == 1 else 'them'}; " + _hint_text(absent), absent)
     if not fit_names:
         raise IdentificationError("params: nothing to fit (every parameter is fixed)")
-    held = {n: init_v.get(n, obj_v.get(n, 0.0)) for n in _OPTIONS.get(model, ()) if n not in fit_names
-            and n not in fixed_v and n not in structural}
     defaults0 = _defaults(model)
+    held = {n: init_v.get(n, obj_v.get(n, defaults0[n])) for n in _OPTIONS.get(model, ()) if n not in fit_names
+            and n not in fixed_v and n not in structural}
     unused = [n for n in fit_names if n in obj_v and n not in init_v and obj_v[n] != defaults0[n]]
     model_note = (f"model: the object's {', '.join(unused)} {'is' if len(unused) == 1 else 'are'} fitted from the data's "
                   f"start, not from the object's value{'s' if len(unused) > 1 else ''} (initial= the object starts there)"
@@ -993,6 +1006,9 @@ def identify(data: Any, model: Any = "lugre", experiment: Optional[str] = None, 
     start.update(init_v)
     start.update(fixed_v)
     start.update(held)
+    for n in fit_names:  # an infinite default (LuGre's vd: no roll-off) is no place to search from
+        if not math.isfinite(start[n]):
+            start[n] = _typical(_KIND.get(n, ""), inputs)
     for top, parts in _ORDER[model]:  # the start must obey validate()'s rules
         need = sum(start[p] for p in parts)
         if start[top] < need:

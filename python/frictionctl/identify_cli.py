@@ -85,9 +85,9 @@ def _number(text: str, what: str) -> float:
         x = float(text)
     except ValueError:
         raise _Usage(f"{what}: '{text}' is not a number") from None
-    if not math.isfinite(x):
-        raise _Usage(f"{what} = {text}: must be finite")
-    return x
+    if math.isnan(x):
+        raise _Usage(f"{what} = {text}: must be a number")
+    return x  # an infinity is the model's to take or refuse (LuGre's vd = inf: sigma1 constant)
 
 
 def _read_fit(path: str, what: str) -> dict:

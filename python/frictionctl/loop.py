@@ -18,6 +18,7 @@ from __future__ import annotations
 
 import copy
 import json
+import math
 import os
 from typing import Any, Dict, List, Optional, Sequence, Tuple, Union
 
@@ -47,7 +48,7 @@ def _plain(v: Any) -> Any:
     if isinstance(v, np.ndarray):
         return v.tolist()
     if isinstance(v, np.generic):
-        return v.item()
+        v = v.item()
     if isinstance(v, (list, tuple)):
         return [_plain(x) for x in v]
     return v

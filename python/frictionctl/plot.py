@@ -54,7 +54,7 @@ def _limits(trace) -> Sequence[float]:
     lims = []
     for key in ("u_min", "u_max"):
         v = ctrl.get(key)
-        if isinstance(v, (int, float)) and math.isfinite(v) and abs(v) < 1e8:
+        if isinstance(v, (int, float)) and math.isfinite(v):  # None, inf: no limit
             lims.append(float(v))
     return lims
 

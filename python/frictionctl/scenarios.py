@@ -120,8 +120,10 @@ def _max_step_json(v: float, what: str) -> None:
     raise ValueError(f"{what} = {v:g}: must be a number > 0 (inf: no limit)")
 
 
-def _json_value(v: Any, what: str, depth: int = 0, seen: Optional[set] = None) -> Any:
-    """A parameter value as JSON data, checked: finite numbers, strings, bools, lists, dicts."""
+def _json_value(v: Any, what: str, depth: int = 0, seen: Optional[set] = None, in_list: bool = False) -> Any:
+    """A parameter value as JSON data, checked: finite numbers, strings, bools, lists, dicts. A
+    single infinity becomes "inf" or "-inf", which the core takes where a field admits it (an
+    absent actuator limit) and refuses by name elsewhere; one in a list is refused here."""
     if depth > 32:
         raise ValueError(f"{what}: nested too deeply (more than 32 levels)")
     if isinstance(v, np.ndarray):
@@ -142,6 +144,10 @@ def _json_value(v: Any, what: str, depth: int = 0, seen: Optional[set] = None) -
     if isinstance(v, float):
         if what == "options.max_step" and not np.isfinite(v):
             return _max_step_json(v, what)
+        # JSON has no inf: a parameter's goes to the core as text, which takes it where the field admits
+        # it (u_max: no limit) and refuses it by name elsewhere; run options and stage times are numbers
+        if math.isinf(v) and not in_list and not what.startswith(("options", "schedule")):
+            return "inf" if v > 0 else "-inf"
         if not np.isfinite(v):
             raise ValueError(f"{what} = {v}: must be finite")
         return v
@@ -158,7 +164,7 @@ def _json_value(v: Any, what: str, depth: int = 0, seen: Optional[set] = None) -
             if type(x) is float and math.isfinite(x):
                 out.append(x)
             else:
-                out.append(_json_value(x, f"{what}[{i}]", depth + 1, seen))
+                out.append(_json_value(x, f"{what}[{i}]", depth + 1, seen, in_list=True))
         return out
     from .loop import Signal
     if isinstance(v, Signal):  # its own values checked too: fc.Step(t=nan) as an override

@@ -668,13 +668,13 @@ void bind_friction(py::module_& m) {
   bind_dynamic<LuGre>(m, "LuGre",
                       "LuGre dynamic friction, eq. (4)/(22)-(23) (Canudas de Wit et al. 1995):\n\n"
                       "    dz/dt = v - sigma0 |v| z / g(v),   g(v) = Fc + (Fs - Fc) exp(-(v/vs)^2)\n"
-                      "    F = sigma0 z + sigma1(v) dz/dt + sigma2 v,   sigma1(v) = sigma1 exp(-(v/vd)^2) (vd > 0)",
+                      "    F = sigma0 z + sigma1(v) dz/dt + sigma2 v,   sigma1(v) = sigma1 exp(-(v/vd)^2) (vd = inf: sigma1)",
                       "the mean bristle deflection z [m]")
       .def("g", [](const LuGre& s, const py::object& v) { return broadcast1([&](double x) { return s.g(x); }, In{"v", v}); },
            py::arg("v"), "Stribeck level g(v) of eq. (23) [N].")
       .def("damping",
            [](const LuGre& s, const py::object& v) { return broadcast1([&](double x) { return s.sigma1(x); }, In{"v", v}); },
-           py::arg("v"), "Velocity-dependent bristle damping sigma1(v) [N s/m] (constant sigma1 when vd = 0).");
+           py::arg("v"), "Velocity-dependent bristle damping sigma1(v) [N s/m] (constant sigma1 when vd = inf).");
 
   using EP = fc::ElastoPlastic<double>;
   bind_dynamic<EP>(m, "ElastoPlastic",

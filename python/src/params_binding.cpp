@@ -12,6 +12,9 @@ nlohmann::json to_json_at(const py::handle& obj, const std::string& what, int de
   if (depth > frictionctl::io::kMaxJsonDepth)
     throw std::invalid_argument((what.size() > 60 ? what.substr(0, 60) + "..." : what) + ": nested deeper than " + std::to_string(frictionctl::io::kMaxJsonDepth) +
                                 " levels (a list that contains itself?)");
+  // None is JSON's null: the infinity a field admits (u_max = None: no limit, as describe() shows it);
+  // a field that admits none refuses it by name
+  if (obj.is_none()) return nullptr;
   if (py::isinstance<py::bool_>(obj)) return obj.cast<bool>();
   if (py::isinstance<py::int_>(obj)) {
     // An int stays an integer (an order, a delay, a seed); one beyond 64 bits becomes a float.

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <algorithm>
+#include <cmath>
 #include <sstream>
 #include <string>
 #include <type_traits>
@@ -67,13 +68,25 @@ py::dict params_to_dict(const P& p) {
   return d;
 }
 
+/// A member as Python source: JSON's text, but a bool as True or False and an infinity (u_max: no
+/// limit) as float('inf'), where JSON would write true and null.
+template <typename T>
+std::string python_text(const T& member) {
+  if constexpr (std::is_same_v<T, bool>) {
+    return member ? "True" : "False";
+  } else if constexpr (std::is_floating_point_v<T>) {
+    if (std::isinf(member)) return member > 0 ? "float('inf')" : "-float('inf')";
+  }
+  return frictionctl::io::detail::to_json_value(member).dump();
+}
+
 template <typename P>
 std::string params_repr(const std::string& cls, const P& p) {
   std::ostringstream os;
   os << cls << "(";
   bool first = true;
   P::fields(p, [&](const Field& f, const auto& member) {
-    os << (first ? "" : ", ") << f.name << "=" << frictionctl::io::detail::to_json_value(member).dump();
+    os << (first ? "" : ", ") << f.name << "=" << python_text(member);
     first = false;
   });
   os << ")";
@@ -91,7 +104,7 @@ std::string params_doc() {
                        : std::is_integral_v<T>    ? "int"
                        : std::is_arithmetic_v<T> ? "float"
                                                   : "array_like";
-    os << f.name << " : " << type << ", default " << frictionctl::io::detail::to_json_value(member).dump();
+    os << f.name << " : " << type << ", default " << python_text(member);
     if (*f.unit && std::string(f.unit) != "-") os << " [" << f.unit << "]";
     os << "\n    " << f.doc << "; allowed " << frictionctl::io::range_text(f) << ".\n";
   });

@@ -38,7 +38,7 @@ double settled_force(const LuGre<double>& m, double v) {
 
 TEST_CASE("lugre: z integrated to rest gives F_ss = g(v) sign(v) + sigma2 v") {
   LuGreParams<double> p;
-  for (const double vd : {0.0, 2e-3}) {
+  for (const double vd : {std::numeric_limits<double>::infinity(), 2e-3}) {
     p.vd = vd;
     const LuGre<double> m(p);
     for (const double v : {-0.5, -3e-3, -1e-3, -2e-4, 1e-5, 4e-4, 1e-3, 2e-3, 0.1, 2.0}) {
@@ -198,7 +198,7 @@ TEST_CASE("lugre: validate names the bad field") {
   CHECK(std::string(p.validate().field) == "vs");
   p = {};
   p.vd = std::nan("");
-  CHECK(frictionctl::io::format_error(p.validate()) == "vd = nan: must be finite");
+  CHECK(frictionctl::io::format_error(p.validate()) == "vd = nan: must be finite, or inf");
   p = {};
   p.Fc = 0.0;  // g(v) must stay positive
   CHECK(std::string(p.validate().field) == "Fc");

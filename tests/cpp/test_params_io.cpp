@@ -1,10 +1,13 @@
 #include <cmath>
 #include <cstdlib>
+#include <limits>
 #include <string>
 
 #include <doctest/doctest.h>
 
+#include "frictionctl/control/cascade.hpp"
 #include "frictionctl/core/math.hpp"
+#include "frictionctl/friction/lugre.hpp"
 #include "frictionctl/friction/stribeck.hpp"
 #include "frictionctl/io/output.hpp"
 #include "frictionctl/io/params_io.hpp"
@@ -56,6 +59,48 @@ TEST_CASE("params_io: describe lists every field with unit and range") {
   CHECK(d[2]["unit"] == "m/s");
   CHECK(d[2]["range"] == "(0, inf)");
   CHECK(d[0]["range"] == "[0, inf)");
+}
+
+TEST_CASE("params_io: an absent limit is an infinity, null in JSON, and only where the field admits it") {
+  constexpr double inf = std::numeric_limits<double>::infinity();
+  frictionctl::CascadeParams<double, 2> c;
+  CHECK(c.u_min == -inf);  // no actuator limit by default (it was +-1e9, which clipped a larger u)
+  CHECK(c.u_max == inf);
+  CHECK(c.validate().ok());
+  CHECK(io::to_json(c)["u_max"].dump() == "null");  // JSON has no inf
+  io::set_field(c, "u_max", nlohmann::json(10.0));
+  io::set_field(c, "u_min", nlohmann::json(-10.0));
+  io::set_field(c, "u_max", nlohmann::json(nullptr));  // null: the infinity u_max admits
+  CHECK(c.u_max == inf);
+  io::set_field(c, "u_min", nlohmann::json(nullptr));
+  CHECK(c.u_min == -inf);
+  io::set_field(c, "u_min", nlohmann::json("-inf"));  // how the Python layer passes -math.inf
+  CHECK(c.u_min == -inf);
+  CHECK_THROWS_WITH_AS(io::set_field(c, "u_min", nlohmann::json("inf"), "controller."),
+                       "controller.u_min = inf: must be finite, or -inf", std::invalid_argument);
+  io::set_field_text(c, "u_max", "inf");  // the command line's spelling
+  CHECK(c.u_max == inf);
+  c.u_max = -inf;
+  CHECK(io::format_error(c.validate()) == "u_max = -inf: must be finite, or inf");
+  // the ranges say which end is admitted
+  const auto d = io::describe(frictionctl::CascadeParams<double, 2>{});
+  for (const auto& f : d) {
+    if (f["name"] == "u_min") CHECK(f["range"] == "[-inf, inf)");
+    if (f["name"] == "u_max") CHECK(f["range"] == "(-inf, inf]");
+  }
+  // a field that admits no infinity refuses null and "inf" by name
+  P p;
+  CHECK_THROWS_WITH_AS(io::set_field(p, "Fc", nlohmann::json(nullptr)), "Fc: expected a number, got null",
+                       std::invalid_argument);
+  CHECK_THROWS_WITH_AS(io::set_field(p, "Fc", nlohmann::json("inf")), "Fc = inf: must be finite", std::invalid_argument);
+  // LuGre's vd: inf (the default) keeps sigma1 constant, as exp(-(v/vd)^2) does as vd grows; 0 is refused
+  frictionctl::LuGreParams<double> l;
+  CHECK(l.vd == inf);
+  CHECK(frictionctl::LuGre<double>(l).sigma1(0.5) == l.sigma1);
+  l.vd = 1e6;
+  CHECK(frictionctl::LuGre<double>(l).sigma1(0.5) == doctest::Approx(l.sigma1).epsilon(1e-12));
+  l.vd = 0.0;
+  CHECK(io::format_error(l.validate()) == "vd = 0: must be > 0");
 }
 
 TEST_CASE("math helpers: sign, sig, sat") {

@@ -26,8 +26,8 @@ def lugre_dz(z, v, sigma0=1e5, **kw):
     return v - sigma0 * np.abs(v) * z / lugre_g(v, **kw)
 
 
-def lugre_force(z, v, sigma0=1e5, sigma1=math.sqrt(1e5), sigma2=0.4, vd=0.0, **kw):
-    s1 = sigma1 * np.exp(-((v / vd) ** 2)) if vd > 0 else sigma1
+def lugre_force(z, v, sigma0=1e5, sigma1=math.sqrt(1e5), sigma2=0.4, vd=math.inf, **kw):
+    s1 = sigma1 * np.exp(-((v / vd) ** 2))  # vd = inf: exp(0), sigma1 constant
     return sigma0 * z + s1 * lugre_dz(z, v, sigma0, **kw) + sigma2 * v
 
 
@@ -72,7 +72,8 @@ def test_repr_round_trips_and_params_are_read_only(cls):
         (fc.LuGre, dict(sigma0=-1.0), "sigma0 = -1: must be > 0"),
         (fc.LuGre, dict(Fs=0.5), "Fs = 0.5: must be >= Fc"),
         (fc.LuGre, dict(vs=0.0), "vs = 0: must be > 0"),
-        (fc.LuGre, dict(vd=float("inf")), "vd = inf: must be finite"),
+        (fc.LuGre, dict(vd=0.0), "vd = 0: must be > 0"),  # inf, the default, keeps sigma1 constant
+        (fc.LuGre, dict(vd=-math.inf), "vd = -inf: must be finite, or inf"),
         (fc.LuGre, dict(sigma1="stiff"), "sigma1: expected a number"),
         (fc.Dahl, dict(delta=0.0), "delta = 0: must be > 0"),
         (fc.Dahl, dict(Fc=float("nan")), "Fc = nan: must be finite"),

@@ -71,7 +71,8 @@ def test_breakaway_record_determines_all_lugre_parameters():
     ex = fc.experiments.force_ramp(truth, duration=5.0, rate=2000.0, noise={"F": 0.02}, seed=0)
     fit = fc.identify(ex, "lugre", "breakaway")
     assert set(fit.estimates) == {"sigma0", "sigma1", "sigma2", "Fc", "Fs", "vs"}
-    assert fit.held == {"vd": 0.0} and fit.undetermined == []
+    assert fit.held == {"vd": math.inf} and fit.undetermined == []  # inf: sigma1 constant, the default
+    assert fit.section["vd"] is None and json.loads(fit.to_json())["friction"]["vd"] is None  # JSON's null
     assert set(inside(fit, truth.params)) == set(fit.estimates), fit.table()
 
 
@@ -357,7 +358,9 @@ def test_experiments_produce_what_they_promise(tmp_path):
     path = ramp.to_csv(tmp_path / "ramp.csv")
     assert open(path).readline().strip() == "t,x,v,F,u"
     side = json.loads(Path(path).with_suffix(".json").read_text())["experiment"]
-    assert side["friction"] == dict(model="lugre", **truth.params) and side["kind"] == "breakaway"
+    # JSON has no inf: vd = inf (sigma1 constant) is null in the sidecar
+    as_json = {k: (None if v == math.inf else v) for k, v in truth.params.items()}
+    assert side["friction"] == dict(model="lugre", **as_json) and side["kind"] == "breakaway"
     assert repr(ramp).startswith("<Experiment breakaway on coulomb-mass with lugre: 10001 rows")
     with pytest.raises(ValueError, match="plant: 'pendulum' has its friction in its own equations"):
         fc.experiments.force_ramp(plant=fc.Pendulum())

@@ -44,7 +44,7 @@ def motor_chain(desc):
     """Eq. (21) with LuGre friction (n = 4: the chain x1..x3, then the bristle state z)."""
     p = {k: v for k, v in desc["plant"].items() if k != "type"}
     fr = desc["friction"]
-    assert fr["model"] == "lugre" and fr["vd"] == 0.0
+    assert fr["model"] == "lugre" and fr["vd"] is None
 
     def f(x, d):
         v, z = x[1], x[3]

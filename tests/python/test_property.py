@@ -42,6 +42,8 @@ CHILD = textwrap.dedent(r"""
                 continue
             for p in items:
                 v = p["value"]
+                if v is None:  # an infinity the field admits (LuGre's vd: sigma1 constant)
+                    continue
                 if p["name"] in skip or isinstance(v, (bool, str)) or p["range"] in ("true|false",) or "|" in p["range"]:
                     continue
                 if isinstance(v, list):

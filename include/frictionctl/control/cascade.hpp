@@ -20,6 +20,8 @@
 // estimates only the rest, w_i' = -g_i u_i - a_i - eta_hat_i: the IHOSMC acts on the residual.
 #pragma once
 
+#include <limits>
+
 #include "frictionctl/control/ihosmc.hpp"
 #include "frictionctl/control/sampled.hpp"
 #include "frictionctl/control/saturation.hpp"
@@ -56,8 +58,8 @@ struct CascadeParams {
   Vec<Scalar, N> g = Vec<Scalar, N>::Ones();                          ///< nominal input gains
   Vec<Scalar, N> p = Vec<Scalar, N>::Constant(Scalar(2));             ///< integrand exponent 1/p
   Vec<Scalar, N> ff = detail::per_loop<Scalar, N>(1.0, 0.0);       ///< feed-forward weights
-  Scalar u_min = Scalar(-1e9);  ///< actuator lower limit (default: effectively none)
-  Scalar u_max = Scalar(1e9);   ///< actuator upper limit
+  Scalar u_min = -std::numeric_limits<Scalar>::infinity();  ///< actuator lower limit (-inf: none)
+  Scalar u_max = std::numeric_limits<Scalar>::infinity();   ///< actuator upper limit (inf: none)
   bool observer = true;         ///< false: eta_hat = 0 (plain IHOSMC, eq. 13 without f)
   bool anti_windup = true;      ///< conditional integration of sigma while saturated
   bool implicit = false;        ///< sampled form: implicit step of the Hoelder integrals
@@ -71,8 +73,8 @@ struct CascadeParams {
     f(field::real("g", "-", "nominal input gain per loop, nonzero"), s.g);
     f(field::above("p", "-", "integrand exponent is 1/p, per loop", 1.0), s.p);
     f(field::closed("ff", "-", "reference-derivative feed-forward weight per loop", 0.0, 1.0), s.ff);
-    f(field::real("u_min", "input unit", "actuator lower limit"), s.u_min);
-    f(field::real("u_max", "input unit", "actuator upper limit, > u_min"), s.u_max);
+    f(field::lower_limit("u_min", "input unit", "actuator lower limit; -inf: none"), s.u_min);
+    f(field::upper_limit("u_max", "input unit", "actuator upper limit, > u_min; inf: none"), s.u_max);
     f(field::flag("observer", "use the uncertainty observer of eq. (16)"), s.observer);
     f(field::flag("anti_windup", "freeze integrals that would wind up while saturated"), s.anti_windup);
     f(field::flag("implicit", "sampled form: implicit Euler step of the integrals' Hoelder term"), s.implicit);

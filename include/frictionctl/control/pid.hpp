@@ -4,6 +4,8 @@
 // Assumes a positive input gain.
 #pragma once
 
+#include <limits>
+
 #include "frictionctl/control/sampled.hpp"
 #include "frictionctl/control/saturation.hpp"
 #include "frictionctl/core/params.hpp"
@@ -16,8 +18,8 @@ struct PidParams {
   Scalar kp = Scalar(25.0);     ///< proportional gain
   Scalar ki = Scalar(10.0);     ///< integral gain
   Scalar kd = Scalar(10.0);     ///< derivative gain
-  Scalar u_min = Scalar(-1e9);  ///< actuator lower limit
-  Scalar u_max = Scalar(1e9);   ///< actuator upper limit
+  Scalar u_min = -std::numeric_limits<Scalar>::infinity();  ///< actuator lower limit (-inf: none)
+  Scalar u_max = std::numeric_limits<Scalar>::infinity();   ///< actuator upper limit (inf: none)
   bool anti_windup = true;      ///< conditional integration while saturated
 
   template <typename Self, typename F>
@@ -25,8 +27,8 @@ struct PidParams {
     f(field::nonneg("kp", "-", "proportional gain"), s.kp);
     f(field::nonneg("ki", "1/s", "integral gain"), s.ki);
     f(field::nonneg("kd", "s", "derivative gain (on the measured y_1 - dr)"), s.kd);
-    f(field::real("u_min", "input unit", "actuator lower limit"), s.u_min);
-    f(field::real("u_max", "input unit", "actuator upper limit, > u_min"), s.u_max);
+    f(field::lower_limit("u_min", "input unit", "actuator lower limit; -inf: none"), s.u_min);
+    f(field::upper_limit("u_max", "input unit", "actuator upper limit, > u_min; inf: none"), s.u_max);
     f(field::flag("anti_windup", "freeze the integral while saturated and winding up"), s.anti_windup);
   }
 

@@ -10,6 +10,8 @@
 // u = v_{k+1} settles, instead of switching with sign(s) every sample.
 #pragma once
 
+#include <limits>
+
 #include <cmath>
 
 #include "frictionctl/control/sampled.hpp"
@@ -25,8 +27,8 @@ struct SuperTwistingParams {
   Scalar c = Scalar(1.0);       ///< slope of the sliding variable s = e' + c e [1/s]
   Scalar k1 = Scalar(3.0);      ///< gain on |s|^(1/2) sign(s)
   Scalar k2 = Scalar(2.0);      ///< integral gain on sign(s)
-  Scalar u_min = Scalar(-1e9);  ///< actuator lower limit
-  Scalar u_max = Scalar(1e9);   ///< actuator upper limit
+  Scalar u_min = -std::numeric_limits<Scalar>::infinity();  ///< actuator lower limit (-inf: none)
+  Scalar u_max = std::numeric_limits<Scalar>::infinity();   ///< actuator upper limit (inf: none)
   bool anti_windup = true;      ///< conditional integration of v while saturated
   Scalar g = Scalar(1.0);       ///< nominal input gain of s' (the implicit form's model)
   bool implicit = false;        ///< sampled form: implicit discretisation of the sign terms
@@ -36,8 +38,8 @@ struct SuperTwistingParams {
     f(field::positive("c", "1/s", "slope of the sliding variable s = de/dt + c e"), s.c);
     f(field::positive("k1", "-", "gain on |s|^(1/2) sign(s)"), s.k1);
     f(field::positive("k2", "-", "integral gain on sign(s)"), s.k2);
-    f(field::real("u_min", "input unit", "actuator lower limit"), s.u_min);
-    f(field::real("u_max", "input unit", "actuator upper limit, > u_min"), s.u_max);
+    f(field::lower_limit("u_min", "input unit", "actuator lower limit; -inf: none"), s.u_min);
+    f(field::upper_limit("u_max", "input unit", "actuator upper limit, > u_min; inf: none"), s.u_max);
     f(field::flag("anti_windup", "freeze the integral while saturated and winding up"), s.anti_windup);
     f(field::positive("g", "1/input unit", "nominal input gain of the sliding variable's derivative (implicit form)"), s.g);
     f(field::flag("implicit", "sampled form: solve the set-valued sign implicitly each sample (no numerical chattering)"),

@@ -12,6 +12,8 @@
 // law keeps the sampled loop stable only while the true gain is below twice the nominal g.
 #pragma once
 
+#include <limits>
+
 #include "frictionctl/control/sampled.hpp"
 #include "frictionctl/control/saturation.hpp"
 #include "frictionctl/core/math.hpp"
@@ -24,8 +26,8 @@ template <typename Scalar>
 struct TwistingParams {
   Scalar r1 = Scalar(2.0);      ///< gain on sign(e), > r2
   Scalar r2 = Scalar(1.0);      ///< gain on sign(e')
-  Scalar u_min = Scalar(-1e9);  ///< actuator lower limit
-  Scalar u_max = Scalar(1e9);   ///< actuator upper limit
+  Scalar u_min = -std::numeric_limits<Scalar>::infinity();  ///< actuator lower limit (-inf: none)
+  Scalar u_max = std::numeric_limits<Scalar>::infinity();   ///< actuator upper limit (inf: none)
   Scalar g = Scalar(1.0);       ///< nominal input gain of e'' (the implicit form's model)
   bool implicit = false;        ///< sampled form: implicit discretisation of the sign terms
 
@@ -33,8 +35,8 @@ struct TwistingParams {
   static void fields(Self& s, F&& f) {
     f(field::positive("r1", "input unit", "gain on sign(e), > r2"), s.r1);
     f(field::positive("r2", "input unit", "gain on sign(de/dt)"), s.r2);
-    f(field::real("u_min", "input unit", "actuator lower limit"), s.u_min);
-    f(field::real("u_max", "input unit", "actuator upper limit, > u_min"), s.u_max);
+    f(field::lower_limit("u_min", "input unit", "actuator lower limit; -inf: none"), s.u_min);
+    f(field::upper_limit("u_max", "input unit", "actuator upper limit, > u_min; inf: none"), s.u_max);
     f(field::positive("g", "1/input unit", "nominal input gain of the error's second derivative (implicit form)"), s.g);
     f(field::flag("implicit", "sampled form: solve the set-valued sign implicitly each sample (no numerical chattering)"),
       s.implicit);

@@ -23,8 +23,17 @@ struct Field {
   const char* doc;
   double lo = -std::numeric_limits<double>::infinity();
   double hi = std::numeric_limits<double>::infinity();
-  bool lo_open = false;  // true: value must be > lo; false: >= lo
-  bool hi_open = false;  // true: value must be < hi; false: <= hi
+  bool lo_open = false;  // true: value must be > lo; false: >= lo (lo = -inf: -inf itself admitted)
+  bool hi_open = false;  // true: value must be < hi; false: <= hi (hi = inf: inf itself admitted)
+
+  /// The infinite value a field admits (an absent limit: u_max = inf), or NaN where it admits none
+  /// or both. JSON has no inf: the field's null stands for it.
+  constexpr double unbounded() const noexcept {
+    const bool neg = lo == -std::numeric_limits<double>::infinity() && !lo_open;
+    const bool pos = hi == std::numeric_limits<double>::infinity() && !hi_open;
+    return neg == pos ? std::numeric_limits<double>::quiet_NaN()
+                      : (neg ? -std::numeric_limits<double>::infinity() : std::numeric_limits<double>::infinity());
+  }
 };
 
 namespace field {
@@ -41,6 +50,12 @@ constexpr Field closed(const char* n, const char* u, const char* d, double lo, d
 }
 /// Strictly greater than lo, finite.
 constexpr Field above(const char* n, const char* u, const char* d, double lo) { return {n, u, d, lo, inf, true, true}; }
+/// An actuator's lower limit: finite, or -inf for none.
+constexpr Field lower_limit(const char* n, const char* u, const char* d) { return {n, u, d, -inf, inf, false, true}; }
+/// An actuator's upper limit: finite, or inf for none.
+constexpr Field upper_limit(const char* n, const char* u, const char* d) { return {n, u, d, -inf, inf, true, false}; }
+/// Strictly positive, or inf (the limit the quantity stands for as it grows without bound).
+constexpr Field positive_or_inf(const char* n, const char* u, const char* d) { return {n, u, d, 0.0, inf, true, false}; }
 /// A yes/no switch (stored as bool).
 constexpr Field flag(const char* n, const char* d) { return {n, "", d, 0.0, 1.0, false, false}; }
 }  // namespace field
@@ -60,8 +75,8 @@ namespace detail {
 
 inline ParamError check_value(const Field& f, double v, int index) noexcept {
   ParamError e;
-  if (!std::isfinite(v)) {
-    e = {f.name, "must be finite", v};
+  if (!std::isfinite(v) && !(std::isinf(v) && v == f.unbounded())) {
+    e = {f.name, std::isnan(f.unbounded()) ? "must be finite" : (f.unbounded() > 0 ? "must be finite, or inf" : "must be finite, or -inf"), v};
   } else if (f.lo_open ? !(v > f.lo) : !(v >= f.lo)) {
     e = {f.name, f.lo_open ? "must be >" : "must be >=", v, f.lo};
   } else if (f.hi_open ? !(v < f.hi) : !(v <= f.hi)) {

@@ -2,13 +2,14 @@
 //
 //   dz/dt = v - sigma0 |v| z / g(v)
 //   g(v)  = Fc + (Fs - Fc) exp(-(v/vs)^2)
-//   F     = sigma0 z + sigma1(v) dz/dt + sigma2 v,   sigma1(v) = sigma1 exp(-(v/vd)^2) (vd = 0: constant)
+//   F     = sigma0 z + sigma1(v) dz/dt + sigma2 v,   sigma1(v) = sigma1 exp(-(v/vd)^2) (vd = inf: constant)
 //
 // The chapter prints the z equation without sigma0 in (4) and (22); without it z/g is not
 // dimensionless and the steady deflection would not be g/sigma0 (see docs/friction.md).
 #pragma once
 
 #include <cmath>
+#include <limits>
 
 #include "frictionctl/core/math.hpp"
 #include "frictionctl/core/params.hpp"
@@ -25,7 +26,7 @@ struct LuGreParams {
   Scalar Fc = Scalar(1.0);                      ///< Coulomb level [N]
   Scalar Fs = Scalar(1.5);                      ///< stiction level [N], Fs >= Fc
   Scalar vs = Scalar(1e-3);                     ///< Stribeck velocity [m/s]
-  Scalar vd = Scalar(0.0);                      ///< damping cut-off velocity [m/s]; 0 keeps sigma1 constant
+  Scalar vd = std::numeric_limits<Scalar>::infinity();  ///< damping cut-off velocity [m/s]; inf keeps sigma1 constant
 
   template <typename Self, typename F>
   static void fields(Self& s, F&& f) {
@@ -35,7 +36,8 @@ struct LuGreParams {
     f(field::positive("Fc", "N", "Coulomb (kinetic) friction level"), s.Fc);
     f(field::positive("Fs", "N", "stiction (breakaway) level, >= Fc"), s.Fs);
     f(field::positive("vs", "m/s", "Stribeck velocity"), s.vs);
-    f(field::nonneg("vd", "m/s", "velocity scale of the passive damping sigma1 exp(-(v/vd)^2); 0 = off"), s.vd);
+    f(field::positive_or_inf("vd", "m/s", "velocity scale of the passive damping sigma1 exp(-(v/vd)^2); inf: constant sigma1"),
+      s.vd);
   }
 
   ParamError validate() const noexcept {
@@ -77,7 +79,7 @@ class LuGre {
   /// Damping coefficient of dz/dt; the exp(-(v/vd)^2) roll-off keeps the model passive
   /// (Canudas de Wit et al. 1995, sec. 3) when sigma1 is large.
   Scalar sigma1(Scalar v) const noexcept {
-    if (!(p_.vd > Scalar(0))) return p_.sigma1;
+    if (!std::isfinite(p_.vd)) return p_.sigma1;  // vd = inf: exp(0)
     const Scalar r = v / p_.vd;
     return p_.sigma1 * exp_neg(r * r);
   }
@@ -143,7 +145,7 @@ class LuGre {
     const Scalar dg = -(p_.Fs - p_.Fc) * exp_neg(rg * rg) * Scalar(2) * v / (p_.vs * p_.vs);
     const Scalar s1 = sigma1(v);
     Scalar ds1 = Scalar(0);
-    if (p_.vd > Scalar(0)) ds1 = -s1 * Scalar(2) * v / (p_.vd * p_.vd);
+    if (std::isfinite(p_.vd)) ds1 = -s1 * Scalar(2) * v / (p_.vd * p_.vd);
     const Scalar zdot = dz(z, v)(0);
 
     Partials P;

@@ -164,6 +164,29 @@ void assign_json(T& member, const nlohmann::json& v, const std::string& what) {
   }
 }
 
+/// JSON has no inf. A field that admits one (Field::unbounded: u_max = inf, no limit) reads it
+/// as null, which is how the library writes it, or as the text "inf" / "-inf" (how the Python
+/// layer passes an infinity it was given). Returns false where `v` is neither (a number: the
+/// caller assigns it); throws where it names an infinity the field does not admit.
+template <typename T>
+bool assign_unbounded(T& member, const Field& f, const nlohmann::json& v, const std::string& what) {
+  const double none = f.unbounded();
+  double asked;
+  if (v.is_null()) {
+    if (std::isnan(none)) return false;  // refused by assign_json as not a number
+    asked = none;
+  } else if (v.is_string() && (v == "inf" || v == "+inf" || v == "-inf")) {
+    asked = v == "-inf" ? -std::numeric_limits<double>::infinity() : std::numeric_limits<double>::infinity();
+  } else {
+    return false;
+  }
+  if (asked != none)
+    throw std::invalid_argument(what + " = " + (asked > 0 ? "inf" : "-inf") + ": must be finite" +
+                                (std::isnan(none) ? std::string() : none > 0 ? ", or inf" : ", or -inf"));
+  member = static_cast<T>(asked);
+  return true;
+}
+
 template <typename T>
 nlohmann::json to_json_value(const T& member) {
   if constexpr (std::is_arithmetic_v<T>) {
@@ -208,6 +231,10 @@ void set_field(P& p, const std::string& key, const nlohmann::json& value, const 
   P::fields(p, [&](const Field& f, auto& member) {
     if (found || key != f.name) return;
     found = true;
+    using T = std::decay_t<decltype(member)>;
+    if constexpr (std::is_floating_point_v<T>) {
+      if (detail::assign_unbounded(member, f, value, prefix + key)) return;
+    }
     detail::assign_json(member, value, prefix + key);
   });
   if (!found) throw_unknown_key(key, prefix, field_names<P>());

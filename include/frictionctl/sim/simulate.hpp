@@ -360,7 +360,7 @@ inline const char* limit_phase_name(LimitPhase m) {
   }
 }
 
-/// A limit that can be reached (the controllers' "no limit" defaults are +-1e9, finite).
+/// A limit that can be reached: finite (the controllers' "no limit" defaults are -inf and inf).
 inline bool has_limit(double u) { return std::isfinite(u) && std::abs(u) < 1e300; }
 
 /// Root functions of the limit mode the loop's schedule is in, each crossing zero downwards at its
